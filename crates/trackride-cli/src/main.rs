@@ -81,6 +81,10 @@ enum Command {
     /// Ride comfort (ISO 2631-1: a_w, MTVV, VDV, crest factor, comfort class)
     /// and absorbed power at the seat and the floor under it, or of a measured record.
     Comfort(commands::comfort::ComfortArgs),
+    /// Ride-limiting speed: for each roughness level (ISO 8608 class or RMS
+    /// height) the speed at which absorbed power at the seat reaches a limit;
+    /// optionally a half-round obstacle's peak seat acceleration limit.
+    RideLimit(commands::ride_limit::RideLimitArgs),
     /// The paper's whole study: report.html with plots, tables/*.csv, summary.json.
     Report(report::ReportArgs),
     /// Undamped and damped modes beside the paper's Table 4.
@@ -132,7 +136,7 @@ pub fn write_stdout(s: &str) {
     }
 }
 
-/// Exit code for an invalid input file.
+/// Exit code for an invalid input file or argument.
 const EXIT_BAD_INPUT: u8 = 2;
 
 fn main() -> ExitCode {
@@ -141,7 +145,9 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
-            if e.downcast_ref::<trackride::InputError>().is_some() {
+            if e.downcast_ref::<trackride::InputError>().is_some()
+                || e.downcast_ref::<commands::UsageError>().is_some()
+            {
                 ExitCode::from(EXIT_BAD_INPUT)
             } else {
                 ExitCode::FAILURE
@@ -209,6 +215,9 @@ fn run(cli: Cli) -> Result<()> {
         Command::Loads(args) => commands::loads::run(&load_vehicle(cli.vehicle.as_ref())?, &args),
         Command::Comfort(args) => {
             commands::comfort::run(&load_vehicle(cli.vehicle.as_ref())?, &args)
+        }
+        Command::RideLimit(args) => {
+            commands::ride_limit::run(&load_vehicle(cli.vehicle.as_ref())?, &args)
         }
         Command::Modal { json } => commands::modal::run(&load_vehicle(cli.vehicle.as_ref())?, json),
         Command::Report(args) => {

@@ -1,6 +1,24 @@
 //! Ride-limiting speed (issue 5): the speed at which a ride measure (absorbed
 //! power, peak seat acceleration) reaches a limit, found by a coarse scan
-//! followed by bracketed root finding.
+//! followed by bracketed root finding ([`limit_speed`]).
+//!
+//! - [`roughness`]: roughness levels (ISO 8608 class or RMS height) and the
+//!   seeded random road of each.
+//! - [`ride_limit`]: absorbed power at the seat over such a road, the speed at
+//!   which it reaches a limit, and the whole curve over levels in parallel.
+//! - [`obstacle`]: peak seat acceleration over a half-round obstacle and the
+//!   speed at which it reaches a limit.
+
+pub mod obstacle;
+pub mod ride_limit;
+pub mod roughness;
+
+pub use obstacle::{ObstacleSettings, obstacle_limit_speed, peak_seat_accel_mps2};
+pub use ride_limit::{
+    LevelResult, Progress, RideLimitError, RideLimitSettings, Study, absorbed_power_w,
+    ride_limit_speed, study,
+};
+pub use roughness::RoughnessLevel;
 
 use thiserror::Error;
 
@@ -146,16 +164,21 @@ pub fn limit_speed(
         };
         let f = eval(v)?;
         if f >= limit {
-            // Refine in [v_prev, v] on g = f − limit (g(a) < 0 ≤ g(b)).
-            let (mut a, mut ga) = (v_prev, f_prev - limit);
-            let (mut b, mut gb) = (v, f - limit);
+            // Refine in [v_prev, v] on g = f − limit (g(a) < 0 ≤ g(b)); the
+            // Illinois rule halves ga or gb, so the measured values at the
+            // bracket ends are kept apart in fa and fb.
+            let (mut a, mut fa) = (v_prev, f_prev);
+            let (mut b, mut fb) = (v, f);
+            let (mut ga, mut gb) = (fa - limit, fb - limit);
             let mut side = 0i8;
             while b - a > tolerance_mps {
                 let c = (a * gb - b * ga) / (gb - ga);
                 let c = if c > a && c < b { c } else { 0.5 * (a + b) };
-                let gc = eval(c)? - limit;
+                let fc = eval(c)?;
+                let gc = fc - limit;
                 if gc < 0.0 {
                     a = c;
+                    fa = fc;
                     ga = gc;
                     if side == -1 {
                         gb *= 0.5;
@@ -163,6 +186,7 @@ pub fn limit_speed(
                     side = -1;
                 } else {
                     b = c;
+                    fb = fc;
                     gb = gc;
                     if side == 1 {
                         ga *= 0.5;
@@ -171,7 +195,6 @@ pub fn limit_speed(
                 }
             }
             // Linear interpolation inside the final bracket.
-            let (fa, fb) = (eval(a)?, eval(b)?);
             let speed = if fb > fa {
                 a + (limit - fa) * (b - a) / (fb - fa)
             } else {

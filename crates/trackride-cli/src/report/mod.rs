@@ -9,7 +9,7 @@
 
 mod drawings;
 mod html;
-mod plots;
+pub(crate) mod plots;
 mod sections;
 mod study;
 

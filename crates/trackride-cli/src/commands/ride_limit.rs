@@ -1,0 +1,625 @@
+//! `trackride ride-limit`: the ride-limiting speed curve — for each
+//! roughness level (ISO 8608 class or RMS height) the speed at which the
+//! absorbed power at the driver's seat reaches a limit, and optionally the
+//! speed at which a half-round obstacle gives a peak seat acceleration limit.
+//! SI in the engine; km/h, mm and g only here.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Result, bail};
+use clap::Args;
+use serde_json::{Value, json};
+use trackride::mobility::obstacle::{ObstacleResult, ObstacleSettings};
+use trackride::mobility::ride_limit::{self, LevelResult, RideLimitSettings};
+use trackride::mobility::{LimitSpeed, Progress, RoughnessLevel, SearchSettings};
+use trackride::sim::{NonlinearOptions, Solver, Tolerances};
+use trackride::terrain::LeftRight;
+use trackride::units::{STANDARD_GRAVITY_M_PER_S2, kmh_to_mps, mps_to_kmh};
+use trackride::{Model, Vehicle};
+
+use super::simulate::SolverArg;
+use super::{UsageError, print_json};
+use crate::output::write_atomic;
+use crate::report::plots::{HLine, Marker, Scale, Series, Source, XyPlot, palette};
+use crate::table::{Align, Table};
+
+/// ISO 8608 class letters parsed from `A-H`, `C,D,E`, `CDE` or `d`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Classes(pub Vec<char>);
+
+/// Parse `--classes`: a range `X-Y`, or letters separated by commas or
+/// nothing; each A–H, either case.
+fn parse_classes(s: &str) -> Result<Classes, String> {
+    let letter = |c: char| -> Result<char, String> {
+        let u = c.to_ascii_uppercase();
+        if ('A'..='H').contains(&u) {
+            Ok(u)
+        } else {
+            Err(format!(
+                "`{c}` is not an ISO 8608 class: use letters A to H, a range such as A-H or a list such as C,D,E"
+            ))
+        }
+    };
+    let t: String = s.chars().filter(|c| !c.is_whitespace()).collect();
+    let mut out = Vec::new();
+    if let Some((a, b)) = t.split_once('-') {
+        let (mut ca, mut cb) = (a.chars(), b.chars());
+        let (Some(x), None, Some(y), None) = (ca.next(), ca.next(), cb.next(), cb.next()) else {
+            return Err(format!(
+                "`{s}`: a range is two class letters joined by `-`, e.g. A-H"
+            ));
+        };
+        let (x, y) = (letter(x)?, letter(y)?);
+        if x > y {
+            return Err(format!("`{s}`: the range runs backwards (write {y}-{x})"));
+        }
+        out.extend(x..=y);
+    } else {
+        for c in t.chars().filter(|&c| c != ',') {
+            let c = letter(c)?;
+            if !out.contains(&c) {
+                out.push(c);
+            }
+        }
+    }
+    if out.is_empty() {
+        return Err("no class given: use letters A to H, e.g. A-H or C,D".into());
+    }
+    Ok(Classes(out))
+}
+
+/// RMS roughness values, mm.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RmsList(pub Vec<f64>);
+
+/// Parse `--rms-mm`: positive numbers separated by commas.
+fn parse_rms(s: &str) -> Result<RmsList, String> {
+    let mut out = Vec::new();
+    for part in s.split(',') {
+        let p = part.trim();
+        let v: f64 = p
+            .parse()
+            .map_err(|_| format!("`{p}` is not a number of millimetres"))?;
+        if !(v.is_finite() && v > 0.0) {
+            return Err(format!(
+                "`{p}`: an RMS roughness must be a positive number of millimetres"
+            ));
+        }
+        out.push(v);
+    }
+    Ok(RmsList(out))
+}
+
+/// A positive finite number (for limits, heights, lengths).
+fn parse_positive(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not a number"))?;
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("`{s}`: must be a positive number"))
+    }
+}
+
+#[derive(Args, Debug)]
+pub struct RideLimitArgs {
+    /// ISO 8608 classes: a range (A-H), a list (C,D,E) or one letter.
+    /// Default A-H.
+    #[arg(long, value_name = "A-H", value_parser = parse_classes, conflicts_with = "rms_mm")]
+    pub classes: Option<Classes>,
+    /// RMS road heights instead of classes, mm, comma-separated (converted
+    /// to G_d(n0) on the generator's band).
+    #[arg(long, value_name = "LIST", value_parser = parse_rms, allow_negative_numbers = true)]
+    pub rms_mm: Option<RmsList>,
+    /// Absorbed-power limit at the seat, W.
+    #[arg(long, value_name = "W", default_value_t = trackride::comfort::DEFAULT_LIMIT_W, value_parser = parse_positive, allow_negative_numbers = true)]
+    pub limit_w: f64,
+    /// Also find the speed at which a half-round obstacle of this height
+    /// (chord twice the height, under both tracks) reaches the peak seat
+    /// acceleration limit, m.
+    #[arg(long, value_name = "H", value_parser = parse_positive, allow_negative_numbers = true)]
+    pub obstacle_m: Option<f64>,
+    /// Peak seat acceleration limit over the obstacle, g.
+    #[arg(long, value_name = "G", default_value_t = 2.5, value_parser = parse_positive, allow_negative_numbers = true)]
+    pub obstacle_limit_g: f64,
+    /// Solver (nonlinear: asymmetric dampers, lift-off and bump stops).
+    #[arg(long, value_enum, default_value_t = SolverArg::Linear)]
+    pub solver: SolverArg,
+    /// Road length driven at every speed, m.
+    #[arg(long, value_name = "M", default_value_t = ride_limit::DEFAULT_LENGTH_M, value_parser = parse_positive, allow_negative_numbers = true)]
+    pub length_m: f64,
+    /// Seed of the random road (the same road at every speed).
+    #[arg(long, default_value_t = ride_limit::DEFAULT_SEED)]
+    pub seed: u64,
+    /// Lowest speed searched, km/h.
+    #[arg(long, value_name = "V", default_value_t = 1.0, value_parser = parse_positive, allow_negative_numbers = true)]
+    pub min_kmh: f64,
+    /// Highest speed searched, km/h.
+    #[arg(long, value_name = "V", default_value_t = 100.0, value_parser = parse_positive, allow_negative_numbers = true)]
+    pub max_kmh: f64,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the curve as an SVG plot.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+    /// Overwrite the plot file if it exists.
+    #[arg(long, requires = "plot")]
+    pub force: bool,
+}
+
+impl RideLimitArgs {
+    fn solver(&self) -> Solver {
+        match self.solver {
+            SolverArg::Linear => Solver::Linear,
+            SolverArg::Nonlinear => Solver::Nonlinear {
+                options: NonlinearOptions::ALL,
+                tolerances: Tolerances::default(),
+            },
+        }
+    }
+
+    fn search(&self) -> Result<SearchSettings> {
+        if self.min_kmh >= self.max_kmh {
+            return Err(UsageError(format!(
+                "--min-kmh {} must be below --max-kmh {}",
+                self.min_kmh, self.max_kmh
+            ))
+            .into());
+        }
+        Ok(SearchSettings {
+            min_speed_mps: kmh_to_mps(self.min_kmh),
+            max_speed_mps: kmh_to_mps(self.max_kmh),
+            ..SearchSettings::default()
+        })
+    }
+}
+
+/// Refuse to overwrite an existing plot without `--force`, before any run.
+fn check_plot_target(path: &Path, force: bool) -> Result<()> {
+    if path.is_dir() {
+        bail!("--plot {}: is a folder", path.display());
+    }
+    if path.exists() && !force {
+        bail!(
+            "--plot {}: file exists; choose another name or pass --force to overwrite it",
+            path.display()
+        );
+    }
+    Ok(())
+}
+
+pub fn run(v: &Vehicle, a: &RideLimitArgs) -> Result<()> {
+    if let Some(p) = &a.plot {
+        check_plot_target(p, a.force)?;
+    }
+    let search = a.search()?;
+    let solver = a.solver();
+    let settings = RideLimitSettings {
+        road: trackride::terrain::Iso8608 {
+            seed: a.seed,
+            ..ride_limit::default_road()
+        },
+        length_m: a.length_m,
+        limit_w: a.limit_w,
+        solver,
+        search,
+        ..RideLimitSettings::default()
+    };
+    let levels: Vec<RoughnessLevel> = match (&a.rms_mm, &a.classes) {
+        (Some(RmsList(list)), _) => list
+            .iter()
+            .map(|mm| RoughnessLevel::rms(mm * 1e-3, &settings.road))
+            .collect::<Result<_, _>>()?,
+        (None, classes) => {
+            let default = Classes(('A'..='H').collect());
+            classes
+                .as_ref()
+                .unwrap_or(&default)
+                .0
+                .iter()
+                .map(|&c| RoughnessLevel::class(c, &settings.road))
+                .collect::<Result<_, _>>()?
+        }
+    };
+    let obstacle = a.obstacle_m.map(|h| ObstacleSettings {
+        limit_mps2: a.obstacle_limit_g * STANDARD_GRAVITY_M_PER_S2,
+        solver,
+        search,
+        ..ObstacleSettings::new(h)
+    });
+    let model = Model::from_vehicle(v);
+    let bar = progress_bar(levels.len() + usize::from(obstacle.is_some()));
+    let progress = |p: Progress| {
+        if let Some(b) = &bar {
+            b.set_position(p.searches_done as u64);
+            b.set_message(format!("{} simulations", p.simulations));
+        }
+    };
+    let study =
+        trackride::mobility::study(v, &model, &levels, &settings, obstacle.as_ref(), &progress);
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let study = study?;
+    if let Some(p) = &a.plot {
+        let svg = plot_svg(v, &settings, &study.levels, study.obstacle.as_ref())?;
+        write_atomic(p, svg.as_bytes())?;
+    }
+    if a.json {
+        return print_json(&study_json(
+            v,
+            &settings,
+            &study.levels,
+            study.obstacle.as_ref(),
+        ));
+    }
+    print_table(v, &settings, &study.levels, study.obstacle.as_ref());
+    if let Some(p) = &a.plot {
+        outln!("\nwrote {}", p.display());
+    }
+    Ok(())
+}
+
+/// A bar over the searches on stderr when it is a terminal.
+fn progress_bar(total: usize) -> Option<indicatif::ProgressBar> {
+    if !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let b = indicatif::ProgressBar::new(total as u64);
+    b.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{spinner} ride limit: {pos}/{len} searches [{bar:30}] {msg}",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
+    );
+    b.enable_steady_tick(std::time::Duration::from_millis(200));
+    Some(b)
+}
+
+fn solver_name(s: Solver) -> &'static str {
+    match s {
+        Solver::Linear => "linear",
+        Solver::Nonlinear { .. } => "nonlinear",
+    }
+}
+
+fn left_right_label(lr: &LeftRight) -> String {
+    match lr {
+        LeftRight::Independent => "independent tracks".into(),
+        LeftRight::Identical => "identical tracks".into(),
+        LeftRight::Coherent { coherence_length_m } => {
+            format!("coherent tracks (L_c = {coherence_length_m} m)")
+        }
+    }
+}
+
+/// The speed cell and the note of one outcome, for tables.
+fn outcome_cells(o: &LimitSpeed, unit: &str, decimals: usize) -> [String; 5] {
+    match o {
+        LimitSpeed::Found {
+            speed_mps,
+            bracket_mps,
+            value,
+            evaluations,
+        } => [
+            format!("{:.2}", mps_to_kmh(*speed_mps)),
+            format!(
+                "{:.2}–{:.2}",
+                mps_to_kmh(bracket_mps[0]),
+                mps_to_kmh(bracket_mps[1])
+            ),
+            format!("{value:.decimals$}"),
+            evaluations.to_string(),
+            String::new(),
+        ],
+        LimitSpeed::BelowRange { speed_mps, value } => [
+            format!("< {:.1}", mps_to_kmh(*speed_mps)),
+            "—".into(),
+            "—".into(),
+            "1".into(),
+            format!(
+                "below the range: already {value:.decimals$} {unit} at {:.1} km/h",
+                mps_to_kmh(*speed_mps)
+            ),
+        ],
+        LimitSpeed::BeyondRange { speed_mps, value } => [
+            format!("> {:.1}", mps_to_kmh(*speed_mps)),
+            "—".into(),
+            "—".into(),
+            "—".into(),
+            format!(
+                "beyond the range: only {value:.decimals$} {unit} at {:.1} km/h",
+                mps_to_kmh(*speed_mps)
+            ),
+        ],
+    }
+}
+
+fn print_table(
+    v: &Vehicle,
+    s: &RideLimitSettings,
+    levels: &[LevelResult],
+    obstacle: Option<&ObstacleResult>,
+) {
+    let r = &s.road;
+    outln!(
+        "Ride-limiting speed of {} ({} solver): absorbed power at the seat (TACOM) reaches {} W",
+        v.name,
+        solver_name(s.solver),
+        s.limit_w
+    );
+    outln!(
+        "road: ISO 8608, waviness {}, band {}–{} cycle/m, seed {}, {}; {} m at every speed after {} m flat, dt = {} s",
+        r.waviness,
+        r.band_cycles_per_m[0],
+        r.band_cycles_per_m[1],
+        r.seed,
+        left_right_label(&r.left_right),
+        s.length_m,
+        s.run_in_m,
+        s.dt_s
+    );
+    outln!(
+        "search {:.1}–{:.1} km/h: {} log-spaced scan points, then Illinois to {:.2} km/h\n",
+        mps_to_kmh(s.search.min_speed_mps),
+        mps_to_kmh(s.search.max_speed_mps),
+        s.search.scan_points,
+        mps_to_kmh(s.search.tolerance_mps)
+    );
+    let mut t = Table::new(
+        &[
+            "level",
+            "G_d(n0) m³",
+            "RMS mm",
+            "limit km/h",
+            "bracket km/h",
+            "P at limit W",
+            "evaluations",
+            "",
+        ],
+        &[
+            Align::Left,
+            Align::Right,
+            Align::Right,
+            Align::Right,
+            Align::Right,
+            Align::Right,
+            Align::Right,
+            Align::Left,
+        ],
+    );
+    for l in levels {
+        let [speed, bracket, value, evals, note] = outcome_cells(&l.outcome, "W", 3);
+        t.row(vec![
+            l.level.label(),
+            format!("{:.3e}", l.level.gd_n0_m3),
+            format!("{:.1}", 1e3 * l.level.rms_m),
+            speed,
+            bracket,
+            value,
+            evals,
+            note,
+        ]);
+    }
+    out!("{}", t.render());
+    if let Some(o) = obstacle {
+        let g = o.limit_mps2 / STANDARD_GRAVITY_M_PER_S2;
+        let [speed, bracket, value, evals, note] = outcome_cells(&o.outcome, "m/s²", 2);
+        outln!(
+            "\nhalf-round obstacle {} m (chord {} m), peak seat acceleration limit {g} g = {:.2} m/s²:",
+            o.height_m,
+            2.0 * o.height_m,
+            o.limit_mps2
+        );
+        if note.is_empty() {
+            outln!(
+                "  limit {speed} km/h (bracket {bracket} km/h), peak {value} m/s² at it, {evals} evaluations"
+            );
+        } else {
+            outln!("  {note}");
+        }
+    }
+}
+
+fn outcome_json(o: &LimitSpeed) -> Value {
+    match o {
+        LimitSpeed::Found {
+            speed_mps,
+            bracket_mps,
+            value,
+            evaluations,
+        } => json!({
+            "status": "found",
+            "speed_kmh": mps_to_kmh(*speed_mps),
+            "bracket_kmh": [mps_to_kmh(bracket_mps[0]), mps_to_kmh(bracket_mps[1])],
+            "value": value,
+            "evaluations": evaluations,
+        }),
+        LimitSpeed::BelowRange { speed_mps, value } => json!({
+            "status": "below_range",
+            "speed_kmh": Value::Null,
+            "searched_from_kmh": mps_to_kmh(*speed_mps),
+            "value_at_min": value,
+        }),
+        LimitSpeed::BeyondRange { speed_mps, value } => json!({
+            "status": "beyond_range",
+            "speed_kmh": Value::Null,
+            "searched_to_kmh": mps_to_kmh(*speed_mps),
+            "value_at_max": value,
+        }),
+    }
+}
+
+fn study_json(
+    v: &Vehicle,
+    s: &RideLimitSettings,
+    levels: &[LevelResult],
+    obstacle: Option<&ObstacleResult>,
+) -> Value {
+    let r = &s.road;
+    json!({
+        "vehicle": v.name,
+        "solver": solver_name(s.solver),
+        "measure": "absorbed power at the seat (TACOM), W",
+        "limit_w": s.limit_w,
+        "road": {
+            "standard": "ISO 8608",
+            "waviness": r.waviness,
+            "band_cycles_per_m": r.band_cycles_per_m,
+            "seed": r.seed,
+            "tracks": left_right_label(&r.left_right),
+            "spacing_m": r.spacing_m,
+            "taper_m": r.taper_m,
+        },
+        "length_m": s.length_m,
+        "run_in_m": s.run_in_m,
+        "dt_s": s.dt_s,
+        "search": {
+            "min_kmh": mps_to_kmh(s.search.min_speed_mps),
+            "max_kmh": mps_to_kmh(s.search.max_speed_mps),
+            "scan_points": s.search.scan_points,
+            "tolerance_kmh": mps_to_kmh(s.search.tolerance_mps),
+        },
+        "levels": levels.iter().map(|l| {
+            let mut o = outcome_json(&l.outcome);
+            o["class"] = json!(l.level.class.map(String::from));
+            o["gd_n0_m3"] = json!(l.level.gd_n0_m3);
+            o["rms_mm"] = json!(1e3 * l.level.rms_m);
+            o
+        }).collect::<Vec<_>>(),
+        "obstacle": obstacle.map(|o| {
+            let mut j = outcome_json(&o.outcome);
+            j["height_m"] = json!(o.height_m);
+            j["shape"] = json!("half-round, chord twice the height, both tracks");
+            j["measure"] = json!("peak |seat acceleration|, m/s²");
+            j["limit_mps2"] = json!(o.limit_mps2);
+            j["limit_g"] = json!(o.limit_mps2 / STANDARD_GRAVITY_M_PER_S2);
+            j
+        }),
+    })
+}
+
+/// The curve: limit speed against RMS roughness (log), found points joined;
+/// levels outside the range as grey markers at the range edge, labelled so.
+fn plot_svg(
+    v: &Vehicle,
+    s: &RideLimitSettings,
+    levels: &[LevelResult],
+    obstacle: Option<&ObstacleResult>,
+) -> Result<String> {
+    let mut p = XyPlot::new(
+        "plot-ride-limit",
+        &format!(
+            "Ride-limiting speed of {}, {} W absorbed power",
+            v.name, s.limit_w
+        ),
+        "RMS road roughness [mm]",
+        "speed [km/h]",
+    );
+    p.x_scale = Scale::Log;
+    let min_kmh = mps_to_kmh(s.search.min_speed_mps);
+    let max_kmh = mps_to_kmh(s.search.max_speed_mps);
+    p.y_range = Some((0.0, 1.05 * max_kmh));
+    let source = match s.solver {
+        Solver::Linear => Source::Linear,
+        Solver::Nonlinear { .. } => Source::Nonlinear,
+    };
+    let mut found = Vec::new();
+    let (mut below, mut beyond) = (false, false);
+    for l in levels {
+        let x = 1e3 * l.level.rms_m;
+        match &l.outcome {
+            LimitSpeed::Found { speed_mps, .. } => {
+                let y = mps_to_kmh(*speed_mps);
+                found.push((x, y));
+                p.markers.push(Marker {
+                    label: String::new(),
+                    color: source.color(),
+                    at: (x, y),
+                });
+            }
+            LimitSpeed::BelowRange { .. } => {
+                p.markers.push(Marker {
+                    label: if below {
+                        String::new()
+                    } else {
+                        format!("limit below {min_kmh:.1} km/h (not found)")
+                    },
+                    color: palette::GHOST,
+                    at: (x, min_kmh),
+                });
+                below = true;
+            }
+            LimitSpeed::BeyondRange { .. } => {
+                p.markers.push(Marker {
+                    label: if beyond {
+                        String::new()
+                    } else {
+                        format!("limit above {max_kmh:.1} km/h (not found)")
+                    },
+                    color: palette::INK,
+                    at: (x, max_kmh),
+                });
+                beyond = true;
+            }
+        }
+    }
+    p.series.push(Series::new(
+        format!(
+            "speed at {} W ({} solver)",
+            s.limit_w,
+            solver_name(s.solver)
+        ),
+        source.color(),
+        found,
+    ));
+    if let Some(o) = obstacle
+        && let LimitSpeed::Found { speed_mps, .. } = o.outcome
+    {
+        p.hlines.push(HLine {
+            label: format!(
+                "half-round {} m obstacle: {:.1} g at {:.1} km/h",
+                o.height_m,
+                o.limit_mps2 / STANDARD_GRAVITY_M_PER_S2,
+                mps_to_kmh(speed_mps)
+            ),
+            color: palette::MARK,
+            y: mps_to_kmh(speed_mps),
+            dashed: true,
+        });
+    }
+    p.render()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn classes_parse() {
+        assert_eq!(parse_classes("A-H").unwrap().0.len(), 8);
+        assert_eq!(parse_classes("c-e").unwrap().0, vec!['C', 'D', 'E']);
+        assert_eq!(parse_classes("C,D, f").unwrap().0, vec!['C', 'D', 'F']);
+        assert_eq!(parse_classes("DD").unwrap().0, vec!['D']);
+        for bad in ["Z", "A-Z", "H-A", "AB-C", "", ",", "A-"] {
+            assert!(parse_classes(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn rms_and_positive_parse() {
+        assert_eq!(parse_rms("5, 10,20").unwrap().0, vec![5.0, 10.0, 20.0]);
+        for bad in ["-5", "0", "x", "5,,6", "inf", "NaN"] {
+            assert!(parse_rms(bad).is_err(), "{bad}");
+        }
+        assert_eq!(parse_positive("6").unwrap(), 6.0);
+        for bad in ["0", "-1", "nan", "w"] {
+            assert!(parse_positive(bad).is_err(), "{bad}");
+        }
+    }
+}

@@ -1,0 +1,517 @@
+//! Ride-limiting speed on random roads (issue 5): for each roughness level
+//! the speed at which the absorbed power at the driver's seat reaches a
+//! limit (6 W by default), and the whole curve over levels in parallel.
+//!
+//! # One evaluation
+//!
+//! `P(v)` at speed `v` (m/s) is one simulation of the vehicle over the
+//! level's seeded road ([`RoughnessLevel::course`]): a flat run-in of
+//! `run_in_m`, then `length_m` of road, the run ending when the front wheel
+//! reaches the end of the road, `T = (run_in + length) / v`. The seat
+//! acceleration `a(t)` (m/s², channel `accel_seat`) goes through the TACOM
+//! filter `H_p` from rest at t = 0 ([`absorbed_power::from_signal`]), and
+//! `P = ⟨y²⟩` (W) is averaged from the front wheel reaching the road
+//! (`Response::course_entry_time_s`, the window the other metrics use) to
+//! the end of the run. Every speed of a level drives the same road (same
+//! seed, same length), so `P(v)` is a smooth function of `v` and the
+//! bracketing search of [`limit_speed`] applies.
+//!
+//! # Defaults and why
+//!
+//! - Road ([`default_road`]): the embedded `iso-d` course's generator,
+//!   ISO 8608 waviness 2, band 0.011–2.83 cycle/m, seed 8608, partly
+//!   coherent tracks (`L_c` = 2 m), 0.05 m grid, 5 m fades.
+//! - [`DEFAULT_LENGTH_M`] = 1000 m. `P` over a finite road is an estimate of
+//!   a mean square with random error ≈ 1/√(B T) (B the bandwidth of the
+//!   seat response, about 1 Hz; T the time on the road), so it converges as
+//!   1/√length. On class F (limit near 30 km/h) the limit speed of four
+//!   seeds scatters by ±5 % over 300 m, ±2 % over 1000 m and ±0.7 % over
+//!   3000 m; the test `length_converges` checks that over the default length
+//!   three seeds agree within 5 % and their mean is within 5 % of a
+//!   3000 m run.
+//! - [`DEFAULT_DT_S`] = 10 ms (100 Hz, the lowest rate the absorbed-power
+//!   filter accepts): `K(f)` is largest at 4.5 Hz and falls as `f⁻²` above
+//!   20 Hz, and the test `halving_the_step_changes_power_below_one_percent`
+//!   shows 5 ms changing `P` by less than 1 %.
+//! - [`DEFAULT_RUN_IN_M`] = 2 m: the vehicle starts at rest in its static
+//!   equilibrium, so no transient needs to die out before the road.
+
+use std::collections::HashMap;
+use std::ops::Range;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use rayon::prelude::*;
+use thiserror::Error;
+
+use super::obstacle::{ObstacleResult, ObstacleSettings, obstacle_limit_speed};
+use super::roughness::RoughnessLevel;
+use super::{LimitSpeed, SearchError, SearchSettings, limit_speed};
+use crate::comfort::absorbed_power::{self, AbsorbedPowerFilter, DEFAULT_LIMIT_W};
+use crate::metrics::Window;
+use crate::model::Model;
+use crate::sim::{self, RoadInput, RunSettings, SimError, Solver};
+use crate::terrain::{Course, Iso8608, LeftRight};
+use crate::vehicle::Vehicle;
+
+/// Road length of every evaluation, m.
+pub const DEFAULT_LENGTH_M: f64 = 1000.0;
+
+/// Output step of the absorbed-power runs, s.
+pub const DEFAULT_DT_S: f64 = 0.01;
+
+/// Flat run-in before the road, m.
+pub const DEFAULT_RUN_IN_M: f64 = 2.0;
+
+/// Seed of the default road (the embedded `iso-d` course's).
+pub const DEFAULT_SEED: u64 = 8608;
+
+/// The channel evaluated.
+pub const SEAT_CHANNEL: &str = "accel_seat";
+
+/// The default random road of the ride-limit curve; its `gd_n0_m3` is
+/// replaced by each level's (see the module docs).
+pub fn default_road() -> Iso8608 {
+    Iso8608 {
+        gd_n0_m3: 1024e-6,
+        waviness: 2.0,
+        band_cycles_per_m: [0.011, 2.83],
+        seed: DEFAULT_SEED,
+        left_right: LeftRight::Coherent {
+            coherence_length_m: 2.0,
+        },
+        spacing_m: 0.05,
+        taper_m: 5.0,
+    }
+}
+
+/// Errors of the ride-limit analyses.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum RideLimitError {
+    /// A setting is out of range.
+    #[error("{name} = {value}: {reason}")]
+    BadSetting {
+        /// Setting name.
+        name: &'static str,
+        /// Its value (NaN when not a number, e.g. a class letter).
+        value: f64,
+        /// Why it is rejected.
+        reason: String,
+    },
+    /// The simulation settings are invalid for the model.
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    /// The search for one level failed.
+    #[error("{what}: {source}")]
+    Search {
+        /// The level or obstacle searched.
+        what: String,
+        /// Cause.
+        source: SearchError,
+    },
+    /// The simulation did not record a channel the analysis needs.
+    #[error("the simulation has no channel `{0}`")]
+    MissingChannel(&'static str),
+}
+
+/// Settings of the absorbed-power ride limit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RideLimitSettings {
+    /// Road generator: seed, band, waviness, tracks, grid, fades (its
+    /// `gd_n0_m3` is replaced by each level's).
+    pub road: Iso8608,
+    /// Length of road driven at every speed, m.
+    pub length_m: f64,
+    /// Flat run-in before the road, m.
+    pub run_in_m: f64,
+    /// Output step, s (also the linear solver's step); `1/dt` ≥ 100 Hz.
+    pub dt_s: f64,
+    /// Absorbed-power limit, W.
+    pub limit_w: f64,
+    /// Solver of every run.
+    pub solver: Solver,
+    /// Speed range and tolerance of the search.
+    pub search: SearchSettings,
+}
+
+impl Default for RideLimitSettings {
+    fn default() -> Self {
+        Self {
+            road: default_road(),
+            length_m: DEFAULT_LENGTH_M,
+            run_in_m: DEFAULT_RUN_IN_M,
+            dt_s: DEFAULT_DT_S,
+            limit_w: DEFAULT_LIMIT_W,
+            solver: Solver::Linear,
+            search: SearchSettings::default(),
+        }
+    }
+}
+
+/// Longest road accepted, m (a guard against unit slips).
+pub const MAX_LENGTH_M: f64 = 100_000.0;
+
+/// `value` must be positive and finite, else [`RideLimitError::BadSetting`].
+pub(crate) fn positive(name: &'static str, value: f64, unit: &str) -> Result<(), RideLimitError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(RideLimitError::BadSetting {
+            name,
+            value,
+            reason: format!("must be a positive number of {unit}"),
+        })
+    }
+}
+
+impl RideLimitSettings {
+    /// Check the settings before any run.
+    ///
+    /// # Errors
+    /// [`RideLimitError::BadSetting`] for a non-positive limit, length or
+    /// step, a negative run-in, a length above [`MAX_LENGTH_M`], or a step
+    /// the absorbed-power filter cannot take (`1/dt` < 100 Hz).
+    pub fn check(&self) -> Result<(), RideLimitError> {
+        positive("limit_w", self.limit_w, "watts")?;
+        positive("length_m", self.length_m, "metres")?;
+        positive("dt_s", self.dt_s, "seconds")?;
+        if self.length_m > MAX_LENGTH_M {
+            return Err(RideLimitError::BadSetting {
+                name: "length_m",
+                value: self.length_m,
+                reason: format!("longer than {MAX_LENGTH_M} m"),
+            });
+        }
+        if !(self.run_in_m.is_finite() && self.run_in_m >= 0.0) {
+            return Err(RideLimitError::BadSetting {
+                name: "run_in_m",
+                value: self.run_in_m,
+                reason: "must be zero or a positive number of metres".into(),
+            });
+        }
+        AbsorbedPowerFilter::new(1.0 / self.dt_s).map_err(|e| RideLimitError::BadSetting {
+            name: "dt_s",
+            value: self.dt_s,
+            reason: e.to_string(),
+        })?;
+        Ok(())
+    }
+
+    /// The road driven for `level`.
+    pub fn course(&self, level: &RoughnessLevel) -> Course {
+        level.course(&self.road, self.length_m, self.run_in_m)
+    }
+}
+
+/// The seat acceleration of one run and the samples of its metrics window.
+pub(crate) struct SeatRecord {
+    /// Seat acceleration, m/s², from t = 0.
+    pub accel_mps2: Vec<f64>,
+    /// Samples from the front wheel reaching the course to the end of the run.
+    pub window: Range<usize>,
+}
+
+/// Run the vehicle over `course` at `speed_mps` for `duration_s` and keep
+/// only the seat acceleration. The one place that calls the simulation, so a
+/// lighter recorder can be put in here.
+pub(crate) fn seat_record(
+    vehicle: &Vehicle,
+    model: &Model,
+    course: &Course,
+    speed_mps: f64,
+    duration_s: f64,
+    dt_s: f64,
+    solver: Solver,
+) -> Result<SeatRecord, RideLimitError> {
+    let road = RoadInput::new(vehicle, course, speed_mps);
+    let settings = RunSettings {
+        speed_mps,
+        duration_s,
+        dt_s,
+        solver,
+    };
+    let response = sim::simulate_on(vehicle, model, &road, &settings, &mut |_| {})?;
+    let (i0, i1) = Window::default_for(&response).indices(&response.time_s);
+    let seat = response
+        .channels
+        .into_iter()
+        .find(|c| c.name == SEAT_CHANNEL)
+        .ok_or(RideLimitError::MissingChannel(SEAT_CHANNEL))?;
+    Ok(SeatRecord {
+        accel_mps2: seat.data,
+        window: i0..i1,
+    })
+}
+
+/// Absorbed power at the seat, W, driving `course` at `speed_mps` (m/s):
+/// the run lasts `T = (run_in + length) / v` and `P = ⟨y²⟩` of the TACOM
+/// filter output over the samples from the front wheel reaching the road to
+/// the end (module docs).
+///
+/// # Errors
+/// [`RideLimitError::Sim`] when the simulation refuses the speed or step
+/// or fails; [`RideLimitError::BadSetting`] when the window is empty or the
+/// filter cannot take the step.
+pub fn absorbed_power_w(
+    vehicle: &Vehicle,
+    model: &Model,
+    course: &Course,
+    speed_mps: f64,
+    settings: &RideLimitSettings,
+) -> Result<f64, RideLimitError> {
+    positive("speed_mps", speed_mps, "m/s")?;
+    let duration_s = (course.run_in_m + course.length_m) / speed_mps;
+    let rec = seat_record(
+        vehicle,
+        model,
+        course,
+        speed_mps,
+        duration_s,
+        settings.dt_s,
+        settings.solver,
+    )?;
+    absorbed_power::from_signal(&rec.accel_mps2, 1.0 / settings.dt_s, rec.window).map_err(|e| {
+        RideLimitError::BadSetting {
+            name: "dt_s",
+            value: settings.dt_s,
+            reason: e.to_string(),
+        }
+    })
+}
+
+/// The ride limit of one roughness level.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LevelResult {
+    /// The level.
+    pub level: RoughnessLevel,
+    /// Speed at which the absorbed power reaches the limit (`value` in W), or
+    /// why there is none in the search range.
+    pub outcome: LimitSpeed,
+}
+
+/// Absorbed power of the levels of one road at any speed, sharing the
+/// simulations between levels where the physics allows it.
+///
+/// For the linear solver the seat acceleration is linear in the road, each
+/// level's road is the same seeded profile scaled by `√G_d(n₀)`
+/// ([`RoughnessLevel::course`]), and `P` is quadratic in the acceleration, so
+/// `P_ℓ(v) = G_ℓ · P₁(v)` exactly (to rounding) with `P₁` the power on the
+/// road of `G_d(n₀) = 1 m³`. `P₁(v)` is simulated once per speed and kept:
+/// the log-spaced scan of the search visits the same speeds for every level,
+/// so a curve over levels runs the scan once. The nonlinear solver
+/// simulates every level and speed.
+struct PowerModel<'a> {
+    vehicle: &'a Vehicle,
+    model: &'a Model,
+    settings: &'a RideLimitSettings,
+    /// Linear solver: the unit road and `P₁` by speed (bits of `v`).
+    unit: Option<(Course, Mutex<HashMap<u64, f64>>)>,
+}
+
+impl<'a> PowerModel<'a> {
+    fn new(vehicle: &'a Vehicle, model: &'a Model, settings: &'a RideLimitSettings) -> Self {
+        let unit = match settings.solver {
+            Solver::Linear => {
+                let level = RoughnessLevel {
+                    class: None,
+                    gd_n0_m3: 1.0,
+                    rms_m: f64::NAN,
+                };
+                Some((settings.course(&level), Mutex::new(HashMap::new())))
+            }
+            Solver::Nonlinear { .. } => None,
+        };
+        Self {
+            vehicle,
+            model,
+            settings,
+            unit,
+        }
+    }
+
+    /// `P` of `level` at `speed_mps`, W, on `course` (the level's road, or
+    /// for the linear solver the unit road, scaled by `G_d(n₀)`);
+    /// `on_simulation` after every simulation run.
+    fn power_w(
+        &self,
+        level: &RoughnessLevel,
+        course: &Course,
+        speed_mps: f64,
+        on_simulation: &(dyn Fn() + Sync),
+    ) -> Result<f64, RideLimitError> {
+        let Some((unit_course, cache)) = &self.unit else {
+            let p = absorbed_power_w(self.vehicle, self.model, course, speed_mps, self.settings);
+            on_simulation();
+            return p;
+        };
+        let key = speed_mps.to_bits();
+        let cached = cache.lock().ok().and_then(|c| c.get(&key).copied());
+        let p1 = match cached {
+            Some(p1) => p1,
+            None => {
+                let p1 = absorbed_power_w(
+                    self.vehicle,
+                    self.model,
+                    unit_course,
+                    speed_mps,
+                    self.settings,
+                );
+                on_simulation();
+                let p1 = p1?;
+                if let Ok(mut c) = cache.lock() {
+                    c.insert(key, p1);
+                }
+                p1
+            }
+        };
+        Ok(level.gd_n0_m3 * p1)
+    }
+
+    /// [`limit_speed`] over [`PowerModel::power_w`] for one level.
+    fn search(
+        &self,
+        level: &RoughnessLevel,
+        on_simulation: &(dyn Fn() + Sync),
+    ) -> Result<LevelResult, RideLimitError> {
+        let own;
+        let course = match &self.unit {
+            Some((unit_course, _)) => unit_course,
+            None => {
+                own = self.settings.course(level);
+                &own
+            }
+        };
+        let outcome = limit_speed(self.settings.limit_w, self.settings.search, |v| {
+            self.power_w(level, course, v, on_simulation)
+                .map_err(|e| e.to_string())
+        })
+        .map_err(|source| RideLimitError::Search {
+            what: level.label(),
+            source,
+        })?;
+        Ok(LevelResult {
+            level: level.clone(),
+            outcome,
+        })
+    }
+}
+
+/// The speed at which the absorbed power at the seat on `level`'s road
+/// reaches `settings.limit_w`: [`limit_speed`] over
+/// [`absorbed_power_w`], every speed on the same road (for the linear
+/// solver `P = G_d(n₀) · P₁(v)` on the same profile, see [`study`]).
+/// `on_simulation` is called after every simulation.
+///
+/// # Errors
+/// As [`RideLimitSettings::check`]; [`RideLimitError::Search`] naming the
+/// level when a run fails or the search range is invalid.
+pub fn ride_limit_speed(
+    vehicle: &Vehicle,
+    model: &Model,
+    level: &RoughnessLevel,
+    settings: &RideLimitSettings,
+    on_simulation: &(dyn Fn() + Sync),
+) -> Result<LevelResult, RideLimitError> {
+    settings.check()?;
+    PowerModel::new(vehicle, model, settings).search(level, on_simulation)
+}
+
+/// How far a [`study`] has come.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Progress {
+    /// Searches finished (levels, and the obstacle if any).
+    pub searches_done: usize,
+    /// Searches in all.
+    pub searches_total: usize,
+    /// Simulations run so far.
+    pub simulations: usize,
+}
+
+/// A ride-limit curve and, optionally, the obstacle limit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Study {
+    /// One result per level, in the order given.
+    pub levels: Vec<LevelResult>,
+    /// The half-round obstacle limit, when asked for.
+    pub obstacle: Option<ObstacleResult>,
+}
+
+/// The ride-limit curve over `levels` and, when `obstacle` is given, the
+/// obstacle limit ([`obstacle_limit_speed`]): every search an independent
+/// task run in parallel (rayon, one task per level); each search itself is
+/// sequential and deterministic, so the result does not depend on the
+/// number of threads. With the linear solver the levels share the
+/// simulations of the unit road (`P_ℓ(v) = G_ℓ · P₁(v)`, exact for a linear
+/// model on the same seeded profile), so the scan speeds common to all
+/// levels are simulated once. `progress` is called from the worker threads after
+/// every simulation and every finished search.
+///
+/// # Errors
+/// As [`RideLimitSettings::check`] and [`ObstacleSettings::check`] (before
+/// any run), and the first failing search's error.
+pub fn study(
+    vehicle: &Vehicle,
+    model: &Model,
+    levels: &[RoughnessLevel],
+    settings: &RideLimitSettings,
+    obstacle: Option<&ObstacleSettings>,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> Result<Study, RideLimitError> {
+    settings.check()?;
+    if let Some(o) = obstacle {
+        o.check()?;
+    }
+    let total = levels.len() + usize::from(obstacle.is_some());
+    let done = AtomicUsize::new(0);
+    let evaluations = AtomicUsize::new(0);
+    let report = |finished: bool| {
+        let d = if finished {
+            done.fetch_add(1, Ordering::Relaxed) + 1
+        } else {
+            done.load(Ordering::Relaxed)
+        };
+        let e = if finished {
+            evaluations.load(Ordering::Relaxed)
+        } else {
+            evaluations.fetch_add(1, Ordering::Relaxed) + 1
+        };
+        progress(Progress {
+            searches_done: d,
+            searches_total: total,
+            simulations: e,
+        });
+    };
+    let on_evaluation = || report(false);
+    let power = PowerModel::new(vehicle, model, settings);
+    enum Outcome {
+        Level(LevelResult),
+        Obstacle(ObstacleResult),
+    }
+    let outcomes: Vec<Outcome> = (0..total)
+        .into_par_iter()
+        .map(|i| {
+            // Tasks 0..levels.len() are the levels; the one after them, if
+            // any, is the obstacle.
+            let out = match (levels.get(i), obstacle) {
+                (Some(level), _) => Outcome::Level(power.search(level, &on_evaluation)?),
+                (None, Some(o)) => {
+                    Outcome::Obstacle(obstacle_limit_speed(vehicle, model, o, &on_evaluation)?)
+                }
+                (None, None) => unreachable!("task {i} of {total}"),
+            };
+            report(true);
+            Ok(out)
+        })
+        .collect::<Result<_, RideLimitError>>()?;
+    let mut result = Study {
+        levels: Vec::with_capacity(levels.len()),
+        obstacle: None,
+    };
+    for o in outcomes {
+        match o {
+            Outcome::Level(l) => result.levels.push(l),
+            Outcome::Obstacle(o) => result.obstacle = Some(o),
+        }
+    }
+    Ok(result)
+}
