@@ -102,6 +102,29 @@ impl Default for SearchSettings {
     }
 }
 
+impl SearchSettings {
+    /// The speeds of the coarse scan, m/s: `v_k = v_min (v_max / v_min)^(k / (n − 1))`,
+    /// k = 0 … n − 1, the last exactly `v_max` (empty for fewer than 2 points).
+    pub fn scan_speeds_mps(&self) -> Vec<f64> {
+        let (lo, hi, n) = (self.min_speed_mps, self.max_speed_mps, self.scan_points);
+        if n < 2 {
+            return Vec::new();
+        }
+        let ratio = (hi / lo).powf(1.0 / (n - 1) as f64);
+        let mut out = Vec::with_capacity(n);
+        for k in 0..n {
+            out.push(if k == 0 {
+                lo
+            } else if k + 1 == n {
+                hi
+            } else {
+                lo * ratio.powi(k as i32)
+            });
+        }
+        out
+    }
+}
+
 /// Find the lowest speed at which `measure(v)` reaches `limit`: scan
 /// `scan_points` log-spaced speeds for the first crossing, then refine it by
 /// the Illinois variant of regula falsi (guaranteed bracketing, superlinear)
@@ -147,7 +170,7 @@ pub fn limit_speed(
         }
         Ok(x)
     };
-    let ratio = (hi / lo).powf(1.0 / (scan_points - 1) as f64);
+    let scan = settings.scan_speeds_mps();
     let mut v_prev = lo;
     let mut f_prev = eval(lo)?;
     if f_prev >= limit {
@@ -156,12 +179,7 @@ pub fn limit_speed(
             value: f_prev,
         });
     }
-    for k in 1..scan_points {
-        let v = if k + 1 == scan_points {
-            hi
-        } else {
-            lo * ratio.powi(k as i32)
-        };
+    for &v in &scan[1..] {
         let f = eval(v)?;
         if f >= limit {
             // Refine in [v_prev, v] on g = f − limit (g(a) < 0 ≤ g(b)); the
@@ -229,6 +247,21 @@ mod tests {
             scan_points: 5,
             tolerance_mps: 1e-6,
         }
+    }
+
+    #[test]
+    fn scan_speeds_are_log_spaced_and_end_on_the_range() {
+        let v = settings().scan_speeds_mps();
+        assert_eq!(v.len(), 5);
+        assert_eq!((v[0], v[4]), (1.0, 30.0));
+        for w in v.windows(2) {
+            assert!((w[1] / w[0] - 30f64.powf(0.25)).abs() < 1e-12);
+        }
+        let none = SearchSettings {
+            scan_points: 1,
+            ..settings()
+        };
+        assert!(none.scan_speeds_mps().is_empty());
     }
 
     #[test]

@@ -23,6 +23,7 @@ use super::{UsageError, print_json};
 use crate::output::write_atomic;
 use crate::report::plots::{HLine, Marker, Scale, Series, Source, XyPlot, palette};
 use crate::table::{Align, Table};
+use plotters::style::RGBColor;
 
 /// ISO 8608 class letters parsed from `A-H`, `C,D,E`, `CDE` or `d`.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -298,30 +299,38 @@ fn left_right_label(lr: &LeftRight) -> String {
     }
 }
 
-/// The speed cell and the note of one outcome, for tables.
-fn outcome_cells(o: &LimitSpeed, unit: &str, decimals: usize) -> [String; 5] {
+/// Evaluations of a search: counted when found; one when the lowest speed
+/// already exceeds the limit; every scan point when none does.
+fn evaluations(o: &LimitSpeed, search: &SearchSettings) -> usize {
+    match o {
+        LimitSpeed::Found { evaluations, .. } => *evaluations,
+        LimitSpeed::BelowRange { .. } => 1,
+        LimitSpeed::BeyondRange { .. } => search.scan_points,
+    }
+}
+
+/// The speed, bracket, value and note cells of one outcome, for tables.
+fn outcome_cells(o: &LimitSpeed, unit: &str, decimals: usize) -> [String; 4] {
     match o {
         LimitSpeed::Found {
             speed_mps,
             bracket_mps,
             value,
-            evaluations,
+            ..
         } => [
             format!("{:.2}", mps_to_kmh(*speed_mps)),
             format!(
-                "{:.2}–{:.2}",
+                "{:.3}–{:.3}",
                 mps_to_kmh(bracket_mps[0]),
                 mps_to_kmh(bracket_mps[1])
             ),
             format!("{value:.decimals$}"),
-            evaluations.to_string(),
             String::new(),
         ],
         LimitSpeed::BelowRange { speed_mps, value } => [
             format!("< {:.1}", mps_to_kmh(*speed_mps)),
             "—".into(),
             "—".into(),
-            "1".into(),
             format!(
                 "below the range: already {value:.decimals$} {unit} at {:.1} km/h",
                 mps_to_kmh(*speed_mps)
@@ -329,7 +338,6 @@ fn outcome_cells(o: &LimitSpeed, unit: &str, decimals: usize) -> [String; 5] {
         ],
         LimitSpeed::BeyondRange { speed_mps, value } => [
             format!("> {:.1}", mps_to_kmh(*speed_mps)),
-            "—".into(),
             "—".into(),
             "—".into(),
             format!(
@@ -394,7 +402,8 @@ fn print_table(
         ],
     );
     for l in levels {
-        let [speed, bracket, value, evals, note] = outcome_cells(&l.outcome, "W", 3);
+        let [speed, bracket, value, note] = outcome_cells(&l.outcome, "W", 3);
+        let evals = evaluations(&l.outcome, &s.search).to_string();
         t.row(vec![
             l.level.label(),
             format!("{:.3e}", l.level.gd_n0_m3),
@@ -409,7 +418,8 @@ fn print_table(
     out!("{}", t.render());
     if let Some(o) = obstacle {
         let g = o.limit_mps2 / STANDARD_GRAVITY_M_PER_S2;
-        let [speed, bracket, value, evals, note] = outcome_cells(&o.outcome, "m/s²", 2);
+        let [speed, bracket, value, note] = outcome_cells(&o.outcome, "m/s²", 2);
+        let evals = evaluations(&o.outcome, &s.search);
         outln!(
             "\nhalf-round obstacle {} m (chord {} m), peak seat acceleration limit {g} g = {:.2} m/s²:",
             o.height_m,
@@ -426,8 +436,8 @@ fn print_table(
     }
 }
 
-fn outcome_json(o: &LimitSpeed) -> Value {
-    match o {
+fn outcome_json(o: &LimitSpeed, search: &SearchSettings) -> Value {
+    let mut j = match o {
         LimitSpeed::Found {
             speed_mps,
             bracket_mps,
@@ -452,7 +462,9 @@ fn outcome_json(o: &LimitSpeed) -> Value {
             "searched_to_kmh": mps_to_kmh(*speed_mps),
             "value_at_max": value,
         }),
-    }
+    };
+    j["evaluations"] = json!(evaluations(o, search));
+    j
 }
 
 fn study_json(
@@ -486,14 +498,14 @@ fn study_json(
             "tolerance_kmh": mps_to_kmh(s.search.tolerance_mps),
         },
         "levels": levels.iter().map(|l| {
-            let mut o = outcome_json(&l.outcome);
+            let mut o = outcome_json(&l.outcome, &s.search);
             o["class"] = json!(l.level.class.map(String::from));
             o["gd_n0_m3"] = json!(l.level.gd_n0_m3);
             o["rms_mm"] = json!(1e3 * l.level.rms_m);
             o
         }).collect::<Vec<_>>(),
         "obstacle": obstacle.map(|o| {
-            let mut j = outcome_json(&o.outcome);
+            let mut j = outcome_json(&o.outcome, &s.search);
             j["height_m"] = json!(o.height_m);
             j["shape"] = json!("half-round, chord twice the height, both tracks");
             j["measure"] = json!("peak |seat acceleration|, m/s²");
@@ -502,6 +514,14 @@ fn study_json(
             j
         }),
     })
+}
+
+/// A marker at the edge of the search range; only the first of its kind
+/// (`*seen` false) carries the legend label.
+fn edge_marker(label: String, seen: &mut bool, color: RGBColor, at: (f64, f64)) -> Marker {
+    let label = if *seen { String::new() } else { label };
+    *seen = true;
+    Marker { label, color, at }
 }
 
 /// The curve: limit speed against RMS roughness (log), found points joined;
@@ -522,6 +542,15 @@ fn plot_svg(
         "speed [km/h]",
     );
     p.x_scale = Scale::Log;
+    // Room beside the first and last level for their markers.
+    let (mut x_lo, mut x_hi) = (f64::INFINITY, 0.0f64);
+    for l in levels {
+        x_lo = x_lo.min(1e3 * l.level.rms_m);
+        x_hi = x_hi.max(1e3 * l.level.rms_m);
+    }
+    if x_lo.is_finite() && x_hi > 0.0 {
+        p.x_range = Some((x_lo / 1.25, x_hi * 1.25));
+    }
     let min_kmh = mps_to_kmh(s.search.min_speed_mps);
     let max_kmh = mps_to_kmh(s.search.max_speed_mps);
     p.y_range = Some((0.0, 1.05 * max_kmh));
@@ -544,28 +573,14 @@ fn plot_svg(
                 });
             }
             LimitSpeed::BelowRange { .. } => {
-                p.markers.push(Marker {
-                    label: if below {
-                        String::new()
-                    } else {
-                        format!("limit below {min_kmh:.1} km/h (not found)")
-                    },
-                    color: palette::GHOST,
-                    at: (x, min_kmh),
-                });
-                below = true;
+                let label = format!("limit below {min_kmh:.1} km/h (not found)");
+                p.markers
+                    .push(edge_marker(label, &mut below, palette::GHOST, (x, min_kmh)));
             }
             LimitSpeed::BeyondRange { .. } => {
-                p.markers.push(Marker {
-                    label: if beyond {
-                        String::new()
-                    } else {
-                        format!("limit above {max_kmh:.1} km/h (not found)")
-                    },
-                    color: palette::INK,
-                    at: (x, max_kmh),
-                });
-                beyond = true;
+                let label = format!("limit above {max_kmh:.1} km/h (not found)");
+                p.markers
+                    .push(edge_marker(label, &mut beyond, palette::INK, (x, max_kmh)));
             }
         }
     }

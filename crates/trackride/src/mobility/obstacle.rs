@@ -11,7 +11,7 @@
 //! is at rest before the obstacle, so there is no run-in to skip).
 //! [`limit_speed`] then finds the lowest speed with `a_peak(v) = limit`.
 
-use super::ride_limit::{RideLimitError, positive, seat_record};
+use super::ride_limit::{RideLimitError, non_negative, positive, seat_record};
 use super::{LimitSpeed, SearchSettings, limit_speed};
 use crate::model::Model;
 use crate::sim::Solver;
@@ -87,14 +87,7 @@ impl ObstacleSettings {
                 reason: format!("higher than {MAX_HEIGHT_M} m"),
             });
         }
-        if !(self.run_in_m.is_finite() && self.run_in_m >= 0.0) {
-            return Err(RideLimitError::BadSetting {
-                name: "run_in_m",
-                value: self.run_in_m,
-                reason: "must be zero or a positive number of metres".into(),
-            });
-        }
-        Ok(())
+        non_negative("run_in_m", self.run_in_m, "metres")
     }
 
     /// The course: one half-round obstacle of height H and chord 2H under

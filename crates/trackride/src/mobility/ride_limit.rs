@@ -38,8 +38,8 @@
 
 use std::collections::HashMap;
 use std::ops::Range;
-use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex, OnceLock};
 
 use rayon::prelude::*;
 use thiserror::Error;
@@ -164,6 +164,23 @@ pub(crate) fn positive(name: &'static str, value: f64, unit: &str) -> Result<(),
     }
 }
 
+/// `value` must be zero or positive and finite, else [`RideLimitError::BadSetting`].
+pub(crate) fn non_negative(
+    name: &'static str,
+    value: f64,
+    unit: &str,
+) -> Result<(), RideLimitError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(RideLimitError::BadSetting {
+            name,
+            value,
+            reason: format!("must be zero or a positive number of {unit}"),
+        })
+    }
+}
+
 impl RideLimitSettings {
     /// Check the settings before any run.
     ///
@@ -182,13 +199,7 @@ impl RideLimitSettings {
                 reason: format!("longer than {MAX_LENGTH_M} m"),
             });
         }
-        if !(self.run_in_m.is_finite() && self.run_in_m >= 0.0) {
-            return Err(RideLimitError::BadSetting {
-                name: "run_in_m",
-                value: self.run_in_m,
-                reason: "must be zero or a positive number of metres".into(),
-            });
-        }
+        non_negative("run_in_m", self.run_in_m, "metres")?;
         AbsorbedPowerFilter::new(1.0 / self.dt_s).map_err(|e| RideLimitError::BadSetting {
             name: "dt_s",
             value: self.dt_s,
@@ -304,9 +315,16 @@ struct PowerModel<'a> {
     vehicle: &'a Vehicle,
     model: &'a Model,
     settings: &'a RideLimitSettings,
-    /// Linear solver: the unit road and `P₁` by speed (bits of `v`).
-    unit: Option<(Course, Mutex<HashMap<u64, f64>>)>,
+    /// Linear solver: the unit road and `P₁` by speed (bits of `v`); a
+    /// thread asking for a speed another is simulating waits for it.
+    unit: Option<(Course, PowerCache)>,
 }
+
+/// `P₁` at one speed, simulated once.
+type PowerCell = OnceLock<Result<f64, RideLimitError>>;
+
+/// `P₁` by speed (the bits of `v`).
+type PowerCache = Mutex<HashMap<u64, Arc<PowerCell>>>;
 
 impl<'a> PowerModel<'a> {
     fn new(vehicle: &'a Vehicle, model: &'a Model, settings: &'a RideLimitSettings) -> Self {
@@ -344,12 +362,14 @@ impl<'a> PowerModel<'a> {
             on_simulation();
             return p;
         };
-        let key = speed_mps.to_bits();
-        let cached = cache.lock().ok().and_then(|c| c.get(&key).copied());
-        let p1 = match cached {
-            Some(p1) => p1,
-            None => {
-                let p1 = absorbed_power_w(
+        let cell = match cache.lock() {
+            Ok(mut c) => c.entry(speed_mps.to_bits()).or_default().clone(),
+            // A worker panicked while holding the map: simulate without it.
+            Err(_) => Arc::new(PowerCell::new()),
+        };
+        let p1 = cell
+            .get_or_init(|| {
+                let p = absorbed_power_w(
                     self.vehicle,
                     self.model,
                     unit_course,
@@ -357,13 +377,9 @@ impl<'a> PowerModel<'a> {
                     self.settings,
                 );
                 on_simulation();
-                let p1 = p1?;
-                if let Ok(mut c) = cache.lock() {
-                    c.insert(key, p1);
-                }
-                p1
-            }
-        };
+                p
+            })
+            .clone()?;
         Ok(level.gd_n0_m3 * p1)
     }
 
@@ -483,6 +499,14 @@ pub fn study(
     };
     let on_evaluation = || report(false);
     let power = PowerModel::new(vehicle, model, settings);
+    if let (Some((unit_course, _)), Some(first)) = (&power.unit, levels.first()) {
+        // Every level's search starts with the same scan: run it once, its
+        // speeds in parallel, before the searches. A failure is kept in the
+        // cache and reported by the search that meets it, naming its level.
+        settings.search.scan_speeds_mps().par_iter().for_each(|&v| {
+            let _ = power.power_w(first, unit_course, v, &on_evaluation);
+        });
+    }
     enum Outcome {
         Level(LevelResult),
         Obstacle(ObstacleResult),
