@@ -23,11 +23,14 @@ use crate::vehicle::Vehicle;
 pub const DEFAULT_LIMIT_MPS2: f64 = 2.5 * STANDARD_GRAVITY_M_PER_S2;
 
 /// Default output step of the obstacle runs, s: a 0.2 m obstacle at
-/// 40 km/h is crossed in 36 ms, so 1 ms puts tens of samples on it.
+/// 40 km/h is crossed in 36 ms, so 1 ms puts tens of samples on it; halving
+/// it changes the peak by less than 0.1 % at 3–60 km/h on 0.2–0.5 m
+/// obstacles (test `obstacle_step_and_settling_time_suffice`).
 pub const DEFAULT_DT_S: f64 = 1e-3;
 
 /// Default time simulated after the rear wheel leaves the obstacle, s
-/// (longer than a period of the slowest hull mode, pitch at 0.83 Hz).
+/// (longer than a period of the slowest hull mode, pitch at 0.83 Hz; 5 s
+/// finds no later peak).
 pub const DEFAULT_SETTLE_S: f64 = 2.0;
 
 /// Default flat run-in before the obstacle, m.
