@@ -11,7 +11,7 @@
 //! is at rest before the obstacle, so there is no run-in to skip).
 //! [`limit_speed`] then finds the lowest speed with `a_peak(v) = limit`.
 
-use super::ride_limit::{RideLimitError, non_negative, positive, seat_record};
+use super::ride_limit::{RideLimitError, at_most, non_negative, positive, seat_record};
 use super::{LimitSpeed, SearchSettings, limit_speed};
 use crate::model::Model;
 use crate::sim::Solver;
@@ -83,13 +83,7 @@ impl ObstacleSettings {
         positive("limit_mps2", self.limit_mps2, "m/s²")?;
         positive("dt_s", self.dt_s, "seconds")?;
         positive("settle_s", self.settle_s, "seconds")?;
-        if self.height_m > MAX_HEIGHT_M {
-            return Err(RideLimitError::BadSetting {
-                name: "height_m",
-                value: self.height_m,
-                reason: format!("higher than {MAX_HEIGHT_M} m"),
-            });
-        }
+        at_most("height_m", self.height_m, MAX_HEIGHT_M, "m")?;
         non_negative("run_in_m", self.run_in_m, "metres")
     }
 

@@ -181,6 +181,25 @@ pub(crate) fn non_negative(
     }
 }
 
+/// `value` must not exceed `max` (a guard against unit slips), else
+/// [`RideLimitError::BadSetting`].
+pub(crate) fn at_most(
+    name: &'static str,
+    value: f64,
+    max: f64,
+    unit: &str,
+) -> Result<(), RideLimitError> {
+    if value <= max {
+        Ok(())
+    } else {
+        Err(RideLimitError::BadSetting {
+            name,
+            value,
+            reason: format!("above the largest accepted, {max} {unit}"),
+        })
+    }
+}
+
 impl RideLimitSettings {
     /// Check the settings before any run.
     ///
@@ -192,13 +211,7 @@ impl RideLimitSettings {
         positive("limit_w", self.limit_w, "watts")?;
         positive("length_m", self.length_m, "metres")?;
         positive("dt_s", self.dt_s, "seconds")?;
-        if self.length_m > MAX_LENGTH_M {
-            return Err(RideLimitError::BadSetting {
-                name: "length_m",
-                value: self.length_m,
-                reason: format!("longer than {MAX_LENGTH_M} m"),
-            });
-        }
+        at_most("length_m", self.length_m, MAX_LENGTH_M, "m")?;
         non_negative("run_in_m", self.run_in_m, "metres")?;
         AbsorbedPowerFilter::new(1.0 / self.dt_s).map_err(|e| RideLimitError::BadSetting {
             name: "dt_s",
