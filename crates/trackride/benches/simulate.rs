@@ -11,6 +11,8 @@
 //! Groups:
 //! - `linear/<course>/60s@1kHz`, `nonlinear/<course>/60s@1kHz`: a whole
 //!   [`simulate`] call, setup, recording and dropping the response included.
+//! - `linear-seat/apg-bumps/60s@1kHz`, `nonlinear-seat/…`: a prepared
+//!   [`Simulator`] recording only the seat acceleration, as sweeps use it.
 //! - `setup/*`: the one-off costs inside a run (discretisation, modal
 //!   analysis, static equilibrium).
 //! - `kernel/linear-step/60000`: the dense step of the linear solver alone, as
@@ -23,8 +25,8 @@ use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use trackride::sim::{
-    ForceModel, Kinematics, LinearDiscretization, NonlinearOptions, RunSettings, Solver,
-    Tolerances, simulate,
+    ForceModel, Kinematics, LinearDiscretization, NonlinearOptions, RoadInput, RunSettings,
+    Simulator, Solver, Tolerances, simulate,
 };
 use trackride::terrain::Course;
 use trackride::{Model, Vehicle, modal, statics};
@@ -85,6 +87,35 @@ fn whole_runs(c: &mut Criterion) {
         bench_run(c, "linear", Solver::Linear, course_name);
         bench_run(c, "nonlinear", nonlinear_all(), course_name);
     }
+    bench_seat_only(c, "linear-seat", Solver::Linear);
+    bench_seat_only(c, "nonlinear-seat", nonlinear_all());
+}
+
+/// A prepared [`Simulator`] recording only the seat acceleration (what a
+/// comfort or ride-limit sweep needs), 60 s over `apg-bumps` per iteration,
+/// under `<group_name>/apg-bumps/60s@1kHz`. The preparation (statics,
+/// discretisation) is outside the loop, as in a sweep.
+fn bench_seat_only(c: &mut Criterion, group_name: &str, solver: Solver) {
+    let vehicle = Vehicle::bmp2();
+    let model = Model::from_vehicle(&vehicle);
+    let course = Course::builtin("apg-bumps").expect("embedded course");
+    let speed_mps = SPEED_KMH / 3.6;
+    let sim = Simulator::new(&vehicle, &model, DT_S, solver, Some(&["accel_seat"]))
+        .expect("the BMP-2 prepares");
+    let road = RoadInput::new(&vehicle, &course, speed_mps);
+    let mut group = c.benchmark_group(group_name);
+    group.sample_size(10);
+    group.warm_up_time(Duration::from_secs(1));
+    group.measurement_time(Duration::from_secs(4));
+    group.bench_function("apg-bumps/60s@1kHz", |b| {
+        b.iter(|| {
+            let response = sim
+                .run(black_box(&road), speed_mps, DURATION_S, &mut |_| {})
+                .expect("the BMP-2 runs");
+            black_box(response)
+        });
+    });
+    group.finish();
 }
 
 /// The one-off analyses a run starts with.

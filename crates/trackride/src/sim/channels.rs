@@ -81,107 +81,204 @@ enum Source {
     HullForceDynamic,
 }
 
-/// A run of consecutive channels with the same kind of [`Source`], holding
-/// each channel's parameter in channel order. [`Recorder::push`] evaluates a
-/// group with one loop instead of dispatching on every channel.
-#[derive(Clone, Debug)]
-enum Group {
-    /// Hull points `(x, y)`, m.
-    HullPointAccel(Vec<(f64, f64)>),
-    /// DOF indices.
-    DofAccel(Vec<usize>),
-    /// DOF indices.
-    DofRateDeg(Vec<usize>),
-    /// DOF indices.
-    DofDisp(Vec<usize>),
-    /// Hull points `(x, y)`, m.
-    HullPointDisp(Vec<(f64, f64)>),
-    /// Station indices.
-    SuspDeflection(Vec<usize>),
-    /// Station indices.
-    SuspForce(Vec<usize>),
-    /// Station indices.
-    ContactForce(Vec<usize>),
-    /// Station indices.
-    LiftOff(Vec<usize>),
-    /// Station indices.
-    Road(Vec<usize>),
-    /// Number of channels (each is the same sum).
-    HullForceTotal(usize),
-    /// Number of channels (each is the same sum).
-    HullForceDynamic(usize),
+/// Samples kept per block: the loops over a block run along time, so they
+/// vectorise, and a block's buffers (~110 variables × 128 × 8 bytes) stay in
+/// the L2 cache.
+pub(crate) const BLOCK: usize = 128;
+
+/// Per-sample primitives of the last up to [`BLOCK`] samples, variable after
+/// variable (`q[j * BLOCK + k]` is DOF j at the block's sample k): what every
+/// channel is computed from.
+pub(crate) struct Block {
+    /// Samples held.
+    pub len: usize,
+    /// DOF displacements, n × BLOCK.
+    pub q: Vec<f64>,
+    /// DOF velocities, n × BLOCK.
+    pub qd: Vec<f64>,
+    /// DOF accelerations, n × BLOCK.
+    pub qdd: Vec<f64>,
+    /// Road heights, m × BLOCK.
+    pub r: Vec<f64>,
+    /// Road velocities, m × BLOCK.
+    pub rd: Vec<f64>,
+    /// Dynamic element tensions, elements × BLOCK.
+    pub tension: Vec<f64>,
+    /// Scratch of one variable's length.
+    scratch: [Vec<f64>; 2],
 }
 
-impl Group {
-    /// A group holding the one channel `src`.
-    fn of(src: Source) -> Self {
-        match src {
-            Source::HullPointAccel { x, y } => Group::HullPointAccel(vec![(x, y)]),
-            Source::DofAccel(d) => Group::DofAccel(vec![d]),
-            Source::DofRateDeg(d) => Group::DofRateDeg(vec![d]),
-            Source::DofDisp(d) => Group::DofDisp(vec![d]),
-            Source::HullPointDisp { x, y } => Group::HullPointDisp(vec![(x, y)]),
-            Source::SuspDeflection(i) => Group::SuspDeflection(vec![i]),
-            Source::SuspForce(i) => Group::SuspForce(vec![i]),
-            Source::ContactForce(i) => Group::ContactForce(vec![i]),
-            Source::LiftOff(i) => Group::LiftOff(vec![i]),
-            Source::Road(i) => Group::Road(vec![i]),
-            Source::HullForceTotal => Group::HullForceTotal(1),
-            Source::HullForceDynamic => Group::HullForceDynamic(1),
+impl Block {
+    /// Empty buffers for `n_dofs` DOFs, `n_stations` stations and `n_elements` elements.
+    pub fn new(n_dofs: usize, n_stations: usize, n_elements: usize) -> Self {
+        Self {
+            len: 0,
+            q: vec![0.0; n_dofs * BLOCK],
+            qd: vec![0.0; n_dofs * BLOCK],
+            qdd: vec![0.0; n_dofs * BLOCK],
+            r: vec![0.0; n_stations * BLOCK],
+            rd: vec![0.0; n_stations * BLOCK],
+            tension: vec![0.0; n_elements * BLOCK],
+            scratch: [vec![0.0; BLOCK], vec![0.0; BLOCK]],
         }
     }
 
-    /// Append `src` if it is of this group's kind; otherwise give it back.
-    fn extend(&mut self, src: Source) -> Option<Source> {
-        match (self, src) {
-            (Group::HullPointAccel(v), Source::HullPointAccel { x, y }) => v.push((x, y)),
-            (Group::DofAccel(v), Source::DofAccel(d)) => v.push(d),
-            (Group::DofRateDeg(v), Source::DofRateDeg(d)) => v.push(d),
-            (Group::DofDisp(v), Source::DofDisp(d)) => v.push(d),
-            (Group::HullPointDisp(v), Source::HullPointDisp { x, y }) => v.push((x, y)),
-            (Group::SuspDeflection(v), Source::SuspDeflection(i)) => v.push(i),
-            (Group::SuspForce(v), Source::SuspForce(i)) => v.push(i),
-            (Group::ContactForce(v), Source::ContactForce(i)) => v.push(i),
-            (Group::LiftOff(v), Source::LiftOff(i)) => v.push(i),
-            (Group::Road(v), Source::Road(i)) => v.push(i),
-            (Group::HullForceTotal(n), Source::HullForceTotal) => *n += 1,
-            (Group::HullForceDynamic(n), Source::HullForceDynamic) => *n += 1,
-            (_, src) => return Some(src),
-        }
-        None
+    /// Whether the block holds [`BLOCK`] samples.
+    pub fn is_full(&self) -> bool {
+        self.len == BLOCK
     }
 
-    /// Number of channels in the group.
-    fn len(&self) -> usize {
-        match self {
-            Group::HullPointAccel(v) | Group::HullPointDisp(v) => v.len(),
-            Group::DofAccel(v)
-            | Group::DofRateDeg(v)
-            | Group::DofDisp(v)
-            | Group::SuspDeflection(v)
-            | Group::SuspForce(v)
-            | Group::ContactForce(v)
-            | Group::LiftOff(v)
-            | Group::Road(v) => v.len(),
-            Group::HullForceTotal(n) | Group::HullForceDynamic(n) => *n,
+    /// Variable `i` of a variable-major buffer, over the samples held.
+    #[inline]
+    fn var(buf: &[f64], i: usize, len: usize) -> &[f64] {
+        &buf[i * BLOCK..i * BLOCK + len]
+    }
+
+    /// Store sample `self.len` of every variable given (`None` leaves a
+    /// variable to [`Block::complete_linear`]) and count it.
+    #[allow(clippy::too_many_arguments)]
+    pub fn push(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: Option<&[f64]>,
+        r: &[f64],
+        rd: &[f64],
+        tension: Option<&[f64]>,
+    ) {
+        let k = self.len;
+        let put = |buf: &mut [f64], vals: &[f64]| {
+            for (row, &v) in buf.chunks_exact_mut(BLOCK).zip(vals) {
+                row[k] = v;
+            }
+        };
+        put(&mut self.q, q);
+        put(&mut self.qd, qd);
+        if let Some(qdd) = qdd {
+            put(&mut self.qdd, qdd);
+        }
+        put(&mut self.r, r);
+        put(&mut self.rd, rd);
+        if let Some(t) = tension {
+            put(&mut self.tension, t);
+        }
+        self.len += 1;
+    }
+
+    /// For the linear model, turn the stored `p` into `q̇ = p + M⁻¹ C_r r`
+    /// along time (what [`Block::complete_linear`] does first).
+    pub fn complete_velocity(&mut self, minv_cr: &[(usize, usize, f64)]) {
+        let len = self.len;
+        for &(i, s, v) in minv_cr {
+            let (src, dst) = (&self.r[s * BLOCK..s * BLOCK + len], i * BLOCK);
+            for (d, &x) in self.qd[dst..dst + len].iter_mut().zip(src) {
+                *d += v * x;
+            }
+        }
+    }
+
+    /// For the linear model, fill in what [`Block::push`] left out from `q`,
+    /// `p` (stored as q̇) and the road, along time:
+    /// `q̇ = p + M⁻¹ C_r r`, element tensions `N = k (a·q + b r) + c (a·q̇ + b ṙ)`
+    /// and `q̈ = −M⁻¹ Σ a N`; the same sums as [`ForceModel::eval`] with every
+    /// nonlinearity off.
+    pub fn complete_linear(&mut self, fm: &ForceModel, minv_cr: &[(usize, usize, f64)]) {
+        complete_linear_dispatch(self, fm, minv_cr);
+    }
+
+    /// [`Block::complete_linear`]'s body, compiled per instruction set.
+    #[inline(always)]
+    fn complete_linear_body(&mut self, fm: &ForceModel, minv_cr: &[(usize, usize, f64)]) {
+        let len = self.len;
+        self.complete_velocity(minv_cr);
+        self.qdd.fill(0.0);
+        let [d, dd] = &mut self.scratch;
+        let (d, dd) = (&mut d[..len], &mut dd[..len]);
+        for (ei, e) in fm.elements.iter().enumerate() {
+            d.fill(0.0);
+            dd.fill(0.0);
+            let cpl = fm.coupling(e);
+            for &(j, a) in cpl {
+                axpy(a, Self::var(&self.q, j, len), d);
+                axpy(a, Self::var(&self.qd, j, len), dd);
+            }
+            if let Some((s, b)) = e.road {
+                axpy(b, Self::var(&self.r, s, len), d);
+                axpy(b, Self::var(&self.rd, s, len), dd);
+            }
+            let t = &mut self.tension[ei * BLOCK..ei * BLOCK + len];
+            for ((t, &x), &xd) in t.iter_mut().zip(d.iter()).zip(dd.iter()) {
+                *t = e.k * x + e.c * xd;
+            }
+            for &(j, a) in cpl {
+                let t = &self.tension[ei * BLOCK..ei * BLOCK + len];
+                axpy(-a, t, &mut self.qdd[j * BLOCK..j * BLOCK + len]);
+            }
+        }
+        for (j, &w) in fm.inv_mass.iter().enumerate() {
+            for v in &mut self.qdd[j * BLOCK..j * BLOCK + len] {
+                *v *= w;
+            }
         }
     }
 }
 
-/// Builds the channel list and fills it sample by sample.
+/// [`Block::complete_linear`] compiled for several instruction sets and
+/// dispatched at run time: its loops along time vectorise to the widest
+/// registers the machine has.
+#[multiversion::multiversion(targets(
+    "x86_64+avx512f+avx2+fma",
+    "x86_64+avx2+fma",
+    "aarch64+neon"
+))]
+fn complete_linear_dispatch(block: &mut Block, fm: &ForceModel, minv_cr: &[(usize, usize, f64)]) {
+    block.complete_linear_body(fm, minv_cr);
+}
+
+/// [`Recorder::flush`] compiled per instruction set (see
+/// [`complete_linear_dispatch`]).
+#[multiversion::multiversion(targets(
+    "x86_64+avx512f+avx2+fma",
+    "x86_64+avx2+fma",
+    "aarch64+neon"
+))]
+fn flush_dispatch(rec: &mut Recorder, fm: &ForceModel, block: &mut Block) {
+    rec.flush_body(fm, block);
+}
+
+/// `y += a x`.
+#[inline]
+fn axpy(a: f64, x: &[f64], y: &mut [f64]) {
+    for (yi, &xi) in y.iter_mut().zip(x) {
+        *yi += a * xi;
+    }
+}
+
+/// Every channel the simulation can record for `vehicle`, in output order:
+/// `(name, description, kind)`.
+pub fn available(vehicle: &Vehicle) -> Vec<(String, String, ChannelKind)> {
+    plan(vehicle)
+        .into_iter()
+        .map(|(n, d, k, _)| (n, d, k))
+        .collect()
+}
+
+/// Builds the channel list and fills it block by block.
 ///
-/// Every sample appends one value to each of ~95 channels, so a 60 s run at
-/// 1 kHz writes ~45 MB into as many separate streams; past the grouped loops
-/// the cost is the memory traffic (and the first touch of each page).
+/// Each channel's values for a block come from one loop along time over the
+/// block's primitives, appended with one `extend`.
 pub(crate) struct Recorder {
-    /// The channels' sources in channel order, as runs of one kind.
-    groups: Vec<Group>,
+    /// Each recorded channel's source, in channel order.
+    sources: Vec<Source>,
     pub channels: Vec<Channel>,
 }
 
-impl Recorder {
-    pub fn new(vehicle: &Vehicle, n_samples: usize) -> Self {
-        let mut list: Vec<(String, String, ChannelKind, Source)> = Vec::new();
+type Planned = (String, String, ChannelKind, Source);
+
+/// Every channel with its source, in output order.
+fn plan(vehicle: &Vehicle) -> Vec<Planned> {
+    {
+        let mut list: Vec<Planned> = Vec::new();
         let acc = ChannelKind::Acceleration;
         list.push((
             "accel_hull_cg".into(),
@@ -334,16 +431,34 @@ impl Recorder {
                 Source::LiftOff(i),
             ));
         }
-        let mut groups: Vec<Group> = Vec::new();
-        let mut channels = Vec::with_capacity(list.len());
-        for (name, description, kind, src) in list {
-            let rest = match groups.last_mut() {
-                Some(group) => group.extend(src),
-                None => Some(src),
-            };
-            if let Some(src) = rest {
-                groups.push(Group::of(src));
+        list
+    }
+}
+
+impl Recorder {
+    /// The channels named in `select` (all when `None`), in output order,
+    /// each with room for `n_samples`.
+    ///
+    /// # Errors
+    /// The first name in `select` that is not a channel of `vehicle`.
+    pub fn new(
+        vehicle: &Vehicle,
+        n_samples: usize,
+        select: Option<&[&str]>,
+    ) -> Result<Self, String> {
+        let list = plan(vehicle);
+        if let Some(names) = select {
+            if let Some(bad) = names.iter().find(|n| !list.iter().any(|c| c.0 == **n)) {
+                return Err((*bad).to_string());
             }
+        }
+        let mut sources = Vec::new();
+        let mut channels = Vec::new();
+        for (name, description, kind, src) in list {
+            if select.is_some_and(|names| !names.contains(&name.as_str())) {
+                continue;
+            }
+            sources.push(src);
             channels.push(Channel {
                 name,
                 description,
@@ -351,108 +466,94 @@ impl Recorder {
                 data: Vec::with_capacity(n_samples),
             });
         }
-        Self { groups, channels }
+        Ok(Self { sources, channels })
     }
 
-    /// Append one sample computed from the state and element tensions.
-    ///
-    /// Group by group, in channel order: each group's loop computes its
-    /// channels' values and appends one to each channel.
-    #[allow(clippy::too_many_arguments)]
-    pub fn push(
-        &mut self,
-        fm: &ForceModel,
-        q: &[f64],
-        qd: &[f64],
-        qdd: &[f64],
-        r: &[f64],
-        tension: &[f64],
-    ) {
+    /// Whether any recorded channel needs accelerations or element forces
+    /// (otherwise a linear run can skip [`Block::complete_linear`]'s force stage).
+    pub fn needs_forces(&self) -> bool {
+        self.sources.iter().any(|s| {
+            !matches!(
+                s,
+                Source::DofRateDeg(_)
+                    | Source::DofDisp(_)
+                    | Source::HullPointDisp { .. }
+                    | Source::SuspDeflection(_)
+                    | Source::Road(_)
+            )
+        })
+    }
+
+    /// Append the block's samples to every channel and empty the block.
+    pub fn flush(&mut self, fm: &ForceModel, block: &mut Block) {
+        flush_dispatch(self, fm, block);
+    }
+
+    /// [`Recorder::flush`]'s body.
+    #[inline(always)]
+    fn flush_body(&mut self, fm: &ForceModel, block: &mut Block) {
+        let len = block.len;
+        let (q, qd, qdd, r, tension) = (&block.q, &block.qd, &block.qdd, &block.r, &block.tension);
         // Total force of element e, compression (pushing up) positive.
-        let total = |e: usize| -(fm.elements[e].n0 + tension[e]);
-        let mut rest: &mut [Channel] = &mut self.channels;
-        for group in &self.groups {
-            let (run, after) = rest.split_at_mut(group.len());
-            rest = after;
-            match group {
-                Group::HullPointAccel(points) => {
-                    for (ch, &(x, y)) in run.iter_mut().zip(points) {
-                        let v = qdd[HULL_BOUNCE] + x * qdd[HULL_PITCH] + y * qdd[HULL_ROLL];
-                        ch.data.push(v);
+        let total = |e: usize| {
+            let n0 = fm.elements[e].n0;
+            Block::var(tension, e, len).iter().map(move |t| -(n0 + t))
+        };
+        for (ch, src) in self.channels.iter_mut().zip(&self.sources) {
+            let data = &mut ch.data;
+            match *src {
+                Source::HullPointAccel { x, y } => data.extend(
+                    Block::var(qdd, HULL_BOUNCE, len)
+                        .iter()
+                        .zip(Block::var(qdd, HULL_PITCH, len))
+                        .zip(Block::var(qdd, HULL_ROLL, len))
+                        .map(|((z, th), ph)| z + x * th + y * ph),
+                ),
+                Source::DofAccel(d) => data.extend_from_slice(Block::var(qdd, d, len)),
+                Source::DofRateDeg(d) => {
+                    data.extend(Block::var(qd, d, len).iter().map(|v| v.to_degrees()))
+                }
+                Source::DofDisp(d) => data.extend_from_slice(Block::var(q, d, len)),
+                Source::HullPointDisp { x, y } => data.extend(
+                    Block::var(q, HULL_BOUNCE, len)
+                        .iter()
+                        .zip(Block::var(q, HULL_PITCH, len))
+                        .zip(Block::var(q, HULL_ROLL, len))
+                        .map(|((z, th), ph)| z + x * th + y * ph),
+                ),
+                Source::SuspDeflection(i) => {
+                    let start = data.len();
+                    data.resize(start + len, 0.0);
+                    let out = &mut data[start..];
+                    let e = &fm.elements[fm.suspension_of[i]];
+                    for &(j, a) in fm.coupling(e) {
+                        axpy(-a, Block::var(q, j, len), out);
                     }
                 }
-                Group::DofAccel(dofs) => {
-                    for (ch, &d) in run.iter_mut().zip(dofs) {
-                        ch.data.push(qdd[d]);
-                    }
+                Source::SuspForce(i) => data.extend(total(fm.suspension_of[i])),
+                Source::ContactForce(i) => data.extend(total(fm.contact_of[i])),
+                Source::LiftOff(i) => {
+                    data.extend(total(fm.contact_of[i]).map(|f| f64::from(u8::from(f <= 0.0))));
                 }
-                Group::DofRateDeg(dofs) => {
-                    for (ch, &d) in run.iter_mut().zip(dofs) {
-                        ch.data.push(qd[d].to_degrees());
-                    }
-                }
-                Group::DofDisp(dofs) => {
-                    for (ch, &d) in run.iter_mut().zip(dofs) {
-                        ch.data.push(q[d]);
-                    }
-                }
-                Group::HullPointDisp(points) => {
-                    for (ch, &(x, y)) in run.iter_mut().zip(points) {
-                        ch.data
-                            .push(q[HULL_BOUNCE] + x * q[HULL_PITCH] + y * q[HULL_ROLL]);
-                    }
-                }
-                Group::SuspDeflection(stations) => {
-                    for (ch, &i) in run.iter_mut().zip(stations) {
-                        let e = &fm.elements[fm.suspension_of[i]];
-                        let mut d = 0.0;
-                        for &(j, a) in &e.coupling {
-                            d += a * q[j];
-                        }
-                        ch.data.push(-d);
-                    }
-                }
-                Group::SuspForce(stations) => {
-                    for (ch, &i) in run.iter_mut().zip(stations) {
-                        ch.data.push(total(fm.suspension_of[i]));
-                    }
-                }
-                Group::ContactForce(stations) => {
-                    for (ch, &i) in run.iter_mut().zip(stations) {
-                        ch.data.push(total(fm.contact_of[i]));
-                    }
-                }
-                Group::LiftOff(stations) => {
-                    for (ch, &i) in run.iter_mut().zip(stations) {
-                        let lifted = total(fm.contact_of[i]) <= 0.0;
-                        ch.data.push(f64::from(u8::from(lifted)));
-                    }
-                }
-                Group::Road(stations) => {
-                    for (ch, &i) in run.iter_mut().zip(stations) {
-                        ch.data.push(r[i]);
-                    }
-                }
-                Group::HullForceTotal(_) => {
+                Source::Road(i) => data.extend_from_slice(Block::var(r, i, len)),
+                Source::HullForceTotal | Source::HullForceDynamic => {
+                    let start = data.len();
                     // Summed from −0.0, the additive identity, as `Iterator::sum` does.
-                    let mut sum = -0.0;
+                    data.resize(start + len, -0.0);
+                    let out = &mut data[start..];
                     for &e in &fm.suspension_of {
-                        sum += total(e);
-                    }
-                    for ch in run.iter_mut() {
-                        ch.data.push(sum);
-                    }
-                }
-                Group::HullForceDynamic(_) => {
-                    let mut sum = -0.0;
-                    for &e in &fm.suspension_of {
-                        sum += -tension[e];
-                    }
-                    for ch in run.iter_mut() {
-                        ch.data.push(sum);
+                        let n0 = if matches!(src, Source::HullForceTotal) {
+                            fm.elements[e].n0
+                        } else {
+                            0.0
+                        };
+                        for (o, t) in out.iter_mut().zip(Block::var(tension, e, len)) {
+                            *o += -(n0 + t);
+                        }
                     }
                 }
             }
         }
+        block.len = 0;
     }
 }

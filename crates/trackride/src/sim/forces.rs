@@ -65,7 +65,8 @@ pub(crate) struct Stop {
 /// One element compiled for fast evaluation.
 #[derive(Clone, Debug)]
 pub(crate) struct ForceElement {
-    pub coupling: Vec<(usize, f64)>,
+    /// Range of this element's `(dof, a_j)` pairs in [`ForceModel::couplings`].
+    pub span: (usize, usize),
     pub road: Option<(usize, f64)>,
     pub k: f64,
     /// Linear damping (the value in C).
@@ -84,6 +85,9 @@ pub(crate) struct ForceElement {
 #[derive(Clone, Debug)]
 pub struct ForceModel {
     pub(crate) elements: Vec<ForceElement>,
+    /// Every element's coupling `(dof, a_j)` pairs, element after element,
+    /// in one array (one cache stream instead of a heap block per element).
+    pub(crate) couplings: Vec<(usize, f64)>,
     pub(crate) inv_mass: Vec<f64>,
     /// Index into `elements` of the suspension of each station.
     pub(crate) suspension_of: Vec<usize>,
@@ -102,6 +106,7 @@ impl ForceModel {
         let r0 = vec![0.0; model.n_stations()];
         let n_st = model.n_stations();
         let mut elements: Vec<ForceElement> = Vec::new();
+        let mut couplings: Vec<(usize, f64)> = Vec::new();
         let mut suspension_of = vec![usize::MAX; n_st];
         let mut contact_of = vec![usize::MAX; n_st];
         for e in &model.elements {
@@ -111,7 +116,7 @@ impl ForceModel {
                     if contact_of[station] != usize::MAX =>
                 {
                     let g = &mut elements[contact_of[station]];
-                    debug_assert_eq!(g.coupling, e.coupling);
+                    debug_assert_eq!(&couplings[g.span.0..g.span.1], &e.coupling[..]);
                     g.k += e.stiffness_n_per_m;
                     g.c += e.damping_n_s_per_m;
                     g.n0 += n0;
@@ -119,8 +124,10 @@ impl ForceModel {
                 }
                 _ => {}
             }
+            let start = couplings.len();
+            couplings.extend_from_slice(&e.coupling);
             let mut fe = ForceElement {
-                coupling: e.coupling.clone(),
+                span: (start, couplings.len()),
                 road: e.road,
                 k: e.stiffness_n_per_m,
                 c: e.damping_n_s_per_m,
@@ -163,6 +170,7 @@ impl ForceModel {
         switch_offsets.push(n_switch);
         Self {
             elements,
+            couplings,
             inv_mass: model.mass_diag.iter().map(|m| 1.0 / m).collect(),
             suspension_of,
             contact_of,
@@ -176,12 +184,25 @@ impl ForceModel {
         self.inv_mass.len()
     }
 
-    /// Element stretch and its rate `(δ, δ̇)`.
+    /// The `(dof, a_j)` coupling pairs of element `e`.
     #[inline]
-    fn stretch(e: &ForceElement, q: &[f64], qd: &[f64], r: &[f64], rd: &[f64]) -> (f64, f64) {
+    pub(crate) fn coupling(&self, e: &ForceElement) -> &[(usize, f64)] {
+        &self.couplings[e.span.0..e.span.1]
+    }
+
+    /// Element stretch and its rate `(δ, δ̇)`.
+    #[inline(always)]
+    fn stretch(
+        &self,
+        e: &ForceElement,
+        q: &[f64],
+        qd: &[f64],
+        r: &[f64],
+        rd: &[f64],
+    ) -> (f64, f64) {
         let mut d = 0.0;
         let mut dd = 0.0;
-        for &(j, a) in &e.coupling {
+        for &(j, a) in self.coupling(e) {
             d += a * q[j];
             dd += a * qd[j];
         }
@@ -193,7 +214,9 @@ impl ForceModel {
     }
 
     /// Dynamic tension of every element, N (`tension[i]`), and the
-    /// accelerations `qdd = M⁻¹ F(q, q̇, r, ṙ)`, m/s² and rad/s².
+    /// accelerations `qdd = M⁻¹ F(q, q̇, r, ṙ)`, m/s² and rad/s²: element by
+    /// element, `N = k δ + c δ̇` (or the nonlinear law `opts` turns on) and
+    /// `F_j −= a_j N` over its coupling.
     pub fn eval(
         &self,
         opts: NonlinearOptions,
@@ -204,42 +227,56 @@ impl ForceModel {
         let Kinematics { q, qd, r, rd } = s;
         // Cut the DOF slices to one length, and the road slices to another, so
         // that one bounds check per coupling covers q, q̇ and q̈ alike.
-        let n_dofs = qdd.len();
-        let (q, qd) = (&q[..n_dofs], &qd[..n_dofs]);
+        let n = qdd.len();
+        let (q, qd) = (&q[..n], &qd[..n]);
         let rd = &rd[..r.len()];
+        let tension = &mut tension[..self.elements.len()];
         qdd.fill(0.0);
-        for (i, e) in self.elements.iter().enumerate() {
-            let (d, dd) = Self::stretch(e, q, qd, r, rd);
-            let c = if opts.asymmetric_damping {
-                // δ = u − z for a suspension: δ̇ < 0 is compression.
-                if dd < 0.0 { e.c_comp } else { e.c_reb }
+        let nonlinear = opts.any();
+        for (e, t) in self.elements.iter().zip(tension.iter_mut()) {
+            let (d, dd) = self.stretch(e, q, qd, r, rd);
+            let n_now = if nonlinear {
+                Self::nonlinear_tension(opts, e, d, dd)
             } else {
-                e.c
+                e.k * d + e.c * dd
             };
-            let mut n = e.k * d + c * dd;
-            if opts.bump_stops {
-                if let Some(s) = e.stop {
-                    let compression = -d;
-                    if compression > s.bump_m {
-                        n -= s.stiffness_n_per_m * (compression - s.bump_m);
-                    } else if d > s.rebound_m {
-                        n += s.stiffness_n_per_m * (d - s.rebound_m);
-                    }
+            *t = n_now;
+            for &(j, a) in self.coupling(e) {
+                qdd[j] -= a * n_now;
+            }
+        }
+        let inv_mass = &self.inv_mass[..n];
+        for (v, w) in qdd.iter_mut().zip(inv_mass) {
+            *v *= w;
+        }
+    }
+
+    /// Tension of element `e` at stretch `d` and rate `dd` under the
+    /// nonlinear laws `opts` turns on.
+    #[inline(always)]
+    fn nonlinear_tension(opts: NonlinearOptions, e: &ForceElement, d: f64, dd: f64) -> f64 {
+        let c = if opts.asymmetric_damping {
+            // δ = u − z for a suspension: δ̇ < 0 is compression.
+            if dd < 0.0 { e.c_comp } else { e.c_reb }
+        } else {
+            e.c
+        };
+        let mut n = e.k * d + c * dd;
+        if opts.bump_stops {
+            if let Some(s) = e.stop {
+                let compression = -d;
+                if compression > s.bump_m {
+                    n -= s.stiffness_n_per_m * (compression - s.bump_m);
+                } else if d > s.rebound_m {
+                    n += s.stiffness_n_per_m * (d - s.rebound_m);
                 }
             }
-            if opts.lift_off && e.unilateral && e.n0 + n > 0.0 {
-                // The contact cannot pull: total tension is clamped at zero.
-                n = -e.n0;
-            }
-            tension[i] = n;
-            for &(j, a) in &e.coupling {
-                qdd[j] -= a * n;
-            }
         }
-        let inv_mass = &self.inv_mass[..n_dofs];
-        for j in 0..n_dofs {
-            qdd[j] *= inv_mass[j];
+        if opts.lift_off && e.unilateral && e.n0 + n > 0.0 {
+            // The contact cannot pull: total tension is clamped at zero.
+            n = -e.n0;
         }
+        n
     }
 
     /// Switching functions whose sign changes mark a change of force law:
@@ -263,7 +300,7 @@ impl ForceModel {
             if k == self.switch_offsets[i + 1] {
                 continue;
             }
-            let (d, dd) = Self::stretch(e, q, qd, r, rd);
+            let (d, dd) = self.stretch(e, q, qd, r, rd);
             if e.unilateral {
                 out[k] = if opts.lift_off {
                     e.n0 + e.k * d + e.c * dd

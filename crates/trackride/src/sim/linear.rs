@@ -116,6 +116,11 @@ impl LinearDiscretization {
         gemv_col_major(&self.step_matrix, work, &mut x_next[..ns]);
     }
 
+    /// Non-zero entries `(dof, station, value)` of `M⁻¹ C_r`, 1/s · (N s/m)/kg.
+    pub(crate) fn minv_cr(&self) -> &[(usize, usize, f64)] {
+        &self.minv_cr
+    }
+
     /// Split a state into `q` and `q̇ = p + M⁻¹ C_r r`.
     pub fn q_and_qd(&self, x: &[f64], r: &[f64], q: &mut [f64], qd: &mut [f64]) {
         let n = self.n;

@@ -12,7 +12,7 @@ pub use channels::{Channel, ChannelKind};
 pub use forces::{ForceModel, Kinematics, NonlinearOptions};
 pub use linear::LinearDiscretization;
 pub use nonlinear::{StepStats, Tolerances};
-pub use road::{RoadInput, WheelbaseDelay};
+pub use road::{RoadCursor, RoadInput, WheelbaseDelay};
 
 use thiserror::Error;
 
@@ -22,7 +22,7 @@ use crate::model::Model;
 use crate::statics::{self, StaticError};
 use crate::terrain::Course;
 use crate::vehicle::Vehicle;
-use channels::Recorder;
+use channels::{Block, Recorder};
 
 /// Fewest output samples per period of the highest undamped mode.
 pub const MIN_SAMPLES_PER_PERIOD: f64 = 10.0;
@@ -284,79 +284,221 @@ pub fn simulate_on(
     progress: &mut dyn FnMut(f64),
 ) -> Result<Response, SimError> {
     check_settings(model, settings)?;
-    if road.speed_mps != settings.speed_mps {
-        return Err(SimError::BadSetting {
-            name: "speed_mps",
-            value: road.speed_mps,
-            reason: format!(
-                "the road input was built for {} m/s, the run asks for {} m/s",
-                road.speed_mps, settings.speed_mps
-            ),
-        });
+    let sim = Simulator::new(vehicle, model, settings.dt_s, settings.solver, None)?;
+    sim.run(road, settings.speed_mps, settings.duration_s, progress)
+}
+
+/// A vehicle prepared for many runs with one step, solver and channel set:
+/// the static equilibrium, the force model and (for the linear solver) the
+/// discretisation are computed once, so a sweep over speeds or roads pays
+/// only for the time marching.
+#[derive(Debug)]
+pub struct Simulator<'v> {
+    vehicle: &'v Vehicle,
+    dt_s: f64,
+    solver: Solver,
+    fm: ForceModel,
+    disc: Option<LinearDiscretization>,
+    select: Option<Vec<String>>,
+}
+
+impl<'v> Simulator<'v> {
+    /// Prepare `vehicle` (assembled as `model`) for runs with output step
+    /// `dt_s` (also the linear solver's step) and `solver`, recording the
+    /// channels named in `channels` (see [`available_channels`]), or every
+    /// channel when `None`.
+    ///
+    /// # Errors
+    /// [`SimError::BadSetting`] for a step or tolerances out of range (as
+    /// [`check_settings`], which also checks the step against the highest
+    /// mode) or an unknown channel name (`channels`); [`SimError::Static`]
+    /// when there is no static equilibrium; [`SimError::Linalg`] if the
+    /// discretisation fails.
+    pub fn new(
+        vehicle: &'v Vehicle,
+        model: &Model,
+        dt_s: f64,
+        solver: Solver,
+        channels: Option<&[&str]>,
+    ) -> Result<Self, SimError> {
+        check_settings(
+            model,
+            &RunSettings {
+                speed_mps: 1.0,
+                duration_s: dt_s.max(1.0),
+                dt_s,
+                solver,
+            },
+        )?;
+        // Validate the names now rather than at the first run.
+        Recorder::new(vehicle, 0, channels).map_err(|bad| SimError::BadSetting {
+            name: "channels",
+            value: f64::NAN,
+            reason: format!("no channel called {bad:?}"),
+        })?;
+        let statics = statics::solve(vehicle, model)?;
+        let fm = ForceModel::new(vehicle, model, &statics);
+        let disc = match solver {
+            Solver::Linear => Some(LinearDiscretization::new(model, dt_s)?),
+            Solver::Nonlinear { .. } => None,
+        };
+        Ok(Self {
+            vehicle,
+            dt_s,
+            solver,
+            fm,
+            disc,
+            select: channels.map(|c| c.iter().map(|s| s.to_string()).collect()),
+        })
     }
-    if road.n_stations() != model.n_stations() {
-        return Err(SimError::BadSetting {
-            name: "stations",
-            value: road.n_stations() as f64,
-            reason: format!(
-                "the road input has {} stations, the model {}",
-                road.n_stations(),
-                model.n_stations()
-            ),
-        });
+
+    /// Output step, s.
+    pub fn dt_s(&self) -> f64 {
+        self.dt_s
     }
+
+    /// Drive over `road` (built for `speed_mps`) for `duration_s`;
+    /// `progress(fraction)` is called now and then.
+    ///
+    /// # Errors
+    /// [`SimError::BadSetting`] for a non-positive speed or duration, a road
+    /// built for another speed or number of stations, or too many samples;
+    /// [`SimError::Incomplete`] when the nonlinear solver stops early.
+    pub fn run(
+        &self,
+        road: &RoadInput<'_>,
+        speed_mps: f64,
+        duration_s: f64,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<Response, SimError> {
+        let settings = RunSettings {
+            speed_mps,
+            duration_s,
+            dt_s: self.dt_s,
+            solver: self.solver,
+        };
+        for (name, value) in [("speed_mps", speed_mps), ("duration_s", duration_s)] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(SimError::BadSetting {
+                    name,
+                    value,
+                    reason: "must be a positive finite number".into(),
+                });
+            }
+        }
+        if self.dt_s > duration_s {
+            return Err(SimError::BadSetting {
+                name: "dt_s",
+                value: self.dt_s,
+                reason: "longer than the duration".into(),
+            });
+        }
+        let n_f = (duration_s / self.dt_s).round() + 1.0;
+        if n_f > MAX_SAMPLES as f64 {
+            return Err(SimError::BadSetting {
+                name: "dt_s",
+                value: self.dt_s,
+                reason: format!("{n_f} output samples exceed the limit of {MAX_SAMPLES}"),
+            });
+        }
+        if road.speed_mps != speed_mps {
+            return Err(SimError::BadSetting {
+                name: "speed_mps",
+                value: road.speed_mps,
+                reason: format!(
+                    "the road input was built for {} m/s, the run asks for {} m/s",
+                    road.speed_mps, speed_mps
+                ),
+            });
+        }
+        if road.n_stations() != self.fm.suspension_of.len() {
+            return Err(SimError::BadSetting {
+                name: "stations",
+                value: road.n_stations() as f64,
+                reason: format!(
+                    "the road input has {} stations, the model {}",
+                    road.n_stations(),
+                    self.fm.suspension_of.len()
+                ),
+            });
+        }
+        run_on(self, road, &settings, progress)
+    }
+}
+
+/// The names, descriptions and kinds of every channel a run of `vehicle`
+/// can record, in output order.
+pub fn available_channels(vehicle: &Vehicle) -> Vec<(String, String, ChannelKind)> {
+    channels::available(vehicle)
+}
+
+/// The time march of [`Simulator::run`], settings checked.
+fn run_on(
+    sim: &Simulator<'_>,
+    road: &RoadInput<'_>,
+    settings: &RunSettings,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Response, SimError> {
     let course = road.course();
-    let statics = statics::solve(vehicle, model)?;
-    let fm = ForceModel::new(vehicle, model, &statics);
+    let fm = &sim.fm;
     let n_samples = (settings.duration_s / settings.dt_s).round() as usize + 1;
     let dt = settings.dt_s;
-    let n = model.n_dofs();
-    let m = model.n_stations();
-    let mut rec = Recorder::new(vehicle, n_samples);
+    let n = fm.n_dofs();
+    let m = road.n_stations();
+    let names: Option<Vec<&str>> = sim
+        .select
+        .as_ref()
+        .map(|v| v.iter().map(String::as_str).collect());
+    let mut rec = Recorder::new(sim.vehicle, n_samples, names.as_deref())
+        .expect("channel names checked in Simulator::new");
+    let mut block = Block::new(n, m, fm.elements.len());
     let mut time_s = Vec::with_capacity(n_samples);
     let report_every = (n_samples / 100).max(1);
 
-    let solver = match settings.solver {
-        Solver::Linear => {
-            let disc = LinearDiscretization::new(model, dt)?;
+    let solver = match (&sim.disc, settings.solver) {
+        (Some(disc), _) => {
+            let needs_forces = rec.needs_forces();
             let mut x = vec![0.0; 2 * n];
             let mut x_next = vec![0.0; 2 * n];
             let mut work = vec![0.0; 2 * n + 2 * m];
             let (mut r0, mut rd0) = (vec![0.0; m], vec![0.0; m]);
             let (mut r1, mut rd1) = (vec![0.0; m], vec![0.0; m]);
-            let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-            let mut tension = vec![0.0; fm.elements.len()];
-            road.eval(0.0, &mut r0, &mut rd0);
+            let mut cursor = road.cursor();
+            cursor.eval(0.0, &mut r0, &mut rd0);
             for k in 0..n_samples {
                 let t = k as f64 * dt;
                 if k > 0 {
-                    road.eval(t, &mut r1, &mut rd1);
+                    cursor.eval(t, &mut r1, &mut rd1);
                     disc.step(&x, &r0, &r1, &mut work, &mut x_next);
                     std::mem::swap(&mut x, &mut x_next);
                     std::mem::swap(&mut r0, &mut r1);
                     std::mem::swap(&mut rd0, &mut rd1);
                 }
-                disc.q_and_qd(&x, &r0, &mut q, &mut qd);
-                let s = Kinematics {
-                    q: &q,
-                    qd: &qd,
-                    r: &r0,
-                    rd: &rd0,
-                };
-                fm.eval(NonlinearOptions::NONE, s, &mut tension, &mut qdd);
-                rec.push(&fm, &q, &qd, &qdd, &r0, &tension);
+                // q and p now; q̇, forces and q̈ along time per block.
+                block.push(&x[..n], &x[n..], None, &r0, &rd0, None);
                 time_s.push(t);
+                if block.is_full() || k + 1 == n_samples {
+                    if needs_forces {
+                        block.complete_linear(fm, disc.minv_cr());
+                    } else {
+                        block.complete_velocity(disc.minv_cr());
+                    }
+                    rec.flush(fm, &mut block);
+                }
                 if k % report_every == 0 {
                     progress(k as f64 / n_samples as f64);
                 }
             }
             SolverReport::Linear { dt_s: dt }
         }
-        Solver::Nonlinear {
-            options,
-            tolerances,
-        } => {
-            let mut sys = nonlinear::System::new(&fm, road, options);
+        (
+            None,
+            Solver::Nonlinear {
+                options,
+                tolerances,
+            },
+        ) => {
+            let mut sys = nonlinear::System::new(fm, road, options);
             let mut dy = vec![0.0; 2 * n];
             let mut count = 0usize;
             let t_end = (n_samples - 1) as f64 * dt;
@@ -371,7 +513,10 @@ pub fn simulate_on(
                 |sys, t, y| {
                     sys.rhs(t, y, &mut dy);
                     let (q, qd) = y.split_at(n);
-                    rec.push(sys.fm, q, qd, &dy[n..], &sys.r, &sys.tension);
+                    block.push(q, qd, Some(&dy[n..]), &sys.r, &sys.rd, Some(&sys.tension));
+                    if block.is_full() {
+                        rec.flush(sys.fm, &mut block);
+                    }
                     time_s.push(t);
                     if count % report_every == 0 {
                         progress(count as f64 / n_samples as f64);
@@ -379,12 +524,14 @@ pub fn simulate_on(
                     count += 1;
                 },
             );
+            rec.flush(fm, &mut block);
             SolverReport::Nonlinear {
                 options,
                 tolerances,
                 stats,
             }
         }
+        (None, Solver::Linear) => unreachable!("a linear simulator holds its discretisation"),
     };
     progress(1.0);
 

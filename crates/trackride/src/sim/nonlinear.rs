@@ -6,7 +6,7 @@
 //! Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.6.
 
 use super::forces::{ForceModel, Kinematics, NonlinearOptions};
-use super::road::RoadInput;
+use super::road::{RoadCursor, RoadInput};
 
 /// Step budget of one run (accepted plus rejected): a run needing more
 /// stops and is reported as incomplete rather than hanging.
@@ -92,7 +92,7 @@ const D7: f64 = 69997945.0 / 29380423.0;
 /// The ODE `ẏ = f(t, y)`, `y = [q, q̇]`, with scratch buffers.
 pub(crate) struct System<'a> {
     pub fm: &'a ForceModel,
-    pub road: &'a RoadInput<'a>,
+    pub road: RoadCursor<'a, 'a>,
     pub opts: NonlinearOptions,
     pub r: Vec<f64>,
     pub rd: Vec<f64>,
@@ -105,7 +105,7 @@ impl<'a> System<'a> {
         let m = road.n_stations();
         Self {
             fm,
-            road,
+            road: road.cursor(),
             opts,
             r: vec![0.0; m],
             rd: vec![0.0; m],
@@ -197,6 +197,8 @@ pub(crate) fn integrate(
     let mut g_old = vec![0.0; nsw];
     let mut g_new = vec![0.0; nsw];
     let mut g_mid = vec![0.0; nsw];
+    let mut g_lo = vec![0.0; nsw];
+    let mut g_hi = vec![0.0; nsw];
     let mut dense = Dense::new(ns);
     let mut y_out = vec![0.0; ns];
     let mut stats = StepStats {
@@ -314,18 +316,35 @@ pub(crate) fn integrate(
         if nsw > 0 && !landing {
             sys.switching(t + h, &y_new, &mut g_new);
             if changed(&g_old, &g_new) {
+                // Bracket [lo, hi] of the first sign change, narrowed by the
+                // Illinois variant of regula falsi on the function that
+                // crosses first (bisection when it stalls).
                 let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
-                for _ in 0..40 {
-                    let mid = 0.5 * (lo + hi);
+                g_lo.copy_from_slice(&g_old);
+                g_hi.copy_from_slice(&g_new);
+                let mut kept_hi = 0u32;
+                for _ in 0..60 {
+                    if (hi - lo) * h < 1e-9 {
+                        break;
+                    }
+                    let mid = first_crossing(&g_lo, &g_hi, lo, hi, kept_hi >= 2);
                     dense.eval(mid, &mut y_out);
                     sys.switching(t + mid * h, &y_out, &mut g_mid);
                     if changed(&g_old, &g_mid) {
                         hi = mid;
+                        g_hi.copy_from_slice(&g_mid);
+                        kept_hi = 0;
                     } else {
                         lo = mid;
-                    }
-                    if (hi - lo) * h < 1e-9 {
-                        break;
+                        g_lo.copy_from_slice(&g_mid);
+                        kept_hi += 1;
+                        if kept_hi >= 2 {
+                            // Illinois: halve the retained end's values so
+                            // the next estimate moves towards it.
+                            for v in &mut g_hi {
+                                *v *= 0.5;
+                            }
+                        }
                     }
                 }
                 if hi < 1.0 - 1e-6 {
@@ -380,6 +399,32 @@ pub(crate) fn integrate(
         stats.h_min_s = 0.0;
     }
     stats
+}
+
+/// Next point of the event search in `(lo, hi)` (step fractions): the
+/// earliest linear-interpolation root among the switching functions whose
+/// sign differs between `g_lo` and `g_hi`, kept at least 1 % of the bracket
+/// from either end; the midpoint when none qualifies or `bisect` is set
+/// after a stall.
+fn first_crossing(g_lo: &[f64], g_hi: &[f64], lo: f64, hi: f64, bisect: bool) -> f64 {
+    let mid = 0.5 * (lo + hi);
+    if bisect {
+        return mid;
+    }
+    let mut best = f64::INFINITY;
+    for (&a, &b) in g_lo.iter().zip(g_hi) {
+        if (a > 0.0) != (b > 0.0) && a != b {
+            let frac = a / (a - b);
+            if frac.is_finite() {
+                best = best.min(frac);
+            }
+        }
+    }
+    if !best.is_finite() {
+        return mid;
+    }
+    let w = hi - lo;
+    lo + w * best.clamp(0.01, 0.99)
 }
 
 /// Whether any switching function changed sign (zero counts as its own sign).

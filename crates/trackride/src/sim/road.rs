@@ -5,7 +5,7 @@
 //! ([`WheelbaseDelay::Undelayed`]): then every station reads its side's road
 //! under the front-most wheel, as a model without wheelbase filtering would.
 
-use crate::terrain::Course;
+use crate::terrain::{Course, Hint};
 use crate::vehicle::{Side, Vehicle};
 
 /// Where along the course each station reads the road.
@@ -115,6 +115,16 @@ impl<'a> RoadInput<'a> {
         }
     }
 
+    /// A stateful reader of this input for a time march: the same values as
+    /// [`RoadInput::eval`], with each station's course lookup resumed from
+    /// where its previous call ended.
+    pub fn cursor(&self) -> RoadCursor<'_, 'a> {
+        RoadCursor {
+            road: self,
+            hints: vec![Hint::default(); self.read_x_m.len()],
+        }
+    }
+
     /// Times in `(0, t_end_s)` at which some station crosses a slope break of
     /// the course (see [`Course::slope_breaks_m`]), sorted: the nonlinear
     /// solver ends steps there instead of stepping over an input kink.
@@ -147,6 +157,38 @@ impl<'a> RoadInput<'a> {
     }
 }
 
+/// [`RoadInput::eval`] with per-station search hints (see
+/// [`Course::eval_hinted`]): O(1) lookups while time moves little between
+/// calls, forwards or backwards, as in a solver's stages.
+#[derive(Clone, Debug)]
+pub struct RoadCursor<'r, 'a> {
+    road: &'r RoadInput<'a>,
+    hints: Vec<Hint>,
+}
+
+impl RoadCursor<'_, '_> {
+    /// Road heights `r` (m) and velocities `ṙ = v dh/ds` (m/s) at `t_s`,
+    /// equal to [`RoadInput::eval`]'s.
+    pub fn eval(&mut self, t_s: f64, r: &mut [f64], rd: &mut [f64]) {
+        let road = self.road;
+        let s = road.cg_position_m(t_s);
+        let n = road.read_x_m.len();
+        let (r, rd, hints) = (&mut r[..n], &mut rd[..n], &mut self.hints[..n]);
+        for i in 0..n {
+            let (h, slope) =
+                road.course
+                    .eval_hinted(road.right[i], s + road.read_x_m[i], &mut hints[i]);
+            r[i] = h;
+            rd[i] = road.speed_mps * slope;
+        }
+    }
+
+    /// The input read.
+    pub fn road(&self) -> &RoadInput<'_> {
+        self.road
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -156,6 +198,28 @@ mod tests {
         let (mut r, mut rd) = (vec![0.0; m], vec![0.0; m]);
         road.eval(t, &mut r, &mut rd);
         (r, rd)
+    }
+
+    #[test]
+    fn cursor_reads_the_same_road_as_eval_marching_forwards_and_backwards() {
+        let v = Vehicle::bmp2();
+        for name in ["apg-bumps", "iso-d", "sine-7m"] {
+            let c = Course::builtin(name).unwrap();
+            let road = RoadInput::new(&v, &c, 15.0 / 3.6);
+            let mut cursor = road.cursor();
+            let m = road.n_stations();
+            let (mut r, mut rd) = (vec![0.0; m], vec![0.0; m]);
+            // A march with solver-like back-steps and a few long jumps.
+            let times = (0..20_000)
+                .map(|k| 0.004 * k as f64 - 0.002 * (k % 3) as f64)
+                .chain([50.0, 1.0, 30.0, 0.0]);
+            for t in times {
+                cursor.eval(t, &mut r, &mut rd);
+                let (r_ref, rd_ref) = eval_at(&road, t);
+                assert_eq!(r, r_ref, "{name} at {t}");
+                assert_eq!(rd, rd_ref, "{name} at {t}");
+            }
+        }
     }
 
     #[test]

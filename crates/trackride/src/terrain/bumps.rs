@@ -46,7 +46,7 @@ impl BumpSide {
         }
     }
 
-    fn covers(self, right: bool) -> bool {
+    pub(crate) fn covers(self, right: bool) -> bool {
         match self {
             BumpSide::Both => true,
             BumpSide::Left => !right,

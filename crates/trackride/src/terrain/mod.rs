@@ -68,19 +68,58 @@ impl BumpList {
 
     /// Sum of the heights and slopes of the bumps covering `s_m` (overlaps add).
     pub fn eval(&self, right: bool, s_m: f64) -> (f64, f64) {
+        self.eval_hinted(right, s_m, &mut Hint::default())
+    }
+
+    /// As [`BumpList::eval`], resuming from `hint` (where the previous call
+    /// for this track reader ended; [`Hint::default`] at first): the search
+    /// walks from the index found last time, and a distance inside the flat
+    /// stretch found last time returns at once. O(1) for the slowly moving
+    /// distances of a time march.
+    #[inline]
+    pub fn eval_hinted(&self, right: bool, s_m: f64, hint: &mut Hint) -> (f64, f64) {
+        if hint.is_flat_at(s_m) {
+            return (0.0, 0.0);
+        }
+        self.search_hinted(right, s_m, hint)
+    }
+
+    /// [`BumpList::eval_hinted`] outside the known flat stretch.
+    #[inline(never)]
+    fn search_hinted(&self, right: bool, s_m: f64, hint: &mut Hint) -> (f64, f64) {
         // Only bumps starting in (s − max_length, s) can cover s.
-        let first = self
-            .bumps
-            .partition_point(|b| b.position_m <= s_m - self.max_length_m);
+        let lo = s_m - self.max_length_m;
+        let first = partition_point_from(hint.index, self.bumps.len(), |i| {
+            self.bumps[i].position_m <= lo
+        });
+        hint.index = first;
+        let mut covered = false;
         let mut h = 0.0;
         let mut d = 0.0;
+        let mut next = first;
         for b in &self.bumps[first..] {
             if b.position_m >= s_m {
                 break;
             }
-            let (bh, bd) = b.eval(right, s_m);
-            h += bh;
-            d += bd;
+            next += 1;
+            let u = s_m - b.position_m;
+            if b.side.covers(right) && u < b.length_m {
+                covered = true;
+                let (bh, bd) = b.eval(right, s_m);
+                h += bh;
+                d += bd;
+            }
+        }
+        if covered {
+            hint.flat_from_m = f64::INFINITY;
+            hint.flat_to_m = f64::NEG_INFINITY;
+        } else {
+            // Flat from here to the next bump on this track.
+            hint.flat_from_m = s_m;
+            hint.flat_to_m = self.bumps[next..]
+                .iter()
+                .find(|b| b.side.covers(right))
+                .map_or(f64::INFINITY, |b| b.position_m);
         }
         (h, d)
     }
@@ -146,6 +185,21 @@ impl Course {
             }
             Surface::Bumps(list) => list.eval(right, s_m),
             Surface::Tabulated(t) => t.eval(right, s_m),
+        }
+    }
+
+    /// As [`Course::eval`], with a search hint kept by the caller per track
+    /// reader (see [`BumpList::eval_hinted`]); same results, faster when
+    /// successive calls read nearby distances.
+    #[inline]
+    pub fn eval_hinted(&self, right: bool, s_m: f64, hint: &mut Hint) -> (f64, f64) {
+        if hint.is_flat_at(s_m) {
+            return (0.0, 0.0);
+        }
+        match &self.surface {
+            Surface::Bumps(list) => list.search_hinted(right, s_m, hint),
+            Surface::Tabulated(t) => t.eval_hinted(right, s_m, &mut hint.index),
+            Surface::Sine(_) => self.eval(right, s_m),
         }
     }
 
@@ -271,9 +325,127 @@ impl Course {
     }
 }
 
+/// Where a track reader's previous course lookup ended (see
+/// [`Course::eval_hinted`]): an index into the bumps or profile points, and
+/// a stretch `[flat_from_m, flat_to_m)` known to be flat at height 0.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hint {
+    /// Index found by the last search (any value is safe).
+    pub index: usize,
+    /// Start of the known flat stretch, m.
+    pub flat_from_m: f64,
+    /// End of the known flat stretch (exclusive), m.
+    pub flat_to_m: f64,
+}
+
+impl Default for Hint {
+    /// No index, no flat stretch known.
+    fn default() -> Self {
+        Self {
+            index: usize::MAX,
+            flat_from_m: f64::INFINITY,
+            flat_to_m: f64::NEG_INFINITY,
+        }
+    }
+}
+
+impl Hint {
+    /// Whether `s_m` lies in the known flat stretch.
+    #[inline]
+    pub fn is_flat_at(&self, s_m: f64) -> bool {
+        s_m >= self.flat_from_m && s_m < self.flat_to_m
+    }
+}
+
+/// Steps a hinted search tries before it falls back to bisection.
+const HINT_STEPS: usize = 8;
+
+/// The first index in `0..len` at which the monotone predicate `below`
+/// (true, …, true, false, …) is false, as [`slice::partition_point`], but
+/// found by walking from `hint` when it is within [`HINT_STEPS`] of the
+/// answer and by bisection otherwise (also for any out-of-range hint).
+pub(crate) fn partition_point_from(
+    hint: usize,
+    len: usize,
+    below: impl Fn(usize) -> bool,
+) -> usize {
+    if hint <= len {
+        let mut i = hint;
+        for _ in 0..HINT_STEPS {
+            if i < len && below(i) {
+                i += 1;
+            } else if i > 0 && !below(i - 1) {
+                i -= 1;
+            } else {
+                return i;
+            }
+        }
+    }
+    let (mut lo, mut hi) = (0, len);
+    while lo < hi {
+        let mid = lo + (hi - lo) / 2;
+        if below(mid) {
+            lo = mid + 1;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn hinted_search_finds_the_partition_point_from_any_hint() {
+        let mut rng = rng::SplitMix64::new(7);
+        for len in [0usize, 1, 2, 5, 40] {
+            let mut v: Vec<f64> = (0..len).map(|_| rng.uniform(0.0, 10.0)).collect();
+            v.sort_by(f64::total_cmp);
+            for _ in 0..200 {
+                let key = rng.uniform(-1.0, 11.0);
+                let want = v.partition_point(|&x| x <= key);
+                for hint in [
+                    0,
+                    want,
+                    want.saturating_sub(3),
+                    want + 2,
+                    len,
+                    len + 5,
+                    usize::MAX,
+                ] {
+                    let got = partition_point_from(hint, len, |i| v[i] <= key);
+                    assert_eq!(got, want, "len {len}, key {key}, hint {hint}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn hinted_bump_lookup_equals_the_plain_one_along_a_march() {
+        let c = Course::builtin("apg-bumps").unwrap();
+        for right in [false, true] {
+            let mut hint = Hint::default();
+            let mut flat_hits = 0;
+            for k in 0..60_000 {
+                // Forwards with solver-like back-steps.
+                let s = -5.0 + 0.005 * k as f64 - 0.003 * (k % 2) as f64;
+                if hint.is_flat_at(s) {
+                    flat_hits += 1;
+                }
+                assert_eq!(
+                    c.eval_hinted(right, s, &mut hint),
+                    c.eval(right, s),
+                    "at {s}"
+                );
+            }
+            assert!(
+                flat_hits > 30_000,
+                "the flat stretches are reused: {flat_hits}"
+            );
+        }
+    }
 
     #[test]
     fn builtins_load() {

@@ -23,6 +23,13 @@ impl Tabulated {
     /// Height and slope `(h, dh/ds)` by linear interpolation; beyond either
     /// end the end value is held (slope 0).
     pub fn eval(&self, right: bool, s_m: f64) -> (f64, f64) {
+        let mut hint = usize::MAX;
+        self.eval_hinted(right, s_m, &mut hint)
+    }
+
+    /// As [`Tabulated::eval`], starting the segment search from `hint` and
+    /// leaving the segment found there (see [`super::BumpList::eval_hinted`]).
+    pub fn eval_hinted(&self, right: bool, s_m: f64, hint: &mut usize) -> (f64, f64) {
         let h = if right { &self.right_m } else { &self.left_m };
         let d = &self.distance_m;
         let n = d.len();
@@ -33,7 +40,8 @@ impl Tabulated {
             return (h[n - 1], 0.0);
         }
         // First index with d[i] > s: segment [i-1, i].
-        let i = d.partition_point(|&x| x <= s_m);
+        let i = super::partition_point_from(*hint, n, |i| d[i] <= s_m);
+        *hint = i;
         let (s0, s1) = (d[i - 1], d[i]);
         let slope = (h[i] - h[i - 1]) / (s1 - s0);
         (h[i - 1] + slope * (s_m - s0), slope)
