@@ -427,16 +427,7 @@ pub fn csv_column(text: &str, file: &str, column: Option<&str>) -> Result<CsvCol
         })?;
         let line = line_at(rec.position());
         let parse = |ci: usize, cname: &str| -> Result<f64, InputError> {
-            let cell = rec
-                .get(ci)
-                .ok_or_else(|| bad(line, cname, "missing value".into()))?;
-            let v: f64 = cell
-                .parse()
-                .map_err(|_| bad(line, cname, format!("`{cell}` is not a number")))?;
-            if !v.is_finite() {
-                return Err(bad(line, cname, format!("value {v} is not finite")));
-            }
-            Ok(v)
+            finite_cell(&rec, ci).map_err(|reason| bad(line, cname, reason))
         };
         values.push(parse(v_col, &name)?);
         lines.push(line);
@@ -454,6 +445,24 @@ pub fn csv_column(text: &str, file: &str, column: Option<&str>) -> Result<CsvCol
         time_name: t_col.and_then(|tc| headers.get(tc)).map(str::to_string),
         lines,
     })
+}
+
+/// The number in cell `ci` of a CSV row, which must be present, numeric and
+/// finite.
+///
+/// # Errors
+/// The reason (`missing value`, `` `x` is not a number``, `value inf is not
+/// finite`), for the caller to place with the file, line and column.
+pub(crate) fn finite_cell(rec: &csv::StringRecord, ci: usize) -> Result<f64, String> {
+    let cell = rec.get(ci).ok_or_else(|| "missing value".to_string())?;
+    let v: f64 = cell
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{cell}` is not a number"))?;
+    if !v.is_finite() {
+        return Err(format!("value {v} is not finite"));
+    }
+    Ok(v)
 }
 
 #[cfg(test)]

@@ -116,16 +116,7 @@ impl Tabulated {
             })?;
             let line = rec.position().map_or(0, |p| p.line() as usize);
             let get = |ci: usize, name: &str| -> Result<f64, InputError> {
-                let cell = rec
-                    .get(ci)
-                    .ok_or_else(|| bad(line, name, "missing value".into()))?;
-                let v: f64 = cell
-                    .parse()
-                    .map_err(|_| bad(line, name, format!("`{cell}` is not a number")))?;
-                if !v.is_finite() {
-                    return Err(bad(line, name, format!("value {v} is not finite")));
-                }
-                Ok(v)
+                crate::input::finite_cell(&rec, ci).map_err(|reason| bad(line, name, reason))
             };
             let d = get(ci_d, "distance_m")?;
             let l = get(ci_l, "left_m")?;
