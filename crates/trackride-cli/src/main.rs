@@ -74,6 +74,12 @@ enum Command {
     },
     /// Drive the vehicle over a course; write channels.csv and summary.json.
     Simulate(commands::simulate::SimulateArgs),
+    /// The output channels a simulation records (names for --channels, --cross, --to).
+    Channels {
+        /// Print JSON: [{"name", "unit", "description"}].
+        #[arg(long)]
+        json: bool,
+    },
     /// Frequency response |H(f)| and phase from the road to a channel.
     Frf(commands::frf::FrfArgs),
     /// Road loads into the hull: simulated forces, Eq. 10, strain calibration.
@@ -200,6 +206,9 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::Static { json } => {
             commands::statics::run(&load_vehicle(cli.vehicle.as_ref())?, json)
+        }
+        Command::Channels { json } => {
+            commands::simulate::list_channels(&load_vehicle(cli.vehicle.as_ref())?, json)
         }
         Command::Simulate(args) => {
             let (v, text, label) = load_vehicle_text(cli.vehicle.as_ref())?;

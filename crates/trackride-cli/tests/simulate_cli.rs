@@ -363,3 +363,71 @@ fn course_list_show_and_check() {
     );
     let _ = std::fs::remove_file(&f);
 }
+
+#[test]
+fn simulate_records_only_the_channels_asked_for() {
+    let out = tmp("select");
+    let o = run(&[
+        "simulate",
+        "--course",
+        "apg-bumps",
+        "--duration",
+        "5",
+        "--channels",
+        "pitch_rate,accel_seat",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(out.join("channels.csv")).unwrap();
+    // Output order is the simulation's, not the order asked for.
+    assert_eq!(
+        csv.lines().next().unwrap(),
+        "time [s],accel_seat [m/s^2],pitch_rate [deg/s]"
+    );
+    assert_eq!(csv.lines().count(), 5002);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(
+        summary["channels"].as_array().unwrap().len(),
+        2,
+        "{summary}"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn simulate_refuses_an_unknown_channel_before_writing_anything() {
+    let out = tmp("badchan");
+    let o = run(&[
+        "simulate",
+        "--duration",
+        "2",
+        "--channels",
+        "accel_seat,accel_sea",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_clean_failure(&o, 1, &["--channels", "accel_sea", "trackride channels"]);
+    assert!(!out.exists(), "no output folder for a refused run");
+}
+
+#[test]
+fn channels_lists_every_recorded_channel() {
+    let o = run(&["channels", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let list: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let names: Vec<&str> = list
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names.len(), 95);
+    assert_eq!(names[0], "accel_hull_cg");
+    assert!(names.contains(&"lift_off_R6"));
+    let seat = &list.as_array().unwrap()[names.iter().position(|n| *n == "accel_seat").unwrap()];
+    assert_eq!(seat["unit"], "m/s^2");
+    let text = run(&["channels"]);
+    assert!(String::from_utf8_lossy(&text.stdout).contains("95 channels of ICV BMP-II"));
+}

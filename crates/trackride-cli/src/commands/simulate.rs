@@ -112,6 +112,18 @@ pub fn run_with_progress(
     course: &Course,
     settings: &RunSettings,
 ) -> Result<Response> {
+    run_channels_with_progress(vehicle, model, course, settings, None)
+}
+
+/// As [`run_with_progress`], recording only the channels named in
+/// `channels` (all when `None`).
+pub fn run_channels_with_progress(
+    vehicle: &Vehicle,
+    model: &Model,
+    course: &Course,
+    settings: &RunSettings,
+    channels: Option<&[&str]>,
+) -> Result<Response> {
     let bar = if std::io::stderr().is_terminal() {
         let b = indicatif::ProgressBar::new(1000);
         b.set_style(
@@ -131,7 +143,19 @@ pub fn run_with_progress(
             b.set_position((f * 1000.0) as u64);
         }
     };
-    let r = sim::simulate(vehicle, model, course, settings, &mut progress);
+    let r = sim::check_settings(model, settings)
+        .and_then(|()| {
+            sim::Simulator::new(vehicle, model, settings.dt_s, settings.solver, channels)
+        })
+        .and_then(|s| {
+            let road = sim::RoadInput::new(vehicle, course, settings.speed_mps);
+            s.run(
+                &road,
+                settings.speed_mps,
+                settings.duration_s,
+                &mut progress,
+            )
+        });
     if let Some(b) = bar {
         b.finish_and_clear();
     }
@@ -155,6 +179,10 @@ pub struct SimulateArgs {
     /// e.g. --cross accel_hull_L1,accel_hull_cg.
     #[arg(long, value_name = "IN,OUT")]
     pub cross: Vec<String>,
+    /// Record only these channels (comma-separated names, listed by
+    /// `trackride channels`); default: every channel.
+    #[arg(long, value_delimiter = ',', value_name = "NAME,...")]
+    pub channels: Vec<String>,
 }
 
 /// Welch PSD and FFT amplitude spectrum of every acceleration and rate
@@ -286,8 +314,19 @@ pub fn run(
     let settings = args.run.settings();
     sim::check_settings(&model, &settings)?;
     // Prepare the folder before the run so a bad --out fails fast.
+    let selected: Vec<&str> = args.channels.iter().map(|c| c.trim()).collect();
+    let select = (!selected.is_empty()).then_some(selected.as_slice());
+    if let Some(names) = select {
+        let known = sim::available_channels(vehicle);
+        if let Some(bad) = names.iter().find(|n| !known.iter().any(|c| c.0 == **n)) {
+            anyhow::bail!(
+                "--channels: no channel `{bad}` (`trackride channels` lists the {} channels of this vehicle)",
+                known.len()
+            );
+        }
+    }
     let out = OutputDir::prepare(&args.out, args.force)?;
-    let response = run_with_progress(vehicle, &model, &loaded.course, &settings)?;
+    let response = run_channels_with_progress(vehicle, &model, &loaded.course, &settings, select)?;
     let window = Window::default_for(&response);
     let m = metrics::channel_metrics(&response, window).context("metrics window")?;
     out.write("channels.csv", &channels_csv(&response))?;
@@ -355,20 +394,29 @@ pub fn run(
         return print_json(&summary);
     }
     print_summary(vehicle, &loaded, &settings, &response, window, &m);
-    let dom = |n: &str| {
+    let dominant: Vec<String> = [
+        ("hull CG", "accel_hull_cg"),
+        ("seat", "accel_seat"),
+        ("hull at L1", "accel_hull_L1"),
+    ]
+    .iter()
+    .filter_map(|(label, n)| {
         sp.dominant_hz
             .iter()
             .find(|(c, _)| c == n)
-            .map_or(0.0, |(_, f)| *f)
-    };
-    outln!(
-        "dominant PSD frequency: hull CG {:.3} Hz, seat {:.3} Hz, hull at L1 {:.3} Hz (resolution {:.3} Hz)",
-        dom("accel_hull_cg"),
-        dom("accel_seat"),
-        dom("accel_hull_L1"),
-        sp.resolution_hz
-    );
-    outln!("\npeak-to-peak transmissibility (the paper's definition):");
+            .map(|(_, f)| format!("{label} {f:.3} Hz"))
+    })
+    .collect();
+    if !dominant.is_empty() {
+        outln!(
+            "dominant PSD frequency: {} (resolution {:.3} Hz)",
+            dominant.join(", "),
+            sp.resolution_hz
+        );
+    }
+    if !ratios.is_empty() {
+        outln!("\npeak-to-peak transmissibility (the paper's definition):");
+    }
     for (label, o, i, pr) in &ratios {
         outln!(
             "  {label}: {o} / {i} = {:.3} / {:.3} = {:.3}",
@@ -382,6 +430,29 @@ pub fn run(
         "\nwrote channels.csv, summary.json, psd.csv, spectrum.csv{extra} in {}",
         out.path().display()
     );
+    Ok(())
+}
+
+/// `trackride channels`: every channel a run of `vehicle` records, in
+/// output order, with its unit and description.
+pub fn list_channels(vehicle: &Vehicle, json: bool) -> Result<()> {
+    let list = sim::available_channels(vehicle);
+    if json {
+        return print_json(&json!(
+            list.iter()
+                .map(|(n, d, k)| json!({"name": n, "unit": k.unit(), "description": d}))
+                .collect::<Vec<_>>()
+        ));
+    }
+    let mut t = Table::new(
+        &["channel", "unit", "description"],
+        &[Align::Left, Align::Left, Align::Left],
+    );
+    for (n, d, k) in &list {
+        t.row(vec![n.clone(), k.unit().to_string(), d.clone()]);
+    }
+    outln!("{} channels of {}:\n", list.len(), vehicle.name);
+    out!("{}", t.render());
     Ok(())
 }
 
