@@ -81,6 +81,47 @@ pub(crate) struct ForceElement {
     pub n0: f64,
 }
 
+/// An element padded to exactly [`PACKED_COUPLINGS`] couplings and one road
+/// term (padding: coefficient 0 on index 0), with its laws as plain numbers
+/// (no stop: limits at infinity and zero stiffness), for a branch-light loop.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Packed {
+    j: [usize; PACKED_COUPLINGS],
+    a: [f64; PACKED_COUPLINGS],
+    s: usize,
+    b: f64,
+    k: f64,
+    c: f64,
+    c_comp: f64,
+    c_reb: f64,
+    bump_m: f64,
+    rebound_m: f64,
+    k_stop: f64,
+    n0: f64,
+    unilateral: bool,
+}
+
+/// [`ForceModel::eval`] compiled for several instruction sets, dispatched at
+/// run time.
+#[multiversion::multiversion(targets(
+    "x86_64+avx512f+avx2+fma",
+    "x86_64+avx2+fma",
+    "aarch64+neon"
+))]
+fn eval_dispatch(
+    fm: &ForceModel,
+    opts: NonlinearOptions,
+    s: Kinematics,
+    tension: &mut [f64],
+    qdd: &mut [f64],
+) {
+    fm.eval_body(opts, s, tension, qdd);
+}
+
+/// Couplings of a [`Packed`] element: a suspension couples hull bounce,
+/// pitch, roll and its wheel.
+pub(crate) const PACKED_COUPLINGS: usize = 4;
+
 /// The vehicle's elements ready for the time simulation.
 #[derive(Clone, Debug)]
 pub struct ForceModel {
@@ -93,6 +134,9 @@ pub struct ForceModel {
     pub(crate) suspension_of: Vec<usize>,
     /// Index into `elements` of the ground contact of each station.
     pub(crate) contact_of: Vec<usize>,
+    /// The elements packed, when every one has at most
+    /// [`PACKED_COUPLINGS`] couplings (belt spans may have more).
+    pub(crate) packed: Option<Vec<Packed>>,
     /// Number of switching functions per element (for event location).
     pub(crate) switch_offsets: Vec<usize>,
     pub(crate) n_switch: usize,
@@ -168,7 +212,43 @@ impl ForceModel {
                 + 2 * usize::from(e.stop.is_some());
         }
         switch_offsets.push(n_switch);
+        let packed = elements
+            .iter()
+            .map(|e| {
+                let cpl = &couplings[e.span.0..e.span.1];
+                if cpl.len() > PACKED_COUPLINGS {
+                    return None;
+                }
+                let mut j = [0; PACKED_COUPLINGS];
+                let mut a = [0.0; PACKED_COUPLINGS];
+                for (k, &(dof, coef)) in cpl.iter().enumerate() {
+                    j[k] = dof;
+                    a[k] = coef;
+                }
+                let (s, b) = e.road.unwrap_or((0, 0.0));
+                let (bump_m, rebound_m, k_stop) =
+                    e.stop.map_or((f64::INFINITY, f64::INFINITY, 0.0), |st| {
+                        (st.bump_m, st.rebound_m, st.stiffness_n_per_m)
+                    });
+                Some(Packed {
+                    j,
+                    a,
+                    s,
+                    b,
+                    k: e.k,
+                    c: e.c,
+                    c_comp: e.c_comp,
+                    c_reb: e.c_reb,
+                    bump_m,
+                    rebound_m,
+                    k_stop,
+                    n0: e.n0,
+                    unilateral: e.unilateral,
+                })
+            })
+            .collect::<Option<Vec<_>>>();
         Self {
+            packed,
             elements,
             couplings,
             inv_mass: model.mass_diag.iter().map(|m| 1.0 / m).collect(),
@@ -224,6 +304,19 @@ impl ForceModel {
         tension: &mut [f64],
         qdd: &mut [f64],
     ) {
+        eval_dispatch(self, opts, s, tension, qdd);
+    }
+
+    /// [`ForceModel::eval`]'s body, compiled per instruction set by
+    /// [`eval_dispatch`] (fused multiply-adds where the machine has them).
+    #[inline(always)]
+    fn eval_body(
+        &self,
+        opts: NonlinearOptions,
+        s: Kinematics,
+        tension: &mut [f64],
+        qdd: &mut [f64],
+    ) {
         let Kinematics { q, qd, r, rd } = s;
         // Cut the DOF slices to one length, and the road slices to another, so
         // that one bounds check per coupling covers q, q̇ and q̈ alike.
@@ -233,6 +326,33 @@ impl ForceModel {
         let tension = &mut tension[..self.elements.len()];
         qdd.fill(0.0);
         let nonlinear = opts.any();
+        if let Some(packed) = &self.packed {
+            let r = &r[..rd.len()];
+            for (p, t) in packed.iter().zip(tension.iter_mut()) {
+                let mut d = 0.0;
+                let mut dd = 0.0;
+                for k in 0..PACKED_COUPLINGS {
+                    d += p.a[k] * q[p.j[k]];
+                    dd += p.a[k] * qd[p.j[k]];
+                }
+                d += p.b * r[p.s];
+                dd += p.b * rd[p.s];
+                let n_now = if nonlinear {
+                    Self::packed_tension(opts, p, d, dd)
+                } else {
+                    p.k * d + p.c * dd
+                };
+                *t = n_now;
+                for k in 0..PACKED_COUPLINGS {
+                    qdd[p.j[k]] -= p.a[k] * n_now;
+                }
+            }
+            let inv_mass = &self.inv_mass[..n];
+            for (v, w) in qdd.iter_mut().zip(inv_mass) {
+                *v *= w;
+            }
+            return;
+        }
         for (e, t) in self.elements.iter().zip(tension.iter_mut()) {
             let (d, dd) = self.stretch(e, q, qd, r, rd);
             let n_now = if nonlinear {
@@ -249,6 +369,31 @@ impl ForceModel {
         for (v, w) in qdd.iter_mut().zip(inv_mass) {
             *v *= w;
         }
+    }
+
+    /// [`ForceModel::nonlinear_tension`] for a packed element: the same laws
+    /// with the stop terms as `k_s max(0, −δ − bump)` and `k_s max(0, δ − rebound)`.
+    #[inline(always)]
+    fn packed_tension(opts: NonlinearOptions, p: &Packed, d: f64, dd: f64) -> f64 {
+        let c = if opts.asymmetric_damping {
+            if dd < 0.0 { p.c_comp } else { p.c_reb }
+        } else {
+            p.c
+        };
+        let mut n = p.k * d + c * dd;
+        if opts.bump_stops {
+            let over_bump = -d - p.bump_m;
+            let over_rebound = d - p.rebound_m;
+            if over_bump > 0.0 {
+                n -= p.k_stop * over_bump;
+            } else if over_rebound > 0.0 {
+                n += p.k_stop * over_rebound;
+            }
+        }
+        if opts.lift_off && p.unilateral && p.n0 + n > 0.0 {
+            n = -p.n0;
+        }
+        n
     }
 
     /// Tension of element `e` at stretch `d` and rate `dd` under the
