@@ -11,10 +11,12 @@
 //! is at rest before the obstacle, so there is no run-in to skip).
 //! [`limit_speed`] then finds the lowest speed with `a_peak(v) = limit`.
 
-use super::ride_limit::{RideLimitError, at_most, non_negative, positive, seat_record};
+use super::ride_limit::{
+    RideLimitError, at_most, non_negative, positive, seat_record, seat_simulator,
+};
 use super::{LimitSpeed, SearchSettings, limit_speed};
 use crate::model::Model;
-use crate::sim::Solver;
+use crate::sim::{RoadInput, Simulator, Solver};
 use crate::terrain::{Bump, BumpList, BumpShape, BumpSide, Course, CourseKind, Surface};
 use crate::units::STANDARD_GRAVITY_M_PER_S2;
 use crate::vehicle::Vehicle;
@@ -124,27 +126,21 @@ pub fn peak_seat_accel_mps2(
     speed_mps: f64,
 ) -> Result<f64, RideLimitError> {
     settings.check()?;
-    peak_on(vehicle, model, &settings.course(), settings, speed_mps)
+    let sim = seat_simulator(vehicle, model, settings.dt_s, settings.solver)?;
+    peak_on(&sim, vehicle, &settings.course(), settings, speed_mps)
 }
 
+/// [`peak_seat_accel_mps2`] with a prepared simulator.
 fn peak_on(
+    sim: &Simulator<'_>,
     vehicle: &Vehicle,
-    model: &Model,
     course: &Course,
     settings: &ObstacleSettings,
     speed_mps: f64,
 ) -> Result<f64, RideLimitError> {
     positive("speed_mps", speed_mps, "m/s")?;
-    let exit_s = crate::sim::RoadInput::new(vehicle, course, speed_mps).course_exit_time_s();
-    let rec = seat_record(
-        vehicle,
-        model,
-        course,
-        speed_mps,
-        exit_s + settings.settle_s,
-        settings.dt_s,
-        settings.solver,
-    )?;
+    let exit_s = RoadInput::new(vehicle, course, speed_mps).course_exit_time_s();
+    let rec = seat_record(sim, vehicle, course, speed_mps, exit_s + settings.settle_s)?;
     let mut peak = 0.0f64;
     for &a in &rec.accel_mps2 {
         peak = peak.max(a.abs());
@@ -178,9 +174,10 @@ pub fn obstacle_limit_speed(
     on_evaluation: &(dyn Fn() + Sync),
 ) -> Result<ObstacleResult, RideLimitError> {
     settings.check()?;
+    let sim = seat_simulator(vehicle, model, settings.dt_s, settings.solver)?;
     let course = settings.course();
     let outcome = limit_speed(settings.limit_mps2, settings.search, |v| {
-        let a = peak_on(vehicle, model, &course, settings, v).map_err(|e| e.to_string());
+        let a = peak_on(&sim, vehicle, &course, settings, v).map_err(|e| e.to_string());
         on_evaluation();
         a
     })

@@ -50,7 +50,7 @@ use super::{LimitSpeed, SearchError, SearchSettings, limit_speed};
 use crate::comfort::absorbed_power::{self, AbsorbedPowerFilter, DEFAULT_LIMIT_W};
 use crate::metrics::Window;
 use crate::model::Model;
-use crate::sim::{self, RoadInput, RunSettings, SimError, Solver};
+use crate::sim::{RoadInput, SimError, Simulator, Solver};
 use crate::terrain::{Course, Iso8608, LeftRight};
 use crate::vehicle::Vehicle;
 
@@ -235,26 +235,39 @@ pub(crate) struct SeatRecord {
     pub window: Range<usize>,
 }
 
-/// Run the vehicle over `course` at `speed_mps` for `duration_s` and keep
-/// only the seat acceleration. The one place that calls the simulation, so a
-/// lighter recorder can be put in here.
-pub(crate) fn seat_record(
-    vehicle: &Vehicle,
+/// A simulator of `vehicle` at output step `dt_s` with `solver` that
+/// records only the seat acceleration: prepared once (static equilibrium,
+/// force model, discretisation) for every run of a search.
+///
+/// # Errors
+/// [`RideLimitError::Sim`] when the step or solver settings are refused or
+/// the vehicle has no static equilibrium.
+pub(crate) fn seat_simulator<'v>(
+    vehicle: &'v Vehicle,
     model: &Model,
+    dt_s: f64,
+    solver: Solver,
+) -> Result<Simulator<'v>, RideLimitError> {
+    Ok(Simulator::new(
+        vehicle,
+        model,
+        dt_s,
+        solver,
+        Some(&[SEAT_CHANNEL]),
+    )?)
+}
+
+/// Run `sim` over `course` at `speed_mps` for `duration_s`; the seat
+/// acceleration and the samples from the front wheel reaching the course.
+pub(crate) fn seat_record(
+    sim: &Simulator<'_>,
+    vehicle: &Vehicle,
     course: &Course,
     speed_mps: f64,
     duration_s: f64,
-    dt_s: f64,
-    solver: Solver,
 ) -> Result<SeatRecord, RideLimitError> {
     let road = RoadInput::new(vehicle, course, speed_mps);
-    let settings = RunSettings {
-        speed_mps,
-        duration_s,
-        dt_s,
-        solver,
-    };
-    let response = sim::simulate_on(vehicle, model, &road, &settings, &mut |_| {})?;
+    let response = sim.run(&road, speed_mps, duration_s, &mut |_| {})?;
     let (i0, i1) = Window::default_for(&response).indices(&response.time_s);
     let seat = response
         .channels
@@ -283,17 +296,21 @@ pub fn absorbed_power_w(
     speed_mps: f64,
     settings: &RideLimitSettings,
 ) -> Result<f64, RideLimitError> {
+    let sim = seat_simulator(vehicle, model, settings.dt_s, settings.solver)?;
+    absorbed_power_on(&sim, vehicle, course, speed_mps, settings)
+}
+
+/// [`absorbed_power_w`] with a prepared [`seat_simulator`].
+fn absorbed_power_on(
+    sim: &Simulator<'_>,
+    vehicle: &Vehicle,
+    course: &Course,
+    speed_mps: f64,
+    settings: &RideLimitSettings,
+) -> Result<f64, RideLimitError> {
     positive("speed_mps", speed_mps, "m/s")?;
     let duration_s = (course.run_in_m + course.length_m) / speed_mps;
-    let rec = seat_record(
-        vehicle,
-        model,
-        course,
-        speed_mps,
-        duration_s,
-        settings.dt_s,
-        settings.solver,
-    )?;
+    let rec = seat_record(sim, vehicle, course, speed_mps, duration_s)?;
     absorbed_power::from_signal(&rec.accel_mps2, 1.0 / settings.dt_s, rec.window).map_err(|e| {
         RideLimitError::BadSetting {
             name: "dt_s",
@@ -326,8 +343,9 @@ pub struct LevelResult {
 /// simulates every level and speed.
 struct PowerModel<'a> {
     vehicle: &'a Vehicle,
-    model: &'a Model,
     settings: &'a RideLimitSettings,
+    /// Prepared once, shared by every run.
+    sim: Simulator<'a>,
     /// Linear solver: the unit road and `P₁` by speed (bits of `v`); a
     /// thread asking for a speed another is simulating waits for it.
     unit: Option<(Course, PowerCache)>,
@@ -340,7 +358,11 @@ type PowerCell = OnceLock<Result<f64, RideLimitError>>;
 type PowerCache = Mutex<HashMap<u64, Arc<PowerCell>>>;
 
 impl<'a> PowerModel<'a> {
-    fn new(vehicle: &'a Vehicle, model: &'a Model, settings: &'a RideLimitSettings) -> Self {
+    fn new(
+        vehicle: &'a Vehicle,
+        model: &Model,
+        settings: &'a RideLimitSettings,
+    ) -> Result<Self, RideLimitError> {
         let unit = match settings.solver {
             Solver::Linear => {
                 let level = RoughnessLevel {
@@ -352,12 +374,12 @@ impl<'a> PowerModel<'a> {
             }
             Solver::Nonlinear { .. } => None,
         };
-        Self {
+        Ok(Self {
             vehicle,
-            model,
             settings,
+            sim: seat_simulator(vehicle, model, settings.dt_s, settings.solver)?,
             unit,
-        }
+        })
     }
 
     /// `P` of `level` at `speed_mps`, W, on `course` (the level's road, or
@@ -371,7 +393,7 @@ impl<'a> PowerModel<'a> {
         on_simulation: &(dyn Fn() + Sync),
     ) -> Result<f64, RideLimitError> {
         let Some((unit_course, cache)) = &self.unit else {
-            let p = absorbed_power_w(self.vehicle, self.model, course, speed_mps, self.settings);
+            let p = absorbed_power_on(&self.sim, self.vehicle, course, speed_mps, self.settings);
             on_simulation();
             return p;
         };
@@ -382,9 +404,9 @@ impl<'a> PowerModel<'a> {
         };
         let p1 = cell
             .get_or_init(|| {
-                let p = absorbed_power_w(
+                let p = absorbed_power_on(
+                    &self.sim,
                     self.vehicle,
-                    self.model,
                     unit_course,
                     speed_mps,
                     self.settings,
@@ -442,7 +464,7 @@ pub fn ride_limit_speed(
     on_simulation: &(dyn Fn() + Sync),
 ) -> Result<LevelResult, RideLimitError> {
     settings.check()?;
-    PowerModel::new(vehicle, model, settings).search(level, on_simulation)
+    PowerModel::new(vehicle, model, settings)?.search(level, on_simulation)
 }
 
 /// How far a [`study`] has come.
@@ -511,7 +533,7 @@ pub fn study(
         });
     };
     let on_evaluation = || report(false);
-    let power = PowerModel::new(vehicle, model, settings);
+    let power = PowerModel::new(vehicle, model, settings)?;
     if let (Some((unit_course, _)), Some(first)) = (&power.unit, levels.first()) {
         // Every level's search starts with the same scan: run it once, its
         // speeds in parallel, before the searches. A failure is kept in the

@@ -65,7 +65,8 @@ pub(crate) struct Stop {
 /// One element compiled for fast evaluation.
 #[derive(Clone, Debug)]
 pub(crate) struct ForceElement {
-    pub coupling: Vec<(usize, f64)>,
+    /// Range of this element's `(dof, a_j)` pairs in [`ForceModel::couplings`].
+    pub span: (usize, usize),
     pub road: Option<(usize, f64)>,
     pub k: f64,
     /// Linear damping (the value in C).
@@ -80,15 +81,62 @@ pub(crate) struct ForceElement {
     pub n0: f64,
 }
 
+/// An element padded to exactly [`PACKED_COUPLINGS`] couplings and one road
+/// term (padding: coefficient 0 on index 0), with its laws as plain numbers
+/// (no stop: limits at infinity and zero stiffness), for a branch-light loop.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Packed {
+    j: [usize; PACKED_COUPLINGS],
+    a: [f64; PACKED_COUPLINGS],
+    s: usize,
+    b: f64,
+    k: f64,
+    c: f64,
+    c_comp: f64,
+    c_reb: f64,
+    bump_m: f64,
+    rebound_m: f64,
+    k_stop: f64,
+    n0: f64,
+    unilateral: bool,
+}
+
+/// [`ForceModel::eval`] compiled for several instruction sets, dispatched at
+/// run time.
+#[multiversion::multiversion(targets(
+    "x86_64+avx512f+avx2+fma",
+    "x86_64+avx2+fma",
+    "aarch64+neon"
+))]
+fn eval_dispatch(
+    fm: &ForceModel,
+    opts: NonlinearOptions,
+    s: Kinematics,
+    tension: &mut [f64],
+    qdd: &mut [f64],
+) {
+    fm.eval_body(opts, s, tension, qdd);
+}
+
+/// Couplings of a [`Packed`] element: a suspension couples hull bounce,
+/// pitch, roll and its wheel.
+pub(crate) const PACKED_COUPLINGS: usize = 4;
+
 /// The vehicle's elements ready for the time simulation.
 #[derive(Clone, Debug)]
 pub struct ForceModel {
     pub(crate) elements: Vec<ForceElement>,
+    /// Every element's coupling `(dof, a_j)` pairs, element after element,
+    /// in one array (one cache stream instead of a heap block per element).
+    pub(crate) couplings: Vec<(usize, f64)>,
     pub(crate) inv_mass: Vec<f64>,
     /// Index into `elements` of the suspension of each station.
     pub(crate) suspension_of: Vec<usize>,
     /// Index into `elements` of the ground contact of each station.
     pub(crate) contact_of: Vec<usize>,
+    /// The elements packed, when every one has at most
+    /// [`PACKED_COUPLINGS`] couplings (belt spans may have more).
+    pub(crate) packed: Option<Vec<Packed>>,
     /// Number of switching functions per element (for event location).
     pub(crate) switch_offsets: Vec<usize>,
     pub(crate) n_switch: usize,
@@ -102,6 +150,7 @@ impl ForceModel {
         let r0 = vec![0.0; model.n_stations()];
         let n_st = model.n_stations();
         let mut elements: Vec<ForceElement> = Vec::new();
+        let mut couplings: Vec<(usize, f64)> = Vec::new();
         let mut suspension_of = vec![usize::MAX; n_st];
         let mut contact_of = vec![usize::MAX; n_st];
         for e in &model.elements {
@@ -111,7 +160,7 @@ impl ForceModel {
                     if contact_of[station] != usize::MAX =>
                 {
                     let g = &mut elements[contact_of[station]];
-                    debug_assert_eq!(g.coupling, e.coupling);
+                    debug_assert_eq!(&couplings[g.span.0..g.span.1], &e.coupling[..]);
                     g.k += e.stiffness_n_per_m;
                     g.c += e.damping_n_s_per_m;
                     g.n0 += n0;
@@ -119,8 +168,10 @@ impl ForceModel {
                 }
                 _ => {}
             }
+            let start = couplings.len();
+            couplings.extend_from_slice(&e.coupling);
             let mut fe = ForceElement {
-                coupling: e.coupling.clone(),
+                span: (start, couplings.len()),
                 road: e.road,
                 k: e.stiffness_n_per_m,
                 c: e.damping_n_s_per_m,
@@ -161,8 +212,45 @@ impl ForceModel {
                 + 2 * usize::from(e.stop.is_some());
         }
         switch_offsets.push(n_switch);
+        let packed = elements
+            .iter()
+            .map(|e| {
+                let cpl = &couplings[e.span.0..e.span.1];
+                if cpl.len() > PACKED_COUPLINGS {
+                    return None;
+                }
+                let mut j = [0; PACKED_COUPLINGS];
+                let mut a = [0.0; PACKED_COUPLINGS];
+                for (k, &(dof, coef)) in cpl.iter().enumerate() {
+                    j[k] = dof;
+                    a[k] = coef;
+                }
+                let (s, b) = e.road.unwrap_or((0, 0.0));
+                let (bump_m, rebound_m, k_stop) =
+                    e.stop.map_or((f64::INFINITY, f64::INFINITY, 0.0), |st| {
+                        (st.bump_m, st.rebound_m, st.stiffness_n_per_m)
+                    });
+                Some(Packed {
+                    j,
+                    a,
+                    s,
+                    b,
+                    k: e.k,
+                    c: e.c,
+                    c_comp: e.c_comp,
+                    c_reb: e.c_reb,
+                    bump_m,
+                    rebound_m,
+                    k_stop,
+                    n0: e.n0,
+                    unilateral: e.unilateral,
+                })
+            })
+            .collect::<Option<Vec<_>>>();
         Self {
+            packed,
             elements,
+            couplings,
             inv_mass: model.mass_diag.iter().map(|m| 1.0 / m).collect(),
             suspension_of,
             contact_of,
@@ -176,12 +264,25 @@ impl ForceModel {
         self.inv_mass.len()
     }
 
-    /// Element stretch and its rate `(δ, δ̇)`.
+    /// The `(dof, a_j)` coupling pairs of element `e`.
     #[inline]
-    fn stretch(e: &ForceElement, q: &[f64], qd: &[f64], r: &[f64], rd: &[f64]) -> (f64, f64) {
+    pub(crate) fn coupling(&self, e: &ForceElement) -> &[(usize, f64)] {
+        &self.couplings[e.span.0..e.span.1]
+    }
+
+    /// Element stretch and its rate `(δ, δ̇)`.
+    #[inline(always)]
+    fn stretch(
+        &self,
+        e: &ForceElement,
+        q: &[f64],
+        qd: &[f64],
+        r: &[f64],
+        rd: &[f64],
+    ) -> (f64, f64) {
         let mut d = 0.0;
         let mut dd = 0.0;
-        for &(j, a) in &e.coupling {
+        for &(j, a) in self.coupling(e) {
             d += a * q[j];
             dd += a * qd[j];
         }
@@ -193,8 +294,23 @@ impl ForceModel {
     }
 
     /// Dynamic tension of every element, N (`tension[i]`), and the
-    /// accelerations `qdd = M⁻¹ F(q, q̇, r, ṙ)`, m/s² and rad/s².
+    /// accelerations `qdd = M⁻¹ F(q, q̇, r, ṙ)`, m/s² and rad/s²: element by
+    /// element, `N = k δ + c δ̇` (or the nonlinear law `opts` turns on) and
+    /// `F_j −= a_j N` over its coupling.
     pub fn eval(
+        &self,
+        opts: NonlinearOptions,
+        s: Kinematics,
+        tension: &mut [f64],
+        qdd: &mut [f64],
+    ) {
+        eval_dispatch(self, opts, s, tension, qdd);
+    }
+
+    /// [`ForceModel::eval`]'s body, compiled per instruction set by
+    /// [`eval_dispatch`] (fused multiply-adds where the machine has them).
+    #[inline(always)]
+    fn eval_body(
         &self,
         opts: NonlinearOptions,
         s: Kinematics,
@@ -204,42 +320,108 @@ impl ForceModel {
         let Kinematics { q, qd, r, rd } = s;
         // Cut the DOF slices to one length, and the road slices to another, so
         // that one bounds check per coupling covers q, q̇ and q̈ alike.
-        let n_dofs = qdd.len();
-        let (q, qd) = (&q[..n_dofs], &qd[..n_dofs]);
+        let n = qdd.len();
+        let (q, qd) = (&q[..n], &qd[..n]);
         let rd = &rd[..r.len()];
+        let tension = &mut tension[..self.elements.len()];
         qdd.fill(0.0);
-        for (i, e) in self.elements.iter().enumerate() {
-            let (d, dd) = Self::stretch(e, q, qd, r, rd);
-            let c = if opts.asymmetric_damping {
-                // δ = u − z for a suspension: δ̇ < 0 is compression.
-                if dd < 0.0 { e.c_comp } else { e.c_reb }
-            } else {
-                e.c
-            };
-            let mut n = e.k * d + c * dd;
-            if opts.bump_stops {
-                if let Some(s) = e.stop {
-                    let compression = -d;
-                    if compression > s.bump_m {
-                        n -= s.stiffness_n_per_m * (compression - s.bump_m);
-                    } else if d > s.rebound_m {
-                        n += s.stiffness_n_per_m * (d - s.rebound_m);
-                    }
+        let nonlinear = opts.any();
+        if let Some(packed) = &self.packed {
+            let r = &r[..rd.len()];
+            for (p, t) in packed.iter().zip(tension.iter_mut()) {
+                let mut d = 0.0;
+                let mut dd = 0.0;
+                for k in 0..PACKED_COUPLINGS {
+                    d += p.a[k] * q[p.j[k]];
+                    dd += p.a[k] * qd[p.j[k]];
+                }
+                d += p.b * r[p.s];
+                dd += p.b * rd[p.s];
+                let n_now = if nonlinear {
+                    Self::packed_tension(opts, p, d, dd)
+                } else {
+                    p.k * d + p.c * dd
+                };
+                *t = n_now;
+                for k in 0..PACKED_COUPLINGS {
+                    qdd[p.j[k]] -= p.a[k] * n_now;
                 }
             }
-            if opts.lift_off && e.unilateral && e.n0 + n > 0.0 {
-                // The contact cannot pull: total tension is clamped at zero.
-                n = -e.n0;
+            let inv_mass = &self.inv_mass[..n];
+            for (v, w) in qdd.iter_mut().zip(inv_mass) {
+                *v *= w;
             }
-            tension[i] = n;
-            for &(j, a) in &e.coupling {
-                qdd[j] -= a * n;
+            return;
+        }
+        for (e, t) in self.elements.iter().zip(tension.iter_mut()) {
+            let (d, dd) = self.stretch(e, q, qd, r, rd);
+            let n_now = if nonlinear {
+                Self::nonlinear_tension(opts, e, d, dd)
+            } else {
+                e.k * d + e.c * dd
+            };
+            *t = n_now;
+            for &(j, a) in self.coupling(e) {
+                qdd[j] -= a * n_now;
             }
         }
-        let inv_mass = &self.inv_mass[..n_dofs];
-        for j in 0..n_dofs {
-            qdd[j] *= inv_mass[j];
+        let inv_mass = &self.inv_mass[..n];
+        for (v, w) in qdd.iter_mut().zip(inv_mass) {
+            *v *= w;
         }
+    }
+
+    /// [`ForceModel::nonlinear_tension`] for a packed element: the same laws
+    /// with the stop terms as `k_s max(0, −δ − bump)` and `k_s max(0, δ − rebound)`.
+    #[inline(always)]
+    fn packed_tension(opts: NonlinearOptions, p: &Packed, d: f64, dd: f64) -> f64 {
+        let c = if opts.asymmetric_damping {
+            if dd < 0.0 { p.c_comp } else { p.c_reb }
+        } else {
+            p.c
+        };
+        let mut n = p.k * d + c * dd;
+        if opts.bump_stops {
+            let over_bump = -d - p.bump_m;
+            let over_rebound = d - p.rebound_m;
+            if over_bump > 0.0 {
+                n -= p.k_stop * over_bump;
+            } else if over_rebound > 0.0 {
+                n += p.k_stop * over_rebound;
+            }
+        }
+        if opts.lift_off && p.unilateral && p.n0 + n > 0.0 {
+            n = -p.n0;
+        }
+        n
+    }
+
+    /// Tension of element `e` at stretch `d` and rate `dd` under the
+    /// nonlinear laws `opts` turns on.
+    #[inline(always)]
+    fn nonlinear_tension(opts: NonlinearOptions, e: &ForceElement, d: f64, dd: f64) -> f64 {
+        let c = if opts.asymmetric_damping {
+            // δ = u − z for a suspension: δ̇ < 0 is compression.
+            if dd < 0.0 { e.c_comp } else { e.c_reb }
+        } else {
+            e.c
+        };
+        let mut n = e.k * d + c * dd;
+        if opts.bump_stops {
+            if let Some(s) = e.stop {
+                let compression = -d;
+                if compression > s.bump_m {
+                    n -= s.stiffness_n_per_m * (compression - s.bump_m);
+                } else if d > s.rebound_m {
+                    n += s.stiffness_n_per_m * (d - s.rebound_m);
+                }
+            }
+        }
+        if opts.lift_off && e.unilateral && e.n0 + n > 0.0 {
+            // The contact cannot pull: total tension is clamped at zero.
+            n = -e.n0;
+        }
+        n
     }
 
     /// Switching functions whose sign changes mark a change of force law:
@@ -263,7 +445,7 @@ impl ForceModel {
             if k == self.switch_offsets[i + 1] {
                 continue;
             }
-            let (d, dd) = Self::stretch(e, q, qd, r, rd);
+            let (d, dd) = self.stretch(e, q, qd, r, rd);
             if e.unilateral {
                 out[k] = if opts.lift_off {
                     e.n0 + e.k * d + e.c * dd
