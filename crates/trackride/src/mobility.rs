@@ -58,17 +58,30 @@ pub enum LimitSpeed {
         speed_mps: f64,
         /// Measure there.
         value: f64,
+        /// Evaluations used (1).
+        evaluations: usize,
     },
-    /// Still below the limit at the highest speed searched.
+    /// Still below the limit at every scan speed up to the highest searched.
     BeyondRange {
         /// Highest speed, m/s.
         speed_mps: f64,
         /// Measure there.
         value: f64,
+        /// Evaluations used (the scan points).
+        evaluations: usize,
     },
 }
 
 impl LimitSpeed {
+    /// Evaluations of the measure the search used.
+    pub fn evaluations(&self) -> usize {
+        match self {
+            LimitSpeed::Found { evaluations, .. }
+            | LimitSpeed::BelowRange { evaluations, .. }
+            | LimitSpeed::BeyondRange { evaluations, .. } => *evaluations,
+        }
+    }
+
     /// The speed found, if any.
     pub fn speed_mps(&self) -> Option<f64> {
         match self {
@@ -177,6 +190,7 @@ pub fn limit_speed(
         return Ok(LimitSpeed::BelowRange {
             speed_mps: lo,
             value: f_prev,
+            evaluations,
         });
     }
     for &v in &scan[1..] {
@@ -233,6 +247,7 @@ pub fn limit_speed(
     Ok(LimitSpeed::BeyondRange {
         speed_mps: hi,
         value: f_prev,
+        evaluations,
     })
 }
 

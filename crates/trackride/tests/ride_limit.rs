@@ -187,14 +187,18 @@ fn out_of_range_is_reported_not_invented() {
     let extreme = RoughnessLevel::rms(20.0, &s.road).unwrap();
     let r = study(v, m, &[smooth, extreme], &s, None, &|_| {}).unwrap();
     match r.levels[0].outcome {
-        LimitSpeed::BeyondRange { speed_mps, value } => {
+        LimitSpeed::BeyondRange {
+            speed_mps, value, ..
+        } => {
             assert_eq!(speed_mps, s.search.max_speed_mps);
             assert!(value < 6.0);
         }
         ref o => panic!("smooth road: {o:?}"),
     }
     match r.levels[1].outcome {
-        LimitSpeed::BelowRange { speed_mps, value } => {
+        LimitSpeed::BelowRange {
+            speed_mps, value, ..
+        } => {
             assert_eq!(speed_mps, s.search.min_speed_mps);
             assert!(value >= 6.0);
         }

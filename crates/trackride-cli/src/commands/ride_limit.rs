@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Result, bail};
 use clap::Args;
 use serde_json::{Value, json};
-use trackride::mobility::obstacle::{ObstacleResult, ObstacleSettings};
+use trackride::mobility::obstacle::{self, ObstacleResult, ObstacleSettings};
 use trackride::mobility::ride_limit::{self, LevelResult, RideLimitSettings};
 use trackride::mobility::{LimitSpeed, Progress, RoughnessLevel, SearchSettings};
 use trackride::sim::{NonlinearOptions, Solver, Tolerances};
@@ -229,7 +229,11 @@ pub fn run(v: &Vehicle, a: &RideLimitArgs) -> Result<()> {
     let obstacle = a.obstacle_m.map(|h| ObstacleSettings {
         limit_mps2: a.obstacle_limit_g * STANDARD_GRAVITY_M_PER_S2,
         solver,
-        search,
+        // The obstacle's peak is far from monotone in speed: its dense scan.
+        search: SearchSettings {
+            scan_points: obstacle::DEFAULT_SCAN_POINTS,
+            ..search
+        },
         ..ObstacleSettings::new(h)
     });
     let model = Model::from_vehicle(v);
@@ -299,16 +303,6 @@ fn left_right_label(lr: &LeftRight) -> String {
     }
 }
 
-/// Evaluations of a search: counted when found; one when the lowest speed
-/// already exceeds the limit; every scan point when none does.
-fn evaluations(o: &LimitSpeed, search: &SearchSettings) -> usize {
-    match o {
-        LimitSpeed::Found { evaluations, .. } => *evaluations,
-        LimitSpeed::BelowRange { .. } => 1,
-        LimitSpeed::BeyondRange { .. } => search.scan_points,
-    }
-}
-
 /// The speed, bracket, value and note cells of one outcome, for tables.
 fn outcome_cells(o: &LimitSpeed, unit: &str, decimals: usize) -> [String; 4] {
     match o {
@@ -327,7 +321,9 @@ fn outcome_cells(o: &LimitSpeed, unit: &str, decimals: usize) -> [String; 4] {
             format!("{value:.decimals$}"),
             String::new(),
         ],
-        LimitSpeed::BelowRange { speed_mps, value } => [
+        LimitSpeed::BelowRange {
+            speed_mps, value, ..
+        } => [
             format!("< {:.1}", mps_to_kmh(*speed_mps)),
             "—".into(),
             "—".into(),
@@ -336,7 +332,9 @@ fn outcome_cells(o: &LimitSpeed, unit: &str, decimals: usize) -> [String; 4] {
                 mps_to_kmh(*speed_mps)
             ),
         ],
-        LimitSpeed::BeyondRange { speed_mps, value } => [
+        LimitSpeed::BeyondRange {
+            speed_mps, value, ..
+        } => [
             format!("> {:.1}", mps_to_kmh(*speed_mps)),
             "—".into(),
             "—".into(),
@@ -403,7 +401,7 @@ fn print_table(
     );
     for l in levels {
         let [speed, bracket, value, note] = outcome_cells(&l.outcome, "W", 3);
-        let evals = evaluations(&l.outcome, &s.search).to_string();
+        let evals = l.outcome.evaluations().to_string();
         t.row(vec![
             l.level.label(),
             format!("{:.3e}", l.level.gd_n0_m3),
@@ -419,11 +417,12 @@ fn print_table(
     if let Some(o) = obstacle {
         let g = o.limit_mps2 / STANDARD_GRAVITY_M_PER_S2;
         let [speed, bracket, value, note] = outcome_cells(&o.outcome, "m/s²", 2);
-        let evals = evaluations(&o.outcome, &s.search);
+        let evals = o.outcome.evaluations();
         outln!(
-            "\nhalf-round obstacle {} m (chord {} m), peak seat acceleration limit {g} g = {:.2} m/s²:",
+            "\nhalf-round obstacle {} m (chord {} m, track enveloping over {} m), peak seat acceleration limit {g} g = {:.2} m/s²:",
             o.height_m,
             2.0 * o.height_m,
+            o.envelope_m,
             o.limit_mps2
         );
         if note.is_empty() {
@@ -436,7 +435,7 @@ fn print_table(
     }
 }
 
-fn outcome_json(o: &LimitSpeed, search: &SearchSettings) -> Value {
+fn outcome_json(o: &LimitSpeed) -> Value {
     let mut j = match o {
         LimitSpeed::Found {
             speed_mps,
@@ -450,20 +449,24 @@ fn outcome_json(o: &LimitSpeed, search: &SearchSettings) -> Value {
             "value": value,
             "evaluations": evaluations,
         }),
-        LimitSpeed::BelowRange { speed_mps, value } => json!({
+        LimitSpeed::BelowRange {
+            speed_mps, value, ..
+        } => json!({
             "status": "below_range",
             "speed_kmh": Value::Null,
             "searched_from_kmh": mps_to_kmh(*speed_mps),
             "value_at_min": value,
         }),
-        LimitSpeed::BeyondRange { speed_mps, value } => json!({
+        LimitSpeed::BeyondRange {
+            speed_mps, value, ..
+        } => json!({
             "status": "beyond_range",
             "speed_kmh": Value::Null,
             "searched_to_kmh": mps_to_kmh(*speed_mps),
             "value_at_max": value,
         }),
     };
-    j["evaluations"] = json!(evaluations(o, search));
+    j["evaluations"] = json!(o.evaluations());
     j
 }
 
@@ -498,16 +501,17 @@ fn study_json(
             "tolerance_kmh": mps_to_kmh(s.search.tolerance_mps),
         },
         "levels": levels.iter().map(|l| {
-            let mut o = outcome_json(&l.outcome, &s.search);
+            let mut o = outcome_json(&l.outcome);
             o["class"] = json!(l.level.class.map(String::from));
             o["gd_n0_m3"] = json!(l.level.gd_n0_m3);
             o["rms_mm"] = json!(1e3 * l.level.rms_m);
             o
         }).collect::<Vec<_>>(),
         "obstacle": obstacle.map(|o| {
-            let mut j = outcome_json(&o.outcome, &s.search);
+            let mut j = outcome_json(&o.outcome);
             j["height_m"] = json!(o.height_m);
             j["shape"] = json!("half-round, chord twice the height, both tracks");
+            j["envelope_m"] = json!(o.envelope_m);
             j["measure"] = json!("peak |seat acceleration|, m/s²");
             j["limit_mps2"] = json!(o.limit_mps2);
             j["limit_g"] = json!(o.limit_mps2 / STANDARD_GRAVITY_M_PER_S2);

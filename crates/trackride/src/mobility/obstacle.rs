@@ -4,12 +4,23 @@
 //! default).
 //!
 //! The obstacle is a half-cylinder: the circular arc of height H over a
-//! chord of 2H ([`BumpShape::HalfRound`] with `R = H`). One evaluation
+//! chord of 2H ([`BumpShape::HalfRound`] with `R = H`), seen through the
+//! track-enveloping filter over a short contact length
+//! ([`DEFAULT_ENVELOPE_M`], [`Course::enveloped`]): the arc meets the
+//! ground with a vertical tangent, so the road velocity `ṙ = v dh/ds` under
+//! the pad damper would be unbounded at its edges, which no error-controlled
+//! integration can follow; averaging over the contact bounds the slope by
+//! `H / L_c` and lowers the crest by less than 1 % for H ≥ 0.2 m. One evaluation
 //! drives it at speed `v` from rest, a flat run-in of `run_in_m` before it,
 //! until `settle_s` after the rear wheel has left it, and takes
 //! `a_peak(v) = max_t |a_seat(t)|` (m/s²) over the whole run (the vehicle
 //! is at rest before the obstacle, so there is no run-in to skip).
 //! [`limit_speed`] then finds the lowest speed with `a_peak(v) = limit`.
+//! `a_peak(v)` is far from monotone (the wheels meet the obstacle one after
+//! another, and the timing between them sets up hull pitch and bounce), so
+//! the scan is dense: [`DEFAULT_SCAN_POINTS`] log-spaced speeds, 12 % apart
+//! over 1–100 km/h. A crossing between two scan points that falls back
+//! below the limit before the next one can still be missed.
 
 use super::ride_limit::{
     RideLimitError, at_most, non_negative, positive, seat_record, seat_simulator,
@@ -38,6 +49,14 @@ pub const DEFAULT_SETTLE_S: f64 = 2.0;
 /// Default flat run-in before the obstacle, m.
 pub const DEFAULT_RUN_IN_M: f64 = 1.0;
 
+/// Default track-enveloping contact length over the obstacle, m (assumed:
+/// a short pad contact, about one track link; see the module docs).
+pub const DEFAULT_ENVELOPE_M: f64 = 0.1;
+
+/// Default number of scan speeds of the obstacle search (41 over 1–100
+/// km/h: 12 % apart).
+pub const DEFAULT_SCAN_POINTS: usize = 41;
+
 /// Highest obstacle accepted, m (a guard against unit slips).
 pub const MAX_HEIGHT_M: f64 = 2.0;
 
@@ -54,6 +73,8 @@ pub struct ObstacleSettings {
     pub settle_s: f64,
     /// Flat run-in before the obstacle, m.
     pub run_in_m: f64,
+    /// Track-enveloping contact length, m (0: the bare arc, linear solver only).
+    pub envelope_m: f64,
     /// Solver of every run.
     pub solver: Solver,
     /// Speed range and tolerance of the search.
@@ -62,7 +83,8 @@ pub struct ObstacleSettings {
 
 impl ObstacleSettings {
     /// An obstacle of `height_m` with the default limit, step, settling
-    /// time, run-in, the linear solver and the default search.
+    /// time, run-in, contact length, the linear solver and the default
+    /// search with [`DEFAULT_SCAN_POINTS`] scan speeds.
     pub fn new(height_m: f64) -> Self {
         Self {
             height_m,
@@ -70,8 +92,12 @@ impl ObstacleSettings {
             dt_s: DEFAULT_DT_S,
             settle_s: DEFAULT_SETTLE_S,
             run_in_m: DEFAULT_RUN_IN_M,
+            envelope_m: DEFAULT_ENVELOPE_M,
             solver: Solver::Linear,
-            search: SearchSettings::default(),
+            search: SearchSettings {
+                scan_points: DEFAULT_SCAN_POINTS,
+                ..SearchSettings::default()
+            },
         }
     }
 
@@ -79,21 +105,30 @@ impl ObstacleSettings {
     ///
     /// # Errors
     /// [`RideLimitError::BadSetting`] for a height outside (0, 2 m], a
-    /// non-positive limit, step or settling time, or a negative run-in.
+    /// non-positive limit, step or settling time, a negative run-in, or a
+    /// contact length negative or longer than the chord.
     pub fn check(&self) -> Result<(), RideLimitError> {
         positive("height_m", self.height_m, "metres")?;
         positive("limit_mps2", self.limit_mps2, "m/s²")?;
         positive("dt_s", self.dt_s, "seconds")?;
         positive("settle_s", self.settle_s, "seconds")?;
         at_most("height_m", self.height_m, MAX_HEIGHT_M, "m")?;
-        non_negative("run_in_m", self.run_in_m, "metres")
+        non_negative("run_in_m", self.run_in_m, "metres")?;
+        non_negative("envelope_m", self.envelope_m, "metres")?;
+        at_most(
+            "envelope_m",
+            self.envelope_m,
+            2.0 * self.height_m,
+            "m (the chord)",
+        )
     }
 
     /// The course: one half-round obstacle of height H and chord 2H under
-    /// both tracks at the course start, after the run-in.
+    /// both tracks at the course start, after the run-in, enveloped over
+    /// `envelope_m` when that is positive.
     pub fn course(&self) -> Course {
         let h = self.height_m;
-        Course {
+        let bare = Course {
             name: format!("half-round obstacle {h} m"),
             description: None,
             kind: CourseKind::Bumps,
@@ -108,6 +143,11 @@ impl ObstacleSettings {
                 side: BumpSide::Both,
                 top_length_m: 0.0,
             }])),
+        };
+        if self.envelope_m > 0.0 {
+            bare.enveloped(self.envelope_m)
+        } else {
+            bare
         }
     }
 }
@@ -153,6 +193,8 @@ fn peak_on(
 pub struct ObstacleResult {
     /// Obstacle height, m.
     pub height_m: f64,
+    /// Track-enveloping contact length, m.
+    pub envelope_m: f64,
     /// Peak seat acceleration limit, m/s².
     pub limit_mps2: f64,
     /// Speed at which the peak seat acceleration reaches the limit (`value`
@@ -187,6 +229,7 @@ pub fn obstacle_limit_speed(
     })?;
     Ok(ObstacleResult {
         height_m: settings.height_m,
+        envelope_m: settings.envelope_m,
         limit_mps2: settings.limit_mps2,
         outcome,
     })
