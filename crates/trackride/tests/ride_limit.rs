@@ -300,4 +300,11 @@ fn bump_stops_and_lift_off_raise_the_obstacle_peak() {
     let a_lin = peak_seat_accel_mps2(v, m, &linear, 30.0 / 3.6).unwrap();
     let a_nl = peak_seat_accel_mps2(v, m, &nonlinear, 30.0 / 3.6).unwrap();
     assert!(a_nl > 1.5 * a_lin, "nonlinear {a_nl}, linear {a_lin} m/s²");
+    // The bare arc (no enveloping) stopped the nonlinear solver at 2 km/h on
+    // a 0.2 m obstacle (unbounded road velocity at its edges); enveloped, it runs.
+    let small = ObstacleSettings {
+        height_m: 0.2,
+        ..nonlinear
+    };
+    assert!(peak_seat_accel_mps2(v, m, &small, 2.0 / 3.6).unwrap() > 0.0);
 }
