@@ -133,8 +133,9 @@ impl LinearDiscretization {
 }
 
 /// `y = A v` for a column-major A with `y.len()` rows and `v.len()` columns.
-/// Four columns at a time: one pass over `y` per block keeps the store
-/// traffic low and the inner loop vectorises over rows. Compiled for several
+/// Rows in blocks of eight held in registers across every column (one load
+/// and one fused multiply-add per entry, no store until the block is done);
+/// the rows past the last whole block one at a time. Compiled for several
 /// instruction sets and dispatched at run time (multiversion).
 #[multiversion::multiversion(targets(
     "x86_64+avx512f+avx2+fma",
@@ -142,21 +143,26 @@ impl LinearDiscretization {
     "aarch64+neon"
 ))]
 fn gemv_col_major(a: &[f64], v: &[f64], y: &mut [f64]) {
+    const B: usize = 8;
     let ns = y.len();
-    y.fill(0.0);
-    let mut blocks = a.chunks_exact(4 * ns);
-    let mut vals = v.chunks_exact(4);
-    for (block, w) in (&mut blocks).zip(&mut vals) {
-        let (c0, rest) = block.split_at(ns);
-        let (c1, rest) = rest.split_at(ns);
-        let (c2, c3) = rest.split_at(ns);
-        for ((((yi, a0), a1), a2), a3) in y.iter_mut().zip(c0).zip(c1).zip(c2).zip(c3) {
-            *yi += a0 * w[0] + a1 * w[1] + a2 * w[2] + a3 * w[3];
+    let whole = ns / B * B;
+    let (head, tail) = y.split_at_mut(whole);
+    for (rb, yb) in head.chunks_exact_mut(B).enumerate() {
+        let mut acc = [0.0; B];
+        for (col, &w) in a.chunks_exact(ns).zip(v) {
+            let c: &[f64; B] = col[rb * B..rb * B + B].try_into().expect("a whole block");
+            for i in 0..B {
+                acc[i] += c[i] * w;
+            }
         }
+        yb.copy_from_slice(&acc);
     }
-    for (col, &w) in blocks.remainder().chunks_exact(ns).zip(vals.remainder()) {
-        for (yi, a) in y.iter_mut().zip(col) {
-            *yi += a * w;
+    for (i, yi) in tail.iter_mut().enumerate() {
+        let row = whole + i;
+        let mut acc = 0.0;
+        for (col, &w) in a.chunks_exact(ns).zip(v) {
+            acc += col[row] * w;
         }
+        *yi = acc;
     }
 }
