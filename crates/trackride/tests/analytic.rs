@@ -9,107 +9,16 @@
 #![allow(clippy::needless_range_loop)]
 
 use std::f64::consts::{PI, TAU};
-use std::fmt::Write as _;
 
 use trackride::linalg::{self, Matrix};
 use trackride::model::dof;
 use trackride::{Model, Vehicle, modal, statics};
 
+#[path = "support/spec.rs"]
+mod spec;
+use spec::{Spec, St, Track};
+
 // ---------------------------------------------------------------- vehicles --
-
-/// One road-wheel station of a test vehicle.
-#[derive(Clone, Debug)]
-struct St {
-    left: bool,
-    x: f64,
-    y: f64,
-    wheel_mass: f64,
-    k: f64,
-    /// (compression, rebound) wheel rates, N·s/m.
-    damper: Option<(f64, f64)>,
-}
-
-/// A test vehicle, written out as a trackride TOML file.
-#[derive(Clone, Debug)]
-struct Spec {
-    gravity: f64,
-    hull: (f64, f64, f64),
-    /// (mass, stiffness, damping, x, y).
-    seat: (f64, f64, f64, f64, f64),
-    /// (stiffness, damping) of every track pad.
-    ground: (f64, f64),
-    /// Parallel track-tension stiffness, or none.
-    k_tt: Option<f64>,
-    stations: Vec<St>,
-}
-
-impl Spec {
-    fn toml(&self) -> String {
-        let mut s = String::new();
-        writeln!(s, "name = \"analytic test vehicle\"").unwrap();
-        writeln!(s, "gravity_m_per_s2 = {:?}", self.gravity).unwrap();
-        writeln!(s, "linear_damping = \"compression\"").unwrap();
-        let (m, ip, ir) = self.hull;
-        writeln!(
-            s,
-            "[hull]\nmass_kg = {m:?}\npitch_inertia_kg_m2 = {ip:?}\nroll_inertia_kg_m2 = {ir:?}"
-        )
-        .unwrap();
-        let (ms, ks, cs, xs, ys) = self.seat;
-        writeln!(
-            s,
-            "[seat]\nmass_kg = {ms:?}\nstiffness_n_per_m = {ks:?}\ndamping_n_s_per_m = {cs:?}\nx_m = {xs:?}\ny_m = {ys:?}"
-        )
-        .unwrap();
-        writeln!(
-            s,
-            "[ground]\nstiffness_n_per_m = {:?}\ndamping_n_s_per_m = {:?}",
-            self.ground.0, self.ground.1
-        )
-        .unwrap();
-        match self.k_tt {
-            Some(k) => writeln!(
-                s,
-                "[track_tension]\nmodel = \"parallel\"\nstiffness_n_per_m = {k:?}"
-            )
-            .unwrap(),
-            None => writeln!(s, "[track_tension]\nmodel = \"none\"").unwrap(),
-        }
-        for (i, st) in self.stations.iter().enumerate() {
-            writeln!(
-                s,
-                "[suspensions.s{i}]\nspring.wheel_rate_n_per_m = {:?}",
-                st.k
-            )
-            .unwrap();
-            if let Some((c, r)) = st.damper {
-                writeln!(
-                    s,
-                    "damper.compression_n_s_per_m = {c:?}\ndamper.rebound_n_s_per_m = {r:?}"
-                )
-                .unwrap();
-            }
-        }
-        for (i, st) in self.stations.iter().enumerate() {
-            writeln!(
-                s,
-                "[[stations]]\nside = \"{}\"\nx_m = {:?}\ny_m = {:?}\nwheel_mass_kg = {:?}\nsuspension = \"s{i}\"",
-                if st.left { "left" } else { "right" },
-                st.x,
-                st.y,
-                st.wheel_mass
-            )
-            .unwrap();
-        }
-        s
-    }
-
-    fn vehicle(&self) -> Vehicle {
-        let text = self.toml();
-        Vehicle::from_toml_str(&text, "analytic.toml")
-            .unwrap_or_else(|e| panic!("test vehicle is invalid: {e}\n{text}"))
-    }
-}
 
 fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
@@ -220,13 +129,15 @@ fn seat_mode_on_a_fixed_base_is_sqrt_ks_over_ms() {
         wheel_mass: 50.0,
         k: 1.0e11,
         damper: None,
+        ground: None,
     };
     let spec = Spec {
         gravity: 9.80665,
         hull: (m_h, i_p, i_r),
         seat: (m_s, k_s, 0.0, x_s, y_s),
         ground: (1.0e11, 0.0),
-        k_tt: None,
+        track: Track::None,
+        linear_damping: "compression",
         stations: vec![
             st(true, 1.5),
             st(true, -1.5),
@@ -292,13 +203,15 @@ fn quarter_car() -> Spec {
         wheel_mass: QC.m_w,
         k: QC.k,
         damper: Some((3000.0, 1000.0)),
+        ground: None,
     };
     Spec {
         gravity: QC.g,
         hull: (QC.m_h, QC.i_p, QC.i_r),
         seat: (QC.m_s, QC.k_s, 300.0, 0.0, 0.0),
         ground: (QC.k_g, 500.0),
-        k_tt: Some(QC.k_tt),
+        track: Track::Parallel(QC.k_tt),
+        linear_damping: "compression",
         stations: vec![st(true), st(false)],
     }
 }
@@ -475,13 +388,15 @@ fn bounce_pitch_on_rigid_ground_matches_the_two_dof_model() {
         wheel_mass: 100.0,
         k: if front { k_f } else { k_r },
         damper: Some((2000.0, 800.0)),
+        ground: None,
     };
     let spec = Spec {
         gravity: 9.80665,
         hull: (m_h, i_p, i_r),
         seat: (m_s, m_s * omega2(f_s), 5.0, 0.0, 0.0),
         ground: (k_g, 100.0),
-        k_tt: None,
+        track: Track::None,
+        linear_damping: "compression",
         stations: vec![
             st(true, true),
             st(true, false),

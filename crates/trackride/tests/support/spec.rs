@@ -1,0 +1,158 @@
+//! Test vehicles written out as trackride TOML: one road-wheel station
+//! [`St`], the track-tension model [`Track`] and the whole vehicle [`Spec`],
+//! shared by the analytic and invariant tests.
+
+// Each test crate that includes this module uses only part of it.
+#![allow(dead_code)]
+
+use std::fmt::Write as _;
+
+use trackride::Vehicle;
+
+#[derive(Clone, Debug)]
+pub struct St {
+    pub left: bool,
+    pub x: f64,
+    pub y: f64,
+    pub wheel_mass: f64,
+    pub k: f64,
+    /// (compression, rebound) wheel rates, N·s/m.
+    pub damper: Option<(f64, f64)>,
+    /// Per-station pad (stiffness, damping) overriding the default.
+    pub ground: Option<(f64, f64)>,
+}
+
+#[derive(Clone, Debug)]
+pub enum Track {
+    None,
+    Parallel(f64),
+    /// Tension, sprocket x, idler x.
+    Belt(f64, f64, f64),
+}
+
+#[derive(Clone, Debug)]
+pub struct Spec {
+    pub gravity: f64,
+    pub linear_damping: &'static str,
+    /// (mass, pitch inertia, roll inertia).
+    pub hull: (f64, f64, f64),
+    /// (mass, stiffness, damping, x, y).
+    pub seat: (f64, f64, f64, f64, f64),
+    /// Default pad (stiffness, damping).
+    pub ground: (f64, f64),
+    pub track: Track,
+    pub stations: Vec<St>,
+}
+
+impl Spec {
+    pub fn toml(&self) -> String {
+        let mut s = String::new();
+        let w = &mut s;
+        writeln!(w, "name = \"random test vehicle\"").unwrap();
+        writeln!(w, "gravity_m_per_s2 = {:?}", self.gravity).unwrap();
+        writeln!(w, "linear_damping = \"{}\"", self.linear_damping).unwrap();
+        let (m, ip, ir) = self.hull;
+        writeln!(
+            w,
+            "[hull]\nmass_kg = {m:?}\npitch_inertia_kg_m2 = {ip:?}\nroll_inertia_kg_m2 = {ir:?}"
+        )
+        .unwrap();
+        let (ms, ks, cs, xs, ys) = self.seat;
+        writeln!(
+            w,
+            "[seat]\nmass_kg = {ms:?}\nstiffness_n_per_m = {ks:?}\ndamping_n_s_per_m = {cs:?}\nx_m = {xs:?}\ny_m = {ys:?}"
+        )
+        .unwrap();
+        writeln!(
+            w,
+            "[ground]\nstiffness_n_per_m = {:?}\ndamping_n_s_per_m = {:?}",
+            self.ground.0, self.ground.1
+        )
+        .unwrap();
+        match self.track {
+            Track::None => writeln!(w, "[track_tension]\nmodel = \"none\"").unwrap(),
+            Track::Parallel(k) => {
+                writeln!(w, "[track_tension]\nmodel = \"parallel\"\nstiffness_n_per_m = {k:?}")
+                    .unwrap()
+            }
+            Track::Belt(t, sp, id) => writeln!(
+                w,
+                "[track_tension]\nmodel = \"belt\"\ntension_n = {t:?}\nsprocket_x_m = {sp:?}\nidler_x_m = {id:?}"
+            )
+            .unwrap(),
+        }
+        for (i, st) in self.stations.iter().enumerate() {
+            writeln!(
+                w,
+                "[suspensions.s{i}]\nspring.wheel_rate_n_per_m = {:?}",
+                st.k
+            )
+            .unwrap();
+            if let Some((c, r)) = st.damper {
+                writeln!(
+                    w,
+                    "damper.compression_n_s_per_m = {c:?}\ndamper.rebound_n_s_per_m = {r:?}"
+                )
+                .unwrap();
+            }
+        }
+        for (i, st) in self.stations.iter().enumerate() {
+            writeln!(
+                w,
+                "[[stations]]\nside = \"{}\"\nx_m = {:?}\ny_m = {:?}\nwheel_mass_kg = {:?}\nsuspension = \"s{i}\"",
+                if st.left { "left" } else { "right" },
+                st.x,
+                st.y,
+                st.wheel_mass
+            )
+            .unwrap();
+            if let Some((k, c)) = st.ground {
+                writeln!(
+                    w,
+                    "ground = {{ stiffness_n_per_m = {k:?}, damping_n_s_per_m = {c:?} }}"
+                )
+                .unwrap();
+            }
+        }
+        s
+    }
+
+    pub fn vehicle(&self) -> Vehicle {
+        let text = self.toml();
+        Vehicle::from_toml_str(&text, "random.toml")
+            .unwrap_or_else(|e| panic!("generated vehicle is invalid: {e}\n{text}"))
+    }
+
+    /// Total mass from the parameters (not from the engine), kg.
+    pub fn total_mass(&self) -> f64 {
+        self.hull.0 + self.seat.0 + self.stations.iter().map(|s| s.wheel_mass).sum::<f64>()
+    }
+
+    /// The same vehicle with every damper, pad damping and seat damping removed.
+    pub fn undamped(&self) -> Spec {
+        let mut s = self.clone();
+        s.seat.2 = 0.0;
+        s.ground.1 = 0.0;
+        for st in &mut s.stations {
+            st.damper = None;
+            if let Some(g) = &mut st.ground {
+                g.1 = 0.0;
+            }
+        }
+        s
+    }
+
+    /// Left/right mirror image of the left side; seat on the centre line.
+    pub fn mirrored(&self) -> Spec {
+        let mut s = self.clone();
+        s.seat.4 = 0.0;
+        let left: Vec<St> = s.stations.iter().filter(|t| t.left).cloned().collect();
+        let right = left.iter().map(|t| St {
+            left: false,
+            y: -t.y,
+            ..t.clone()
+        });
+        s.stations = left.iter().cloned().chain(right).collect();
+        s
+    }
+}
