@@ -382,7 +382,12 @@ pub(crate) fn integrate(
             k.swap(0, 6);
         }
         if nsw > 0 {
-            sys.switching(t, &y, &mut g_old);
+            if landing {
+                sys.switching(t, &y, &mut g_old);
+            } else {
+                // Computed at this very point (t + h, y_new) before accepting.
+                std::mem::swap(&mut g_old, &mut g_new);
+            }
         }
         let mut fac = if err > 0.0 { 0.9 * err.powf(-0.2) } else { 5.0 };
         fac = fac.clamp(0.2, if last_rejected { 1.0 } else { 5.0 });
