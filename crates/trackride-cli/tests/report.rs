@@ -12,7 +12,7 @@ use std::process::{Command, Output};
 use serde_json::Value;
 
 /// Section anchors and the start of their headings, in page order.
-const SECTIONS: [(&str, &str); 9] = [
+const SECTIONS: [(&str, &str); 10] = [
     ("vehicle", "1. Vehicle"),
     ("derived", "2. Derived suspension rates"),
     ("static", "3. Static wheel loads"),
@@ -22,10 +22,11 @@ const SECTIONS: [(&str, &str); 9] = [
     ("transmissibility", "7. Transmissibility"),
     ("loads", "8. Road loads"),
     ("differences", "9. Differences from the paper"),
+    ("comfort", "10. Ride comfort beyond the paper"),
 ];
 
 /// Tables the issue asks for by name (the paper's layouts and the key ones).
-const REQUIRED_TABLES: [&str; 22] = [
+const REQUIRED_TABLES: [&str; 23] = [
     "vehicle_summary",
     "parameters",
     "parameters_vehicle",
@@ -48,6 +49,7 @@ const REQUIRED_TABLES: [&str; 22] = [
     "station_peak_forces",
     "strain_calibration",
     "differences",
+    "comfort_iso2631",
 ];
 
 /// A folder under the system temporary folder, removed on drop.

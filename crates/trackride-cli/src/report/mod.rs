@@ -114,7 +114,7 @@ pub fn run(
     // Prepare the folder first so a bad --out fails before any work.
     let out = OutputDir::prepare(&args.out, args.force)?;
     let n_runs = 2 * study::RUN_SOURCES.len() as u64;
-    let progress = Progress::new(n_runs * UNITS_PER_RUN + 10 + 20 + 8 * 10 + 20);
+    let progress = Progress::new(n_runs * UNITS_PER_RUN + 10 + 20 + 9 * 10 + 20);
     let result = (|| -> Result<()> {
         let study = study::Study::compute(vehicle, args.speed_kmh, &progress)?;
         let t0 = Instant::now();

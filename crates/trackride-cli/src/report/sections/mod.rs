@@ -1,5 +1,6 @@
 //! The report's sections, one file each, in page order.
 
+mod comfort;
 mod derived;
 mod differences;
 mod loads;
@@ -42,7 +43,7 @@ pub struct Built {
 }
 
 /// Top-level sections: (anchor, title). The test checks every one is there.
-pub const SECTIONS: [(&str, &str); 9] = [
+pub const SECTIONS: [(&str, &str); 10] = [
     ("vehicle", "1. Vehicle"),
     ("derived", "2. Derived suspension rates (Eqs. 1–3)"),
     ("static", "3. Static wheel loads (Table 6)"),
@@ -55,6 +56,10 @@ pub const SECTIONS: [(&str, &str); 9] = [
     ),
     ("loads", "8. Road loads (Eq. 10, strain calibration)"),
     ("differences", "9. Differences from the paper"),
+    (
+        "comfort",
+        "10. Ride comfort beyond the paper (ISO 2631-1, absorbed power)",
+    ),
 ];
 
 fn title(id: &str) -> &'static str {
@@ -95,6 +100,8 @@ pub fn build(s: &Study, input: &InputInfo, progress: &Progress) -> Result<Built>
     loads::write(&mut page, s)?;
     step(progress, "differences from the paper");
     let differences = differences::write(&mut page, s)?;
+    step(progress, "ride comfort");
+    comfort::write(&mut page, s)?;
     let figure_count = page.figure_count();
     page.raw(&footer(s, &page));
     let (html, tables) = page.finish();

@@ -1,0 +1,153 @@
+//! Section 10: ride comfort beyond the paper — ISO 2631-1 evaluation of the
+//! seat and of the floor under it on both tracks, and absorbed power at the
+//! seat against the 6 W limit.
+
+use anyhow::{Context, Result};
+use trackride::comfort::{self, ComfortMetrics, DEFAULT_LIMIT_W, Weighting};
+
+use super::title;
+use crate::report::html::{Cell, Figure, Page, Table};
+use crate::report::plots::{BarChart, BarGroup, Source};
+use crate::report::study::{Run, Study, TrackKey};
+
+/// The two locations evaluated: (channel, label).
+const LOCATIONS: [(&str, &str); 2] = [
+    ("accel_seat", "driver seat"),
+    ("accel_seat_floor", "floor under the seat"),
+];
+
+/// ISO 2631-1 metrics (Wk) and absorbed power of one channel of a run over
+/// its analysis window.
+fn evaluate(run: &Run, channel: &str) -> Result<(ComfortMetrics, f64)> {
+    let c = run
+        .response
+        .channel(channel)
+        .with_context(|| format!("no channel {channel}"))?;
+    let t = &run.response.time_s;
+    let fs_hz = 1.0 / (t[1] - t[0]);
+    let (i0, i1) = run.indices();
+    let m = comfort::metrics::evaluate(&c.data, fs_hz, Weighting::Wk, i0..i1)
+        .with_context(|| format!("ISO 2631-1 evaluation of {channel}"))?;
+    let p = comfort::absorbed_power::from_signal(&c.data, fs_hz, i0..i1)
+        .with_context(|| format!("absorbed power of {channel}"))?;
+    Ok((m, p))
+}
+
+pub fn write(page: &mut Page, s: &Study) -> Result<()> {
+    page.section("comfort", title("comfort"));
+    page.p(&format!(
+        "Beyond the paper: how the vibration would be judged. The seat and the hull floor under it are evaluated by ISO 2631-1 \
+         (vertical weighting Wk as a digital filter, frequency-weighted RMS a_w, the 1 s running RMS and its maximum MTVV, the \
+         fourth-power dose VDV, the crest factor, the standard's rule for when MTVV and VDV must be reported besides a_w, and the \
+         Annex C comfort reaction), and the seat by the absorbed-power method (TACOM), whose usual limit for sustained driving is \
+         {DEFAULT_LIMIT_W} W. Each over the same window as the tables above (from the front wheel reaching the course)."
+    ));
+    let mut t = Table::new(
+        "comfort_iso2631",
+        "ISO 2631-1 evaluation (Wk) of the seat and of the floor under it, and absorbed power at the seat",
+        &[
+            "track",
+            "run",
+            "location",
+            "a_w [m/s²]",
+            "MTVV [m/s²]",
+            "VDV [m/s^1.75]",
+            "crest factor",
+            "MTVV, VDV to be reported",
+            "comfort reaction (Annex C)",
+            "absorbed power [W]",
+        ],
+    );
+    let mut bars_aw: Vec<Vec<Option<f64>>> = vec![Vec::new(); 2];
+    let mut bars_power: Vec<Vec<Option<f64>>> = vec![Vec::new(); 2];
+    let mut categories = Vec::new();
+    for key in [TrackKey::Sine, TrackKey::Apg] {
+        let track = s.track(key);
+        categories.push(track.course.name.clone());
+        for (k, source) in [Source::Linear, Source::Nonlinear].into_iter().enumerate() {
+            let run = track.run(source);
+            let mut seat_aw = None;
+            let mut seat_power = None;
+            for (channel, label) in LOCATIONS {
+                let (m, p) = evaluate(run, channel)?;
+                let is_seat = channel == "accel_seat";
+                if is_seat {
+                    seat_aw = Some(m.a_w);
+                    seat_power = Some(p);
+                }
+                t.row(vec![
+                    Cell::text(track.course.name.as_str()),
+                    Cell::text(source.label()),
+                    Cell::text(label),
+                    Cell::opt(Some(m.a_w), 3),
+                    Cell::opt(Some(m.mtvv), 3),
+                    Cell::opt(Some(m.vdv), 2),
+                    Cell::opt(m.additional.crest_factor, 2),
+                    Cell::text(if m.additional.required() {
+                        m.additional.reasons().join("; ")
+                    } else {
+                        "no".into()
+                    }),
+                    Cell::text(m.comfort.label()),
+                    if is_seat {
+                        Cell::opt(Some(p), 3)
+                    } else {
+                        Cell::text("—")
+                    },
+                ]);
+            }
+            bars_aw[k].push(seat_aw);
+            bars_power[k].push(seat_power);
+        }
+    }
+    t.note(format!(
+        "Absorbed power is given for the seat only (the method's subject is the seated occupant); the limit is {DEFAULT_LIMIT_W} W. \
+         The absorbed-power filter follows Project Chrono's published form of the TACOM (Pradko–Lee) coefficients; the original \
+         reports were not available to check it against."
+    ));
+    page.table(t);
+    let [aw_lin, aw_nl]: [Vec<Option<f64>>; 2] = bars_aw.try_into().expect("two runs");
+    let [p_lin, p_nl]: [Vec<Option<f64>>; 2] = bars_power.try_into().expect("two runs");
+    let aw_chart = BarChart {
+        id: "plot-comfort-aw".into(),
+        title: "Frequency-weighted RMS acceleration a_w (Wk) at the driver seat".into(),
+        y_label: "a_w [m/s²]".into(),
+        x_label: "track".into(),
+        categories: categories.clone(),
+        groups: vec![
+            BarGroup::of(Source::Linear, aw_lin),
+            BarGroup::of(Source::Nonlinear, aw_nl),
+        ],
+        size: (620, 360),
+    };
+    let power_chart = BarChart {
+        id: "plot-comfort-power".into(),
+        title: format!("Absorbed power at the driver seat (limit {DEFAULT_LIMIT_W} W)"),
+        y_label: "absorbed power [W]".into(),
+        x_label: "track".into(),
+        categories,
+        groups: vec![
+            BarGroup::of(Source::Linear, p_lin),
+            BarGroup::of(Source::Nonlinear, p_nl),
+        ],
+        size: (620, 360),
+    };
+    page.figures(
+        vec![
+            Figure {
+                svg: aw_chart.render()?,
+                caption: "ISO 2631-1 a_w at the seat on both tracks. Annex C: below 0.315 m/s² not uncomfortable, \
+                          0.315–0.63 a little uncomfortable, 0.5–1 fairly uncomfortable, 0.8–1.6 uncomfortable, 1.25–2.5 very uncomfortable, above 2 extremely uncomfortable."
+                    .into(),
+            },
+            Figure {
+                svg: power_chart.render()?,
+                caption: format!(
+                    "Absorbed power at the seat on both tracks, against the {DEFAULT_LIMIT_W} W limit used for ride-limiting speed."
+                ),
+            },
+        ],
+        2,
+    );
+    Ok(())
+}
