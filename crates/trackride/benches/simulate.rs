@@ -11,6 +11,9 @@
 //! Groups:
 //! - `linear/<course>/60s@1kHz`, `nonlinear/<course>/60s@1kHz`: a whole
 //!   [`simulate`] call, setup, recording and dropping the response included.
+//! - `linear-reused/apg-bumps/60s@1kHz`: every channel into the previous
+//!   run's buffers ([`Simulator::run_into`]), without the page faults of
+//!   fresh output memory.
 //! - `linear-seat/apg-bumps/60s@1kHz`, `nonlinear-seat/…`: a prepared
 //!   [`Simulator`] recording only the seat acceleration, as sweeps use it.
 //! - `setup/*`: the one-off costs inside a run (discretisation, modal
@@ -25,8 +28,8 @@ use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use trackride::sim::{
-    ForceModel, Kinematics, LinearDiscretization, NonlinearOptions, RoadInput, RunSettings,
-    Simulator, Solver, Tolerances, simulate,
+    ForceModel, Kinematics, LinearDiscretization, NonlinearOptions, Response, RoadInput,
+    RunSettings, Simulator, Solver, Tolerances, simulate,
 };
 use trackride::terrain::Course;
 use trackride::{Model, Vehicle, modal, statics};
@@ -87,8 +90,41 @@ fn whole_runs(c: &mut Criterion) {
         bench_run(c, "linear", Solver::Linear, course_name);
         bench_run(c, "nonlinear", nonlinear_all(), course_name);
     }
+    bench_reused(c);
     bench_seat_only(c, "linear-seat", Solver::Linear);
     bench_seat_only(c, "nonlinear-seat", nonlinear_all());
+}
+
+/// Every channel, 60 s over `apg-bumps`, linear, into the buffers of the
+/// previous iteration ([`Simulator::run_into`]): the compute cost without the
+/// allocation and first touch of ~45 MB of output, under
+/// `linear-reused/apg-bumps/60s@1kHz`.
+fn bench_reused(c: &mut Criterion) {
+    let vehicle = Vehicle::bmp2();
+    let model = Model::from_vehicle(&vehicle);
+    let course = Course::builtin("apg-bumps").expect("embedded course");
+    let speed_mps = SPEED_KMH / 3.6;
+    let sim = Simulator::new(&vehicle, &model, DT_S, Solver::Linear, None).expect("prepares");
+    let road = RoadInput::new(&vehicle, &course, speed_mps);
+    let mut out = Response::empty();
+    let mut group = c.benchmark_group("linear-reused");
+    group.sample_size(10);
+    group.warm_up_time(Duration::from_secs(1));
+    group.measurement_time(Duration::from_secs(4));
+    group.bench_function("apg-bumps/60s@1kHz", |b| {
+        b.iter(|| {
+            sim.run_into(
+                black_box(&road),
+                speed_mps,
+                DURATION_S,
+                &mut out,
+                &mut |_| {},
+            )
+            .expect("the BMP-2 runs");
+            black_box(out.channels.len())
+        });
+    });
+    group.finish();
 }
 
 /// A prepared [`Simulator`] recording only the seat acceleration (what a

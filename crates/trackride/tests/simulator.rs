@@ -162,3 +162,32 @@ fn bad_simulator_settings_are_errors() {
         }
     }
 }
+
+#[test]
+fn run_into_reuses_buffers_and_equals_a_fresh_run() {
+    use trackride::sim::Response;
+    let vehicle = Vehicle::bmp2();
+    let model = Model::from_vehicle(&vehicle);
+    let course = Course::builtin("apg-bumps").unwrap();
+    let sim = Simulator::new(&vehicle, &model, 1e-3, Solver::Linear, None).unwrap();
+    let mut out = Response::empty();
+    // A longer run first, then shorter ones at other speeds into the same buffers.
+    for (kmh, duration) in [(15.0, 9.0), (25.0, 4.0), (8.0, 6.5)] {
+        let speed = kmh / 3.6;
+        let road = RoadInput::new(&vehicle, &course, speed);
+        sim.run_into(&road, speed, duration, &mut out, &mut |_| {})
+            .unwrap();
+        let fresh = sim.run(&road, speed, duration, &mut |_| {}).unwrap();
+        assert_eq!(out.time_s, fresh.time_s);
+        assert_eq!(out.channels, fresh.channels, "{kmh} km/h");
+        assert_eq!(out.course_entry_time_s, fresh.course_entry_time_s);
+        assert_eq!(out.warnings, fresh.warnings);
+    }
+    // A refused run leaves the buffer empty rather than stale.
+    let road = RoadInput::new(&vehicle, &course, 3.0);
+    assert!(
+        sim.run_into(&road, 3.0, -1.0, &mut out, &mut |_| {})
+            .is_err()
+    );
+    assert!(out.time_s.is_empty() && out.channels.is_empty());
+}

@@ -446,6 +446,20 @@ impl Recorder {
         n_samples: usize,
         select: Option<&[&str]>,
     ) -> Result<Self, String> {
+        Self::with_buffers(vehicle, n_samples, select, Vec::new())
+    }
+
+    /// As [`Recorder::new`], taking the channels' sample vectors from
+    /// `buffers` (emptied, their capacity kept) before allocating new ones.
+    ///
+    /// # Errors
+    /// As [`Recorder::new`].
+    pub fn with_buffers(
+        vehicle: &Vehicle,
+        n_samples: usize,
+        select: Option<&[&str]>,
+        mut buffers: Vec<Vec<f64>>,
+    ) -> Result<Self, String> {
         let list = plan(vehicle);
         if let Some(names) = select {
             if let Some(bad) = names.iter().find(|n| !list.iter().any(|c| c.0 == **n)) {
@@ -459,11 +473,19 @@ impl Recorder {
                 continue;
             }
             sources.push(src);
+            let data = match buffers.pop() {
+                Some(mut v) => {
+                    v.clear();
+                    v.reserve(n_samples);
+                    v
+                }
+                None => Vec::with_capacity(n_samples),
+            };
             channels.push(Channel {
                 name,
                 description,
                 kind,
-                data: Vec::with_capacity(n_samples),
+                data,
             });
         }
         Ok(Self { sources, channels })

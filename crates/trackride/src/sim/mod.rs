@@ -110,6 +110,18 @@ pub struct Response {
 }
 
 impl Response {
+    /// No samples, no channels (a buffer for [`Simulator::run_into`]).
+    pub fn empty() -> Self {
+        Self {
+            time_s: Vec::new(),
+            channels: Vec::new(),
+            solver: SolverReport::Linear { dt_s: 0.0 },
+            course_entry_time_s: 0.0,
+            course_exit_time_s: 0.0,
+            warnings: Vec::new(),
+        }
+    }
+
     /// The channel called `name`.
     pub fn channel(&self, name: &str) -> Option<&Channel> {
         self.channels.iter().find(|c| c.name == name)
@@ -364,13 +376,14 @@ impl<'v> Simulator<'v> {
     /// [`SimError::BadSetting`] for a non-positive speed or duration, a road
     /// built for another speed or number of stations, or too many samples;
     /// [`SimError::Incomplete`] when the nonlinear solver stops early.
-    pub fn run(
+    /// The settings of a run over `road` at `speed_mps` for `duration_s`,
+    /// checked as [`Simulator::run`] documents.
+    fn check_run(
         &self,
         road: &RoadInput<'_>,
         speed_mps: f64,
         duration_s: f64,
-        progress: &mut dyn FnMut(f64),
-    ) -> Result<Response, SimError> {
+    ) -> Result<RunSettings, SimError> {
         let settings = RunSettings {
             speed_mps,
             duration_s,
@@ -422,7 +435,41 @@ impl<'v> Simulator<'v> {
                 ),
             });
         }
-        run_on(self, road, &settings, progress)
+        Ok(settings)
+    }
+
+    pub fn run(
+        &self,
+        road: &RoadInput<'_>,
+        speed_mps: f64,
+        duration_s: f64,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<Response, SimError> {
+        let settings = self.check_run(road, speed_mps, duration_s)?;
+        run_on(self, road, &settings, None, progress)
+    }
+
+    /// As [`Simulator::run`], writing into `out` and reusing the sample
+    /// buffers a previous run left there: in a sweep this spares the
+    /// allocation and first touch of the output memory (≈ 45 MB for every
+    /// channel of a 60 s run at 1 kHz). On error `out` is left empty.
+    ///
+    /// # Errors
+    /// As [`Simulator::run`].
+    pub fn run_into(
+        &self,
+        road: &RoadInput<'_>,
+        speed_mps: f64,
+        duration_s: f64,
+        out: &mut Response,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<(), SimError> {
+        let mut recycled = std::mem::replace(out, Response::empty());
+        let result = self
+            .check_run(road, speed_mps, duration_s)
+            .and_then(|settings| run_on(self, road, &settings, Some(&mut recycled), progress));
+        *out = result?;
+        Ok(())
     }
 }
 
@@ -437,6 +484,7 @@ fn run_on(
     sim: &Simulator<'_>,
     road: &RoadInput<'_>,
     settings: &RunSettings,
+    recycle: Option<&mut Response>,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Response, SimError> {
     let course = road.course();
@@ -449,10 +497,27 @@ fn run_on(
         .select
         .as_ref()
         .map(|v| v.iter().map(String::as_str).collect());
-    let mut rec = Recorder::new(sim.vehicle, n_samples, names.as_deref())
-        .expect("channel names checked in Simulator::new");
+    let (rec, mut time_s) = match recycle {
+        Some(old) => {
+            let mut time_s = std::mem::take(&mut old.time_s);
+            time_s.clear();
+            time_s.reserve(n_samples);
+            let buffers = std::mem::take(&mut old.channels)
+                .into_iter()
+                .map(|c| c.data)
+                .collect();
+            (
+                Recorder::with_buffers(sim.vehicle, n_samples, names.as_deref(), buffers),
+                time_s,
+            )
+        }
+        None => (
+            Recorder::new(sim.vehicle, n_samples, names.as_deref()),
+            Vec::with_capacity(n_samples),
+        ),
+    };
+    let mut rec = rec.expect("channel names checked in Simulator::new");
     let mut block = Block::new(n, m, fm.elements.len());
-    let mut time_s = Vec::with_capacity(n_samples);
     let report_every = (n_samples / 100).max(1);
 
     let solver = match (&sim.disc, settings.solver) {
