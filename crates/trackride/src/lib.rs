@@ -16,6 +16,7 @@ pub mod dsp;
 pub mod input;
 pub mod linalg;
 pub mod loads;
+pub mod measured;
 pub mod metrics;
 pub mod mobility;
 pub mod modal;

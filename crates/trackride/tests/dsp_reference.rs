@@ -701,6 +701,8 @@ fn variant(e: &DspError) -> &'static str {
         DspError::LengthMismatch { .. } => "LengthMismatch",
         DspError::BadSegment { .. } => "BadSegment",
         DspError::BadOverlap { .. } => "BadOverlap",
+        DspError::BadFilter { .. } => "BadFilter",
+        DspError::BadRange { .. } => "BadRange",
     }
 }
 

@@ -60,6 +60,19 @@ pub enum DspError {
         /// The overlap fraction given.
         overlap: f64,
     },
+    /// A filter cannot be built as asked (corner frequencies out of order or
+    /// not below the Nyquist frequency).
+    #[error("filter: {reason}")]
+    BadFilter {
+        /// What is wrong, with the numbers.
+        reason: String,
+    },
+    /// A lag range or time grid that cannot be used.
+    #[error("{reason}")]
+    BadRange {
+        /// What is wrong, with the numbers.
+        reason: String,
+    },
 }
 
 /// [`DspError::BadSampleRate`] unless `fs_hz` is finite and positive.

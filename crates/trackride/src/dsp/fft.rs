@@ -8,7 +8,7 @@
 use std::sync::Arc;
 
 use realfft::num_complex::Complex64;
-use realfft::{RealFftPlanner, RealToComplex};
+use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
 
 use super::complex::Complex;
 
@@ -54,6 +54,50 @@ impl RealDft {
         for k in 0..bins.len() {
             bins[k] = Complex::new(self.output[k].re, self.output[k].im);
         }
+    }
+}
+
+/// A planned inverse real DFT of fixed length `n`, unnormalised:
+/// `x_i = Σ_{k=0}^{n−1} X_k e^{+2πi·ik/n}` from the one-sided bins
+/// `X_0 … X_{⌊n/2⌋}` (the others are their conjugates), so
+/// `inverse(forward(x)) = n·x`.
+pub(crate) struct RealInverseDft {
+    fft: Arc<dyn ComplexToReal<f64>>,
+    scratch: Vec<Complex64>,
+    input: Vec<Complex64>,
+}
+
+impl RealInverseDft {
+    /// Plans an inverse transform producing `n ≥ 1` samples.
+    pub(crate) fn new(n: usize) -> Self {
+        let mut planner = RealFftPlanner::<f64>::new();
+        let fft = planner.plan_fft_inverse(n);
+        let scratch = fft.make_scratch_vec();
+        let input = fft.make_input_vec();
+        Self {
+            fft,
+            scratch,
+            input,
+        }
+    }
+
+    /// Writes the `n` samples whose one-sided spectrum is `bins` into `out`.
+    /// The imaginary parts of the DC bin and (even `n`) the Nyquist bin are
+    /// taken as zero, as they are for the spectrum of any real signal.
+    ///
+    /// # Panics
+    /// If `bins.len() ≠ ⌊n/2⌋ + 1` or `out.len() ≠ n` (programming errors,
+    /// as for [`RealDft::forward`]).
+    pub(crate) fn inverse(&mut self, bins: &[Complex], out: &mut [f64]) {
+        assert_eq!(bins.len(), self.input.len(), "bin buffer length");
+        let n = out.len();
+        for k in 0..bins.len() {
+            let im = if is_unpaired(k, n) { 0.0 } else { bins[k].im };
+            self.input[k] = Complex64::new(bins[k].re, im);
+        }
+        self.fft
+            .process_with_scratch(&mut self.input, out, &mut self.scratch)
+            .expect("lengths are the planned lengths");
     }
 }
 
@@ -128,6 +172,26 @@ mod tests {
         plan.forward(&mut impulse, &mut bins);
         for b in &bins {
             assert!((*b - Complex::new(1.0, 0.0)).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn inverse_undoes_forward_times_n() {
+        for n in [1usize, 2, 7, 16, 33] {
+            let x: Vec<f64> = (0..n)
+                .map(|i| (i as f64 * 0.7).sin() + 0.1 * i as f64)
+                .collect();
+            let mut fwd = RealDft::new(n);
+            let mut bins = vec![Complex::ZERO; fwd.n_bins()];
+            fwd.forward(&mut x.clone(), &mut bins);
+            let mut back = vec![0.0; n];
+            RealInverseDft::new(n).inverse(&bins, &mut back);
+            for i in 0..n {
+                assert!(
+                    (back[i] / n as f64 - x[i]).abs() < 1e-12,
+                    "n = {n}, i = {i}"
+                );
+            }
         }
     }
 

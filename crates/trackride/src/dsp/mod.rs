@@ -1,7 +1,9 @@
 //! Signal processing for response channels: time-domain statistics and
 //! detrending ([`stats`](mod@stats)), data windows ([`window`]), the FFT amplitude
-//! spectrum ([`spectrum`]) and Welch estimates of power and cross-spectral
-//! density, coherence and H1 frequency response ([`welch`]).
+//! spectrum ([`spectrum`]), Welch estimates of power and cross-spectral
+//! density, coherence and H1 frequency response ([`welch`]), FFT
+//! cross-correlation ([`correlation`]), the zero-phase Butterworth band-pass
+//! ([`filter`]) and linear-interpolation resampling ([`resample`]).
 //!
 //! Conventions: samples are `f64` in SI units, uniformly spaced at the sample
 //! rate `fs_hz` (Hz); spectra are one-sided over `0 … f_s/2`; densities are in
@@ -12,15 +14,21 @@
 //! API's complex numbers are the plain [`Complex`] struct.
 
 pub use crate::complex;
+pub mod correlation;
 mod error;
 mod fft;
+pub mod filter;
+pub mod resample;
 pub mod spectrum;
 pub mod stats;
 pub mod welch;
 pub mod window;
 
 pub use complex::Complex;
+pub use correlation::{CorrelationPeak, CrossCorrelation, cross_correlation};
 pub use error::DspError;
+pub use filter::BandPass;
+pub use resample::resample_linear;
 pub use spectrum::{Spectrum, SpectrumPlan, amplitude_spectrum};
 pub use stats::{Detrend, SignalStats, detrend_linear, detrend_mean, stats};
 pub use welch::{

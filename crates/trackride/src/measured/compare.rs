@@ -1,0 +1,562 @@
+//! Align a measurement set with the simulation of the same test and compare
+//! them channel by channel (the layout of the paper's Tables 7–10), as
+//! transmissibility (Tables 11–12) and as road loads.
+//!
+//! Steps, all at the common rate `f_s = 1/Δt` of the simulation output:
+//!
+//! 1. **Simulate** the vehicle over the course at the test speed (linear
+//!    solver, output step Δt).
+//! 2. **Resample** each record onto `t₀ + kΔt` on its own clock by linear
+//!    interpolation ([`crate::dsp::resample`]); this also handles records
+//!    with non-uniform time steps when allowed.
+//! 3. **Condition** measured and simulated channels alike: subtract the mean
+//!    (offset removal), then the optional zero-phase band-pass
+//!    ([`crate::dsp::filter`]).
+//! 4. **Align**: the lag `L` is the record time minus the simulation time of
+//!    the same event, so the record is `m(t) ≈ g s(t − L)`. By
+//!    cross-correlation ([`crate::dsp::correlation`]) of one conditioned
+//!    measured channel `u[k] = m(t₀ + kΔt)` with its simulated channel
+//!    `s[j] = s(jΔt)`: `u[k] = g s[k − d]` with `d = (L − t₀)/Δt`, the peak of
+//!    `r[d] = Σ u[k + d] s[k]` over `|L| ≤ max_lag_s`, optionally refined to
+//!    a fraction of a sample; then `L = t₀ + dΔt`. Or `L` is given.
+//! 5. **Compare** over the window where every aligned record overlaps the
+//!    simulation's metrics window (course entry to exit): peak-to-peak, RMS,
+//!    ratio simulated/measured and error `100 (sim − meas)/meas` %, the
+//!    least-squares gain `g = Σ m s / Σ s²` (measured over simulated), the
+//!    correlation coefficient `ρ = Σ (m − m̄)(s − s̄) / √(Σ (m − m̄)² Σ (s − s̄)²)`,
+//!    and the dominant frequency (largest Welch PSD bin above DC) of each.
+
+use thiserror::Error;
+
+use crate::dsp::{self, BandPass, DspError, Psd, SignalStats, WelchConfig};
+use crate::input::InputError;
+use crate::metrics::Window;
+use crate::model::Model;
+use crate::sim::{self, ChannelKind, Response, RunSettings, SimError, Solver};
+use crate::units::kmh_to_mps;
+use crate::vehicle::Side;
+
+use super::manifest::{Alignment, MeasurementSet};
+use super::record::{MIN_SAMPLES, Record};
+
+/// Errors of a comparison.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum MeasuredError {
+    /// A manifest or CSV file is invalid.
+    #[error(transparent)]
+    Input(#[from] InputError),
+    /// The simulation failed.
+    #[error("simulation: {0}")]
+    Sim(#[from] SimError),
+    /// A signal-processing step refused its input.
+    #[error("{context}: {source}")]
+    Dsp {
+        /// Which step and channel.
+        context: String,
+        /// The error.
+        source: DspError,
+    },
+    /// The record and the simulation cannot be aligned or do not overlap.
+    #[error("{0}")]
+    Alignment(String),
+}
+
+fn dsp_err(context: impl Into<String>) -> impl FnOnce(DspError) -> MeasuredError {
+    let context = context.into();
+    move |source| MeasuredError::Dsp { context, source }
+}
+
+/// The lag found or given.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Lag {
+    /// Record time − simulation time of the same event, s.
+    pub lag_s: f64,
+    /// The same in samples of the common rate (fractional with sub-sample
+    /// refinement or a given offset).
+    pub lag_samples: f64,
+    /// Cross-correlation: the channel used and the normalised peak value.
+    pub correlated: Option<(String, f64)>,
+    /// Whether the peak was refined to a fraction of a sample.
+    pub subsample: bool,
+}
+
+/// One measured channel beside its simulated channel, over the comparison window.
+#[derive(Clone, Debug)]
+pub struct ChannelComparison {
+    /// Manifest name.
+    pub name: String,
+    /// Model channel.
+    pub location: String,
+    /// Kind of the model channel.
+    pub kind: ChannelKind,
+    /// Unit of the values (the model channel's: m/s², deg/s, N, m).
+    pub unit: &'static str,
+    /// Unit of the file.
+    pub file_unit: &'static str,
+    /// Conditioned, aligned measured samples over the window.
+    pub measured: Vec<f64>,
+    /// Conditioned simulated samples over the window.
+    pub simulated: Vec<f64>,
+    /// Statistics of `measured`.
+    pub measured_stats: SignalStats,
+    /// Statistics of `simulated`.
+    pub simulated_stats: SignalStats,
+    /// Least-squares gain `Σ m s / Σ s²`, measured over simulated.
+    pub gain: f64,
+    /// Correlation coefficient after alignment.
+    pub correlation: f64,
+    /// Welch PSD of `measured`.
+    pub measured_psd: Psd,
+    /// Welch PSD of `simulated`.
+    pub simulated_psd: Psd,
+    /// Frequency of the largest PSD bin above DC, measured, Hz.
+    pub measured_dominant_hz: f64,
+    /// The same, simulated, Hz.
+    pub simulated_dominant_hz: f64,
+}
+
+impl ChannelComparison {
+    /// Peak-to-peak ratio simulated / measured.
+    pub fn pp_ratio(&self) -> f64 {
+        self.simulated_stats.peak_to_peak / self.measured_stats.peak_to_peak
+    }
+
+    /// RMS ratio simulated / measured.
+    pub fn rms_ratio(&self) -> f64 {
+        self.simulated_stats.rms / self.measured_stats.rms
+    }
+
+    /// Peak-to-peak error `100 (sim − meas) / meas`, %.
+    pub fn pp_error_pct(&self) -> f64 {
+        100.0 * (self.pp_ratio() - 1.0)
+    }
+
+    /// RMS error `100 (sim − meas) / meas`, %.
+    pub fn rms_error_pct(&self) -> f64 {
+        100.0 * (self.rms_ratio() - 1.0)
+    }
+}
+
+/// One transmissibility path, measured and simulated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PathTransmissibility {
+    /// e.g. "wheel station 1 → hull CG (Table 11)".
+    pub label: String,
+    /// Input and output model channels.
+    pub input: String,
+    /// Output model channel.
+    pub output: String,
+    /// Peak-to-peak ratio output/input, measured.
+    pub measured_pp_ratio: f64,
+    /// The same, simulated.
+    pub simulated_pp_ratio: f64,
+    /// Frequency at which H1 is read: the dominant frequency of the measured input, Hz.
+    pub frequency_hz: f64,
+    /// `|H1| = |S_xy / S_xx|` from the measured pair at that frequency.
+    pub measured_h1: f64,
+    /// Coherence `γ²` of the measured pair there.
+    pub measured_coherence: f64,
+    /// `|H1|` from the simulated pair.
+    pub simulated_h1: f64,
+    /// Coherence of the simulated pair.
+    pub simulated_coherence: f64,
+}
+
+/// Road load at one location: measured force (or calibrated strain) beside
+/// the simulated suspension force, unconditioned (static load included).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoadComparison {
+    /// Manifest name.
+    pub name: String,
+    /// Model channel.
+    pub location: String,
+    /// Whether the record is strain turned into load by the calibration.
+    pub from_strain: bool,
+    /// Largest measured load over the window, N.
+    pub measured_max_n: f64,
+    /// Largest simulated force, N.
+    pub simulated_max_n: f64,
+    /// Measured peak-to-peak, N.
+    pub measured_pp_n: f64,
+    /// Simulated peak-to-peak, N.
+    pub simulated_pp_n: f64,
+    /// Largest strain, µm/m (strain records only).
+    pub measured_max_ue: Option<f64>,
+}
+
+/// The whole comparison.
+#[derive(Clone, Debug)]
+pub struct Comparison {
+    /// The simulated run.
+    pub response: Response,
+    /// Common rate, Hz.
+    pub fs_hz: f64,
+    /// The lag.
+    pub lag: Lag,
+    /// Comparison window, simulation time, s.
+    pub window: Window,
+    /// Simulation times of the window's samples, s.
+    pub time_s: Vec<f64>,
+    /// Band-pass applied, Hz.
+    pub band_pass_hz: Option<(f64, f64)>,
+    /// Whether the means were removed.
+    pub remove_mean: bool,
+    /// Per channel, in manifest order.
+    pub channels: Vec<ChannelComparison>,
+    /// Transmissibility paths for which both channels were measured.
+    pub transmissibility: Vec<PathTransmissibility>,
+    /// Force and strain channels.
+    pub loads: Vec<LoadComparison>,
+    /// Records resampled from non-uniform time steps (names).
+    pub resampled_nonuniform: Vec<String>,
+}
+
+/// A record on the common grid of its own clock: `u[k] = m(t₀ + kΔt)`.
+fn on_common_grid(r: &Record, dt_s: f64) -> Result<Vec<f64>, MeasuredError> {
+    let t0 = r.time_s[0];
+    let span = r.time_s[r.time_s.len() - 1] - t0;
+    let n = (span / dt_s + 1e-9).floor() as usize + 1;
+    let u = dsp::resample_linear(&r.time_s, &r.values, t0, dt_s, n)
+        .map_err(dsp_err(format!("resampling channel `{}`", r.name)))?;
+    Ok(u.into_iter().map(|v| v.unwrap_or(0.0)).collect())
+}
+
+/// Mean removal then band-pass, as configured.
+fn condition(
+    x: &[f64],
+    remove_mean: bool,
+    filter: Option<&BandPass>,
+    what: &str,
+) -> Result<Vec<f64>, MeasuredError> {
+    let mut y = x.to_vec();
+    if remove_mean {
+        dsp::detrend_mean(&mut y).map_err(dsp_err(what.to_string()))?;
+    }
+    match filter {
+        Some(f) => f.filtfilt(&y).map_err(dsp_err(what.to_string())),
+        None => Ok(y),
+    }
+}
+
+/// `u` (on `t₀ + kΔt`) read at simulation times `jΔt + L`, `j = 0 … n−1`.
+fn shifted(
+    u: &[f64],
+    t0_s: f64,
+    dt_s: f64,
+    lag_s: f64,
+    n: usize,
+) -> Result<Vec<Option<f64>>, MeasuredError> {
+    let mut t = Vec::with_capacity(u.len());
+    for k in 0..u.len() {
+        t.push(t0_s + k as f64 * dt_s);
+    }
+    dsp::resample_linear(&t, u, lag_s, dt_s, n).map_err(dsp_err("aligning"))
+}
+
+/// Frequency of the largest PSD bin above DC, Hz.
+pub fn dominant_hz(p: &Psd) -> f64 {
+    let mut best = 1.min(p.density.len() - 1);
+    for k in 1..p.density.len() {
+        if p.density[k] > p.density[best] {
+            best = k;
+        }
+    }
+    p.freq_hz[best]
+}
+
+/// Pearson correlation coefficient of two equal-length signals (0 if either is constant).
+fn pearson(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len() as f64;
+    let (ma, mb) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
+    let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
+    for i in 0..a.len() {
+        let (x, y) = (a[i] - ma, b[i] - mb);
+        sab += x * y;
+        saa += x * x;
+        sbb += y * y;
+    }
+    if saa > 0.0 && sbb > 0.0 {
+        sab / (saa * sbb).sqrt()
+    } else {
+        0.0
+    }
+}
+
+/// Welch settings of the comparison: the default (segments of the largest
+/// power of two ≤ n/4, Hann, 50 % overlap, linear detrend).
+pub fn welch_config() -> WelchConfig {
+    WelchConfig::default()
+}
+
+/// `|H1|` and `γ²` of the pair `(x → y)` at the bin nearest `f_hz`.
+fn h1_at(
+    x: &[f64],
+    y: &[f64],
+    fs_hz: f64,
+    f_hz: f64,
+    what: &str,
+) -> Result<(f64, f64), MeasuredError> {
+    let cs = dsp::cross_spectra(x, y, fs_hz, &welch_config()).map_err(dsp_err(what.to_string()))?;
+    let k = ((f_hz / cs.resolution_hz).round() as usize).min(cs.freq_hz.len() - 1);
+    Ok((cs.h1()[k].abs(), cs.coherence()[k]))
+}
+
+/// Simulate the test of `set` and compare every record with it.
+///
+/// # Errors
+/// [`MeasuredError::Sim`] when the simulation fails (e.g. a step too coarse
+/// for the vehicle); [`MeasuredError::Alignment`] when the aligned records
+/// and the simulation's metrics window overlap by fewer than 64 samples;
+/// [`MeasuredError::Dsp`] for a record too short for its spectrum.
+pub fn compare(set: &MeasurementSet) -> Result<Comparison, MeasuredError> {
+    let dt = set.dt_s;
+    let fs_hz = 1.0 / dt;
+    let lag_bound_s = match &set.alignment {
+        Alignment::CrossCorrelation { max_lag_s, .. } => *max_lag_s,
+        Alignment::Offset { lag_s } => lag_s.abs(),
+    };
+    let mut record_end_s: f64 = 0.0;
+    for r in &set.records {
+        record_end_s = record_end_s.max(r.time_s[r.time_s.len() - 1]);
+    }
+    let duration_s = set.duration_s.unwrap_or(record_end_s + lag_bound_s + 1.0);
+    let model = Model::from_vehicle(&set.vehicle);
+    let settings = RunSettings {
+        speed_mps: kmh_to_mps(set.speed_kmh),
+        duration_s,
+        dt_s: dt,
+        solver: Solver::Linear,
+    };
+    let response = sim::simulate(&set.vehicle, &model, &set.course, &settings, &mut |_| {})?;
+    let n_sim = response.time_s.len();
+    let filter = match set.conditioning.band_pass_hz {
+        Some((lo, hi)) => Some(BandPass::butterworth(lo, hi, fs_hz).map_err(dsp_err("band-pass"))?),
+        None => None,
+    };
+    let remove_mean = set.conditioning.remove_mean;
+
+    // Conditioned signals: measured on its own clock, simulated.
+    let mut grid = Vec::with_capacity(set.records.len());
+    let mut sim_cond = Vec::with_capacity(set.records.len());
+    for r in &set.records {
+        let u = on_common_grid(r, dt)?;
+        let uc = condition(
+            &u,
+            remove_mean,
+            filter.as_ref(),
+            &format!("conditioning channel `{}`", r.name),
+        )?;
+        let s = response.channel(&r.location).ok_or_else(|| {
+            MeasuredError::Alignment(format!("the simulation has no channel `{}`", r.location))
+        })?;
+        let sc = condition(
+            &s.data,
+            remove_mean,
+            filter.as_ref(),
+            &format!("conditioning simulated `{}`", r.location),
+        )?;
+        grid.push((u, uc));
+        sim_cond.push(sc);
+    }
+
+    let lag = match &set.alignment {
+        Alignment::Offset { lag_s } => Lag {
+            lag_s: *lag_s,
+            lag_samples: lag_s / dt,
+            correlated: None,
+            subsample: false,
+        },
+        Alignment::CrossCorrelation {
+            channel,
+            max_lag_s,
+            subsample,
+        } => {
+            let i = set
+                .records
+                .iter()
+                .position(|r| &r.name == channel)
+                .ok_or_else(|| {
+                    MeasuredError::Alignment(format!("no channel `{channel}` to correlate"))
+                })?;
+            let t0 = set.records[i].time_s[0];
+            let lo = ((-max_lag_s - t0) / dt).floor() as isize;
+            let hi = ((max_lag_s - t0) / dt).ceil() as isize;
+            let c = dsp::cross_correlation(&grid[i].1, &sim_cond[i], lo, hi)
+                .map_err(dsp_err(format!("cross-correlating `{channel}`")))?;
+            let p = c.peak();
+            let d = if *subsample {
+                p.lag_refined
+            } else {
+                p.lag as f64
+            };
+            let lag_s = t0 + d * dt;
+            Lag {
+                lag_s,
+                lag_samples: lag_s / dt,
+                correlated: Some((channel.clone(), p.coefficient)),
+                subsample: *subsample,
+            }
+        }
+    };
+
+    // Aligned records on the simulation grid and their common window.
+    let default_window = Window::default_for(&response);
+    let (mut j0, mut j1) = default_window.indices(&response.time_s);
+    let mut aligned = Vec::with_capacity(set.records.len());
+    for (r, (u, uc)) in set.records.iter().zip(&grid) {
+        let t0 = r.time_s[0];
+        let a = shifted(uc, t0, dt, lag.lag_s, n_sim)?;
+        let raw = shifted(u, t0, dt, lag.lag_s, n_sim)?;
+        let first = a.iter().position(Option::is_some).unwrap_or(n_sim);
+        let last = a.iter().rposition(Option::is_some).map_or(0, |p| p + 1);
+        j0 = j0.max(first);
+        j1 = j1.min(last);
+        aligned.push((a, raw));
+    }
+    if j1 < j0 + MIN_SAMPLES {
+        return Err(MeasuredError::Alignment(format!(
+            "after alignment (lag {:.4} s) the records overlap the simulation's metrics window ({:.2}–{:.2} s) by {} samples; at least {MIN_SAMPLES} are needed (is the lag, the course or the speed right?)",
+            lag.lag_s,
+            default_window.start_s,
+            default_window.end_s,
+            j1.saturating_sub(j0)
+        )));
+    }
+    let window = Window {
+        start_s: response.time_s[j0],
+        end_s: response.time_s[j1 - 1],
+    };
+    let time_s = response.time_s[j0..j1].to_vec();
+
+    let mut channels = Vec::with_capacity(set.records.len());
+    let mut loads = Vec::new();
+    for (k, r) in set.records.iter().enumerate() {
+        let m: Vec<f64> = aligned[k].0[j0..j1]
+            .iter()
+            .map(|v| v.unwrap_or(0.0))
+            .collect();
+        let s = sim_cond[k][j0..j1].to_vec();
+        let what = format!("channel `{}`", r.name);
+        let ms = dsp::stats(&m).map_err(dsp_err(what.clone()))?;
+        let ss = dsp::stats(&s).map_err(dsp_err(what.clone()))?;
+        let (mut sms, mut sss) = (0.0, 0.0);
+        for i in 0..m.len() {
+            sms += m[i] * s[i];
+            sss += s[i] * s[i];
+        }
+        let gain = if sss > 0.0 { sms / sss } else { f64::NAN };
+        let mp = dsp::psd(&m, fs_hz, &welch_config()).map_err(dsp_err(what.clone()))?;
+        let sp = dsp::psd(&s, fs_hz, &welch_config()).map_err(dsp_err(what.clone()))?;
+        if r.kind == ChannelKind::Force {
+            let raw_m: Vec<f64> = aligned[k].1[j0..j1]
+                .iter()
+                .map(|v| v.unwrap_or(0.0))
+                .collect();
+            let sim_raw = &response
+                .channel(&r.location)
+                .map_or(&[][..], |c| &c.data[j0..j1]);
+            let rm = dsp::stats(&raw_m).map_err(dsp_err(what.clone()))?;
+            let rs = dsp::stats(sim_raw).map_err(dsp_err(what.clone()))?;
+            let from_strain = r.unit == super::unit::Unit::Microstrain;
+            loads.push(LoadComparison {
+                name: r.name.clone(),
+                location: r.location.clone(),
+                from_strain,
+                measured_max_n: rm.max,
+                simulated_max_n: rs.max,
+                measured_pp_n: rm.peak_to_peak,
+                simulated_pp_n: rs.peak_to_peak,
+                measured_max_ue: set
+                    .strain_calibration
+                    .filter(|_| from_strain)
+                    .map(|c| rm.max / c.n_per_ue()),
+            });
+        }
+        channels.push(ChannelComparison {
+            name: r.name.clone(),
+            location: r.location.clone(),
+            kind: r.kind,
+            unit: r.kind.unit(),
+            file_unit: r.unit.name(),
+            correlation: pearson(&m, &s),
+            measured_dominant_hz: dominant_hz(&mp),
+            simulated_dominant_hz: dominant_hz(&sp),
+            measured_psd: mp,
+            simulated_psd: sp,
+            measured: m,
+            simulated: s,
+            measured_stats: ms,
+            simulated_stats: ss,
+            gain,
+        });
+    }
+
+    let transmissibility = paths(set, &channels, fs_hz)?;
+    Ok(Comparison {
+        response,
+        fs_hz,
+        lag,
+        window,
+        time_s,
+        band_pass_hz: set.conditioning.band_pass_hz,
+        remove_mean,
+        channels,
+        transmissibility,
+        loads,
+        resampled_nonuniform: set
+            .records
+            .iter()
+            .filter(|r| r.nonuniform)
+            .map(|r| r.name.clone())
+            .collect(),
+    })
+}
+
+/// The paper's two paths (Tables 11, 12) where both ends were measured.
+fn paths(
+    set: &MeasurementSet,
+    channels: &[ChannelComparison],
+    fs_hz: f64,
+) -> Result<Vec<PathTransmissibility>, MeasuredError> {
+    let l1 = set
+        .vehicle
+        .side_stations(Side::Left)
+        .next()
+        .map(|s| format!("accel_hull_{}", s.name));
+    let mut list = Vec::new();
+    if let Some(l1) = l1 {
+        list.push((
+            "wheel station 1 → hull CG (Table 11)",
+            l1,
+            "accel_hull_cg".to_string(),
+        ));
+    }
+    list.push((
+        "hull CG → seat (Table 12)",
+        "accel_hull_cg".into(),
+        "accel_seat".into(),
+    ));
+    let mut out = Vec::new();
+    for (label, input, output) in list {
+        let find = |loc: &str| channels.iter().find(|c| c.location == loc);
+        let (Some(i), Some(o)) = (find(&input), find(&output)) else {
+            continue;
+        };
+        let f = i.measured_dominant_hz;
+        let (mh, mc) = h1_at(&i.measured, &o.measured, fs_hz, f, label)?;
+        let (sh, sc) = h1_at(&i.simulated, &o.simulated, fs_hz, f, label)?;
+        out.push(PathTransmissibility {
+            label: label.to_string(),
+            input,
+            output,
+            measured_pp_ratio: o.measured_stats.peak_to_peak / i.measured_stats.peak_to_peak,
+            simulated_pp_ratio: o.simulated_stats.peak_to_peak / i.simulated_stats.peak_to_peak,
+            frequency_hz: f,
+            measured_h1: mh,
+            measured_coherence: mc,
+            simulated_h1: sh,
+            simulated_coherence: sc,
+        });
+    }
+    Ok(out)
+}

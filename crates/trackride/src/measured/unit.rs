@@ -1,0 +1,142 @@
+//! Units of measured channels, the quantity each belongs to, and the
+//! conversion into the unit of the model channel it is compared with.
+//!
+//! Accepted spellings (plain ASCII, case as written):
+//!
+//! | quantity | units | factor to the model's unit |
+//! |---|---|---|
+//! | acceleration (model: m/s²) | `m/s^2`, `m/s2`, `g` | 1, 1, g₀ = 9.80665 m/s² |
+//! | angular rate (model: deg/s) | `deg/s`, `rad/s` | 1, 180/π |
+//! | force (model: N) | `N`, `kN` | 1, 1000 |
+//! | strain (compared as force) | `ue`, `um/m` (µm/m) | the strain calibration, N per µm/m |
+//! | displacement (model: m) | `m`, `mm` | 1, 0.001 |
+//!
+//! The simulation's angular rates are in deg/s (its `pitch_rate`,
+//! `roll_rate` channels), so a record in rad/s is converted to deg/s.
+
+use crate::sim::ChannelKind;
+use crate::units::STANDARD_GRAVITY_M_PER_S2;
+
+/// A unit of a measured channel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Unit {
+    /// m/s².
+    MetrePerSecond2,
+    /// Standard gravity, 9.80665 m/s².
+    G,
+    /// deg/s.
+    DegreePerSecond,
+    /// rad/s.
+    RadianPerSecond,
+    /// N.
+    Newton,
+    /// kN.
+    Kilonewton,
+    /// Strain, µm/m (needs a strain calibration to be compared as a force).
+    Microstrain,
+    /// m.
+    Metre,
+    /// mm.
+    Millimetre,
+}
+
+/// Every accepted spelling, for error messages and the README.
+pub const SPELLINGS: [(&str, Unit); 11] = [
+    ("m/s^2", Unit::MetrePerSecond2),
+    ("m/s2", Unit::MetrePerSecond2),
+    ("g", Unit::G),
+    ("deg/s", Unit::DegreePerSecond),
+    ("rad/s", Unit::RadianPerSecond),
+    ("N", Unit::Newton),
+    ("kN", Unit::Kilonewton),
+    ("ue", Unit::Microstrain),
+    ("um/m", Unit::Microstrain),
+    ("m", Unit::Metre),
+    ("mm", Unit::Millimetre),
+];
+
+impl Unit {
+    /// The unit written `s`, if it is one of [`SPELLINGS`].
+    pub fn parse(s: &str) -> Option<Self> {
+        SPELLINGS.iter().find(|(n, _)| *n == s).map(|&(_, u)| u)
+    }
+
+    /// Canonical spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            Unit::MetrePerSecond2 => "m/s^2",
+            Unit::G => "g",
+            Unit::DegreePerSecond => "deg/s",
+            Unit::RadianPerSecond => "rad/s",
+            Unit::Newton => "N",
+            Unit::Kilonewton => "kN",
+            Unit::Microstrain => "ue",
+            Unit::Metre => "m",
+            Unit::Millimetre => "mm",
+        }
+    }
+
+    /// The kind of model channel this unit can be compared with (strain: a force).
+    pub fn kind(self) -> ChannelKind {
+        match self {
+            Unit::MetrePerSecond2 | Unit::G => ChannelKind::Acceleration,
+            Unit::DegreePerSecond | Unit::RadianPerSecond => ChannelKind::AngularRate,
+            Unit::Newton | Unit::Kilonewton | Unit::Microstrain => ChannelKind::Force,
+            Unit::Metre | Unit::Millimetre => ChannelKind::Displacement,
+        }
+    }
+
+    /// Factor from this unit to the model channel's unit (`None` for strain,
+    /// which goes through the calibration instead).
+    pub fn factor_to_model(self) -> Option<f64> {
+        match self {
+            Unit::MetrePerSecond2 | Unit::DegreePerSecond | Unit::Newton | Unit::Metre => Some(1.0),
+            Unit::G => Some(STANDARD_GRAVITY_M_PER_S2),
+            Unit::RadianPerSecond => Some(180.0 / std::f64::consts::PI),
+            Unit::Kilonewton => Some(1000.0),
+            Unit::Millimetre => Some(1e-3),
+            Unit::Microstrain => None,
+        }
+    }
+
+    /// The spellings accepted for a model channel of kind `kind`.
+    pub fn spellings_for(kind: ChannelKind) -> Vec<&'static str> {
+        SPELLINGS
+            .iter()
+            .filter(|(_, u)| u.kind() == kind)
+            .map(|(n, _)| *n)
+            .collect()
+    }
+}
+
+/// Human name of a channel kind's quantity.
+pub fn quantity_name(kind: ChannelKind) -> &'static str {
+    match kind {
+        ChannelKind::Acceleration => "an acceleration",
+        ChannelKind::AngularRate => "an angular rate",
+        ChannelKind::Displacement => "a displacement",
+        ChannelKind::Force => "a force",
+        ChannelKind::State => "a 0/1 state",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spellings_round_trip_and_factors() {
+        for (s, u) in SPELLINGS {
+            assert_eq!(Unit::parse(s), Some(u));
+            assert_eq!(Unit::parse(u.name()), Some(u));
+        }
+        assert_eq!(Unit::parse("m/s²"), None);
+        assert_eq!(Unit::G.factor_to_model(), Some(9.80665));
+        let r = Unit::RadianPerSecond.factor_to_model().unwrap();
+        assert!((r - 57.295_779_513).abs() < 1e-8);
+        assert_eq!(
+            Unit::spellings_for(ChannelKind::AngularRate),
+            vec!["deg/s", "rad/s"]
+        );
+    }
+}
