@@ -81,6 +81,9 @@ enum Command {
     /// Ride comfort (ISO 2631-1: a_w, MTVV, VDV, crest factor, comfort class)
     /// and absorbed power at the seat and the floor under it, or of a measured record.
     Comfort(commands::comfort::ComfortArgs),
+    /// A measurement set (manifest.toml + CSV) against the simulation of the
+    /// same test: peak-to-peak, RMS, correlation, transmissibility, road loads.
+    Compare(commands::compare::CompareArgs),
     /// The paper's whole study: report.html with plots, tables/*.csv, summary.json.
     Report(report::ReportArgs),
     /// Undamped and damped modes beside the paper's Table 4.
@@ -210,6 +213,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Comfort(args) => {
             commands::comfort::run(&load_vehicle(cli.vehicle.as_ref())?, &args)
         }
+        Command::Compare(args) => commands::compare::run(&args),
         Command::Modal { json } => commands::modal::run(&load_vehicle(cli.vehicle.as_ref())?, json),
         Command::Report(args) => {
             let (v, text, label) = load_vehicle_text(cli.vehicle.as_ref())?;

@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod comfort;
+pub mod compare;
 pub mod course;
 pub mod frf;
 pub mod loads;

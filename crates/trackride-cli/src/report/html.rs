@@ -407,7 +407,7 @@ impl Page {
 
 /// The page style: system fonts only, nothing fetched.
 const CSS: &str = r#"
-:root { --lin: #1f77b4; --nl: #e6550d; --exp: #222222; --sim: #1b9e77; --diag: #8e44ad; --ink: #1d2330; --muted: #5b6475; --rule: #d5dae3; --band: #f4f6fa; }
+:root { --lin: #1f77b4; --nl: #e6550d; --exp: #222222; --sim: #1b9e77; --diag: #8e44ad; --meas: #d62728; --ink: #1d2330; --muted: #5b6475; --rule: #d5dae3; --band: #f4f6fa; }
 * { box-sizing: border-box; }
 body { margin: 0; background: #eef1f5; color: var(--ink); font: 15px/1.5 system-ui, -apple-system, "Segoe UI", Roboto, "Helvetica Neue", Arial, sans-serif; }
 main { max-width: 1360px; margin: 0 auto; padding: 24px 32px 64px; background: #ffffff; }
@@ -440,6 +440,7 @@ th.src.nl { border-top-color: var(--nl) !important; }
 th.src.exp { border-top-color: var(--exp) !important; }
 th.src.sim { border-top-color: var(--sim) !important; }
 th.src.diag { border-top-color: var(--diag) !important; }
+th.src.meas { border-top-color: var(--meas) !important; }
 table.data td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
 table.data td.blank { text-align: center; color: #9aa3b2; }
 table.data tbody tr:nth-child(even) { background: #fafbfd; }

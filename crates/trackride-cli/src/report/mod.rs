@@ -37,6 +37,10 @@ pub struct ReportArgs {
     /// Write into an existing folder that trackride did not create.
     #[arg(long)]
     pub force: bool,
+    /// A measurement set (folder with manifest.toml and CSV files) to put
+    /// beside the simulation in an "Experiment vs simulation" section.
+    #[arg(long, value_name = "DIR")]
+    pub measured: Option<PathBuf>,
 }
 
 /// A progress bar on stderr, shown only when stderr is a terminal.
@@ -111,10 +115,18 @@ pub fn run(
     args: &ReportArgs,
 ) -> Result<()> {
     let t_start = Instant::now();
-    // Prepare the folder first so a bad --out fails before any work.
+    // A bad measurement set fails before any folder is made or study run
+    // (reading and comparing a set takes a fraction of a second).
+    let measured = args
+        .measured
+        .as_deref()
+        .map(crate::commands::compare::load_and_compare)
+        .transpose()?;
+    // Prepare the folder next so a bad --out fails before the study.
     let out = OutputDir::prepare(&args.out, args.force)?;
     let n_runs = 2 * study::RUN_SOURCES.len() as u64;
-    let progress = Progress::new(n_runs * UNITS_PER_RUN + 10 + 20 + 8 * 10 + 20);
+    let sections = 8 + u64::from(measured.is_some());
+    let progress = Progress::new(n_runs * UNITS_PER_RUN + 10 + 20 + sections * 10 + 20);
     let result = (|| -> Result<()> {
         let study = study::Study::compute(vehicle, args.speed_kmh, &progress)?;
         let t0 = Instant::now();
@@ -122,7 +134,7 @@ pub fn run(
             vehicle_label: vehicle_label.to_string(),
             vehicle_hash: fnv1a_hex(vehicle_text.as_bytes()),
         };
-        let built = sections::build(&study, &input, &progress)?;
+        let built = sections::build(&study, &input, measured.as_ref(), &progress)?;
         let t_pages = t0.elapsed().as_secs_f64();
 
         progress.stage("writing files");
@@ -164,6 +176,12 @@ pub fn run(
             "figures": built.figure_count,
             "tables": built.tables.iter().map(|t| t.to_json()).collect::<Vec<_>>(),
             "differences": built.differences,
+            "measured": measured.as_ref().map(|(set, c)| json!({
+                "manifest": set.manifest_file,
+                "synthetic": set.synthetic,
+                "lag_s": c.lag.lag_s,
+                "channels": c.channels.len(),
+            })),
             "timings": timings,
             "elapsed_s_before_summary": t_start.elapsed().as_secs_f64(),
         });

@@ -20,6 +20,8 @@ pub enum Source {
     PaperSimulated,
     /// trackride linear with every station on one undelayed input (diagnostic).
     Undelayed,
+    /// A measurement set given with `--measured` (section "Experiment vs simulation").
+    Measured,
 }
 
 impl Source {
@@ -31,6 +33,7 @@ impl Source {
             Source::PaperExperimental => RGBColor(0x22, 0x22, 0x22),
             Source::PaperSimulated => RGBColor(0x1b, 0x9e, 0x77),
             Source::Undelayed => RGBColor(0x8e, 0x44, 0xad),
+            Source::Measured => RGBColor(0xd6, 0x27, 0x28),
         }
     }
 
@@ -42,6 +45,7 @@ impl Source {
             Source::PaperExperimental => "paper experimental",
             Source::PaperSimulated => "paper simulated",
             Source::Undelayed => "trackride linear, undelayed input (diagnostic)",
+            Source::Measured => "measured (--measured set)",
         }
     }
 
@@ -53,6 +57,7 @@ impl Source {
             Source::PaperExperimental => "exp",
             Source::PaperSimulated => "sim",
             Source::Undelayed => "diag",
+            Source::Measured => "meas",
         }
     }
 
@@ -61,7 +66,8 @@ impl Source {
         self == Source::Undelayed
     }
 
-    /// Every source, in legend order.
+    /// Every source of the paper's study, in legend order (the measured
+    /// record has its own key in its section, shown only with `--measured`).
     pub const ALL: [Source; 5] = [
         Source::Linear,
         Source::Nonlinear,

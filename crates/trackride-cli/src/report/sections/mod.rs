@@ -2,6 +2,7 @@
 
 mod derived;
 mod differences;
+mod experiment;
 mod loads;
 mod modes;
 mod statics;
@@ -13,6 +14,7 @@ use std::fmt::Write as _;
 
 use anyhow::Result;
 use serde_json::Value;
+use trackride::measured::{Comparison, MeasurementSet};
 
 use super::Progress;
 use super::html::{Page, Table, escape};
@@ -57,9 +59,13 @@ pub const SECTIONS: [(&str, &str); 9] = [
     ("differences", "9. Differences from the paper"),
 ];
 
+/// The section added by `--measured DIR`, after the others.
+pub const EXPERIMENT_SECTION: (&str, &str) = ("experiment", "10. Experiment vs simulation");
+
 fn title(id: &str) -> &'static str {
     SECTIONS
         .iter()
+        .chain(std::iter::once(&EXPERIMENT_SECTION))
         .find(|(i, _)| *i == id)
         .map(|(_, t)| *t)
         .expect("known section")
@@ -69,7 +75,12 @@ fn title(id: &str) -> &'static str {
 ///
 /// # Errors
 /// When a plot cannot be drawn.
-pub fn build(s: &Study, input: &InputInfo, progress: &Progress) -> Result<Built> {
+pub fn build(
+    s: &Study,
+    input: &InputInfo,
+    measured: Option<&(MeasurementSet, Comparison)>,
+    progress: &Progress,
+) -> Result<Built> {
     let mut page = Page::new(
         &format!("trackride report — {}", s.vehicle.name),
         header(s, input),
@@ -95,6 +106,10 @@ pub fn build(s: &Study, input: &InputInfo, progress: &Progress) -> Result<Built>
     loads::write(&mut page, s)?;
     step(progress, "differences from the paper");
     let differences = differences::write(&mut page, s)?;
+    if let Some((set, c)) = measured {
+        step(progress, "experiment vs simulation");
+        experiment::write(&mut page, set, c)?;
+    }
     let figure_count = page.figure_count();
     page.raw(&footer(s, &page));
     let (html, tables) = page.finish();
@@ -102,7 +117,7 @@ pub fn build(s: &Study, input: &InputInfo, progress: &Progress) -> Result<Built>
         html,
         tables,
         figure_count,
-        section_count: SECTIONS.len(),
+        section_count: SECTIONS.len() + usize::from(measured.is_some()),
         differences,
     })
 }

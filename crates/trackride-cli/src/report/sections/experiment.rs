@@ -1,0 +1,178 @@
+//! Section 10 (with `--measured DIR`): the measurement set beside the
+//! simulation of the same test — how it was conditioned and aligned, the
+//! comparison tables of `trackride compare`, and time-history and PSD
+//! overlays with the measured record and the trackride linear model in their
+//! fixed colours.
+
+use anyhow::Result;
+use trackride::measured::{ChannelComparison, Comparison, MeasurementSet};
+use trackride::sim::ChannelKind;
+
+use super::title;
+use crate::commands::compare::{self, Val};
+use crate::report::html::{Cell, Figure, Page, Table, escape};
+use crate::report::plots::{Scale, Series, Source, XyPlot, decimate_minmax};
+
+/// Buckets of the min/max decimation of a time history.
+const BUCKETS: usize = 1500;
+
+/// Highest PSD frequency plotted, Hz.
+const PSD_MAX_HZ: f64 = 25.0;
+
+fn cell(v: &Val) -> Cell {
+    match v {
+        Val::Text(s) => Cell::text(s.clone()),
+        Val::Num(x, d) if x.is_finite() => Cell::Num(*x, *d),
+        Val::Num(..) => Cell::Blank,
+        Val::Pct(p) => Cell::Pct(*p),
+    }
+}
+
+/// Axis label of a channel's quantity.
+fn quantity(ch: &ChannelComparison) -> String {
+    let what = match ch.kind {
+        ChannelKind::Acceleration => "vertical acceleration",
+        ChannelKind::AngularRate => "angular rate",
+        ChannelKind::Force => "force (mean removed)",
+        ChannelKind::Displacement => "displacement",
+        ChannelKind::State => "state",
+    };
+    format!("{what} [{}]", ch.unit.replace("m/s^2", "m/s²"))
+}
+
+fn key_html() -> String {
+    let mut h = String::from("<div class=\"key\"><b>Colours in this section:</b>");
+    for src in [Source::Measured, Source::Linear] {
+        let c = src.color();
+        h.push_str(&format!(
+            "<span><i style=\"background: rgb({}, {}, {})\"></i>{}</span>",
+            c.0,
+            c.1,
+            c.2,
+            escape(if src == Source::Linear {
+                "simulated (trackride linear, same course and speed)"
+            } else {
+                src.label()
+            })
+        ));
+    }
+    h.push_str("</div>");
+    h
+}
+
+pub fn write(page: &mut Page, set: &MeasurementSet, c: &Comparison) -> Result<()> {
+    page.section("experiment", title("experiment"));
+    if set.synthetic {
+        page.raw("<p><b>This measurement set is SYNTHETIC</b>: it was made from a trackride simulation (with a known lag, gain errors, noise and another sample rate), not measured on a vehicle.</p>");
+    }
+    for line in compare::summary_lines(set, c) {
+        page.p(&line);
+    }
+    page.raw(&key_html());
+    for t in compare::tables(c) {
+        let mut ht = Table::new(
+            t.id,
+            t.caption.clone(),
+            &t.header.iter().map(String::as_str).collect::<Vec<_>>(),
+        );
+        let sources: Vec<Option<Source>> = t
+            .header
+            .iter()
+            .map(|h| {
+                if h.contains("meas") && !h.contains("sim") {
+                    Some(Source::Measured)
+                } else if h.contains("sim") && !h.contains("meas") {
+                    Some(Source::Linear)
+                } else {
+                    None
+                }
+            })
+            .collect();
+        ht = ht.with_sources(&sources);
+        for r in &t.rows {
+            ht.row(r.iter().map(cell).collect());
+        }
+        page.table(ht);
+    }
+
+    let mut figs = Vec::new();
+    for ch in &c.channels {
+        let mut p = XyPlot::new(
+            &format!("plot-experiment-time-{}", ch.name),
+            &format!("{} ({}), aligned", ch.name, ch.location),
+            "simulated time [s]",
+            &quantity(ch),
+        );
+        p.series.push(
+            Series::of(
+                Source::Measured,
+                decimate_minmax(&c.time_s, &ch.measured, BUCKETS),
+            )
+            .width(1),
+        );
+        p.series.push(
+            Series::of(
+                Source::Linear,
+                decimate_minmax(&c.time_s, &ch.simulated, BUCKETS),
+            )
+            .label("simulated (trackride linear)")
+            .width(1),
+        );
+        figs.push(Figure {
+            svg: p.render()?,
+            caption: format!(
+                "Time history of {} (file unit {}, shown in {}), measured after conditioning and alignment (lag {:.4} s) and simulated; correlation {:.3}.",
+                ch.name, ch.file_unit, ch.unit, c.lag.lag_s, ch.correlation
+            ),
+        });
+    }
+    page.figures(figs, 2);
+
+    let mut figs = Vec::new();
+    for ch in &c.channels {
+        let unit = ch.unit.replace("m/s^2", "m/s²");
+        let mut p = XyPlot::new(
+            &format!("plot-experiment-psd-{}", ch.name),
+            &format!("PSD, {} ({})", ch.name, ch.location),
+            "frequency [Hz]",
+            &format!("PSD [({unit})²/Hz]"),
+        );
+        p.y_scale = Scale::Log;
+        p.x_range = Some((0.0, PSD_MAX_HZ));
+        let mut top = 0.0f64;
+        for (src, psd) in [
+            (Source::Measured, &ch.measured_psd),
+            (Source::Linear, &ch.simulated_psd),
+        ] {
+            let pts: Vec<(f64, f64)> = psd
+                .freq_hz
+                .iter()
+                .zip(&psd.density)
+                .filter(|(f, d)| **f > 0.0 && **f <= PSD_MAX_HZ && **d > 0.0)
+                .map(|(f, d)| (*f, *d))
+                .collect();
+            top = pts.iter().fold(top, |m, p| m.max(p.1));
+            let s = Series::of(src, pts).width(if src == Source::Linear { 2 } else { 1 });
+            p.series.push(if src == Source::Linear {
+                s.label("simulated (trackride linear)")
+            } else {
+                s
+            });
+        }
+        if top > 0.0 {
+            p.y_range = Some((top * 1e-6, top * 3.0));
+        }
+        figs.push(Figure {
+            svg: p.render()?,
+            caption: format!(
+                "Welch PSD of {} over the comparison window (Hann, 50 % overlap, linear detrend, {:.3} Hz bins); dominant {:.3} Hz measured, {:.3} Hz simulated.",
+                ch.name,
+                ch.measured_psd.resolution_hz,
+                ch.measured_dominant_hz,
+                ch.simulated_dominant_hz
+            ),
+        });
+    }
+    page.figures(figs, 2);
+    Ok(())
+}
