@@ -127,36 +127,38 @@ fn cleanup(dir: &Path) {
     let _ = std::fs::remove_dir_all(dir);
 }
 
+/// `compare` on the example set with `edit` applied to `file` exits 2 with every needle.
+fn compare_refuses(tag: &str, file: &str, edit: impl Fn(&str) -> String, needles: &[&str]) {
+    let dir = broken_copy(tag, file, edit);
+    let o = run(&["compare", "--measured", dir.to_str().unwrap()]);
+    assert_input_error(&o, needles);
+    cleanup(&dir);
+}
+
 #[test]
 fn bad_sets_exit_2_naming_file_field_and_line() {
-    let dir = broken_copy("unit", "manifest.toml", |t| {
-        t.replacen("unit = \"g\"", "unit = \"deg/s\"", 1)
-    });
-    let o = run(&["compare", "--measured", dir.to_str().unwrap()]);
-    assert_input_error(
-        &o,
+    compare_refuses(
+        "unit",
+        "manifest.toml",
+        |t| t.replacen("unit = \"g\"", "unit = \"deg/s\"", 1),
         &["manifest.toml:", "channels[0].unit", "is an angular rate"],
     );
-    cleanup(&dir);
-
-    let dir = broken_copy("field", "manifest.toml", |t| {
-        t.replace("[conditioning]", "[conditioning]\nsmoothing = 3")
-    });
-    let o = run(&["compare", "--measured", dir.to_str().unwrap()]);
-    assert_input_error(&o, &["manifest.toml:", "unknown field `smoothing`"]);
-    cleanup(&dir);
-
-    let dir = broken_copy("nan", "gyro_strain.csv", |t| {
-        let row = t.lines().nth(12).unwrap().to_string();
-        let (_, rest) = row.split_once(',').unwrap();
-        t.replacen(&row, &format!("inf,{rest}"), 1)
-    });
-    let o = run(&["compare", "--measured", dir.to_str().unwrap()]);
-    assert_input_error(
-        &o,
+    compare_refuses(
+        "field",
+        "manifest.toml",
+        |t| t.replace("[conditioning]", "[conditioning]\nsmoothing = 3"),
+        &["manifest.toml:", "unknown field `smoothing`"],
+    );
+    compare_refuses(
+        "nan",
+        "gyro_strain.csv",
+        |t| {
+            let row = t.lines().nth(12).unwrap().to_string();
+            let (_, rest) = row.split_once(',').unwrap();
+            t.replacen(&row, &format!("inf,{rest}"), 1)
+        },
         &["gyro_strain.csv:13:", "column `pitch_gyro`", "not finite"],
     );
-    cleanup(&dir);
 
     let dir = broken_copy("report", "manifest.toml", |t| {
         t.replace("speed_kmh = 15.0", "speed_kmh = 0")

@@ -348,6 +348,18 @@ pub struct CsvColumn {
     pub lines: Vec<usize>,
 }
 
+/// An [`InputError::Invalid`] for CSV column `col` of `file` at 1-based `line`
+/// (path ``column `col` ``, column 1).
+pub fn column_error(file: &str, col: &str, line: usize, reason: String) -> InputError {
+    InputError::Invalid {
+        file: file.to_string(),
+        path: format!("column `{col}`"),
+        line,
+        column: 1,
+        reason,
+    }
+}
+
 /// Read column `column` (or, if `None`, the first column that is not time)
 /// of a CSV text with a header row; lines starting with `#` are comments.
 ///
@@ -355,13 +367,7 @@ pub struct CsvColumn {
 /// [`InputError::Invalid`] naming the file, the column and the row for a
 /// missing column, an unparsable or non-finite value, or no data rows.
 pub fn csv_column(text: &str, file: &str, column: Option<&str>) -> Result<CsvColumn, InputError> {
-    let bad = |line: usize, col: &str, reason: String| InputError::Invalid {
-        file: file.to_string(),
-        path: format!("column `{col}`"),
-        line,
-        column: 1,
-        reason,
-    };
+    let bad = |line: usize, col: &str, reason: String| column_error(file, col, line, reason);
     // The reader's own line count leaves out comment lines, and a record's
     // position is where reading it began (before any comment or blank lines
     // it skipped): count the newlines before that offset, then step over

@@ -1,7 +1,7 @@
 //! One measured channel read from its CSV file: values converted to the
 //! model channel's unit, the time of every sample, and the checks on both.
 
-use crate::input::{CsvColumn, InputError, csv_column};
+use crate::input::{CsvColumn, InputError, column_error, csv_column};
 use crate::loads::StrainCalibration;
 use crate::sim::ChannelKind;
 
@@ -87,13 +87,7 @@ pub struct ReadSpec<'a> {
 /// that differ from their mean by more than ±1 % unless
 /// `allow_nonuniform`.
 pub fn read(text: &str, file: &str, spec: &ReadSpec<'_>) -> Result<Record, InputError> {
-    let bad = |line: usize, col: &str, reason: String| InputError::Invalid {
-        file: file.to_string(),
-        path: format!("column `{col}`"),
-        line,
-        column: 1,
-        reason,
-    };
+    let bad = |line: usize, col: &str, reason: String| column_error(file, col, line, reason);
     let col: CsvColumn = csv_column(text, file, Some(spec.column))?;
     let n = col.values.len();
     let last_line = col.lines.last().copied().unwrap_or(1);
@@ -168,13 +162,7 @@ fn check_time(
     allow_nonuniform: bool,
     file: &str,
 ) -> Result<(), InputError> {
-    let bad = |k: usize, reason: String| InputError::Invalid {
-        file: file.to_string(),
-        path: format!("column `{name}`"),
-        line: lines[k],
-        column: 1,
-        reason,
-    };
+    let bad = |k: usize, reason: String| column_error(file, name, lines[k], reason);
     for k in 1..t.len() {
         if t[k] <= t[k - 1] {
             return Err(bad(

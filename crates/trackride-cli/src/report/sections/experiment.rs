@@ -103,19 +103,20 @@ pub fn write(page: &mut Page, set: &MeasurementSet, c: &Comparison) -> Result<()
             "simulated time [s]",
             &quantity(ch),
         );
-        p.series.push(
-            Series::of(
-                Source::Measured,
-                decimate_minmax(&c.time_s, &ch.measured, BUCKETS),
-            )
-            .width(1),
-        );
+        // Simulated first and wider, the measured record drawn over it.
         p.series.push(
             Series::of(
                 Source::Linear,
                 decimate_minmax(&c.time_s, &ch.simulated, BUCKETS),
             )
             .label("simulated (trackride linear)")
+            .width(2),
+        );
+        p.series.push(
+            Series::of(
+                Source::Measured,
+                decimate_minmax(&c.time_s, &ch.measured, BUCKETS),
+            )
             .width(1),
         );
         figs.push(Figure {
@@ -141,8 +142,8 @@ pub fn write(page: &mut Page, set: &MeasurementSet, c: &Comparison) -> Result<()
         p.x_range = Some((0.0, PSD_MAX_HZ));
         let mut top = 0.0f64;
         for (src, psd) in [
-            (Source::Measured, &ch.measured_psd),
             (Source::Linear, &ch.simulated_psd),
+            (Source::Measured, &ch.measured_psd),
         ] {
             let pts: Vec<(f64, f64)> = psd
                 .freq_hz
