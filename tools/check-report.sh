@@ -2,7 +2,8 @@
 # Browser check of `trackride report` (called by .ci/run).
 #
 # Builds the release binary and the check program, writes the report on the
-# defaults into a temporary folder, and renders it in headless Chromium
+# defaults (with the SYNTHETIC example measurement set, for section 10) into a
+# temporary folder, and renders it in headless Chromium
 # (Debian package `chromium`, installed here when missing):
 #   1. `check_report probe` checks the HTML statically (every <svg> has an id
 #      and drawing elements; no scripts, fonts, images or other resources
@@ -34,7 +35,8 @@ trap 'rm -rf "$work" "$profile"' EXIT
 
 echo "== trackride report"
 start=$(date +%s%N)
-./target/release/trackride report --out "$work/report"
+# With the SYNTHETIC example set, so the "Experiment vs simulation" section is checked too.
+./target/release/trackride report --measured examples/measured-bmp2-synthetic --out "$work/report"
 end=$(date +%s%N)
 echo "report written in $(( (end - start) / 1000000 )) ms"
 

@@ -167,12 +167,14 @@ pub fn tables(c: &Comparison) -> Vec<TableData> {
                     Val::Num(t.measured_coherence, 3),
                     Val::Num(t.simulated_h1, 3),
                     Val::Num(t.simulated_coherence, 3),
+                    t.model_frf
+                        .map_or(Val::Text("—".into()), |h| Val::Num(h, 3)),
                 ]
             })
             .collect();
         out.push(TableData {
             id: "experiment_transmissibility",
-            caption: "Transmissibility from measured pairs beside the model's (Tables 11–12: peak-to-peak ratio; H1 = S_xy/S_xx and coherence at the measured input's dominant frequency)".into(),
+            caption: "Transmissibility from measured pairs beside the model's (Tables 11–12: peak-to-peak ratio; H1 = S_xy/S_xx and coherence at the measured input's dominant frequency; the linear model's |H_out/H_in| there from the state space, sinusoidal road, tracks in phase)".into(),
             header: [
                 "path",
                 "channels",
@@ -184,6 +186,7 @@ pub fn tables(c: &Comparison) -> Vec<TableData> {
                 "coherence meas",
                 "|H1| sim",
                 "coherence sim",
+                "|H| model FRF",
             ]
             .map(String::from)
             .to_vec(),
@@ -381,6 +384,7 @@ fn json_of(set: &MeasurementSet, c: &Comparison) -> Value {
             "measured_coherence": t.measured_coherence,
             "simulated_h1": t.simulated_h1,
             "simulated_coherence": t.simulated_coherence,
+            "model_frf": t.model_frf,
         })).collect::<Vec<_>>(),
         "road_loads": c.loads.iter().map(|l| json!({
             "name": l.name,

@@ -33,6 +33,7 @@ use crate::input::InputError;
 use crate::metrics::Window;
 use crate::model::Model;
 use crate::sim::{self, ChannelKind, Response, RunSettings, SimError, Solver};
+use crate::transmissibility::{FrfInput, LinearOutput, frequency_response};
 use crate::units::kmh_to_mps;
 use crate::vehicle::Side;
 
@@ -160,6 +161,11 @@ pub struct PathTransmissibility {
     pub simulated_h1: f64,
     /// Coherence of the simulated pair.
     pub simulated_coherence: f64,
+    /// The linear model's `|H_out(f) / H_in(f)|` at that frequency from the
+    /// state space ([`crate::transmissibility::frequency_response`]), for a
+    /// sinusoidal road under every station with its delay, tracks in phase;
+    /// `None` if it cannot be computed.
+    pub model_frf: Option<f64>,
 }
 
 /// Road load at one location: measured force (or calibrated strain) beside
@@ -215,7 +221,15 @@ pub struct Comparison {
 fn on_common_grid(r: &Record, dt_s: f64) -> Result<Vec<f64>, MeasuredError> {
     let t0 = r.time_s[0];
     let span = r.time_s[r.time_s.len() - 1] - t0;
-    let n = (span / dt_s + 1e-9).floor() as usize + 1;
+    let n_f = (span / dt_s + 1e-9).floor() + 1.0;
+    if n_f > sim::MAX_SAMPLES as f64 {
+        return Err(MeasuredError::Alignment(format!(
+            "channel `{}` spans {span} s: {n_f} samples at the common rate exceed the limit of {}",
+            r.name,
+            sim::MAX_SAMPLES
+        )));
+    }
+    let n = n_f as usize;
     let u = dsp::resample_linear(&r.time_s, &r.values, t0, dt_s, n)
         .map_err(dsp_err(format!("resampling channel `{}`", r.name)))?;
     Ok(u.into_iter().map(|v| v.unwrap_or(0.0)).collect())
@@ -512,6 +526,19 @@ pub fn compare(set: &MeasurementSet) -> Result<Comparison, MeasuredError> {
     })
 }
 
+/// `|H_out / H_in|` of the linear model at `f_hz` for the road at the test speed.
+fn model_ratio(set: &MeasurementSet, input: &str, output: &str, f_hz: f64) -> Option<f64> {
+    let model = Model::from_vehicle(&set.vehicle);
+    let out = LinearOutput::by_name(&set.vehicle, &model, output).ok()?;
+    let inp = LinearOutput::by_name(&set.vehicle, &model, input).ok()?;
+    let road = FrfInput::Road {
+        speed_mps: kmh_to_mps(set.speed_kmh),
+        right_phase_rad: 0.0,
+    };
+    let p = frequency_response(&set.vehicle, &model, &out, Some(&inp), road, &[f_hz]).ok()?;
+    p.first().map(|p| p.magnitude())
+}
+
 /// The paper's two paths (Tables 11, 12) where both ends were measured.
 fn paths(
     set: &MeasurementSet,
@@ -545,6 +572,7 @@ fn paths(
         let f = i.measured_dominant_hz;
         let (mh, mc) = h1_at(&i.measured, &o.measured, fs_hz, f, label)?;
         let (sh, sc) = h1_at(&i.simulated, &o.simulated, fs_hz, f, label)?;
+        let model_frf = model_ratio(set, &input, &output, f);
         out.push(PathTransmissibility {
             label: label.to_string(),
             input,
@@ -556,6 +584,7 @@ fn paths(
             measured_coherence: mc,
             simulated_h1: sh,
             simulated_coherence: sc,
+            model_frf,
         });
     }
     Ok(out)

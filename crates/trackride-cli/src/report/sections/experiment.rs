@@ -65,9 +65,14 @@ pub fn write(page: &mut Page, set: &MeasurementSet, c: &Comparison) -> Result<()
     if set.synthetic {
         page.raw("<p><b>This measurement set is SYNTHETIC</b>: it was made from a trackride simulation (with a known lag, gain errors, noise and another sample rate), not measured on a vehicle.</p>");
     }
-    for line in compare::summary_lines(set, c) {
-        page.p(&line);
-    }
+    // The header lines of `trackride compare`, one per line (the synthetic
+    // label is already said above).
+    let lines: Vec<String> = compare::summary_lines(set, c)
+        .iter()
+        .filter(|l| !(set.synthetic && l.starts_with("SYNTHETIC set")))
+        .map(|l| escape(l))
+        .collect();
+    page.raw(&format!("<p>{}</p>", lines.join("<br>\n")));
     page.raw(&key_html());
     for t in compare::tables(c) {
         let mut ht = Table::new(
