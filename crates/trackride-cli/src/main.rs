@@ -213,7 +213,15 @@ fn run(cli: Cli) -> Result<()> {
         Command::Comfort(args) => {
             commands::comfort::run(&load_vehicle(cli.vehicle.as_ref())?, &args)
         }
-        Command::Compare(args) => commands::compare::run(&args),
+        Command::Compare(args) => {
+            if let Some(v) = &cli.vehicle {
+                anyhow::bail!(
+                    "--vehicle {}: compare takes the vehicle from the manifest's conditions.vehicle",
+                    v.display()
+                );
+            }
+            commands::compare::run(&args)
+        }
         Command::Modal { json } => commands::modal::run(&load_vehicle(cli.vehicle.as_ref())?, json),
         Command::Report(args) => {
             let (v, text, label) = load_vehicle_text(cli.vehicle.as_ref())?;

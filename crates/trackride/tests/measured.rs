@@ -151,6 +151,57 @@ fn a_given_offset_and_a_band_pass_are_applied() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+#[test]
+fn whole_sample_lag_without_refinement() {
+    let spec = SyntheticSpec::example();
+    let dir = temp_dir("whole");
+    let mut files = example_files();
+    files[0].1 = files[0].1.replace("subsample = true", "subsample = false");
+    write_set(&dir, &files);
+    let set = measured::load(&dir).unwrap();
+    let c = measured::compare(&set).unwrap();
+    assert!(!c.lag.subsample);
+    assert_eq!(c.lag.lag_samples.fract(), 0.0, "{}", c.lag.lag_samples);
+    assert!(
+        (c.lag.lag_s - spec.lag_s).abs() <= set.dt_s,
+        "{}",
+        c.lag.lag_s
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn the_committed_example_is_what_the_generator_makes() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/measured-bmp2-synthetic");
+    for (name, made) in example_files() {
+        let committed = std::fs::read_to_string(dir.join(&name)).unwrap();
+        if name == "manifest.toml" {
+            assert_eq!(
+                committed, made,
+                "{name}: regenerate with the example program"
+            );
+            continue;
+        }
+        // CSV: the same rows and, number by number, the same values to the
+        // printed digits (the last may differ across machines' floating point).
+        let (a, b): (Vec<&str>, Vec<&str>) = (committed.lines().collect(), made.lines().collect());
+        assert_eq!(a.len(), b.len(), "{name}");
+        for (la, lb) in a.iter().zip(&b) {
+            if la.starts_with('#') || la.starts_with(|c: char| c.is_alphabetic()) {
+                assert_eq!(la, lb, "{name}");
+                continue;
+            }
+            for (x, y) in la.split(',').zip(lb.split(',')) {
+                let (x, y): (f64, f64) = (x.parse().unwrap(), y.parse().unwrap());
+                assert!(
+                    (x - y).abs() <= 2e-6 * (1.0 + x.abs()),
+                    "{name}: {la} vs {lb}"
+                );
+            }
+        }
+    }
+}
+
 /// Write the example set with `edit` applied to file `file`, load it, and
 /// return the error.
 fn broken(tag: &str, file: &str, edit: impl Fn(&str) -> String) -> InputError {
