@@ -395,13 +395,24 @@ pub fn csv_column(text: &str, file: &str, column: Option<&str>) -> Result<CsvCol
             }
         }
     };
+    // The header is the first line that is not a comment or blank.
+    let header_line = 1 + text
+        .lines()
+        .take_while(|l| l.starts_with('#') || l.trim().is_empty())
+        .count();
     let mut rdr = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .comment(Some(b'#'))
         .from_reader(text.as_bytes());
     let headers = rdr
         .headers()
-        .map_err(|e| bad(1, "(header)", format!("cannot read the header row: {e}")))?
+        .map_err(|e| {
+            bad(
+                header_line,
+                "(header)",
+                format!("cannot read the header row: {e}"),
+            )
+        })?
         .clone();
     let is_time = |h: &str| {
         let l = h.to_ascii_lowercase();
@@ -417,7 +428,7 @@ pub fn csv_column(text: &str, file: &str, column: Option<&str>) -> Result<CsvCol
     let Some(v_col) = v_col else {
         let list: Vec<&str> = headers.iter().collect();
         return Err(bad(
-            1,
+            header_line,
             column.unwrap_or("(data)"),
             format!("no such column; the header has: {}", list.join(", ")),
         ));
@@ -451,7 +462,7 @@ pub fn csv_column(text: &str, file: &str, column: Option<&str>) -> Result<CsvCol
         }
     }
     if values.is_empty() {
-        return Err(bad(1, &name, "no data rows".into()));
+        return Err(bad(header_line, &name, "no data rows".into()));
     }
     Ok(CsvColumn {
         name,
@@ -509,6 +520,9 @@ x,y
         );
         let e = csv_column("t,a\n0,1\n", "f.csv", Some("zz")).unwrap_err();
         assert!(e.to_string().contains("no such column"), "{e}");
+        // The header's own line, after comments.
+        let e = csv_column("# note\n\nt,a\n0,1\n", "f.csv", Some("zz")).unwrap_err();
+        assert!(matches!(e, InputError::Invalid { line: 3, .. }), "{e:?}");
         let e = csv_column("t,a\n0,inf\n", "f.csv", None).unwrap_err();
         assert!(e.to_string().contains("not finite"));
         assert!(csv_column("t,a\n", "f.csv", None).is_err());

@@ -337,7 +337,7 @@ fn bad_csv_files_name_file_column_and_row() {
             "column",
             Box::new(|t: &str| t.replacen("hull_cg", "hull_xx", 1)),
             "column `hull_cg`",
-            1,
+            2,
             "no such column",
         ),
         (

@@ -7,7 +7,7 @@
 //!   channels); errors name the file, the field or column and the line.
 //! - [`synthetic`]: SYNTHETIC sets made from a simulation with a known
 //!   lag, gain error, noise and sample rate (tests and the example set).
-//! - [`unit`]: accepted units and their conversion to the model's units.
+//! - [`unit`](mod@unit): accepted units and their conversion to the model's units.
 //! - [`record`]: one CSV channel, its time checks (monotonic, uniform,
 //!   long enough).
 //! - [`compare`](mod@compare): resampling to the simulation's rate, offset removal,
