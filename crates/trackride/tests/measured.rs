@@ -152,6 +152,32 @@ fn a_given_offset_and_a_band_pass_are_applied() {
 }
 
 #[test]
+fn the_nonlinear_solver_can_be_asked_for() {
+    let spec = SyntheticSpec::example();
+    let dir = temp_dir("nonlinear");
+    let mut files = example_files();
+    files[0].1 = files[0]
+        .1
+        .replace("dt_s = 0.001", "dt_s = 0.001\nsolver = \"nonlinear\"");
+    write_set(&dir, &files);
+    let set = measured::load(&dir).unwrap();
+    let c = measured::compare(&set).unwrap();
+    assert_eq!(c.response.solver.name(), "nonlinear");
+    // The record is linear-model truth; the nonlinear model is close enough
+    // on this course to find the same lag.
+    assert!(
+        (c.lag.lag_s - spec.lag_s).abs() <= 5.0 * set.dt_s,
+        "{}",
+        c.lag.lag_s
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+    let bad = broken("solver", "manifest.toml", |t| {
+        t.replace("dt_s = 0.001", "dt_s = 0.001\nsolver = \"rk4\"")
+    });
+    assert!(bad.to_string().contains("simulation.solver"), "{bad}");
+}
+
+#[test]
 fn whole_sample_lag_without_refinement() {
     let spec = SyntheticSpec::example();
     let dir = temp_dir("whole");

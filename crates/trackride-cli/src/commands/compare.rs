@@ -300,12 +300,13 @@ pub fn summary_lines(set: &MeasurementSet, c: &Comparison) -> Vec<String> {
         l.push(set.description.clone());
     }
     l.push(format!(
-        "test: {} ({}) on {} at {} km/h; simulated {:.2} s with the linear solver at {} Hz",
+        "test: {} ({}) on {} at {} km/h; simulated {:.2} s with the {} solver at {} Hz",
         set.vehicle.name,
         set.vehicle_label,
         set.course.name,
         grouped(set.speed_kmh, 1),
         c.response.time_s.last().copied().unwrap_or(0.0),
+        c.response.solver.name(),
         c.fs_hz
     ));
     for r in &set.records {
@@ -339,6 +340,7 @@ fn json_of(set: &MeasurementSet, c: &Comparison) -> Value {
         "vehicle": {"name": set.vehicle.name, "file": set.vehicle_label},
         "course": set.course.name,
         "speed_kmh": set.speed_kmh,
+        "solver": c.response.solver.name(),
         "sample_rate_hz": c.fs_hz,
         "conditioning": {
             "resampling": "linear interpolation",

@@ -5,7 +5,7 @@
 //! Steps, all at the common rate `f_s = 1/Δt` of the simulation output:
 //!
 //! 1. **Simulate** the vehicle over the course at the test speed (linear
-//!    solver, output step Δt).
+//!    solver unless the manifest asks for the nonlinear one, output step Δt).
 //! 2. **Resample** each record onto `t₀ + kΔt` on its own clock by linear
 //!    interpolation ([`crate::dsp::resample`]); this also handles records
 //!    with non-uniform time steps when allowed.
@@ -32,7 +32,7 @@ use crate::dsp::{self, BandPass, DspError, Psd, SignalStats, WelchConfig};
 use crate::input::InputError;
 use crate::metrics::Window;
 use crate::model::Model;
-use crate::sim::{self, ChannelKind, Response, RunSettings, SimError, Solver};
+use crate::sim::{self, ChannelKind, Response, RunSettings, SimError};
 use crate::transmissibility::{FrfInput, LinearOutput, frequency_response};
 use crate::units::kmh_to_mps;
 use crate::vehicle::Side;
@@ -339,7 +339,7 @@ pub fn compare(set: &MeasurementSet) -> Result<Comparison, MeasuredError> {
         speed_mps: kmh_to_mps(set.speed_kmh),
         duration_s,
         dt_s: dt,
-        solver: Solver::Linear,
+        solver: set.solver,
     };
     let response = sim::simulate(&set.vehicle, &model, &set.course, &settings, &mut |_| {})?;
     let n_sim = response.time_s.len();

@@ -11,7 +11,7 @@ use toml::Spanned;
 
 use crate::input::{FileCtx, InputError, read_text};
 use crate::loads::StrainCalibration;
-use crate::sim::ChannelKind;
+use crate::sim::{ChannelKind, NonlinearOptions, Solver, Tolerances};
 use crate::terrain::Course;
 use crate::vehicle::{BMP2_FILE_NAME, BMP2_TOML, Vehicle};
 
@@ -54,6 +54,16 @@ struct RawConditions {
 struct RawSimulation {
     dt_s: Option<Spanned<f64>>,
     duration_s: Option<Spanned<f64>>,
+    #[serde(default)]
+    solver: RawSolver,
+}
+
+#[derive(Deserialize, Clone, Copy, PartialEq, Eq, Default)]
+#[serde(rename_all = "lowercase")]
+enum RawSolver {
+    #[default]
+    Linear,
+    Nonlinear,
 }
 
 #[derive(Deserialize, Clone, Copy, PartialEq, Eq)]
@@ -153,6 +163,10 @@ pub struct MeasurementSet {
     pub dt_s: f64,
     /// Simulated time, s (`None`: long enough for every record and lag).
     pub duration_s: Option<f64>,
+    /// Solver of the simulation: linear (default) or nonlinear with every
+    /// nonlinearity (asymmetric dampers, lift-off, bump stops) and the
+    /// default tolerances.
+    pub solver: Solver,
     /// Alignment method.
     pub alignment: Alignment,
     /// Conditioning.
@@ -306,7 +320,14 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
         .transpose()?;
 
     let (mut dt_s, mut duration_s) = (DEFAULT_DT_S, None);
+    let mut solver = Solver::Linear;
     if let Some(s) = &raw.simulation {
+        if s.solver == RawSolver::Nonlinear {
+            solver = Solver::Nonlinear {
+                options: NonlinearOptions::ALL,
+                tolerances: Tolerances::default(),
+            };
+        }
         if let Some(d) = &s.dt_s {
             dt_s = positive(&ctx, "simulation.dt_s", d, 0.1, "s")?;
         }
@@ -521,6 +542,7 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
         strain_calibration,
         dt_s,
         duration_s,
+        solver,
         alignment,
         conditioning,
         records,

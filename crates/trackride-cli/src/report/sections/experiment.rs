@@ -1,8 +1,8 @@
 //! Section 10 (with `--measured DIR`): the measurement set beside the
 //! simulation of the same test — how it was conditioned and aligned, the
 //! comparison tables of `trackride compare`, and time-history and PSD
-//! overlays with the measured record and the trackride linear model in their
-//! fixed colours.
+//! overlays with the measured record and the trackride model (linear or
+//! nonlinear, as the manifest asks) in their fixed colours.
 
 use anyhow::Result;
 use trackride::measured::{ChannelComparison, Comparison, MeasurementSet};
@@ -40,19 +40,28 @@ fn quantity(ch: &ChannelComparison) -> String {
     format!("{what} [{}]", ch.unit.replace("m/s^2", "m/s²"))
 }
 
-fn key_html() -> String {
+/// The source standing for the simulation: the solver's colour.
+fn simulated_source(c: &Comparison) -> Source {
+    if c.response.solver.name() == "nonlinear" {
+        Source::Nonlinear
+    } else {
+        Source::Linear
+    }
+}
+
+fn key_html(sim: Source) -> String {
     let mut h = String::from("<div class=\"key\"><b>Colours in this section:</b>");
-    for src in [Source::Measured, Source::Linear] {
+    for src in [Source::Measured, sim] {
         let c = src.color();
         h.push_str(&format!(
             "<span><i style=\"background: rgb({}, {}, {})\"></i>{}</span>",
             c.0,
             c.1,
             c.2,
-            escape(if src == Source::Linear {
-                "simulated (trackride linear, same course and speed)"
+            escape(&if src == sim {
+                format!("simulated ({}, same course and speed)", sim.label())
             } else {
-                src.label()
+                src.label().to_string()
             })
         ));
     }
@@ -73,7 +82,9 @@ pub fn write(page: &mut Page, set: &MeasurementSet, c: &Comparison) -> Result<()
         .map(|l| escape(l))
         .collect();
     page.raw(&format!("<p>{}</p>", lines.join("<br>\n")));
-    page.raw(&key_html());
+    let sim = simulated_source(c);
+    let sim_label = format!("simulated ({})", sim.label());
+    page.raw(&key_html(sim));
     for t in compare::tables(c) {
         let mut ht = Table::new(
             t.id,
@@ -87,7 +98,7 @@ pub fn write(page: &mut Page, set: &MeasurementSet, c: &Comparison) -> Result<()
                 if h.contains("meas") && !h.contains("sim") {
                     Some(Source::Measured)
                 } else if h.contains("sim") && !h.contains("meas") {
-                    Some(Source::Linear)
+                    Some(sim)
                 } else {
                     None
                 }
@@ -110,12 +121,9 @@ pub fn write(page: &mut Page, set: &MeasurementSet, c: &Comparison) -> Result<()
         );
         // Simulated first and wider, the measured record drawn over it.
         p.series.push(
-            Series::of(
-                Source::Linear,
-                decimate_minmax(&c.time_s, &ch.simulated, BUCKETS),
-            )
-            .label("simulated (trackride linear)")
-            .width(2),
+            Series::of(sim, decimate_minmax(&c.time_s, &ch.simulated, BUCKETS))
+                .label(sim_label.clone())
+                .width(2),
         );
         p.series.push(
             Series::of(
@@ -147,7 +155,7 @@ pub fn write(page: &mut Page, set: &MeasurementSet, c: &Comparison) -> Result<()
         p.x_range = Some((0.0, PSD_MAX_HZ));
         let mut top = 0.0f64;
         for (src, psd) in [
-            (Source::Linear, &ch.simulated_psd),
+            (sim, &ch.simulated_psd),
             (Source::Measured, &ch.measured_psd),
         ] {
             let pts: Vec<(f64, f64)> = psd
@@ -158,11 +166,11 @@ pub fn write(page: &mut Page, set: &MeasurementSet, c: &Comparison) -> Result<()
                 .map(|(f, d)| (*f, *d))
                 .collect();
             top = pts.iter().fold(top, |m, p| m.max(p.1));
-            let s = Series::of(src, pts).width(if src == Source::Linear { 2 } else { 1 });
-            p.series.push(if src == Source::Linear {
-                s.label("simulated (trackride linear)")
+            let s = Series::of(src, pts);
+            p.series.push(if src == sim {
+                s.width(2).label(sim_label.clone())
             } else {
-                s
+                s.width(1)
             });
         }
         if top > 0.0 {
