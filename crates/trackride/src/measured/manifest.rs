@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 use toml::Spanned;
 
-use crate::input::{FileCtx, InputError, read_text};
+use crate::input::{FileCtx, InputError, Num, read_text};
 use crate::loads::StrainCalibration;
 use crate::sim::{ChannelKind, NonlinearOptions, Solver, Tolerances};
 use crate::terrain::Course;
@@ -23,6 +23,9 @@ pub const MANIFEST_FILE: &str = "manifest.toml";
 
 /// Default simulation output step, s (1 kHz, as `trackride simulate`).
 pub const DEFAULT_DT_S: f64 = 1e-3;
+
+/// Largest |time| accepted for a start time or an offset, s (a day).
+pub const MAX_TIME_S: f64 = 86_400.0;
 
 /// Default largest lag searched by cross-correlation, s.
 pub const DEFAULT_MAX_LAG_S: f64 = 5.0;
@@ -45,15 +48,15 @@ struct RawManifest {
 struct RawConditions {
     vehicle: Spanned<String>,
     course: Spanned<String>,
-    speed_kmh: Spanned<f64>,
+    speed_kmh: Num,
     strain_calibration: Option<Spanned<String>>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawSimulation {
-    dt_s: Option<Spanned<f64>>,
-    duration_s: Option<Spanned<f64>>,
+    dt_s: Option<Num>,
+    duration_s: Option<Num>,
     #[serde(default)]
     solver: RawSolver,
 }
@@ -79,10 +82,10 @@ enum RawMethod {
 struct RawAlignment {
     method: RawMethod,
     channel: Option<Spanned<String>>,
-    max_lag_s: Option<Spanned<f64>>,
+    max_lag_s: Option<Num>,
     #[serde(default)]
     subsample: bool,
-    offset_s: Option<Spanned<f64>>,
+    offset_s: Option<Num>,
 }
 
 #[derive(Deserialize)]
@@ -103,8 +106,8 @@ struct RawChannel {
     unit: Spanned<String>,
     location: Spanned<String>,
     time_column: Option<Spanned<String>>,
-    sample_rate_hz: Option<Spanned<f64>>,
-    start_time_s: Option<Spanned<f64>>,
+    sample_rate_hz: Option<Num>,
+    start_time_s: Option<Num>,
 }
 
 /// How the record is put on the simulation's clock.
@@ -217,24 +220,6 @@ pub fn model_channel_kind(vehicle: &Vehicle, name: &str) -> Option<ChannelKind> 
     None
 }
 
-fn positive(
-    ctx: &FileCtx<'_>,
-    path: &str,
-    v: &Spanned<f64>,
-    hi: f64,
-    unit: &str,
-) -> Result<f64, InputError> {
-    let x = *v.get_ref();
-    if !(x.is_finite() && x > 0.0 && x <= hi) {
-        return Err(ctx.err(
-            path,
-            v.span(),
-            format!("must be positive and at most {hi} {unit}: got {x} {unit}"),
-        ));
-    }
-    Ok(x)
-}
-
 fn parse_calibration(
     ctx: &FileCtx<'_>,
     s: &Spanned<String>,
@@ -312,7 +297,9 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
             Course::from_file(&cp)?
         }
     };
-    let speed_kmh = positive(&ctx, "conditions.speed_kmh", &c.speed_kmh, 200.0, "km/h")?;
+    let speed_kmh = ctx
+        .positive("conditions.speed_kmh", &c.speed_kmh, 200.0, "km/h")?
+        .value;
     let strain_calibration = c
         .strain_calibration
         .as_ref()
@@ -329,10 +316,10 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
             };
         }
         if let Some(d) = &s.dt_s {
-            dt_s = positive(&ctx, "simulation.dt_s", d, 0.1, "s")?;
+            dt_s = ctx.positive("simulation.dt_s", d, 0.1, "s")?.value;
         }
         if let Some(d) = &s.duration_s {
-            duration_s = Some(positive(&ctx, "simulation.duration_s", d, 3600.0, "s")?);
+            duration_s = Some(ctx.positive("simulation.duration_s", d, 3600.0, "s")?.value);
         }
     }
     let fs_hz = 1.0 / dt_s;
@@ -441,10 +428,12 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
                 Timing::Column(tc.get_ref().clone())
             }
             (None, Some(fs)) => Timing::Rate {
-                fs_hz: positive(&ctx, &p("sample_rate_hz"), fs, 1e6, "Hz")?,
+                fs_hz: ctx.positive(&p("sample_rate_hz"), fs, 1e6, "Hz")?.value,
                 start_s: match &ch.start_time_s {
-                    Some(s) if s.get_ref().is_finite() => *s.get_ref(),
-                    Some(s) => return Err(ctx.err(&p("start_time_s"), s.span(), "must be finite")),
+                    Some(s) => {
+                        ctx.within(&p("start_time_s"), s, -MAX_TIME_S, MAX_TIME_S, "s")?
+                            .value
+                    }
                     None => 0.0,
                 },
             },
@@ -506,7 +495,7 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
                     }
                 };
                 let max_lag_s = match &a.max_lag_s {
-                    Some(m) => positive(&ctx, "alignment.max_lag_s", m, 600.0, "s")?,
+                    Some(m) => ctx.positive("alignment.max_lag_s", m, 600.0, "s")?.value,
                     None => DEFAULT_MAX_LAG_S,
                 };
                 Alignment::CrossCorrelation {
@@ -519,11 +508,10 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
                 let Some(o) = &a.offset_s else {
                     return Err(ctx.err("alignment", 0..0, "method = \"offset\" needs offset_s"));
                 };
-                if !o.get_ref().is_finite() {
-                    return Err(ctx.err("alignment.offset_s", o.span(), "must be finite"));
-                }
                 Alignment::Offset {
-                    lag_s: *o.get_ref(),
+                    lag_s: ctx
+                        .within("alignment.offset_s", o, -MAX_TIME_S, MAX_TIME_S, "s")?
+                        .value,
                 }
             }
             RawMethod::None => Alignment::Offset { lag_s: 0.0 },
