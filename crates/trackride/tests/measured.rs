@@ -472,6 +472,19 @@ fn non_uniform_time_is_resampled_when_allowed() {
         c.resampled_nonuniform,
         vec!["hull_cg", "hull_station1", "seat"]
     );
+    assert!(c.warnings.is_empty(), "{:?}", c.warnings);
+    // A common rate below the record's is said.
+    let m = &mut files[0].1;
+    *m = m.replace("dt_s = 0.001", "dt_s = 0.01");
+    write_set(&dir, &files);
+    let c = measured::compare(&measured::load(&dir).unwrap()).unwrap();
+    assert!(
+        c.warnings
+            .iter()
+            .any(|w| w.contains("no anti-alias filter")),
+        "{:?}",
+        c.warnings
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

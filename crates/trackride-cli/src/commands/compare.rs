@@ -398,7 +398,7 @@ fn json_of(set: &MeasurementSet, c: &Comparison) -> Value {
             "measured_pp_n": l.measured_pp_n,
             "simulated_pp_n": l.simulated_pp_n,
         })).collect::<Vec<_>>(),
-        "warnings": c.response.warnings,
+        "warnings": c.warnings,
     })
 }
 
@@ -414,7 +414,7 @@ pub fn run(a: &CompareArgs) -> Result<()> {
         outln!();
         out!("{}", t.render());
     }
-    for w in &c.response.warnings {
+    for w in &c.warnings {
         eprintln!("warning: {w}");
     }
     Ok(())

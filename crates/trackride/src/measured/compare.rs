@@ -215,6 +215,10 @@ pub struct Comparison {
     pub loads: Vec<LoadComparison>,
     /// Records resampled from non-uniform time steps (names).
     pub resampled_nonuniform: Vec<String>,
+    /// Things the user should know: the simulation's warnings, and records
+    /// sampled faster than the common rate (resampled by interpolation with
+    /// no anti-alias filter).
+    pub warnings: Vec<String>,
 }
 
 /// A record on the common grid of its own clock: `u[k] = m(t₀ + kΔt)`.
@@ -506,6 +510,18 @@ pub fn compare(set: &MeasurementSet) -> Result<Comparison, MeasuredError> {
     }
 
     let transmissibility = paths(set, &channels, fs_hz)?;
+    let mut warnings = response.warnings.clone();
+    for r in &set.records {
+        if r.fs_hz > fs_hz * 1.01 {
+            warnings.push(format!(
+                "channel `{}` is sampled at {:.1} Hz, faster than the common rate {fs_hz} Hz: it is resampled by linear interpolation with no anti-alias filter (set simulation.dt_s to 1/{:.0} s or less, or a band-pass below {:.0} Hz)",
+                r.name,
+                r.fs_hz,
+                r.fs_hz,
+                0.45 * fs_hz
+            ));
+        }
+    }
     Ok(Comparison {
         response,
         fs_hz,
@@ -523,6 +539,7 @@ pub fn compare(set: &MeasurementSet) -> Result<Comparison, MeasuredError> {
             .filter(|r| r.nonuniform)
             .map(|r| r.name.clone())
             .collect(),
+        warnings,
     })
 }
 

@@ -82,6 +82,12 @@ pub fn write(page: &mut Page, set: &MeasurementSet, c: &Comparison) -> Result<()
         .map(|l| escape(l))
         .collect();
     page.raw(&format!("<p>{}</p>", lines.join("<br>\n")));
+    for w in &c.warnings {
+        page.raw(&format!(
+            "<p class=\"note\"><b>Warning:</b> {}</p>",
+            escape(w)
+        ));
+    }
     let sim = simulated_source(c);
     let sim_label = format!("simulated ({})", sim.label());
     page.raw(&key_html(sim));
