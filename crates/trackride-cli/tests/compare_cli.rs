@@ -80,18 +80,23 @@ fn compare_json_carries_lag_gains_and_tables() {
     assert_eq!(v["road_loads"][0]["from_strain"], true);
 }
 
-#[test]
-fn report_with_measured_adds_the_experiment_section() {
-    let out = std::env::temp_dir().join(format!("trackride-compare-report-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&out);
-    let dir = example();
-    let o = run(&[
+/// `trackride report --measured DIR --out OUT`.
+fn report_measured(dir: &Path, out: &Path) -> Output {
+    run(&[
         "report",
         "--measured",
         dir.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
-    ]);
+    ])
+}
+
+#[test]
+fn report_with_measured_adds_the_experiment_section() {
+    let out = std::env::temp_dir().join(format!("trackride-compare-report-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let dir = example();
+    let o = report_measured(&dir, &out);
     assert!(o.status.success(), "{}", text(&o.stderr));
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert!(html.contains("<section id=\"experiment\">"));
@@ -165,13 +170,7 @@ fn bad_sets_exit_2_naming_file_field_and_line() {
     });
     let out =
         std::env::temp_dir().join(format!("trackride-compare-noreport-{}", std::process::id()));
-    let o = run(&[
-        "report",
-        "--measured",
-        dir.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let o = report_measured(&dir, &out);
     assert_input_error(&o, &["conditions.speed_kmh", "must be positive"]);
     assert!(!out.exists(), "no report folder for a bad set");
     cleanup(&dir);
