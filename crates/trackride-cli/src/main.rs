@@ -87,6 +87,9 @@ enum Command {
     /// Ride comfort (ISO 2631-1: a_w, MTVV, VDV, crest factor, comfort class)
     /// and absorbed power at the seat and the floor under it, or of a measured record.
     Comfort(commands::comfort::ComfortArgs),
+    /// A measurement set (manifest.toml + CSV) against the simulation of the
+    /// same test: peak-to-peak, RMS, correlation, transmissibility, road loads.
+    Compare(commands::compare::CompareArgs),
     /// The paper's whole study: report.html with plots, tables/*.csv, summary.json.
     Report(report::ReportArgs),
     /// Undamped and damped modes beside the paper's Table 4.
@@ -218,6 +221,15 @@ fn run(cli: Cli) -> Result<()> {
         Command::Loads(args) => commands::loads::run(&load_vehicle(cli.vehicle.as_ref())?, &args),
         Command::Comfort(args) => {
             commands::comfort::run(&load_vehicle(cli.vehicle.as_ref())?, &args)
+        }
+        Command::Compare(args) => {
+            if let Some(v) = &cli.vehicle {
+                anyhow::bail!(
+                    "--vehicle {}: compare takes the vehicle from the manifest's conditions.vehicle",
+                    v.display()
+                );
+            }
+            commands::compare::run(&args)
         }
         Command::Modal { json } => commands::modal::run(&load_vehicle(cli.vehicle.as_ref())?, json),
         Command::Report(args) => {

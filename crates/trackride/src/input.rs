@@ -348,6 +348,18 @@ pub struct CsvColumn {
     pub lines: Vec<usize>,
 }
 
+/// An [`InputError::Invalid`] for CSV column `col` of `file` at 1-based `line`
+/// (path ``column `col` ``, column 1).
+pub fn column_error(file: &str, col: &str, line: usize, reason: String) -> InputError {
+    InputError::Invalid {
+        file: file.to_string(),
+        path: format!("column `{col}`"),
+        line,
+        column: 1,
+        reason,
+    }
+}
+
 /// Read column `column` (or, if `None`, the first column that is not time)
 /// of a CSV text with a header row; lines starting with `#` are comments.
 ///
@@ -355,13 +367,7 @@ pub struct CsvColumn {
 /// [`InputError::Invalid`] naming the file, the column and the row for a
 /// missing column, an unparsable or non-finite value, or no data rows.
 pub fn csv_column(text: &str, file: &str, column: Option<&str>) -> Result<CsvColumn, InputError> {
-    let bad = |line: usize, col: &str, reason: String| InputError::Invalid {
-        file: file.to_string(),
-        path: format!("column `{col}`"),
-        line,
-        column: 1,
-        reason,
-    };
+    let bad = |line: usize, col: &str, reason: String| column_error(file, col, line, reason);
     // The reader's own line count leaves out comment lines, and a record's
     // position is where reading it began (before any comment or blank lines
     // it skipped): count the newlines before that offset, then step over
@@ -389,13 +395,24 @@ pub fn csv_column(text: &str, file: &str, column: Option<&str>) -> Result<CsvCol
             }
         }
     };
+    // The header is the first line that is not a comment or blank.
+    let header_line = 1 + text
+        .lines()
+        .take_while(|l| l.starts_with('#') || l.trim().is_empty())
+        .count();
     let mut rdr = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .comment(Some(b'#'))
         .from_reader(text.as_bytes());
     let headers = rdr
         .headers()
-        .map_err(|e| bad(1, "(header)", format!("cannot read the header row: {e}")))?
+        .map_err(|e| {
+            bad(
+                header_line,
+                "(header)",
+                format!("cannot read the header row: {e}"),
+            )
+        })?
         .clone();
     let is_time = |h: &str| {
         let l = h.to_ascii_lowercase();
@@ -411,7 +428,7 @@ pub fn csv_column(text: &str, file: &str, column: Option<&str>) -> Result<CsvCol
     let Some(v_col) = v_col else {
         let list: Vec<&str> = headers.iter().collect();
         return Err(bad(
-            1,
+            header_line,
             column.unwrap_or("(data)"),
             format!("no such column; the header has: {}", list.join(", ")),
         ));
@@ -436,7 +453,7 @@ pub fn csv_column(text: &str, file: &str, column: Option<&str>) -> Result<CsvCol
         }
     }
     if values.is_empty() {
-        return Err(bad(1, &name, "no data rows".into()));
+        return Err(bad(header_line, &name, "no data rows".into()));
     }
     Ok(CsvColumn {
         name,
@@ -512,6 +529,9 @@ x,y
         );
         let e = csv_column("t,a\n0,1\n", "f.csv", Some("zz")).unwrap_err();
         assert!(e.to_string().contains("no such column"), "{e}");
+        // The header's own line, after comments.
+        let e = csv_column("# note\n\nt,a\n0,1\n", "f.csv", Some("zz")).unwrap_err();
+        assert!(matches!(e, InputError::Invalid { line: 3, .. }), "{e:?}");
         let e = csv_column("t,a\n0,inf\n", "f.csv", None).unwrap_err();
         assert!(e.to_string().contains("not finite"));
         assert!(csv_column("t,a\n", "f.csv", None).is_err());
