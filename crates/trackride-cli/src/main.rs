@@ -91,6 +91,9 @@ enum Command {
     /// height) the speed at which absorbed power at the seat reaches a limit;
     /// optionally a half-round obstacle's peak seat acceleration limit.
     RideLimit(commands::ride_limit::RideLimitArgs),
+    /// A measurement set (manifest.toml + CSV) against the simulation of the
+    /// same test: peak-to-peak, RMS, correlation, transmissibility, road loads.
+    Compare(commands::compare::CompareArgs),
     /// The paper's whole study: report.html with plots, tables/*.csv, summary.json.
     Report(report::ReportArgs),
     /// Undamped and damped modes beside the paper's Table 4.
@@ -227,6 +230,15 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::RideLimit(args) => {
             commands::ride_limit::run(&load_vehicle(cli.vehicle.as_ref())?, &args)
+        }
+        Command::Compare(args) => {
+            if let Some(v) = &cli.vehicle {
+                anyhow::bail!(
+                    "--vehicle {}: compare takes the vehicle from the manifest's conditions.vehicle",
+                    v.display()
+                );
+            }
+            commands::compare::run(&args)
         }
         Command::Modal { json } => commands::modal::run(&load_vehicle(cli.vehicle.as_ref())?, json),
         Command::Report(args) => {

@@ -3,6 +3,7 @@
 mod comfort;
 mod derived;
 mod differences;
+mod experiment;
 mod loads;
 mod modes;
 mod statics;
@@ -14,6 +15,7 @@ use std::fmt::Write as _;
 
 use anyhow::Result;
 use serde_json::Value;
+use trackride::measured::{Comparison, MeasurementSet};
 
 use super::Progress;
 use super::html::{Page, Table, escape};
@@ -62,9 +64,13 @@ pub const SECTIONS: [(&str, &str); 10] = [
     ),
 ];
 
+/// The section added by `--measured DIR`, after the others.
+pub const EXPERIMENT_SECTION: (&str, &str) = ("experiment", "11. Experiment vs simulation");
+
 fn title(id: &str) -> &'static str {
     SECTIONS
         .iter()
+        .chain(std::iter::once(&EXPERIMENT_SECTION))
         .find(|(i, _)| *i == id)
         .map(|(_, t)| *t)
         .expect("known section")
@@ -74,7 +80,12 @@ fn title(id: &str) -> &'static str {
 ///
 /// # Errors
 /// When a plot cannot be drawn.
-pub fn build(s: &Study, input: &InputInfo, progress: &Progress) -> Result<Built> {
+pub fn build(
+    s: &Study,
+    input: &InputInfo,
+    measured: Option<&(MeasurementSet, Comparison)>,
+    progress: &Progress,
+) -> Result<Built> {
     let mut page = Page::new(
         &format!("trackride report — {}", s.vehicle.name),
         header(s, input),
@@ -102,6 +113,10 @@ pub fn build(s: &Study, input: &InputInfo, progress: &Progress) -> Result<Built>
     let differences = differences::write(&mut page, s)?;
     step(progress, "ride comfort");
     comfort::write(&mut page, s)?;
+    if let Some((set, c)) = measured {
+        step(progress, "experiment vs simulation");
+        experiment::write(&mut page, set, c)?;
+    }
     let figure_count = page.figure_count();
     page.raw(&footer(s, &page));
     let (html, tables) = page.finish();
@@ -109,7 +124,7 @@ pub fn build(s: &Study, input: &InputInfo, progress: &Progress) -> Result<Built>
         html,
         tables,
         figure_count,
-        section_count: SECTIONS.len(),
+        section_count: SECTIONS.len() + usize::from(measured.is_some()),
         differences,
     })
 }
