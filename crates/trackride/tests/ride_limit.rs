@@ -308,3 +308,24 @@ fn bump_stops_and_lift_off_raise_the_obstacle_peak() {
     };
     assert!(peak_seat_accel_mps2(v, m, &small, 2.0 / 3.6).unwrap() > 0.0);
 }
+
+#[test]
+fn shared_unit_road_equals_simulating_the_level() {
+    // The linear curve takes P = G_d(n₀) · P₁(v) from the unit road; at the
+    // limit found for class F that equals simulating class F's own road.
+    let (v, m) = bmp2();
+    let s = RideLimitSettings::default();
+    let f = &default_curve().levels[5];
+    assert_eq!(f.level.class, Some('F'));
+    let LimitSpeed::Found {
+        speed_mps, value, ..
+    } = f.outcome
+    else {
+        panic!("{f:?}")
+    };
+    let direct = absorbed_power_w(v, m, &s.course(&f.level), speed_mps, &s).unwrap();
+    assert!(
+        (direct / value - 1.0).abs() < 1e-12,
+        "{direct} vs {value} W"
+    );
+}
