@@ -26,7 +26,7 @@ const SECTIONS: [(&str, &str); 10] = [
 ];
 
 /// Tables the issue asks for by name (the paper's layouts and the key ones).
-const REQUIRED_TABLES: [&str; 23] = [
+const REQUIRED_TABLES: [&str; 24] = [
     "vehicle_summary",
     "parameters",
     "parameters_vehicle",
@@ -50,6 +50,7 @@ const REQUIRED_TABLES: [&str; 23] = [
     "strain_calibration",
     "differences",
     "comfort_iso2631",
+    "ride_limit_curve",
 ];
 
 /// A folder under the system temporary folder, removed on drop.

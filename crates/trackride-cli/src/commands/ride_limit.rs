@@ -530,7 +530,7 @@ fn edge_marker(label: String, seen: &mut bool, color: RGBColor, at: (f64, f64)) 
 
 /// The curve: limit speed against RMS roughness (log), found points joined;
 /// levels outside the range as grey markers at the range edge, labelled so.
-fn plot_svg(
+pub(crate) fn plot_svg(
     v: &Vehicle,
     s: &RideLimitSettings,
     levels: &[LevelResult],

@@ -1,9 +1,13 @@
 //! Section 10: ride comfort beyond the paper — ISO 2631-1 evaluation of the
-//! seat and of the floor under it on both tracks, and absorbed power at the
-//! seat against the 6 W limit.
+//! seat and of the floor under it on both tracks, absorbed power at the
+//! seat against the 6 W limit, and the ride-limiting speed over the ISO 8608
+//! road classes A–H.
 
 use anyhow::{Context, Result};
 use trackride::comfort::{self, ComfortMetrics, DEFAULT_LIMIT_W, Weighting};
+use trackride::mobility::ride_limit::RideLimitSettings;
+use trackride::mobility::{LimitSpeed, RoughnessLevel};
+use trackride::{Model, units};
 
 use super::title;
 use crate::report::html::{Cell, Figure, Page, Table};
@@ -148,6 +152,115 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
             },
         ],
         2,
+    );
+    ride_limit(page, s)
+}
+
+/// The ride-limiting speed curve over the ISO 8608 classes A–H with the
+/// `ride-limit` command's defaults (linear solver).
+fn ride_limit(page: &mut Page, s: &Study) -> Result<()> {
+    let settings = RideLimitSettings::default();
+    let levels: Vec<RoughnessLevel> = ('A'..='H')
+        .map(|c| RoughnessLevel::class(c, &settings.road))
+        .collect::<Result<_, _>>()?;
+    let model = Model::from_vehicle(s.vehicle);
+    let study = trackride::mobility::study(s.vehicle, &model, &levels, &settings, None, &|_| {})
+        .context("ride-limit curve")?;
+    page.subsection("ride-limit", "Ride-limiting speed on ISO 8608 roads");
+    page.p(&format!(
+        "How fast the vehicle can go before the absorbed power at the seat reaches {} W, on seeded ISO 8608 random roads of \
+         classes A–H ({} m at every speed, the same profile for every speed; linear solver, output step {} s). The speed is \
+         found by a log-spaced scan of {}–{} km/h and Illinois bracketing; a level whose power stays below (or starts above) \
+         the limit over the whole range is reported as such, not extrapolated. The ride-limit command gives the same curve, \
+         other levels, the nonlinear solver and the half-round obstacle limit.",
+        settings.limit_w,
+        settings.length_m,
+        settings.dt_s,
+        units::mps_to_kmh(settings.search.min_speed_mps),
+        units::mps_to_kmh(settings.search.max_speed_mps),
+    ));
+    let mut t = Table::new(
+        "ride_limit_curve",
+        format!(
+            "Ride-limiting speed at {} W absorbed power, ISO 8608 classes (linear solver)",
+            settings.limit_w
+        ),
+        &[
+            "class",
+            "G_d(n₀) [m³]",
+            "RMS roughness [mm]",
+            "limit speed [km/h]",
+            "bracket [km/h]",
+            "absorbed power at the limit [W]",
+            "simulations",
+        ],
+    );
+    for l in &study.levels {
+        let (speed, bracket, power, evals) = match &l.outcome {
+            LimitSpeed::Found {
+                speed_mps,
+                bracket_mps,
+                value,
+                evaluations,
+            } => (
+                Cell::opt(Some(units::mps_to_kmh(*speed_mps)), 2),
+                Cell::text(format!(
+                    "{:.3}–{:.3}",
+                    units::mps_to_kmh(bracket_mps[0]),
+                    units::mps_to_kmh(bracket_mps[1])
+                )),
+                Cell::opt(Some(*value), 3),
+                *evaluations,
+            ),
+            LimitSpeed::BeyondRange {
+                speed_mps,
+                value,
+                evaluations,
+            } => (
+                Cell::text(format!("> {:.1}", units::mps_to_kmh(*speed_mps))),
+                Cell::text(format!(
+                    "beyond the range: {value:.3} W at {:.1} km/h",
+                    units::mps_to_kmh(*speed_mps)
+                )),
+                Cell::text("—"),
+                *evaluations,
+            ),
+            LimitSpeed::BelowRange {
+                speed_mps,
+                value,
+                evaluations,
+            } => (
+                Cell::text(format!("< {:.1}", units::mps_to_kmh(*speed_mps))),
+                Cell::text(format!(
+                    "below the range: {value:.3} W already at {:.1} km/h",
+                    units::mps_to_kmh(*speed_mps)
+                )),
+                Cell::text("—"),
+                *evaluations,
+            ),
+        };
+        t.row(vec![
+            Cell::text(l.level.label()),
+            Cell::text(format!("{:.3e}", l.level.gd_n0_m3)),
+            Cell::opt(Some(1e3 * l.level.rms_m), 1),
+            speed,
+            bracket,
+            power,
+            Cell::text(evals.to_string()),
+        ]);
+    }
+    page.table(t);
+    let svg = crate::commands::ride_limit::plot_svg(s.vehicle, &settings, &study.levels, None)?;
+    page.figures(
+        vec![Figure {
+            svg,
+            caption: format!(
+                "Ride-limiting speed against RMS road roughness (ISO 8608 classes A–H), {} W absorbed power at the seat, linear solver; \
+                 markers at the top edge: the limit lies beyond the search range.",
+                settings.limit_w
+            ),
+        }],
+        1,
     );
     Ok(())
 }
