@@ -182,19 +182,33 @@ impl Block {
     /// `q̇ = p + M⁻¹ C_r r`, element tensions `N = k (a·q + b r) + c (a·q̇ + b ṙ)`
     /// and `q̈ = −M⁻¹ Σ a N`; the same sums as [`ForceModel::eval`] with every
     /// nonlinearity off.
-    pub fn complete_linear(&mut self, fm: &ForceModel, minv_cr: &[(usize, usize, f64)]) {
-        complete_linear_dispatch(self, fm, minv_cr);
+    /// Only the elements listed in `elements` are evaluated (see
+    /// [`Recorder::needed_elements`]); the tensions of the others and the
+    /// accelerations of DOFs they touch are left unspecified.
+    pub fn complete_linear(
+        &mut self,
+        fm: &ForceModel,
+        minv_cr: &[(usize, usize, f64)],
+        elements: &[usize],
+    ) {
+        complete_linear_dispatch(self, fm, minv_cr, elements);
     }
 
     /// [`Block::complete_linear`]'s body, compiled per instruction set.
     #[inline(always)]
-    fn complete_linear_body(&mut self, fm: &ForceModel, minv_cr: &[(usize, usize, f64)]) {
+    fn complete_linear_body(
+        &mut self,
+        fm: &ForceModel,
+        minv_cr: &[(usize, usize, f64)],
+        elements: &[usize],
+    ) {
         let len = self.len;
         self.complete_velocity(minv_cr);
         self.qdd.fill(0.0);
         let [d, dd] = &mut self.scratch;
         let (d, dd) = (&mut d[..len], &mut dd[..len]);
-        for (ei, e) in fm.elements.iter().enumerate() {
+        for &ei in elements {
+            let e = &fm.elements[ei];
             d.fill(0.0);
             dd.fill(0.0);
             let cpl = fm.coupling(e);
@@ -231,8 +245,13 @@ impl Block {
     "x86_64+avx2+fma",
     "aarch64+neon"
 ))]
-fn complete_linear_dispatch(block: &mut Block, fm: &ForceModel, minv_cr: &[(usize, usize, f64)]) {
-    block.complete_linear_body(fm, minv_cr);
+fn complete_linear_dispatch(
+    block: &mut Block,
+    fm: &ForceModel,
+    minv_cr: &[(usize, usize, f64)],
+    elements: &[usize],
+) {
+    block.complete_linear_body(fm, minv_cr, elements);
 }
 
 /// [`Recorder::flush`] compiled per instruction set (see
@@ -489,6 +508,43 @@ impl Recorder {
             });
         }
         Ok(Self { sources, channels })
+    }
+
+    /// The elements whose tensions the recorded channels need: every element
+    /// coupled to a DOF whose acceleration is recorded (all of them act on
+    /// it), and the suspensions and contacts whose forces are recorded.
+    pub fn needed_elements(&self, fm: &ForceModel) -> Vec<usize> {
+        let n = fm.n_dofs();
+        let mut accel_dof = vec![false; n];
+        let mut needed = vec![false; fm.elements.len()];
+        for src in &self.sources {
+            match *src {
+                Source::HullPointAccel { .. } => {
+                    for d in [HULL_BOUNCE, HULL_PITCH, HULL_ROLL] {
+                        accel_dof[d] = true;
+                    }
+                }
+                Source::DofAccel(d) => accel_dof[d] = true,
+                Source::SuspForce(i) => needed[fm.suspension_of[i]] = true,
+                Source::ContactForce(i) | Source::LiftOff(i) => needed[fm.contact_of[i]] = true,
+                Source::HullForceTotal | Source::HullForceDynamic => {
+                    for &e in &fm.suspension_of {
+                        needed[e] = true;
+                    }
+                }
+                Source::DofRateDeg(_)
+                | Source::DofDisp(_)
+                | Source::HullPointDisp { .. }
+                | Source::SuspDeflection(_)
+                | Source::Road(_) => {}
+            }
+        }
+        for (i, e) in fm.elements.iter().enumerate() {
+            if fm.coupling(e).iter().any(|&(j, _)| accel_dof[j]) {
+                needed[i] = true;
+            }
+        }
+        (0..needed.len()).filter(|&i| needed[i]).collect()
     }
 
     /// Whether any recorded channel needs accelerations or element forces

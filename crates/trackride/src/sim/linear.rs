@@ -133,36 +133,53 @@ impl LinearDiscretization {
 }
 
 /// `y = A v` for a column-major A with `y.len()` rows and `v.len()` columns.
-/// Rows in blocks of eight held in registers across every column (one load
-/// and one fused multiply-add per entry, no store until the block is done);
-/// the rows past the last whole block one at a time. Compiled for several
-/// instruction sets and dispatched at run time (multiversion).
+///
+/// Rows in panels of [`PANEL`] held in registers across every column, so
+/// each entry costs one load and one fused multiply-add and the panel's
+/// accumulators form independent chains (the adds do not wait on each
+/// other); the rows past the last whole panel in blocks of eight, then one
+/// at a time. `mul_add` rounds once, so the result is the same on every
+/// machine. Compiled for several instruction sets and dispatched at run
+/// time (multiversion).
 #[multiversion::multiversion(targets(
     "x86_64+avx512f+avx2+fma",
     "x86_64+avx2+fma",
     "aarch64+neon"
 ))]
 fn gemv_col_major(a: &[f64], v: &[f64], y: &mut [f64]) {
-    const B: usize = 8;
     let ns = y.len();
-    let whole = ns / B * B;
-    let (head, tail) = y.split_at_mut(whole);
-    for (rb, yb) in head.chunks_exact_mut(B).enumerate() {
-        let mut acc = [0.0; B];
+    let mut row = 0;
+    while row + PANEL <= ns {
+        let mut acc = [0.0; PANEL];
         for (col, &w) in a.chunks_exact(ns).zip(v) {
-            let c: &[f64; B] = col[rb * B..rb * B + B].try_into().expect("a whole block");
-            for i in 0..B {
-                acc[i] += c[i] * w;
+            let c: &[f64; PANEL] = col[row..row + PANEL].try_into().expect("a whole panel");
+            for i in 0..PANEL {
+                acc[i] = c[i].mul_add(w, acc[i]);
             }
         }
-        yb.copy_from_slice(&acc);
+        y[row..row + PANEL].copy_from_slice(&acc);
+        row += PANEL;
     }
-    for (i, yi) in tail.iter_mut().enumerate() {
-        let row = whole + i;
+    while row + 8 <= ns {
+        let mut acc = [0.0; 8];
+        for (col, &w) in a.chunks_exact(ns).zip(v) {
+            let c: &[f64; 8] = col[row..row + 8].try_into().expect("a whole block");
+            for i in 0..8 {
+                acc[i] = c[i].mul_add(w, acc[i]);
+            }
+        }
+        y[row..row + 8].copy_from_slice(&acc);
+        row += 8;
+    }
+    for r in row..ns {
         let mut acc = 0.0;
         for (col, &w) in a.chunks_exact(ns).zip(v) {
-            acc += col[row] * w;
+            acc = col[r].mul_add(w, acc);
         }
-        *yi = acc;
+        y[r] = acc;
     }
 }
+
+/// Rows of one register panel of [`gemv_col_major`]: the whole state of a
+/// six-wheel-a-side vehicle (2n = 32).
+const PANEL: usize = 32;
