@@ -30,6 +30,8 @@
 #![allow(clippy::needless_range_loop)]
 
 mod common;
+#[path = "support/spec.rs"]
+mod spec;
 
 use std::f64::consts::{PI, TAU};
 
@@ -136,6 +138,81 @@ fn linear_and_nonlinear_agree_with_every_nonlinearity_off() {
     );
     assert_eq!(stats(&nl).events, 0, "no force law can switch");
     assert_channels_agree(&lin, &nl, 1e-6);
+}
+
+/// A vehicle with `per_side` stations a side, 0.8 m apart, and track
+/// tension `track`: other state sizes than the BMP-II's (2n = 4 per_side + 8)
+/// and, with a belt, elements of more than four couplings.
+fn other_vehicle(per_side: usize, track: spec::Track) -> Vehicle {
+    let mut stations = Vec::new();
+    for left in [true, false] {
+        for i in 0..per_side {
+            stations.push(spec::St {
+                left,
+                x: 2.0 - 0.8 * i as f64,
+                y: if left { 1.3 } else { -1.3 },
+                wheel_mass: 300.0,
+                k: 80_000.0 + 5_000.0 * i as f64,
+                damper: (i % 2 == 0).then_some((6_000.0, 6_000.0)),
+                ground: None,
+            });
+        }
+    }
+    spec::Spec {
+        gravity: 9.80665,
+        linear_damping: "compression",
+        hull: (12_000.0, 25_000.0, 9_000.0),
+        seat: (90.0, 9_000.0, 600.0, 1.2, 0.5),
+        // Pad rate over wheel mass as the BMP-II's order: the linear
+        // solver's first-order-hold error in the wheel accelerations
+        // grows with it.
+        ground: (6.0e5, 2_000.0),
+        track,
+        stations,
+    }
+    .vehicle()
+}
+
+/// 1(a) for other vehicles: five and seven stations a side (state sizes 28
+/// and 36, which the step product handles in panels, blocks and single
+/// rows), with belt track tension (span elements of five couplings, the
+/// force model's general path) and with parallel track tension.
+#[test]
+fn linear_and_nonlinear_agree_for_other_sizes_and_track_models() {
+    let c = faded_sine(28.0, 2.0, 7.0, 0.05, 7.0);
+    for (per_side, track) in [
+        (5, spec::Track::Belt(40_000.0, 2.6, 2.0 - 0.8 * 4.0 - 0.6)),
+        (7, spec::Track::Parallel(60_000.0)),
+        (7, spec::Track::Belt(40_000.0, 2.6, 2.0 - 0.8 * 6.0 - 0.6)),
+    ] {
+        let v = other_vehicle(per_side, track.clone());
+        let m = Model::from_vehicle(&v);
+        let lin = run(&v, &m, &c, 5.0, 3.0, DT_AGREE_S, Solver::Linear);
+        let nl = run(
+            &v,
+            &m,
+            &c,
+            5.0,
+            3.0,
+            DT_AGREE_S,
+            nonlinear(NonlinearOptions::NONE),
+        );
+        assert_eq!(stats(&nl).events, 0, "no force law can switch");
+        assert!(
+            max_abs(data(&lin, "accel_seat")) > 0.1,
+            "the road moves the seat"
+        );
+        assert_channels_agree(&lin, &nl, 1e-6);
+        // What is left is the linear solver's input sampling: it falls as
+        // dt² (here ×4 for half the step), so it is not a modelling gap.
+        let (worst, name) = worst_relative_error(&lin, &nl, 1);
+        let fine = run(&v, &m, &c, 5.0, 3.0, DT_AGREE_S / 2.0, Solver::Linear);
+        let (worst_fine, _) = worst_relative_error(&nl, &fine, 2);
+        assert!(
+            worst_fine < worst / 3.0,
+            "{per_side} a side, {track:?}: {worst:.2e} ({name}) at dt, {worst_fine:.2e} at dt/2"
+        );
+    }
 }
 
 /// The BMP-II with rebound damping equal to compression damping at every
