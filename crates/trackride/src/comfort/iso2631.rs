@@ -54,6 +54,9 @@
 //! [`WeightingFilter::max_phase_error_deg`] report the figures for the
 //! filter at hand.
 
+use std::collections::HashMap;
+use std::sync::{Mutex, OnceLock};
+
 use std::f64::consts::{FRAC_1_SQRT_2, TAU};
 
 use super::biquad::{AnalogSection, Biquad, bilinear_constant, prewarp_for_constant};
@@ -270,7 +273,7 @@ impl Weighting {
 }
 
 /// How the pre-warp frequency of each factor is chosen.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum Prewarp {
     /// Each factor at its own corner: f₁, f₂, f₄, f₆ (each clamped to 0.45 f_s).
     Corners,
@@ -292,6 +295,9 @@ const OBJECTIVE_POINTS: usize = 120;
 
 /// Phase error (rad) that counts as much as a relative magnitude error of 1.
 const PHASE_WEIGHT_RAD: f64 = 5.0;
+
+/// Filters designed so far, by weighting, pre-warping and sample rate (bits).
+type Designs = HashMap<(Weighting, Prewarp, u64), WeightingFilter>;
 
 /// A digital ISO 2631-1 weighting filter for one sample rate, with its state.
 ///
@@ -343,6 +349,28 @@ impl WeightingFilter {
                 ),
             });
         }
+        // The design depends on nothing else, and the minimax search costs
+        // milliseconds: each one is made once per process and copied.
+        static DESIGNS: OnceLock<Mutex<Designs>> = OnceLock::new();
+        let key = (weighting, prewarp, fs_hz.to_bits());
+        let designs = DESIGNS.get_or_init(|| Mutex::new(HashMap::new()));
+        if let Some(f) = designs
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+            .get(&key)
+        {
+            return Ok(f.clone());
+        }
+        let filter = Self::design(weighting, fs_hz, prewarp);
+        designs
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+            .insert(key, filter.clone());
+        Ok(filter)
+    }
+
+    /// The design of [`WeightingFilter::with_prewarp`], arguments checked.
+    fn design(weighting: Weighting, fs_hz: f64, prewarp: Prewarp) -> Self {
         let params = weighting.params();
         let analog = params.sections();
         let (lo, hi) = weighting.band_hz();
@@ -365,14 +393,14 @@ impl WeightingFilter {
         for k in 0..4 {
             sections[k] = analog[k].bilinear(fs_hz, prewarp_hz[k]);
         }
-        Ok(Self {
+        Self {
             weighting,
             fs_hz,
             sections,
             prewarp_hz,
             accuracy_band_hz: band,
             accuracy,
-        })
+        }
     }
 
     /// The weighting realised.
