@@ -3,7 +3,7 @@
 //! The FFT crate brings its own complex type (`num_complex::Complex64`, via
 //! `realfft`). The public API of [`crate::dsp`] uses this small struct instead,
 //! so that no FFT-crate type leaks out of the module and a version bump of
-//! `realfft` touches [`super::fft`] only (the same choice as
+//! `realfft` touches the `dsp::fft` module only (the same choice as
 //! [`crate::linalg::Complex`], plus the arithmetic that spectra need).
 
 use std::ops::{Add, AddAssign, Div, Mul, Sub};

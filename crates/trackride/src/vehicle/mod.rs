@@ -1,6 +1,6 @@
 //! The vehicle: file schema, validation and derived suspension parameters.
 //!
-//! Data flow: TOML text → [`raw`] serde structs (unknown fields rejected) →
+//! Data flow: TOML text → `raw` serde structs (unknown fields rejected) →
 //! [`Vehicle`] (SI units, every value checked once, rates resolved from
 //! geometry). A `Vehicle` can only be built by [`Vehicle::from_toml_str`] or
 //! [`Vehicle::from_file`], so it cannot be invalid.
