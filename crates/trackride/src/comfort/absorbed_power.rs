@@ -44,7 +44,7 @@
 use std::ops::Range;
 
 use super::biquad::{AnalogSection, Biquad};
-use super::error::{ComfortError, check_finite, check_sample_rate};
+use super::error::{ComfortError, check_finite, check_psd, check_sample_rate, check_signal_window};
 use crate::complex::Complex;
 use crate::dsp::{self, WelchConfig};
 
@@ -95,21 +95,7 @@ pub fn coefficient(f_hz: f64) -> f64 {
 /// [`ComfortError::BadParameter`] unless `df_hz` is finite and positive;
 /// [`ComfortError::NonFinite`] for a non-finite density.
 pub fn from_psd(freq_hz: &[f64], density: &[f64], df_hz: f64) -> Result<f64, ComfortError> {
-    if freq_hz.len() != density.len() {
-        return Err(ComfortError::LengthMismatch {
-            what: "PSD frequencies and densities",
-            a: freq_hz.len(),
-            b: density.len(),
-        });
-    }
-    if !(df_hz.is_finite() && df_hz > 0.0) {
-        return Err(ComfortError::BadParameter {
-            name: "df_hz",
-            value: df_hz,
-            reason: "must be finite and positive".into(),
-        });
-    }
-    check_finite(density)?;
+    check_psd(freq_hz, density, df_hz)?;
     let mut p = 0.0;
     for k in 0..density.len() {
         p += coefficient(freq_hz[k]) * density[k];
@@ -224,19 +210,7 @@ impl AbsorbedPowerFilter {
 /// empty window or one past the end; [`ComfortError::NonFinite`].
 pub fn from_signal(signal: &[f64], fs_hz: f64, window: Range<usize>) -> Result<f64, ComfortError> {
     let mut filter = AbsorbedPowerFilter::new(fs_hz)?;
-    if window.start >= window.end || window.end > signal.len() {
-        return Err(ComfortError::BadParameter {
-            name: "window end",
-            value: window.end as f64,
-            reason: format!(
-                "window {}..{} is empty or longer than the {} samples",
-                window.start,
-                window.end,
-                signal.len()
-            ),
-        });
-    }
-    check_finite(signal)?;
+    check_signal_window(signal, &window)?;
     let mut sum = 0.0;
     for (i, &x) in signal[..window.end].iter().enumerate() {
         let y = filter.process(x);

@@ -108,6 +108,54 @@ pub(crate) fn check_finite(x: &[f64]) -> Result<(), ComfortError> {
     Ok(())
 }
 
+/// `signal` checked for a non-empty `window` inside it and finite samples.
+///
+/// # Errors
+/// [`ComfortError::BadParameter`] (`window end`) for an empty window or one
+/// past the end; [`ComfortError::NonFinite`].
+pub(crate) fn check_signal_window(
+    signal: &[f64],
+    window: &std::ops::Range<usize>,
+) -> Result<(), ComfortError> {
+    if window.start >= window.end || window.end > signal.len() {
+        return Err(ComfortError::BadParameter {
+            name: "window end",
+            value: window.end as f64,
+            reason: format!(
+                "window {}..{} is empty or longer than the {} samples",
+                window.start,
+                window.end,
+                signal.len()
+            ),
+        });
+    }
+    check_finite(signal)
+}
+
+/// A one-sided PSD checked: as many densities as frequencies, a finite
+/// positive resolution `df_hz`, finite densities.
+///
+/// # Errors
+/// [`ComfortError::LengthMismatch`], [`ComfortError::BadParameter`]
+/// (`df_hz`), [`ComfortError::NonFinite`].
+pub(crate) fn check_psd(freq_hz: &[f64], density: &[f64], df_hz: f64) -> Result<(), ComfortError> {
+    if freq_hz.len() != density.len() {
+        return Err(ComfortError::LengthMismatch {
+            what: "PSD frequencies and densities",
+            a: freq_hz.len(),
+            b: density.len(),
+        });
+    }
+    if !(df_hz.is_finite() && df_hz > 0.0) {
+        return Err(ComfortError::BadParameter {
+            name: "df_hz",
+            value: df_hz,
+            reason: "must be finite and positive".into(),
+        });
+    }
+    check_finite(density)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -60,7 +60,7 @@ use std::sync::{Mutex, OnceLock};
 use std::f64::consts::{FRAC_1_SQRT_2, TAU};
 
 use super::biquad::{AnalogSection, Biquad, bilinear_constant, prewarp_for_constant};
-use super::error::{ComfortError, check_finite, check_sample_rate};
+use super::error::{ComfortError, check_finite, check_psd, check_sample_rate};
 use crate::complex::Complex;
 
 /// One of the ISO 2631-1 principal frequency weightings.
@@ -508,21 +508,7 @@ pub fn weighted_rms_from_psd(
     df_hz: f64,
     weighting: Weighting,
 ) -> Result<f64, ComfortError> {
-    if freq_hz.len() != density.len() {
-        return Err(ComfortError::LengthMismatch {
-            what: "PSD frequencies and densities",
-            a: freq_hz.len(),
-            b: density.len(),
-        });
-    }
-    if !(df_hz.is_finite() && df_hz > 0.0) {
-        return Err(ComfortError::BadParameter {
-            name: "df_hz",
-            value: df_hz,
-            reason: "must be finite and positive".into(),
-        });
-    }
-    check_finite(density)?;
+    check_psd(freq_hz, density, df_hz)?;
     let params = weighting.params();
     let mut sum = 0.0;
     for k in 0..density.len() {

@@ -27,7 +27,7 @@
 
 use std::ops::Range;
 
-use super::error::{ComfortError, check_finite, check_sample_rate};
+use super::error::{ComfortError, check_finite, check_sample_rate, check_signal_window};
 use super::iso2631::{Weighting, WeightingFilter};
 
 /// Integration time of the running RMS, s (clause 6.3.1: "1 s recommended").
@@ -445,19 +445,7 @@ pub fn evaluate(
     window: Range<usize>,
 ) -> Result<ComfortMetrics, ComfortError> {
     let mut filter = WeightingFilter::new(weighting, fs_hz)?;
-    if window.start >= window.end || window.end > signal.len() {
-        return Err(ComfortError::BadParameter {
-            name: "window end",
-            value: window.end as f64,
-            reason: format!(
-                "window {}..{} is empty or longer than the {} samples",
-                window.start,
-                window.end,
-                signal.len()
-            ),
-        });
-    }
-    check_finite(signal)?;
+    check_signal_window(signal, &window)?;
     let mut weighted = vec![0.0; window.end];
     filter.process_slice(&signal[..window.end], &mut weighted)?;
     let mut m = evaluate_weighted(&weighted[window.clone()], fs_hz, weighting)?;
