@@ -167,7 +167,7 @@ impl Block {
 
     /// For the linear model, turn the stored `p` into `q̇ = p + M⁻¹ C_r r`
     /// along time (what [`Block::complete_linear`] does first).
-    pub fn complete_velocity(&mut self, minv_cr: &[(usize, usize, f64)]) {
+    fn complete_velocity(&mut self, minv_cr: &[(usize, usize, f64)]) {
         let len = self.len;
         for &(i, s, v) in minv_cr {
             let (src, dst) = (&self.r[s * BLOCK..s * BLOCK + len], i * BLOCK);
@@ -545,21 +545,6 @@ impl Recorder {
             }
         }
         (0..needed.len()).filter(|&i| needed[i]).collect()
-    }
-
-    /// Whether any recorded channel needs accelerations or element forces
-    /// (otherwise a linear run can skip [`Block::complete_linear`]'s force stage).
-    pub fn needs_forces(&self) -> bool {
-        self.sources.iter().any(|s| {
-            !matches!(
-                s,
-                Source::DofRateDeg(_)
-                    | Source::DofDisp(_)
-                    | Source::HullPointDisp { .. }
-                    | Source::SuspDeflection(_)
-                    | Source::Road(_)
-            )
-        })
     }
 
     /// Append the block's samples to every channel and empty the block.

@@ -522,7 +522,6 @@ fn run_on(
 
     let solver = match (&sim.disc, settings.solver) {
         (Some(disc), _) => {
-            let needs_forces = rec.needs_forces();
             let elements = rec.needed_elements(fm);
             let mut x = vec![0.0; 2 * n];
             let mut x_next = vec![0.0; 2 * n];
@@ -544,11 +543,7 @@ fn run_on(
                 block.push(&x[..n], &x[n..], None, &r0, &rd0, None);
                 time_s.push(t);
                 if block.is_full() || k + 1 == n_samples {
-                    if needs_forces {
-                        block.complete_linear(fm, disc.minv_cr(), &elements);
-                    } else {
-                        block.complete_velocity(disc.minv_cr());
-                    }
+                    block.complete_linear(fm, disc.minv_cr(), &elements);
                     rec.flush(fm, &mut block);
                 }
                 if k % report_every == 0 {
