@@ -683,6 +683,28 @@ impl Objective {
 mod tests {
     use super::*;
 
+    #[test]
+    fn a_cached_design_starts_at_rest_and_equals_a_fresh_one() {
+        // A sample rate no other test uses, so this test makes the design.
+        let fs = 1234.5;
+        let fresh = WeightingFilter::design(Weighting::Wk, fs, Prewarp::Minimax);
+        let mut first = WeightingFilter::new(Weighting::Wk, fs).unwrap();
+        assert_eq!(first, fresh);
+        for k in 0..500 {
+            first.process((0.01 * k as f64).sin());
+        }
+        assert_ne!(first, fresh, "the filter has state");
+        // A second request is served from the cache: at rest, the same design.
+        let second = WeightingFilter::new(Weighting::Wk, fs).unwrap();
+        assert_eq!(second, fresh);
+        let other = WeightingFilter::with_prewarp(Weighting::Wk, fs, Prewarp::Corners).unwrap();
+        assert_ne!(
+            other.prewarp_hz(),
+            second.prewarp_hz(),
+            "keyed by pre-warping too"
+        );
+    }
+
     fn close(a: f64, b: f64, rel: f64) -> bool {
         (a - b).abs() <= rel * b.abs()
     }
