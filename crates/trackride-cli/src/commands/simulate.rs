@@ -143,11 +143,9 @@ pub fn run_channels_with_progress(
             b.set_position((f * 1000.0) as u64);
         }
     };
-    let r = sim::check_settings(model, settings)
-        .and_then(|()| {
-            sim::Simulator::new(vehicle, model, settings.dt_s, settings.solver, channels)
-        })
-        .and_then(|s| {
+    // Simulator::new checks the step and tolerances, run the rest.
+    let r = sim::Simulator::new(vehicle, model, settings.dt_s, settings.solver, channels).and_then(
+        |s| {
             let road = sim::RoadInput::new(vehicle, course, settings.speed_mps);
             s.run(
                 &road,
@@ -155,7 +153,8 @@ pub fn run_channels_with_progress(
                 settings.duration_s,
                 &mut progress,
             )
-        });
+        },
+    );
     if let Some(b) = bar {
         b.finish_and_clear();
     }

@@ -189,10 +189,17 @@ pub enum SimError {
 /// step, or too many samples; [`SimError::StepTooCoarse`] when
 /// `dt > 1 / (10 f_max)`.
 pub fn check_settings(model: &Model, settings: &RunSettings) -> Result<(), SimError> {
+    check_span(settings.speed_mps, settings.duration_s, settings.dt_s)?;
+    check_step(model, settings.dt_s, settings.solver)
+}
+
+/// Speed, duration and step of a run: positive and finite, the step no
+/// longer than the duration, at most [`MAX_SAMPLES`] samples.
+fn check_span(speed_mps: f64, duration_s: f64, dt_s: f64) -> Result<(), SimError> {
     for (name, value) in [
-        ("speed_mps", settings.speed_mps),
-        ("duration_s", settings.duration_s),
-        ("dt_s", settings.dt_s),
+        ("speed_mps", speed_mps),
+        ("duration_s", duration_s),
+        ("dt_s", dt_s),
     ] {
         if !(value.is_finite() && value > 0.0) {
             return Err(SimError::BadSetting {
@@ -202,33 +209,46 @@ pub fn check_settings(model: &Model, settings: &RunSettings) -> Result<(), SimEr
             });
         }
     }
-    if settings.dt_s > settings.duration_s {
+    if dt_s > duration_s {
         return Err(SimError::BadSetting {
             name: "dt_s",
-            value: settings.dt_s,
+            value: dt_s,
             reason: "longer than the duration".into(),
         });
     }
-    let n = (settings.duration_s / settings.dt_s).round() + 1.0;
+    let n = (duration_s / dt_s).round() + 1.0;
     if n > MAX_SAMPLES as f64 {
         return Err(SimError::BadSetting {
             name: "dt_s",
-            value: settings.dt_s,
+            value: dt_s,
             reason: format!("{n} output samples exceed the limit of {MAX_SAMPLES}"),
+        });
+    }
+    Ok(())
+}
+
+/// The step against the model's highest mode and the nonlinear solver's
+/// tolerances (the checks that do not depend on the run's speed or length).
+fn check_step(model: &Model, dt_s: f64, solver: Solver) -> Result<(), SimError> {
+    if !(dt_s.is_finite() && dt_s > 0.0) {
+        return Err(SimError::BadSetting {
+            name: "dt_s",
+            value: dt_s,
+            reason: "must be a positive finite number".into(),
         });
     }
     let f_max_hz = modal::undamped(model)?
         .last()
         .map_or(0.0, |m| m.frequency_hz);
     let dt_max_s = 1.0 / (MIN_SAMPLES_PER_PERIOD * f_max_hz);
-    if settings.dt_s > dt_max_s * (1.0 + 1e-9) {
+    if dt_s > dt_max_s * (1.0 + 1e-9) {
         return Err(SimError::StepTooCoarse {
-            dt_s: settings.dt_s,
+            dt_s,
             f_max_hz,
             dt_max_s,
         });
     }
-    if let Solver::Nonlinear { tolerances, .. } = settings.solver {
+    if let Solver::Nonlinear { tolerances, .. } = solver {
         for (name, value) in [
             ("rtol", tolerances.rtol),
             ("atol", tolerances.atol),
@@ -296,7 +316,7 @@ pub fn simulate_on(
     progress: &mut dyn FnMut(f64),
 ) -> Result<Response, SimError> {
     check_settings(model, settings)?;
-    let sim = Simulator::new(vehicle, model, settings.dt_s, settings.solver, None)?;
+    let sim = Simulator::prepare(vehicle, model, settings.dt_s, settings.solver, None)?;
     sim.run(road, settings.speed_mps, settings.duration_s, progress)
 }
 
@@ -333,15 +353,18 @@ impl<'v> Simulator<'v> {
         solver: Solver,
         channels: Option<&[&str]>,
     ) -> Result<Self, SimError> {
-        check_settings(
-            model,
-            &RunSettings {
-                speed_mps: 1.0,
-                duration_s: dt_s.max(1.0),
-                dt_s,
-                solver,
-            },
-        )?;
+        check_step(model, dt_s, solver)?;
+        Self::prepare(vehicle, model, dt_s, solver, channels)
+    }
+
+    /// [`Simulator::new`] for a step and solver already checked.
+    fn prepare(
+        vehicle: &'v Vehicle,
+        model: &Model,
+        dt_s: f64,
+        solver: Solver,
+        channels: Option<&[&str]>,
+    ) -> Result<Self, SimError> {
         // Validate the names now rather than at the first run.
         Recorder::new(vehicle, 0, channels).map_err(|bad| SimError::BadSetting {
             name: "channels",
@@ -369,13 +392,6 @@ impl<'v> Simulator<'v> {
         self.dt_s
     }
 
-    /// Drive over `road` (built for `speed_mps`) for `duration_s`;
-    /// `progress(fraction)` is called now and then.
-    ///
-    /// # Errors
-    /// [`SimError::BadSetting`] for a non-positive speed or duration, a road
-    /// built for another speed or number of stations, or too many samples;
-    /// [`SimError::Incomplete`] when the nonlinear solver stops early.
     /// The settings of a run over `road` at `speed_mps` for `duration_s`,
     /// checked as [`Simulator::run`] documents.
     fn check_run(
@@ -390,30 +406,7 @@ impl<'v> Simulator<'v> {
             dt_s: self.dt_s,
             solver: self.solver,
         };
-        for (name, value) in [("speed_mps", speed_mps), ("duration_s", duration_s)] {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(SimError::BadSetting {
-                    name,
-                    value,
-                    reason: "must be a positive finite number".into(),
-                });
-            }
-        }
-        if self.dt_s > duration_s {
-            return Err(SimError::BadSetting {
-                name: "dt_s",
-                value: self.dt_s,
-                reason: "longer than the duration".into(),
-            });
-        }
-        let n_f = (duration_s / self.dt_s).round() + 1.0;
-        if n_f > MAX_SAMPLES as f64 {
-            return Err(SimError::BadSetting {
-                name: "dt_s",
-                value: self.dt_s,
-                reason: format!("{n_f} output samples exceed the limit of {MAX_SAMPLES}"),
-            });
-        }
+        check_span(speed_mps, duration_s, self.dt_s)?;
         if road.speed_mps != speed_mps {
             return Err(SimError::BadSetting {
                 name: "speed_mps",
@@ -438,6 +431,13 @@ impl<'v> Simulator<'v> {
         Ok(settings)
     }
 
+    /// Drive over `road` (built for `speed_mps`) for `duration_s`;
+    /// `progress(fraction)` is called now and then.
+    ///
+    /// # Errors
+    /// [`SimError::BadSetting`] for a non-positive speed or duration, a road
+    /// built for another speed or number of stations, or too many samples;
+    /// [`SimError::Incomplete`] when the nonlinear solver stops early.
     pub fn run(
         &self,
         road: &RoadInput<'_>,
