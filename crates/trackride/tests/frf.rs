@@ -1,6 +1,8 @@
 //! The frequency response against the time simulation's steady state, and
 //! superposition of per-station responses.
 
+mod common;
+
 use std::f64::consts::TAU;
 
 use trackride::sim::{RunSettings, Solver, simulate};
@@ -11,18 +13,7 @@ use trackride::{Model, Vehicle};
 /// Amplitude and phase (rad, of `a sin(ωt + φ)`) of the ω component of `x(t)`
 /// by least squares over whole periods.
 fn fit(t: &[f64], x: &[f64], omega: f64) -> (f64, f64) {
-    let (mut ss, mut sc, mut cc, mut xs, mut xc) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for (ti, xi) in t.iter().zip(x) {
-        let (s, c) = (omega * ti).sin_cos();
-        ss += s * s;
-        sc += s * c;
-        cc += c * c;
-        xs += xi * s;
-        xc += xi * c;
-    }
-    let det = ss * cc - sc * sc;
-    let a = (xs * cc - xc * sc) / det; // sin coefficient
-    let b = (xc * ss - xs * sc) / det; // cos coefficient
+    let (a, b) = common::sine_fit(t, x, omega);
     (a.hypot(b), b.atan2(a))
 }
 

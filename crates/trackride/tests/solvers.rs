@@ -676,18 +676,7 @@ fn single_dof_model(m: f64, k: f64, c: f64) -> Model {
 /// Least-squares `x_k ≈ A sin ω t_k + B cos ω t_k`: the phasor `A + iB`
 /// (`x = Im((A + iB) e^{iωt})`) and the RMS residual.
 fn fit_phasor(t: &[f64], x: &[f64], omega: f64) -> (Complex, f64) {
-    let (mut ss, mut sc, mut cc, mut xs, mut xc) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for (ti, xi) in t.iter().zip(x) {
-        let (s, c) = (omega * ti).sin_cos();
-        ss += s * s;
-        sc += s * c;
-        cc += c * c;
-        xs += xi * s;
-        xc += xi * c;
-    }
-    let det = ss * cc - sc * sc;
-    let a = (xs * cc - xc * sc) / det;
-    let b = (xc * ss - xs * sc) / det;
+    let (a, b) = common::sine_fit(t, x, omega);
     let mut res = 0.0;
     for (ti, xi) in t.iter().zip(x) {
         let (s, c) = (omega * ti).sin_cos();

@@ -123,3 +123,19 @@ pub fn worst_relative_error(a: &Response, b: &Response, stride: usize) -> (f64, 
     }
     worst
 }
+
+/// Least-squares `x_k ≈ A sin ω t_k + B cos ω t_k`: the coefficients
+/// `(A, B)` (normal equations of the two-column fit).
+pub fn sine_fit(t: &[f64], x: &[f64], omega: f64) -> (f64, f64) {
+    let (mut ss, mut sc, mut cc, mut xs, mut xc) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for (ti, xi) in t.iter().zip(x) {
+        let (s, c) = (omega * ti).sin_cos();
+        ss += s * s;
+        sc += s * c;
+        cc += c * c;
+        xs += xi * s;
+        xc += xi * c;
+    }
+    let det = ss * cc - sc * sc;
+    ((xs * cc - xc * sc) / det, (xc * ss - xs * sc) / det)
+}
