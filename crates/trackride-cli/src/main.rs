@@ -18,7 +18,17 @@ macro_rules! out {
     };
 }
 
+/// Return a [`commands::UsageError`] (exit code 2) from the enclosing
+/// function: `usage_bail!("--points {n}: must be at least 2")`.
+macro_rules! usage_bail {
+    ($($t:tt)*) => {
+        return Err($crate::commands::UsageError(format!($($t)*)).into())
+    };
+}
+
+mod args;
 mod commands;
+mod exit;
 mod output;
 mod report;
 mod table;
@@ -145,22 +155,13 @@ pub fn write_stdout(s: &str) {
     }
 }
 
-/// Exit code for an invalid input file or argument.
-const EXIT_BAD_INPUT: u8 = 2;
-
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
-            if e.downcast_ref::<trackride::InputError>().is_some()
-                || e.downcast_ref::<commands::UsageError>().is_some()
-            {
-                ExitCode::from(EXIT_BAD_INPUT)
-            } else {
-                ExitCode::FAILURE
-            }
+            ExitCode::from(exit::code(&e))
         }
     }
 }
@@ -176,7 +177,7 @@ fn load_vehicle_text(
 ) -> Result<(Vehicle, String, String), trackride::VehicleError> {
     match path {
         Some(p) => {
-            let text = trackride::input::read_text(p)?;
+            let text = trackride::input::read_text(p, trackride::input::FileKind::Toml)?;
             let label = p.display().to_string();
             Ok((Vehicle::from_toml_str(&text, &label)?, text, label))
         }
@@ -233,10 +234,11 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::Compare(args) => {
             if let Some(v) = &cli.vehicle {
-                anyhow::bail!(
+                return Err(commands::UsageError(format!(
                     "--vehicle {}: compare takes the vehicle from the manifest's conditions.vehicle",
                     v.display()
-                );
+                ))
+                .into());
             }
             commands::compare::run(&args)
         }

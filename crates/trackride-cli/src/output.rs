@@ -1,58 +1,215 @@
-//! Output folders and atomic file writes.
+//! Output folders: atomic writes, and a record of what trackride wrote.
 //!
-//! A folder trackride creates gets a marker file; trackride overwrites files
-//! only in folders that carry its marker (or that were empty), unless
-//! `--force` is given. Every file is written to a temporary name in the same
-//! folder and renamed into place, so a reader never sees half a file.
+//! The rules, for every command that writes files:
+//!
+//! - trackride writes into a folder it created (it holds the marker
+//!   [`MARKER`]), an empty folder, or, with `--force`, any other folder.
+//! - The marker records every file trackride wrote there, with its size and
+//!   content hash (XXH3-64). trackride replaces or deletes a file only if the
+//!   marker lists it and its content is unchanged; a file it did not write,
+//!   or one changed since, is never replaced (the run is refused before it
+//!   starts writing) and never deleted (it is kept and reported).
+//! - It never follows a symbolic link to write or delete: a link where a file
+//!   or subfolder would go is refused.
+//! - Every file is written to a temporary name in the same folder, synced and
+//!   renamed into place, so a reader never sees half a file. The temporary
+//!   names are recorded in the marker before they are created, so a later run
+//!   into the folder removes what a killed run left.
+//! - At the end of a run, the files of an earlier run that this run did not
+//!   write again (a `cross_*.csv` of an earlier `--cross`, a table the report
+//!   no longer has) are removed, if unchanged.
 
+use std::collections::{BTreeMap, BTreeSet};
 use std::fs;
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::io::{Read, Write};
+use std::path::{Component, Path, PathBuf};
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
+use serde::{Deserialize, Serialize};
 
-/// Name of the marker file that says "trackride made this folder".
+use crate::commands::UsageError;
+
+/// Name of the marker file that records what trackride wrote into a folder.
 pub const MARKER: &str = ".trackride-output";
+
+/// Part of every temporary file name trackride makes.
+const TMP_TAG: &str = ".trackride-tmp-";
+
+/// Size and content hash of a file.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+struct Entry {
+    size: u64,
+    xxh3_64: String,
+}
+
+impl Entry {
+    fn of(bytes: &[u8]) -> Self {
+        Self {
+            size: bytes.len() as u64,
+            xxh3_64: format!("{:016x}", xxhash_rust::xxh3::xxh3_64(bytes)),
+        }
+    }
+}
+
+/// A file being written: its final name, its temporary name, and the entry
+/// it will have.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct Pending {
+    file: String,
+    temporary: String,
+    #[serde(flatten)]
+    entry: Entry,
+}
+
+/// The marker's content.
+#[derive(Debug, Default, Serialize, Deserialize)]
+struct Record {
+    #[serde(default)]
+    note: String,
+    #[serde(default)]
+    written_by: String,
+    /// Files trackride wrote, by path relative to the folder (`/`-separated).
+    #[serde(default)]
+    files: BTreeMap<String, Entry>,
+    /// Files being written when the record was last saved.
+    #[serde(default)]
+    pending: Vec<Pending>,
+}
+
+const NOTE: &str = "This folder was written by trackride. It replaces or deletes only the \
+                    files listed here, and only while their size and content hash are unchanged.";
+
+/// What a path holds, without following a final symbolic link.
+enum Found {
+    Nothing,
+    File(u64),
+    Link,
+    Folder,
+    Other,
+}
+
+fn look(path: &Path) -> Result<Found> {
+    match fs::symlink_metadata(path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(Found::Nothing),
+        Err(e) => Err(e).with_context(|| format!("{}: cannot inspect", path.display())),
+        Ok(m) if m.file_type().is_symlink() => Ok(Found::Link),
+        Ok(m) if m.is_dir() => Ok(Found::Folder),
+        Ok(m) if m.is_file() => Ok(Found::File(m.len())),
+        Ok(_) => Ok(Found::Other),
+    }
+}
+
+/// XXH3-64 of a file's content, read in blocks.
+fn hash_file(path: &Path) -> Result<String> {
+    let mut f = fs::File::open(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    let mut h = xxhash_rust::xxh3::Xxh3::new();
+    let mut buf = vec![0u8; 1 << 20];
+    loop {
+        let n = f
+            .read(&mut buf)
+            .with_context(|| format!("{}: cannot read", path.display()))?;
+        if n == 0 {
+            break;
+        }
+        h.update(&buf[..n]);
+    }
+    Ok(format!("{:016x}", h.digest()))
+}
+
+/// Whether the regular file at `path` has exactly this size and hash.
+fn matches(path: &Path, size: u64, e: &Entry) -> Result<bool> {
+    Ok(size == e.size && hash_file(path)? == e.xxh3_64)
+}
+
+/// Whether the process that made a temporary file may still be running.
+fn pid_alive(temporary: &str) -> bool {
+    let Some(pid) = temporary
+        .rsplit(TMP_TAG)
+        .next()
+        .and_then(|p| p.parse::<u32>().ok())
+    else {
+        return false;
+    };
+    pid != std::process::id() && Path::new("/proc").join(pid.to_string()).exists()
+}
 
 /// A folder prepared for writing.
 pub struct OutputDir {
     path: PathBuf,
+    /// Files recorded before this run (what may be replaced or cleaned).
+    previous: BTreeMap<String, Entry>,
+    record: Record,
+    /// Files written by this run.
+    written: BTreeSet<String>,
 }
 
 impl OutputDir {
-    /// Create `path` (and parents) or accept an existing folder that is empty,
-    /// carries the marker, or `force` is set; then write the marker.
+    /// Create `path` (and parents), or accept an existing folder that is
+    /// empty, carries the marker, or `force` is set; remove the temporaries
+    /// of an earlier killed run recorded in the marker; write the marker.
+    ///
+    /// Call it only once every argument has been checked: it creates the
+    /// folder.
     ///
     /// # Errors
-    /// When the folder cannot be created or written, when `path` is a file, or
-    /// when it holds files trackride did not create and `force` is not set.
+    /// [`UsageError`] when `path` is a file, or holds files trackride did
+    /// not create and `force` is not set; an I/O error when the folder
+    /// cannot be created or written.
     pub fn prepare(path: &Path, force: bool) -> Result<Self> {
+        let mut record = Record::default();
         if path.exists() {
             if !path.is_dir() {
-                bail!("{}: exists and is not a folder", path.display());
-            }
-            let marked = path.join(MARKER).exists();
-            let empty = fs::read_dir(path)
-                .with_context(|| format!("{}: cannot read folder", path.display()))?
-                .next()
-                .is_none();
-            if !marked && !empty && !force {
-                bail!(
-                    "{}: folder exists and was not created by trackride; choose another --out or pass --force to write into it",
+                return Err(UsageError(format!(
+                    "--out {}: exists and is not a folder",
                     path.display()
-                );
+                ))
+                .into());
+            }
+            let marker = path.join(MARKER);
+            match look(&marker)? {
+                Found::Nothing => {
+                    let empty = fs::read_dir(path)
+                        .with_context(|| format!("{}: cannot read folder", path.display()))?
+                        .next()
+                        .is_none();
+                    if !empty && !force {
+                        return Err(UsageError(format!(
+                            "--out {}: folder exists and was not created by trackride; choose another --out, or pass --force to write beside its files (trackride never replaces or deletes a file it did not write)",
+                            path.display()
+                        ))
+                        .into());
+                    }
+                }
+                Found::File(_) => {
+                    // A marker that does not parse (an older trackride's text
+                    // marker, or a damaged one) records no file: nothing in
+                    // the folder is taken as trackride's.
+                    let text = fs::read_to_string(&marker).unwrap_or_default();
+                    record = serde_json::from_str(&text).unwrap_or_default();
+                }
+                _ => {
+                    return Err(UsageError(format!(
+                        "{}: is not a regular file; trackride will not write there",
+                        marker.display()
+                    ))
+                    .into());
+                }
             }
         } else {
             fs::create_dir_all(path)
                 .with_context(|| format!("{}: cannot create folder", path.display()))?;
         }
-        let dir = Self {
+        let mut dir = Self {
             path: path.to_path_buf(),
+            previous: BTreeMap::new(),
+            record,
+            written: BTreeSet::new(),
         };
-        dir.write(
-            MARKER,
-            b"This folder was written by trackride; it may overwrite the files in it.\n",
-        )?;
+        dir.recover_pending()?;
+        dir.previous = dir.record.files.clone();
+        dir.record.note = NOTE.into();
+        dir.record.written_by = format!("trackride {}", env!("CARGO_PKG_VERSION"));
+        dir.save()?;
         Ok(dir)
     }
 
@@ -61,16 +218,216 @@ impl OutputDir {
         &self.path
     }
 
-    /// Write `bytes` to `name` atomically (temporary file, then rename).
+    /// Finish what a killed run left: its temporaries are removed, and a
+    /// pending file that reached its place with the recorded content is
+    /// recorded as written.
+    fn recover_pending(&mut self) -> Result<()> {
+        for p in std::mem::take(&mut self.record.pending) {
+            let Ok(tmp) = self.resolve(&p.temporary) else {
+                continue;
+            };
+            if p.temporary.contains(TMP_TAG)
+                && !pid_alive(&p.temporary)
+                && matches!(look(&tmp)?, Found::File(_))
+            {
+                fs::remove_file(&tmp)
+                    .with_context(|| format!("{}: cannot remove", tmp.display()))?;
+            }
+            if let Ok(target) = self.resolve(&p.file)
+                && let Found::File(size) = look(&target)?
+                && matches(&target, size, &p.entry)?
+            {
+                self.record.files.insert(p.file, p.entry);
+            }
+        }
+        // The marker's own temporary (not recorded: it writes the record).
+        if let Ok(rd) = fs::read_dir(&self.path) {
+            let prefix = format!(".{MARKER}{TMP_TAG}");
+            for e in rd.flatten() {
+                let name = e.file_name().to_string_lossy().into_owned();
+                if name.starts_with(&prefix)
+                    && !pid_alive(&name)
+                    && matches!(look(&e.path())?, Found::File(_))
+                {
+                    fs::remove_file(e.path())
+                        .with_context(|| format!("{}: cannot remove", e.path().display()))?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The path of `rel` (a `/`-separated relative name) inside the folder;
+    /// every folder on the way must be a real folder, not a link.
+    fn resolve(&self, rel: &str) -> Result<PathBuf> {
+        let mut p = self.path.clone();
+        let parts: Vec<&str> = rel.split('/').collect();
+        for (i, part) in parts.iter().enumerate() {
+            let ok = matches!(
+                Path::new(part).components().next(),
+                Some(Component::Normal(_))
+            ) && Path::new(part).components().count() == 1;
+            if !ok {
+                anyhow::bail!("{rel}: not a plain relative file name");
+            }
+            p.push(part);
+            if i + 1 < parts.len() {
+                match look(&p)? {
+                    Found::Folder | Found::Nothing => {}
+                    Found::Link => {
+                        return Err(UsageError(format!(
+                            "{}: is a symbolic link; trackride does not write or delete through links",
+                            p.display()
+                        ))
+                        .into());
+                    }
+                    _ => {
+                        return Err(UsageError(format!(
+                            "{}: exists and is not a folder",
+                            p.display()
+                        ))
+                        .into());
+                    }
+                }
+            }
+        }
+        Ok(p)
+    }
+
+    /// Refuse to replace `rel` unless it is absent or trackride's unchanged file.
+    fn check_replace(&self, rel: &str, path: &Path) -> Result<()> {
+        let refuse = |why: &str| -> Result<()> {
+            Err(UsageError(format!(
+                "{}: {why}; trackride keeps it and will not replace it: move it away or choose another --out",
+                path.display()
+            ))
+            .into())
+        };
+        match look(path)? {
+            Found::Nothing => Ok(()),
+            Found::Link => refuse("is a symbolic link"),
+            Found::Folder => refuse("is a folder"),
+            Found::Other => refuse("is not a regular file"),
+            Found::File(size) => match self.previous.get(rel) {
+                None if self.written.contains(rel) => Ok(()),
+                None => refuse("exists and was not written by trackride"),
+                Some(e) if matches(path, size, e)? => Ok(()),
+                Some(_) => refuse("was changed since trackride wrote it"),
+            },
+        }
+    }
+
+    /// Write the record atomically.
+    fn save(&self) -> Result<()> {
+        let text = serde_json::to_string_pretty(&self.record)?;
+        write_atomic(&self.path.join(MARKER), text.as_bytes())?;
+        Ok(())
+    }
+
+    /// Write one file atomically; see [`OutputDir::write_all`].
     ///
     /// # Errors
-    /// When the file cannot be written or renamed.
-    pub fn write(&self, name: &str, bytes: &[u8]) -> Result<PathBuf> {
-        write_atomic(&self.path.join(name), bytes)
+    /// As [`OutputDir::write_all`].
+    pub fn write(&mut self, name: &str, bytes: &[u8]) -> Result<PathBuf> {
+        self.write_all(&[(name, bytes)])?;
+        Ok(self.path.join(name))
+    }
+
+    /// Write files (names relative to the folder, `/`-separated, e.g.
+    /// `tables/modes.csv`) atomically. Every name is checked first, so a
+    /// refused name writes nothing; subfolders are created as needed.
+    ///
+    /// # Errors
+    /// [`UsageError`] when a name would replace a file trackride did not
+    /// write, a changed file, a link or a folder, or passes through a link;
+    /// an I/O error when a file cannot be written.
+    pub fn write_all(&mut self, files: &[(&str, &[u8])]) -> Result<()> {
+        let mut targets = Vec::with_capacity(files.len());
+        for (rel, _) in files {
+            let path = self.resolve(rel)?;
+            self.check_replace(rel, &path)?;
+            targets.push(path);
+        }
+        let pid = std::process::id();
+        self.record.pending = files
+            .iter()
+            .map(|(rel, bytes)| {
+                let (folder, base) = rel.rsplit_once('/').unwrap_or(("", rel));
+                let tmp = format!(".{base}{TMP_TAG}{pid}");
+                Pending {
+                    file: rel.to_string(),
+                    temporary: if folder.is_empty() {
+                        tmp
+                    } else {
+                        format!("{folder}/{tmp}")
+                    },
+                    entry: Entry::of(bytes),
+                }
+            })
+            .collect();
+        self.save()?;
+        for (path, (_, bytes)) in targets.iter().zip(files) {
+            if let Some(parent) = path.parent() {
+                fs::create_dir_all(parent)
+                    .with_context(|| format!("{}: cannot create folder", parent.display()))?;
+            }
+            write_atomic(path, bytes)?;
+        }
+        for p in std::mem::take(&mut self.record.pending) {
+            self.written.insert(p.file.clone());
+            self.record.files.insert(p.file, p.entry);
+        }
+        self.save()
+    }
+
+    /// End the run: remove the files an earlier run recorded that this run
+    /// did not write, where they are unchanged; keep the others.
+    ///
+    /// Returns one note per file kept (changed since trackride wrote it, or
+    /// replaced by a link or folder), for the caller to show as a warning.
+    ///
+    /// # Errors
+    /// When a file cannot be removed or the record cannot be written.
+    pub fn finish(&mut self) -> Result<Vec<String>> {
+        let mut kept = Vec::new();
+        let stale: Vec<(String, Entry)> = self
+            .previous
+            .iter()
+            .filter(|(rel, _)| !self.written.contains(*rel))
+            .map(|(r, e)| (r.clone(), e.clone()))
+            .collect();
+        for (rel, entry) in stale {
+            self.record.files.remove(&rel);
+            let path = match self.resolve(&rel) {
+                Ok(p) => p,
+                Err(e) => {
+                    kept.push(format!("kept {rel}: {e:#}"));
+                    continue;
+                }
+            };
+            match look(&path)? {
+                Found::Nothing => {}
+                Found::File(size) if matches(&path, size, &entry)? => {
+                    fs::remove_file(&path)
+                        .with_context(|| format!("{}: cannot remove", path.display()))?;
+                }
+                Found::File(_) => kept.push(format!(
+                    "kept {}: an earlier run wrote it, and it was changed since",
+                    path.display()
+                )),
+                _ => kept.push(format!(
+                    "kept {}: an earlier run wrote a file there; it is now a link or folder",
+                    path.display()
+                )),
+            }
+        }
+        self.save()?;
+        Ok(kept)
     }
 }
 
-/// Write `bytes` to `target` through a temporary file in the same folder.
+/// Write `bytes` to `target` through a temporary file in the same folder
+/// (`.NAME.trackride-tmp-PID`), synced, then renamed into place.
 ///
 /// # Errors
 /// When the temporary file cannot be written, synced or renamed; the
@@ -84,7 +441,7 @@ pub fn write_atomic(target: &Path, bytes: &[u8]) -> Result<PathBuf> {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "out".into());
-    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
+    let tmp = dir.join(format!(".{name}{TMP_TAG}{}", std::process::id()));
     let result = (|| -> Result<()> {
         let mut f =
             fs::File::create(&tmp).with_context(|| format!("{}: cannot create", tmp.display()))?;
@@ -115,21 +472,28 @@ mod tests {
         p
     }
 
+    fn names(p: &Path) -> BTreeSet<String> {
+        fs::read_dir(p)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect()
+    }
+
     #[test]
     fn creates_marks_and_rewrites_its_own_folder() {
         let p = tmpdir("own");
-        let d = OutputDir::prepare(&p, false).unwrap();
+        let mut d = OutputDir::prepare(&p, false).unwrap();
         d.write("a.txt", b"one").unwrap();
-        let d = OutputDir::prepare(&p, false).unwrap();
+        d.finish().unwrap();
+        let mut d = OutputDir::prepare(&p, false).unwrap();
         d.write("a.txt", b"two").unwrap();
+        assert!(d.finish().unwrap().is_empty());
         assert_eq!(fs::read(p.join("a.txt")).unwrap(), b"two");
-        assert!(
-            fs::read_dir(&p).unwrap().all(|e| !e
-                .unwrap()
-                .file_name()
-                .to_string_lossy()
-                .contains(".tmp-"))
-        );
+        assert!(names(&p).iter().all(|n| !n.contains(TMP_TAG)));
+        let rec: Record =
+            serde_json::from_str(&fs::read_to_string(p.join(MARKER)).unwrap()).unwrap();
+        assert_eq!(rec.files["a.txt"], Entry::of(b"two"));
+        assert!(rec.pending.is_empty());
         fs::remove_dir_all(&p).unwrap();
     }
 
@@ -141,8 +505,18 @@ mod tests {
         let e = OutputDir::prepare(&p, false).err().unwrap().to_string();
         assert!(e.contains("--force"), "{e}");
         assert!(!p.join(MARKER).exists());
-        OutputDir::prepare(&p, true).unwrap();
+        let mut d = OutputDir::prepare(&p, true).unwrap();
+        // --force writes beside the user's files but never replaces one.
+        let e = d.write("precious.txt", b"new").unwrap_err().to_string();
+        assert!(e.contains("not written by trackride"), "{e}");
+        d.write("ours.txt", b"x").unwrap();
+        d.finish().unwrap();
         assert_eq!(fs::read(p.join("precious.txt")).unwrap(), b"keep");
+        // A second forced run: the user's file is still not ours.
+        let mut d = OutputDir::prepare(&p, true).unwrap();
+        d.finish().unwrap();
+        assert_eq!(fs::read(p.join("precious.txt")).unwrap(), b"keep");
+        assert!(!p.join("ours.txt").exists(), "unchanged stale file removed");
         fs::remove_dir_all(&p).unwrap();
     }
 
@@ -152,5 +526,110 @@ mod tests {
         fs::write(&p, b"x").unwrap();
         assert!(OutputDir::prepare(&p, true).is_err());
         fs::remove_file(&p).unwrap();
+    }
+
+    #[test]
+    fn stale_files_are_removed_only_when_unchanged() {
+        let p = tmpdir("stale");
+        let mut d = OutputDir::prepare(&p, false).unwrap();
+        d.write_all(&[("a.csv", b"a"), ("b.csv", b"b"), ("t/c.csv", b"c")])
+            .unwrap();
+        d.finish().unwrap();
+        fs::write(p.join("b.csv"), b"edited by the user").unwrap();
+        fs::write(p.join("user.csv"), b"mine").unwrap();
+        let mut d = OutputDir::prepare(&p, false).unwrap();
+        d.write("a.csv", b"a2").unwrap();
+        // A changed file is neither replaced...
+        assert!(d.write("b.csv", b"b2").is_err());
+        // ...nor deleted, and the user's own file is left alone.
+        let kept = d.finish().unwrap();
+        assert_eq!(kept.len(), 1, "{kept:?}");
+        assert!(kept[0].contains("b.csv") && kept[0].contains("changed"));
+        assert_eq!(fs::read(p.join("b.csv")).unwrap(), b"edited by the user");
+        assert_eq!(fs::read(p.join("user.csv")).unwrap(), b"mine");
+        assert!(!p.join("t/c.csv").exists());
+        // Once kept, the changed file is the user's: not recorded any more.
+        let rec: Record =
+            serde_json::from_str(&fs::read_to_string(p.join(MARKER)).unwrap()).unwrap();
+        assert_eq!(rec.files.keys().collect::<Vec<_>>(), ["a.csv"]);
+        fs::remove_dir_all(&p).unwrap();
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn never_writes_or_deletes_through_a_link() {
+        let p = tmpdir("link");
+        let elsewhere = tmpdir("link-target");
+        fs::create_dir_all(&elsewhere).unwrap();
+        fs::write(elsewhere.join("x.csv"), b"theirs").unwrap();
+        let mut d = OutputDir::prepare(&p, false).unwrap();
+        d.write("tables/x.csv", b"ours").unwrap();
+        d.finish().unwrap();
+        // The user swaps the subfolder for a link to another folder.
+        fs::remove_dir_all(p.join("tables")).unwrap();
+        std::os::unix::fs::symlink(&elsewhere, p.join("tables")).unwrap();
+        let mut d = OutputDir::prepare(&p, false).unwrap();
+        let e = d.write("tables/y.csv", b"y").unwrap_err().to_string();
+        assert!(e.contains("symbolic link"), "{e}");
+        let kept = d.finish().unwrap();
+        assert_eq!(kept.len(), 1, "{kept:?}");
+        assert_eq!(fs::read(elsewhere.join("x.csv")).unwrap(), b"theirs");
+        // A link in place of a file is not replaced either.
+        std::os::unix::fs::symlink(elsewhere.join("x.csv"), p.join("l.csv")).unwrap();
+        let mut d = OutputDir::prepare(&p, false).unwrap();
+        assert!(d.write("l.csv", b"z").is_err());
+        assert_eq!(fs::read(elsewhere.join("x.csv")).unwrap(), b"theirs");
+        fs::remove_dir_all(&p).unwrap();
+        fs::remove_dir_all(&elsewhere).unwrap();
+    }
+
+    #[test]
+    fn a_killed_runs_temporaries_are_cleaned_and_its_files_adopted() {
+        let p = tmpdir("killed");
+        let mut d = OutputDir::prepare(&p, false).unwrap();
+        d.write("done.csv", b"done").unwrap();
+        // Simulate a run killed while writing: pending entries recorded, one
+        // temporary left behind, one file renamed into place but not recorded.
+        let dead_pid = 999_999_999u32;
+        let tmp_big = format!(".channels.csv{TMP_TAG}{dead_pid}");
+        fs::write(p.join(&tmp_big), b"half a file").unwrap();
+        fs::write(p.join("psd.csv"), b"psd").unwrap();
+        d.record.pending = vec![
+            Pending {
+                file: "channels.csv".into(),
+                temporary: tmp_big.clone(),
+                entry: Entry::of(b"the whole file"),
+            },
+            Pending {
+                file: "psd.csv".into(),
+                temporary: format!(".psd.csv{TMP_TAG}{dead_pid}"),
+                entry: Entry::of(b"psd"),
+            },
+        ];
+        d.save().unwrap();
+        let marker_tmp = format!(".{MARKER}{TMP_TAG}{dead_pid}");
+        fs::write(p.join(&marker_tmp), b"{").unwrap();
+        let user_tmp = ".notes.tmp-123";
+        fs::write(p.join(user_tmp), b"user's").unwrap();
+        drop(d);
+        let mut d = OutputDir::prepare(&p, false).unwrap();
+        let left = names(&p);
+        assert!(!left.contains(&tmp_big), "{left:?}");
+        assert!(!left.contains(&marker_tmp), "{left:?}");
+        assert!(left.contains(user_tmp), "a user's file is not a temporary");
+        // psd.csv reached its place with the recorded content: ours.
+        d.write("psd.csv", b"psd2").unwrap();
+        d.finish().unwrap();
+        fs::remove_dir_all(&p).unwrap();
+    }
+
+    #[test]
+    fn names_must_be_plain_and_relative() {
+        let p = tmpdir("names");
+        let mut d = OutputDir::prepare(&p, false).unwrap();
+        for bad in ["../x", "/etc/x", "a/../../x", "", "a//b"] {
+            assert!(d.write(bad, b"x").is_err(), "{bad}");
+        }
+        fs::remove_dir_all(&p).unwrap();
     }
 }

@@ -266,9 +266,9 @@ fn bad_arguments_are_refused() {
     let o = run(&["comfort", "--rate", "1000"]);
     assert_clean_failure(&o, 2, &["--signal"]);
     let o = run(&["comfort", "--signal", s, "--limit-w", "0"]);
-    assert_clean_failure(&o, 1, &["--limit-w 0"]);
+    assert_clean_failure(&o, 2, &["'0' for '--limit-w", "must be positive"]);
     let o = run(&["comfort", "--signal", s, "--rate", "0"]);
-    assert_clean_failure(&o, 1, &["--rate 0: must be a positive number"]);
+    assert_clean_failure(&o, 2, &["'0' for '--rate", "must be positive"]);
     // An output step too coarse for the weighting.
     let o = run(&[
         "comfort",
@@ -279,5 +279,5 @@ fn bad_arguments_are_refused() {
         "--duration",
         "5",
     ]);
-    assert_clean_failure(&o, 1, &["--dt 0.01", "Wk needs at least 200 Hz"]);
+    assert_clean_failure(&o, 2, &["--dt 0.01", "Wk needs at least 200 Hz"]);
 }

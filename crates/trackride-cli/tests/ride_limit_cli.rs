@@ -107,7 +107,7 @@ fn obstacle_limit_and_plot() {
     assert_eq!(std::fs::read_dir(&d).unwrap().count(), 1);
     // Refuses to overwrite without --force, before running anything.
     let o = run(&args);
-    assert_clean_failure(&o, 1, &["exists", "--force"]);
+    assert_clean_failure(&o, 2, &["exists", "--force"]);
     args.push("--force");
     let o = run(&args);
     assert!(o.status.success(), "{}", stderr(&o));

@@ -133,13 +133,13 @@ fn bad_settings_fail_cleanly_without_output() {
     let out = tmp("bad");
     let o_s = out.to_str().unwrap();
     for (args, needle) in [
-        (vec!["--speed-kmh", "0"], "speed_mps"),
-        (vec!["--speed-kmh=-5"], "speed_mps"),
-        (vec!["--duration", "0"], "duration_s"),
-        (vec!["--dt=-0.001"], "dt_s"),
+        (vec!["--speed-kmh", "0"], "--speed-kmh"),
+        (vec!["--speed-kmh=-5"], "--speed-kmh"),
+        (vec!["--duration", "0"], "--duration"),
+        (vec!["--dt=-0.001"], "--dt"),
         (vec!["--dt", "0.05"], "too coarse"),
-        (vec!["--dt", "100", "--duration", "10"], "dt_s"),
-        (vec!["--solver", "nonlinear", "--rtol", "0"], "rtol"),
+        (vec!["--dt", "100", "--duration", "10"], "--dt 100"),
+        (vec!["--solver", "nonlinear", "--rtol", "0"], "--rtol"),
         (
             vec!["--course", "no-such-course.toml"],
             "no-such-course.toml",
@@ -148,8 +148,8 @@ fn bad_settings_fail_cleanly_without_output() {
         let mut a = vec!["simulate", "--out", o_s];
         a.extend(args.iter());
         let o = run(&a);
-        let code = if needle.ends_with(".toml") { 2 } else { 1 };
-        assert_clean_failure(&o, code, &[needle]);
+        // Every one is the user's error: exit 2.
+        assert_clean_failure(&o, 2, &[needle]);
         assert_no_output(&out);
     }
 }
@@ -183,7 +183,7 @@ fn refuses_foreign_folder_and_unwritable_target() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert_clean_failure(&o, 1, &["--force"]);
+    assert_clean_failure(&o, 2, &["--force"]);
     assert_no_output(&out);
     assert_eq!(
         std::fs::read_to_string(out.join("notes.txt")).unwrap(),
@@ -213,7 +213,7 @@ fn refuses_foreign_folder_and_unwritable_target() {
         "--out",
         file.to_str().unwrap(),
     ]);
-    assert_clean_failure(&o, 1, &["not a folder"]);
+    assert_clean_failure(&o, 2, &["not a folder"]);
     std::fs::remove_file(&file).unwrap();
 }
 
@@ -241,17 +241,17 @@ fn frf_outputs_and_errors() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert_clean_failure(
         &run(&["frf", "--to", "nonsense"]),
-        1,
+        2,
         &["nonsense", "accel_hull_cg"],
     );
     assert_clean_failure(
         &run(&["frf", "--to", "accel_seat", "--input", "Q9"]),
-        1,
+        2,
         &["Q9"],
     );
     assert_clean_failure(
         &run(&["frf", "--to", "accel_seat", "--fmin", "5", "--fmax", "1"]),
-        1,
+        2,
         &["fmin"],
     );
 }
@@ -297,12 +297,12 @@ fn loads_reproduce_the_paper_examples() {
     );
     assert_clean_failure(
         &run(&["loads", "--duration", "2", "--calibrate", "14028"]),
-        1,
+        2,
         &["LOAD_N@STRAIN_UE"],
     );
     assert_clean_failure(
         &run(&["loads", "--duration", "2", "--calibrate=-1@2"]),
-        1,
+        2,
         &["positive"],
     );
     let _ = std::fs::remove_file(&strain);
@@ -349,7 +349,7 @@ fn course_list_show_and_check() {
         assert!(String::from_utf8_lossy(&c.stdout).contains("valid course file"));
         let _ = std::fs::remove_file(&f);
     }
-    assert_clean_failure(&run(&["course", "show", "nope"]), 1, &["nope", "sine-7m"]);
+    assert_clean_failure(&run(&["course", "show", "nope"]), 2, &["nope", "sine-7m"]);
     let f = tmp("badcourse.toml");
     std::fs::write(
         &f,
@@ -408,7 +408,7 @@ fn simulate_refuses_an_unknown_channel_before_writing_anything() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert_clean_failure(&o, 1, &["--channels", "accel_sea", "trackride channels"]);
+    assert_clean_failure(&o, 2, &["--channels", "accel_sea", "trackride channels"]);
     assert!(!out.exists(), "no output folder for a refused run");
 }
 

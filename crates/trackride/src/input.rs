@@ -166,14 +166,117 @@ macro_rules! table_only {
 }
 pub(crate) use table_only;
 
-/// Read a whole text file, mapping failure to [`InputError::Io`].
+/// Largest TOML file read (vehicle, course, manifest), bytes: 16 MiB.
+pub const MAX_TOML_BYTES: u64 = 16 << 20;
+
+/// Largest CSV file read (profiles, records, signals), bytes: 2 GiB.
+pub const MAX_CSV_BYTES: u64 = 2 << 30;
+
+/// The kinds of input file, each with its size limit.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FileKind {
+    /// A TOML file: at most [`MAX_TOML_BYTES`].
+    Toml,
+    /// A CSV file: at most [`MAX_CSV_BYTES`].
+    Csv,
+}
+
+impl FileKind {
+    /// Size limit, bytes.
+    pub fn limit_bytes(self) -> u64 {
+        match self {
+            FileKind::Toml => MAX_TOML_BYTES,
+            FileKind::Csv => MAX_CSV_BYTES,
+        }
+    }
+
+    fn label(self) -> &'static str {
+        match self {
+            FileKind::Toml => "TOML",
+            FileKind::Csv => "CSV",
+        }
+    }
+}
+
+/// A byte count in MiB or GiB for messages.
+fn size_label(bytes: u64) -> String {
+    if bytes >= 1 << 30 {
+        format!("{:.1} GiB", bytes as f64 / f64::from(1u32 << 30))
+    } else {
+        format!("{:.1} MiB", bytes as f64 / f64::from(1u32 << 20))
+    }
+}
+
+/// Read a whole text file of the given kind.
+///
+/// The file must be a regular file (or a link to one): a folder, device,
+/// FIFO or socket is refused before it is opened, so `/dev/zero` is not read
+/// and a FIFO does not block. It is read with the kind's size limit
+/// ([`FileKind::limit_bytes`]), also enforced while reading a file that
+/// grows. Invalid UTF-8 is reported at its line and column.
 ///
 /// # Errors
-/// [`InputError::Io`] naming the file when it cannot be read as UTF-8 text.
-pub fn read_text(path: &std::path::Path) -> Result<String, InputError> {
-    std::fs::read_to_string(path).map_err(|e| InputError::Io {
-        file: path.display().to_string(),
-        message: e.to_string(),
+/// [`InputError::Io`] naming the file when it is missing, not a regular
+/// file, larger than the limit or unreadable; [`InputError::Invalid`] at the
+/// first byte that is not UTF-8.
+pub fn read_text(path: &std::path::Path, kind: FileKind) -> Result<String, InputError> {
+    use std::io::Read;
+    let file = path.display().to_string();
+    let io = |message: String| InputError::Io {
+        file: file.clone(),
+        message,
+    };
+    let limit = kind.limit_bytes();
+    let check = |m: &std::fs::Metadata| -> Result<(), InputError> {
+        if !m.is_file() {
+            let what = if m.is_dir() {
+                "a folder"
+            } else {
+                "not a regular file (a device, FIFO or socket)"
+            };
+            return Err(io(format!("is {what}; expected a {} file", kind.label())));
+        }
+        if m.len() > limit {
+            return Err(io(format!(
+                "{} is larger than the {} limit for {} files",
+                size_label(m.len()),
+                size_label(limit),
+                kind.label()
+            )));
+        }
+        Ok(())
+    };
+    check(&std::fs::metadata(path).map_err(|e| io(e.to_string()))?)?;
+    let f = std::fs::File::open(path).map_err(|e| io(e.to_string()))?;
+    check(&f.metadata().map_err(|e| io(e.to_string()))?)?;
+    let mut bytes = Vec::new();
+    f.take(limit + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| io(e.to_string()))?;
+    if bytes.len() as u64 > limit {
+        return Err(io(format!(
+            "grew past the {} limit for {} files while being read",
+            size_label(limit),
+            kind.label()
+        )));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        let bad = e.utf8_error().valid_up_to();
+        let bytes = e.as_bytes();
+        let before = String::from_utf8_lossy(&bytes[..bad]);
+        let line = before.matches('\n').count() + 1;
+        let line_start = before.rfind('\n').map_or(0, |p| p + 1);
+        let column = before[line_start..].chars().count() + 1;
+        InputError::Invalid {
+            file: file.clone(),
+            path: "(document)".into(),
+            line,
+            column,
+            reason: format!(
+                "byte 0x{:02x} is not valid UTF-8; save the file as UTF-8 text",
+                bytes[bad]
+            ),
+        }
     })
 }
 

@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use serde_json::{Value, json};
 use trackride::comfort::{
@@ -59,13 +59,13 @@ pub struct ComfortArgs {
     #[arg(long, value_name = "NAME", requires = "signal")]
     pub column: Option<String>,
     /// Sample rate of the record, Hz (default: from its time column).
-    #[arg(long, value_name = "HZ", requires = "signal")]
+    #[arg(long, value_name = "HZ", requires = "signal", value_parser = crate::args::positive, allow_negative_numbers = true)]
     pub rate: Option<f64>,
     /// Frequency weighting (absorbed power is given for vertical weightings only).
     #[arg(long, value_enum, default_value_t = WeightingArg::Wk)]
     pub weighting: WeightingArg,
     /// Absorbed-power limit, W.
-    #[arg(long, default_value_t = absorbed_power::DEFAULT_LIMIT_W, value_name = "W")]
+    #[arg(long, default_value_t = absorbed_power::DEFAULT_LIMIT_W, value_name = "W", value_parser = crate::args::positive, allow_negative_numbers = true)]
     pub limit_w: f64,
     /// Print JSON.
     #[arg(long)]
@@ -131,7 +131,7 @@ fn evaluate(
 
 pub fn run(v: &Vehicle, a: &ComfortArgs) -> Result<()> {
     if !(a.limit_w.is_finite() && a.limit_w > 0.0) {
-        bail!(
+        usage_bail!(
             "--limit-w {}: must be a positive number of watts",
             a.limit_w
         );
@@ -146,7 +146,9 @@ pub fn run(v: &Vehicle, a: &ComfortArgs) -> Result<()> {
 fn run_simulation(v: &Vehicle, a: &ComfortArgs, weighting: Weighting) -> Result<()> {
     let loaded = load_course(&a.run.course)?;
     let model = Model::from_vehicle(v);
-    let settings = a.run.settings();
+    let settings = a.run.checked_settings(&model)?;
+    a.run
+        .check_memory(trackride::sim::available_channels(v).len(), 0, false)?;
     let fs_hz = 1.0 / settings.dt_s;
     // Refuse a sample rate the weighting cannot take before the run.
     let filter = WeightingFilter::new(weighting, fs_hz)
@@ -218,7 +220,7 @@ fn record_rate(file: &str, col: &CsvColumn, rate: Option<f64>) -> Result<f64> {
     };
     match (rate, from_time) {
         (Some(r), _) if !(r.is_finite() && r > 0.0) => {
-            bail!("--rate {r}: must be a positive number of hertz")
+            usage_bail!("--rate {r}: must be a positive number of hertz")
         }
         (Some(r), Some(ft)) if (r - ft).abs() > comfort::TIME_STEP_TOLERANCE * ft => {
             Err(file_error(
@@ -246,7 +248,7 @@ fn record_rate(file: &str, col: &CsvColumn, rate: Option<f64>) -> Result<f64> {
 
 fn run_signal(path: &Path, a: &ComfortArgs, weighting: Weighting) -> Result<()> {
     let file = path.display().to_string();
-    let text = trackride::input::read_text(path)?;
+    let text = trackride::input::read_text(path, trackride::input::FileKind::Csv)?;
     let col = trackride::input::csv_column(&text, &file, a.column.as_deref())?;
     let fs_hz = record_rate(&file, &col, a.rate)?;
     let filter = WeightingFilter::new(weighting, fs_hz).map_err(|e| {

@@ -1,6 +1,6 @@
 //! `trackride course list|show|check`.
 
-use anyhow::{Result, bail};
+use anyhow::Result;
 use trackride::terrain::{BUILTIN_COURSES, Course, CourseKind, Surface};
 
 use crate::CourseAction;
@@ -21,7 +21,7 @@ pub fn run(action: CourseAction) -> Result<()> {
             }
             None => {
                 let names: Vec<&str> = BUILTIN_COURSES.iter().map(|(n, _)| *n).collect();
-                bail!(
+                usage_bail!(
                     "no embedded course `{name}`; embedded: {}",
                     names.join(", ")
                 )

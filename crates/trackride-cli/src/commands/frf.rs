@@ -1,6 +1,6 @@
 //! `trackride frf`: frequency response of the linear model from the road to a channel.
 
-use anyhow::{Result, bail};
+use anyhow::Result;
 use clap::{Args, ValueEnum};
 use serde_json::json;
 use trackride::transmissibility::{self, FrfInput, LinearOutput};
@@ -30,22 +30,22 @@ pub struct FrfArgs {
     #[arg(long, default_value = "road", value_name = "STATION|road")]
     pub input: String,
     /// Speed for the road input, km/h.
-    #[arg(long, default_value_t = 15.0, value_name = "V")]
+    #[arg(long, default_value_t = 15.0, value_name = "V", value_parser = crate::args::positive, allow_negative_numbers = true)]
     pub speed_kmh: f64,
     /// Left/right phase of the road input.
     #[arg(long, value_enum, default_value_t = Tracks::InPhase)]
     pub tracks: Tracks,
     /// Lowest frequency, Hz.
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = 0.1, value_name = "HZ", value_parser = crate::args::positive, allow_negative_numbers = true)]
     pub fmin: f64,
     /// Highest frequency, Hz.
-    #[arg(long, default_value_t = 30.0)]
+    #[arg(long, default_value_t = 30.0, value_name = "HZ", value_parser = crate::args::positive, allow_negative_numbers = true)]
     pub fmax: f64,
     /// Number of log-spaced points.
-    #[arg(long, default_value_t = 300)]
+    #[arg(long, default_value_t = 300, value_parser = crate::args::sweep_points, allow_negative_numbers = true)]
     pub points: usize,
     /// Road wavelength whose excitation frequency v/λ is marked, m.
-    #[arg(long, default_value_t = 7.0, value_name = "M")]
+    #[arg(long, default_value_t = 7.0, value_name = "M", value_parser = crate::args::positive, allow_negative_numbers = true)]
     pub wavelength_m: f64,
     /// Print JSON.
     #[arg(long)]
@@ -61,7 +61,7 @@ pub fn run(v: &Vehicle, a: &FrfArgs) -> Result<()> {
     };
     let speed_mps = units::kmh_to_mps(a.speed_kmh);
     if !(speed_mps.is_finite() && speed_mps > 0.0) {
-        bail!("--speed-kmh must be positive, got {}", a.speed_kmh);
+        usage_bail!("--speed-kmh must be positive, got {}", a.speed_kmh);
     }
     let input = if a.input == "road" {
         FrfInput::Road {
@@ -77,7 +77,7 @@ pub fn run(v: &Vehicle, a: &FrfArgs) -> Result<()> {
             Some(i) => FrfInput::Station(i),
             None => {
                 let names: Vec<&str> = v.stations.iter().map(|s| s.name.as_str()).collect();
-                bail!(
+                usage_bail!(
                     "--input {}: no such station; use road or one of {}",
                     a.input,
                     names.join(", ")
@@ -85,6 +85,9 @@ pub fn run(v: &Vehicle, a: &FrfArgs) -> Result<()> {
             }
         }
     };
+    if a.fmin >= a.fmax {
+        usage_bail!("--fmin {} must be below --fmax {}", a.fmin, a.fmax);
+    }
     let mut freqs = transmissibility::log_frequencies(a.fmin, a.fmax, a.points)?;
     let f_exc = speed_mps / a.wavelength_m;
     if f_exc > a.fmin && f_exc < a.fmax && a.input == "road" {
@@ -93,6 +96,16 @@ pub fn run(v: &Vehicle, a: &FrfArgs) -> Result<()> {
     }
     let pts =
         transmissibility::frequency_response(v, &model, &out, reference.as_ref(), input, &freqs)?;
+    // A ratio to a reference that does not respond to this input (a road
+    // channel of another station, a channel the input cannot move) is 0/0.
+    if let (Some(f), Some(p)) = (&a.from, pts.iter().find(|p| !p.magnitude().is_finite())) {
+        usage_bail!(
+            "--from {f}: does not respond to --input {} (zero response at {:.3} Hz), so --to {} / --from {f} is undefined; choose a reference that the input moves",
+            a.input,
+            p.frequency_hz,
+            a.to
+        );
+    }
     let unit = match &reference {
         Some(_) => "ratio".to_string(),
         None => format!("{}/m", out.kind.unit()),

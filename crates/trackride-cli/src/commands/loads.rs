@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use anyhow::{Context, Result, bail};
+use anyhow::Result;
 use clap::Args;
 use serde_json::json;
 use trackride::loads::{Eq10, StrainCalibration};
@@ -11,7 +11,7 @@ use trackride::terrain::Surface;
 use trackride::{Model, Vehicle, paper};
 
 use super::simulate::{RunArgs, load_course, run_with_progress};
-use super::{grouped, pct, print_json};
+use super::{UsageError, grouped, pct, print_json};
 use crate::table::{Align, Table};
 
 #[derive(Args, Debug)]
@@ -25,7 +25,7 @@ pub struct LoadsArgs {
     #[arg(long, value_name = "NAME")]
     pub column: Option<String>,
     /// Calibration point LOAD_N@STRAIN_UE (default: the paper's 14028@48.32).
-    #[arg(long, value_name = "LOAD_N@STRAIN_UE")]
+    #[arg(long, value_name = "LOAD_N@STRAIN_UE", allow_hyphen_values = true)]
     pub calibrate: Option<String>,
     /// Print JSON.
     #[arg(long)]
@@ -34,17 +34,18 @@ pub struct LoadsArgs {
 
 fn parse_calibration(s: &str) -> Result<StrainCalibration> {
     let Some((l, e)) = s.split_once('@') else {
-        bail!("--calibrate {s}: expected LOAD_N@STRAIN_UE, e.g. 14028@48.32");
+        usage_bail!("--calibrate {s}: expected LOAD_N@STRAIN_UE, e.g. 14028@48.32");
     };
     let load: f64 = l
         .trim()
         .parse()
-        .with_context(|| format!("--calibrate {s}: `{l}` is not a number"))?;
+        .map_err(|_| UsageError(format!("--calibrate {s}: `{l}` is not a number")))?;
     let strain: f64 = e
         .trim()
         .parse()
-        .with_context(|| format!("--calibrate {s}: `{e}` is not a number"))?;
-    StrainCalibration::new(load, strain).with_context(|| format!("--calibrate {s}"))
+        .map_err(|_| UsageError(format!("--calibrate {s}: `{e}` is not a number")))?;
+    StrainCalibration::new(load, strain)
+        .map_err(|err| UsageError(format!("--calibrate {s}: {err}")).into())
 }
 
 pub fn run(v: &Vehicle, a: &LoadsArgs) -> Result<()> {
@@ -54,7 +55,7 @@ pub fn run(v: &Vehicle, a: &LoadsArgs) -> Result<()> {
     };
     let strain = match &a.strain {
         Some(p) => {
-            let text = trackride::input::read_text(p)?;
+            let text = trackride::input::read_text(p, trackride::input::FileKind::Csv)?;
             let col =
                 trackride::input::csv_column(&text, &p.display().to_string(), a.column.as_deref())?;
             let load = cal.convert(&col.values)?;
@@ -64,7 +65,9 @@ pub fn run(v: &Vehicle, a: &LoadsArgs) -> Result<()> {
     };
     let loaded = load_course(&a.run.course)?;
     let model = Model::from_vehicle(v);
-    let settings = a.run.settings();
+    let settings = a.run.checked_settings(&model)?;
+    a.run
+        .check_memory(trackride::sim::available_channels(v).len(), 0, false)?;
     let response = run_with_progress(v, &model, &loaded.course, &settings)?;
     let window = Window::default_for(&response);
     let m = metrics::channel_metrics(&response, window)?;

@@ -7,7 +7,7 @@
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Result, bail};
+use anyhow::Result;
 use clap::Args;
 use serde_json::{Value, json};
 use trackride::mobility::obstacle::{self, ObstacleResult, ObstacleSettings};
@@ -164,6 +164,13 @@ impl RideLimitArgs {
     }
 
     fn search(&self) -> Result<SearchSettings> {
+        if self.length_m > ride_limit::MAX_LENGTH_M {
+            usage_bail!(
+                "--length-m {}: at most {} m of road per simulation",
+                self.length_m,
+                ride_limit::MAX_LENGTH_M
+            );
+        }
         if self.min_kmh >= self.max_kmh {
             return Err(UsageError(format!(
                 "--min-kmh {} must be below --max-kmh {}",
@@ -182,10 +189,10 @@ impl RideLimitArgs {
 /// Refuse to overwrite an existing plot without `--force`, before any run.
 fn check_plot_target(path: &Path, force: bool) -> Result<()> {
     if path.is_dir() {
-        bail!("--plot {}: is a folder", path.display());
+        usage_bail!("--plot {}: is a folder", path.display());
     }
     if path.exists() && !force {
-        bail!(
+        usage_bail!(
             "--plot {}: file exists; choose another name or pass --force to overwrite it",
             path.display()
         );

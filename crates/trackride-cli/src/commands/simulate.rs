@@ -15,7 +15,7 @@ use trackride::terrain::{BUILTIN_COURSES, Course};
 use trackride::transmissibility;
 use trackride::{Model, Vehicle, units};
 
-use super::{fnv1a_hex, print_json};
+use super::{UsageError, fnv1a_hex, print_json};
 use crate::output::OutputDir;
 use crate::table::{Align, Table};
 
@@ -35,26 +35,30 @@ pub struct RunArgs {
     #[arg(long, default_value = "sine-7m", value_name = "NAME|FILE")]
     pub course: String,
     /// Vehicle speed, km/h.
-    #[arg(long, default_value_t = 15.0, value_name = "V")]
+    #[arg(long, default_value_t = 15.0, value_name = "V", value_parser = crate::args::positive, allow_negative_numbers = true)]
     pub speed_kmh: f64,
     /// Simulated time, s.
-    #[arg(long, default_value_t = 60.0, value_name = "S")]
+    #[arg(long, default_value_t = 60.0, value_name = "S", value_parser = crate::args::positive, allow_negative_numbers = true)]
     pub duration: f64,
     /// Output step, s (also the linear solver's step).
-    #[arg(long, default_value_t = 1e-3, value_name = "S")]
+    #[arg(long, default_value_t = 1e-3, value_name = "S", value_parser = crate::args::positive, allow_negative_numbers = true)]
     pub dt: f64,
     /// Solver.
     #[arg(long, value_enum, default_value_t = SolverArg::Linear)]
     pub solver: SolverArg,
     /// Nonlinear solver: relative tolerance.
-    #[arg(long, default_value_t = Tolerances::default().rtol)]
+    #[arg(long, default_value_t = Tolerances::default().rtol, value_parser = crate::args::positive, allow_negative_numbers = true)]
     pub rtol: f64,
     /// Nonlinear solver: absolute tolerance (m, rad, m/s, rad/s).
-    #[arg(long, default_value_t = Tolerances::default().atol)]
+    #[arg(long, default_value_t = Tolerances::default().atol, value_parser = crate::args::positive, allow_negative_numbers = true)]
     pub atol: f64,
     /// Nonlinear solver: largest step, s.
-    #[arg(long, default_value_t = Tolerances::default().h_max_s)]
+    #[arg(long, default_value_t = Tolerances::default().h_max_s, value_parser = crate::args::positive, allow_negative_numbers = true)]
     pub h_max: f64,
+    /// Refuse a run whose recorded channels and outputs would need more
+    /// memory than this, GiB (`--channels` records fewer).
+    #[arg(long, default_value_t = DEFAULT_MAX_MEMORY_GIB, value_name = "GIB", value_parser = crate::args::memory_gib, allow_negative_numbers = true)]
+    pub max_memory_gb: f64,
 }
 
 impl RunArgs {
@@ -79,6 +83,84 @@ impl RunArgs {
     }
 }
 
+/// Default of `--max-memory-gb`, GiB.
+pub const DEFAULT_MAX_MEMORY_GIB: f64 = 4.0;
+
+/// Bytes per value of `channels.csv` and `spectrum.csv` as held in memory
+/// before writing: a shortest round-trip float (up to 23 characters) and a
+/// comma.
+const CSV_BYTES_PER_VALUE: f64 = 24.0;
+
+impl RunArgs {
+    /// The engine settings, checked against the model, with errors naming
+    /// the options as typed: `--dt` no longer than `--duration` and fine
+    /// enough for the highest mode, and the engine's own checks.
+    ///
+    /// # Errors
+    /// [`UsageError`] naming the option.
+    pub fn checked_settings(&self, model: &Model) -> Result<RunSettings> {
+        if self.dt > self.duration {
+            usage_bail!(
+                "--dt {} s is longer than --duration {} s",
+                self.dt,
+                self.duration
+            );
+        }
+        let settings = self.settings();
+        sim::check_settings(model, &settings).map_err(|e| {
+            let flag = match &e {
+                sim::SimError::BadSetting { name, .. } => match *name {
+                    "speed_mps" => format!("--speed-kmh {}", self.speed_kmh),
+                    "duration_s" => format!("--duration {}", self.duration),
+                    "rtol" => format!("--rtol {}", self.rtol),
+                    "atol" => format!("--atol {}", self.atol),
+                    "h_max_s" => format!("--h-max {}", self.h_max),
+                    _ => format!("--dt {}", self.dt),
+                },
+                _ => format!("--dt {}", self.dt),
+            };
+            UsageError(format!("{flag}: {e}"))
+        })?;
+        Ok(settings)
+    }
+
+    /// Refuse a run whose memory would exceed `--max-memory-gb`: the
+    /// recorded samples (`samples × (channels + 1) × 8 B`, time included),
+    /// the FFT amplitude spectra of the `spectra` acceleration and rate
+    /// channels (`samples / 2 × 8 B` each), and, when `csv`, the text of
+    /// `channels.csv` and `spectrum.csv`.
+    ///
+    /// # Errors
+    /// [`UsageError`] naming `--max-memory-gb`, `--channels`, `--duration`
+    /// and `--dt` when the estimate exceeds the budget.
+    pub fn check_memory(
+        &self,
+        channels: usize,
+        spectra: usize,
+        csv: bool,
+    ) -> Result<(), UsageError> {
+        let samples = (self.duration / self.dt).round() + 1.0;
+        let values = samples * (channels as f64 + 1.0);
+        let spectrum_values = 0.5 * samples * spectra as f64;
+        let mut bytes = 8.0 * (values + spectrum_values);
+        if csv {
+            bytes += CSV_BYTES_PER_VALUE * (values + spectrum_values);
+        }
+        let gib = bytes / f64::from(1u32 << 30);
+        if gib <= self.max_memory_gb {
+            return Ok(());
+        }
+        Err(UsageError(format!(
+            "--duration {} at --dt {} is {} samples × {channels} recorded channels: about {gib:.1} GiB of memory{}, above --max-memory-gb {}; record fewer channels with --channels (e.g. --channels accel_seat), shorten --duration, coarsen --dt, or raise --max-memory-gb",
+            self.duration,
+            self.dt,
+            super::grouped(samples, 0),
+            if csv { " with the CSV text" } else { "" },
+            self.max_memory_gb,
+        )))
+    }
+}
+
 /// A course with the text it came from (for the content hash).
 pub struct LoadedCourse {
     pub course: Course,
@@ -87,7 +169,25 @@ pub struct LoadedCourse {
 }
 
 /// Resolve an embedded course name or a course file.
-pub fn load_course(name_or_path: &str) -> Result<LoadedCourse, trackride::InputError> {
+///
+/// # Errors
+/// [`UsageError`] for an empty name, or a name that is neither embedded
+/// nor a file (listing the embedded names); [`trackride::InputError`] for
+/// a file that cannot be read or is not a valid course.
+pub fn load_course(name_or_path: &str) -> Result<LoadedCourse> {
+    let embedded = || {
+        BUILTIN_COURSES
+            .iter()
+            .map(|(n, _)| *n)
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    if name_or_path.trim().is_empty() {
+        usage_bail!(
+            "--course '{name_or_path}': the course name is empty; give an embedded name ({}) or a course file",
+            embedded()
+        );
+    }
     if let Some((n, text)) = BUILTIN_COURSES.iter().find(|(n, _)| *n == name_or_path) {
         return Ok(LoadedCourse {
             course: Course::builtin(n).expect("embedded course"),
@@ -96,7 +196,13 @@ pub fn load_course(name_or_path: &str) -> Result<LoadedCourse, trackride::InputE
         });
     }
     let path = PathBuf::from(name_or_path);
-    let text = trackride::input::read_text(&path)?;
+    if !path.exists() && std::fs::symlink_metadata(&path).is_err() {
+        usage_bail!(
+            "--course {name_or_path}: no embedded course and no file of that name; embedded: {}",
+            embedded()
+        );
+    }
+    let text = trackride::input::read_text(&path, trackride::input::FileKind::Toml)?;
     let course = Course::from_toml_str(&text, &path.display().to_string(), path.parent())?;
     Ok(LoadedCourse {
         course,
@@ -261,14 +367,41 @@ pub fn spectra(r: &Response, window: Window) -> Result<SpectraFiles> {
     })
 }
 
-/// Coherence and H1 between two channels over the window, as CSV.
-fn cross_csv(r: &Response, window: Window, spec: &str) -> Result<(String, Vec<u8>)> {
+/// The two channel names of a `--cross IN,OUT`, checked against the
+/// vehicle's channels and the recorded selection.
+fn cross_pair(
+    spec: &str,
+    known: &[(String, String, ChannelKind)],
+    selected: Option<&[&str]>,
+) -> Result<(String, String), UsageError> {
     let Some((a, b)) = spec.split_once(',') else {
-        anyhow::bail!("--cross {spec}: expected IN,OUT (two channel names separated by a comma)");
+        return Err(UsageError(format!(
+            "--cross {spec}: expected IN,OUT (two channel names separated by a comma)"
+        )));
     };
+    for n in [a.trim(), b.trim()] {
+        if !known.iter().any(|c| c.0 == n) {
+            return Err(UsageError(format!(
+                "--cross {spec}: no channel `{n}` (`trackride channels` lists the {} channels of this vehicle)",
+                known.len()
+            )));
+        }
+        if let Some(sel) = selected
+            && !sel.contains(&n)
+        {
+            return Err(UsageError(format!(
+                "--cross {spec}: channel `{n}` exists but is not recorded: add it to --channels"
+            )));
+        }
+    }
+    Ok((a.trim().to_string(), b.trim().to_string()))
+}
+
+/// Coherence and H1 between two recorded channels over the window, as CSV.
+fn cross_csv(r: &Response, window: Window, a: &str, b: &str) -> Result<(String, Vec<u8>)> {
     let get = |n: &str| {
-        r.channel(n.trim())
-            .ok_or_else(|| anyhow::anyhow!("--cross {spec}: no channel `{}`", n.trim()))
+        r.channel(n)
+            .ok_or_else(|| anyhow::anyhow!("channel `{n}` was not recorded"))
     };
     let (x, y) = (get(a)?, get(b)?);
     let (i0, i1) = window.indices(&r.time_s);
@@ -310,31 +443,48 @@ pub fn run(
 ) -> Result<()> {
     let loaded = load_course(&args.run.course)?;
     let model = Model::from_vehicle(vehicle);
-    let settings = args.run.settings();
-    sim::check_settings(&model, &settings)?;
-    // Prepare the folder before the run so a bad --out fails fast.
+    let settings = args.run.checked_settings(&model)?;
+    // Every option is checked before the folder is made or the run starts.
     let selected: Vec<&str> = args.channels.iter().map(|c| c.trim()).collect();
     let select = (!selected.is_empty()).then_some(selected.as_slice());
+    let known = sim::available_channels(vehicle);
     if let Some(names) = select {
-        let known = sim::available_channels(vehicle);
         if let Some(bad) = names.iter().find(|n| !known.iter().any(|c| c.0 == **n)) {
-            anyhow::bail!(
+            return Err(UsageError(format!(
                 "--channels: no channel `{bad}` (`trackride channels` lists the {} channels of this vehicle)",
                 known.len()
-            );
+            ))
+            .into());
         }
     }
-    let out = OutputDir::prepare(&args.out, args.force)?;
+    let cross: Vec<(String, String)> = args
+        .cross
+        .iter()
+        .map(|spec| cross_pair(spec, &known, select))
+        .collect::<Result<_, _>>()?;
+    let recorded: Vec<&(String, String, ChannelKind)> = known
+        .iter()
+        .filter(|c| select.is_none_or(|sel| sel.contains(&c.0.as_str())))
+        .collect();
+    let spectra_channels = recorded
+        .iter()
+        .filter(|c| matches!(c.2, ChannelKind::Acceleration | ChannelKind::AngularRate))
+        .count();
+    args.run
+        .check_memory(recorded.len(), spectra_channels, true)?;
+    let mut out = OutputDir::prepare(&args.out, args.force)?;
     let response = run_channels_with_progress(vehicle, &model, &loaded.course, &settings, select)?;
     let window = Window::default_for(&response);
     let m = metrics::channel_metrics(&response, window).context("metrics window")?;
     out.write("channels.csv", &channels_csv(&response))?;
     let sp = spectra(&response, window)?;
-    out.write("psd.csv", &sp.psd_csv)?;
-    out.write("spectrum.csv", &sp.spectrum_csv)?;
+    out.write_all(&[
+        ("psd.csv", sp.psd_csv.as_slice()),
+        ("spectrum.csv", sp.spectrum_csv.as_slice()),
+    ])?;
     let mut cross_files = Vec::new();
-    for spec in &args.cross {
-        let (name, bytes) = cross_csv(&response, window, spec)?;
+    for (a, b) in &cross {
+        let (name, bytes) = cross_csv(&response, window, a, b)?;
         out.write(&name, &bytes)?;
         cross_files.push(name);
     }
@@ -389,6 +539,9 @@ pub fn run(
         "summary.json",
         serde_json::to_string_pretty(&summary)?.as_bytes(),
     )?;
+    for k in out.finish()? {
+        eprintln!("warning: {k}");
+    }
     if args.json {
         return print_json(&summary);
     }

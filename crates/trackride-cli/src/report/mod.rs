@@ -32,7 +32,7 @@ pub struct ReportArgs {
     #[arg(long, default_value = "trackride-report", value_name = "DIR")]
     pub out: PathBuf,
     /// Vehicle speed on both tracks, km/h (the paper's trials: 15).
-    #[arg(long, default_value_t = 15.0, value_name = "V")]
+    #[arg(long, default_value_t = 15.0, value_name = "V", value_parser = crate::args::positive, allow_negative_numbers = true)]
     pub speed_kmh: f64,
     /// Write into an existing folder that trackride did not create.
     #[arg(long)]
@@ -123,7 +123,7 @@ pub fn run(
         .map(crate::commands::compare::load_and_compare)
         .transpose()?;
     // Prepare the folder next so a bad --out fails before the study.
-    let out = OutputDir::prepare(&args.out, args.force)?;
+    let mut out = OutputDir::prepare(&args.out, args.force)?;
     let n_runs = 2 * study::RUN_SOURCES.len() as u64;
     let sections = 9 + u64::from(measured.is_some());
     let progress = Progress::new(n_runs * UNITS_PER_RUN + 10 + 20 + sections * 10 + 20);
@@ -138,12 +138,17 @@ pub fn run(
         let t_pages = t0.elapsed().as_secs_f64();
 
         progress.stage("writing files");
-        let tables_dir = OutputDir::prepare(&out.path().join("tables"), true)?;
-        for t in &built.tables {
-            tables_dir.write(&format!("{}.csv", t.id), t.to_csv().as_bytes())?;
-        }
-        remove_stale_csv(tables_dir.path(), &built.tables)?;
-        out.write("report.html", built.html.as_bytes())?;
+        let csv: Vec<(String, String)> = built
+            .tables
+            .iter()
+            .map(|t| (format!("tables/{}.csv", t.id), t.to_csv()))
+            .collect();
+        let mut files: Vec<(&str, &[u8])> = csv
+            .iter()
+            .map(|(n, c)| (n.as_str(), c.as_bytes()))
+            .collect();
+        files.push(("report.html", built.html.as_bytes()));
+        out.write_all(&files)?;
         let mut timings: Vec<_> = study
             .timings
             .iter()
@@ -189,8 +194,12 @@ pub fn run(
             "summary.json",
             serde_json::to_string_pretty(&summary)?.as_bytes(),
         )?;
+        let kept = out.finish()?;
         progress.inc(20);
         progress.finish();
+        for k in &kept {
+            eprintln!("warning: {k}");
+        }
         outln!(
             "wrote report.html ({} sections, {} tables, {} figures), tables/*.csv and summary.json in {} ({:.2} s)",
             built.section_count,
@@ -203,23 +212,4 @@ pub fn run(
     })();
     progress.finish();
     result
-}
-
-/// Remove CSV files in our own `tables/` folder that this run did not write
-/// (left by an older report), so the folder holds exactly the report's tables.
-fn remove_stale_csv(dir: &std::path::Path, tables: &[html::Table]) -> Result<()> {
-    use anyhow::Context as _;
-    for entry in
-        std::fs::read_dir(dir).with_context(|| format!("{}: cannot read", dir.display()))?
-    {
-        let entry = entry?;
-        let name = entry.file_name().to_string_lossy().into_owned();
-        if let Some(stem) = name.strip_suffix(".csv") {
-            if !tables.iter().any(|t| t.id == stem) {
-                std::fs::remove_file(entry.path())
-                    .with_context(|| format!("{}: cannot remove", entry.path().display()))?;
-            }
-        }
-    }
-    Ok(())
 }

@@ -322,7 +322,7 @@ impl<'v> Study<'v> {
     pub fn compute(vehicle: &'v Vehicle, speed_kmh: f64, progress: &Progress) -> Result<Self> {
         let speed_mps = units::kmh_to_mps(speed_kmh);
         if !(speed_mps.is_finite() && speed_mps > 0.0) {
-            anyhow::bail!("--speed-kmh must be a positive number, got {speed_kmh}");
+            usage_bail!("--speed-kmh {speed_kmh}: must be positive");
         }
         let mut timings = Vec::new();
         let t0 = Instant::now();

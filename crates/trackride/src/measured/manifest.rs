@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 use toml::Spanned;
 
-use crate::input::{FileCtx, InputError, Num, read_text};
+use crate::input::{FileCtx, FileKind, InputError, Num, read_text};
 use crate::loads::StrainCalibration;
 use crate::sim::{ChannelKind, NonlinearOptions, Solver, Tolerances};
 use crate::terrain::Course;
@@ -256,7 +256,7 @@ fn parse_calibration(
 pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
     let path = dir.join(MANIFEST_FILE);
     let file = path.display().to_string();
-    let text = read_text(&path)?;
+    let text = read_text(&path, FileKind::Toml)?;
     let ctx = FileCtx::new(&file, &text);
     let raw: RawManifest = ctx.parse_toml()?;
     let c = &raw.conditions;
@@ -269,7 +269,7 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
         ),
         p => {
             let vp: PathBuf = dir.join(p);
-            let vt = read_text(&vp).map_err(|e| {
+            let vt = read_text(&vp, FileKind::Toml).map_err(|e| {
                 ctx.err(
                     "conditions.vehicle",
                     c.vehicle.span(),
@@ -454,8 +454,8 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
         };
         let csv_path = dir.join(ch.file.get_ref());
         let csv_label = csv_path.display().to_string();
-        let csv_text =
-            read_text(&csv_path).map_err(|e| ctx.err(&p("file"), ch.file.span(), e.to_string()))?;
+        let csv_text = read_text(&csv_path, FileKind::Csv)
+            .map_err(|e| ctx.err(&p("file"), ch.file.span(), e.to_string()))?;
         let rec = record::read(
             &csv_text,
             &csv_label,

@@ -266,7 +266,7 @@ impl Course {
     /// [`InputError::Io`] if unreadable, [`InputError::Invalid`] naming the
     /// file, field and line for anything invalid (including the profile CSV).
     pub fn from_file(path: &Path) -> Result<Self, InputError> {
-        let text = crate::input::read_text(path)?;
+        let text = crate::input::read_text(path, crate::input::FileKind::Toml)?;
         Self::from_toml_str(&text, &path.display().to_string(), path.parent())
     }
 

@@ -58,7 +58,7 @@ impl Tabulated {
     /// non-finite value, distances not strictly increasing, or fewer than
     /// [`MIN_PROFILE_POINTS`] rows.
     pub fn from_csv_file(path: &Path) -> Result<Self, InputError> {
-        let text = crate::input::read_text(path)?;
+        let text = crate::input::read_text(path, crate::input::FileKind::Csv)?;
         Self::from_csv_str(&text, &path.display().to_string())
     }
 

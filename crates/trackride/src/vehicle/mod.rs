@@ -379,7 +379,7 @@ impl Vehicle {
     /// [`VehicleError::Io`] when the file cannot be read, otherwise as
     /// [`Vehicle::from_toml_str`].
     pub fn from_file(path: &Path) -> Result<Self, VehicleError> {
-        let text = crate::input::read_text(path)?;
+        let text = crate::input::read_text(path, crate::input::FileKind::Toml)?;
         Self::from_toml_str(&text, &path.display().to_string())
     }
 

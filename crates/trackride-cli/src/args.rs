@@ -1,0 +1,74 @@
+//! Value parsers for numeric options: clap calls them while it reads the
+//! command line, so a bad value is refused with the option's name as the
+//! user typed it, exit code 2, before any file is read or folder made.
+//! Every numeric option also takes negative numbers as values
+//! (`allow_negative_numbers`), so `--speed-kmh -15` says "must be positive"
+//! instead of "unexpected argument".
+
+/// Most points of a frequency-response sweep (`frf --points`).
+pub const MAX_FRF_POINTS: usize = 100_000;
+
+fn number(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not a number"))?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("`{s}`: must be a finite number"))
+    }
+}
+
+/// A finite number > 0.
+pub fn positive(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    if v > 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("must be positive, got {v}"))
+    }
+}
+
+/// Points of a frequency sweep: 2 to [`MAX_FRF_POINTS`].
+pub fn sweep_points(s: &str) -> Result<usize, String> {
+    let n: usize = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not a whole number"))?;
+    if (2..=MAX_FRF_POINTS).contains(&n) {
+        Ok(n)
+    } else {
+        Err(format!("must be 2 to {MAX_FRF_POINTS}, got {n}"))
+    }
+}
+
+/// A memory budget in GiB: positive, at most 1024.
+pub fn memory_gib(s: &str) -> Result<f64, String> {
+    let v = positive(s)?;
+    if v <= 1024.0 {
+        Ok(v)
+    } else {
+        Err(format!("must be at most 1024 GiB, got {v}"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parsers_accept_and_refuse() {
+        assert_eq!(positive("15"), Ok(15.0));
+        assert_eq!(positive(" 1e-3 "), Ok(1e-3));
+        for bad in ["0", "-15", "nan", "inf", "-inf", "", "abc", "1e999"] {
+            assert!(positive(bad).is_err(), "{bad}");
+        }
+        assert_eq!(sweep_points("300"), Ok(300));
+        for bad in ["0", "1", "-3", "100000000", "2.5"] {
+            assert!(sweep_points(bad).is_err(), "{bad}");
+        }
+        assert_eq!(memory_gib("4"), Ok(4.0));
+        assert!(memory_gib("2048").is_err());
+    }
+}

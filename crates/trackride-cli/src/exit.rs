@@ -1,0 +1,116 @@
+//! One exit-code convention: 2 for every user error (a bad option value, a
+//! bad or refused file, an unknown name, an existing output, a refused
+//! size, a model or setting the engine refuses), 1 only for internal
+//! failures (a numerical method that failed, an unwritable disk).
+//!
+//! The engine's error types are classified here variant by variant, with
+//! exhaustive matches: a new variant does not compile until it is placed.
+
+use trackride::comfort::ComfortError;
+use trackride::dsp::DspError;
+use trackride::loads::LoadsError;
+use trackride::measured::MeasuredError;
+use trackride::mobility::SearchError;
+use trackride::mobility::ride_limit::RideLimitError;
+use trackride::modal::ModalError;
+use trackride::sim::SimError;
+use trackride::statics::StaticError;
+use trackride::transmissibility::TransmissibilityError;
+
+use crate::commands::UsageError;
+
+/// Exit code for a user error.
+pub const USER_ERROR: u8 = 2;
+/// Exit code for an internal failure.
+pub const INTERNAL_ERROR: u8 = 1;
+
+fn sim(e: &SimError) -> bool {
+    match e {
+        SimError::BadSetting { .. }
+        | SimError::StepTooCoarse { .. }
+        | SimError::Incomplete { .. } => true,
+        SimError::Static(s) => statics(s),
+        SimError::Modal(m) => modal(m),
+        SimError::Linalg(_) => false,
+    }
+}
+
+fn statics(e: &StaticError) -> bool {
+    match e {
+        StaticError::Mechanism { .. } => true,
+        StaticError::Modal(m) => modal(m),
+    }
+}
+
+fn modal(e: &ModalError) -> bool {
+    match e {
+        ModalError::Linalg(_) => false,
+        // A model with negative stiffness: the vehicle file's doing.
+        ModalError::NotPositiveSemiDefinite { .. } => true,
+    }
+}
+
+fn ride_limit(e: &RideLimitError) -> bool {
+    match e {
+        RideLimitError::BadSetting { .. } => true,
+        RideLimitError::Sim(s) => sim(s),
+        RideLimitError::Search { source, .. } => search(source),
+        RideLimitError::MissingChannel(_) => false,
+    }
+}
+
+fn search(e: &SearchError) -> bool {
+    match e {
+        SearchError::BadRange(_) => true,
+        // The evaluation's own error is further down the chain when it has one.
+        SearchError::Evaluation { .. } => false,
+    }
+}
+
+fn measured(e: &MeasuredError) -> bool {
+    match e {
+        MeasuredError::Input(_) | MeasuredError::Dsp { .. } | MeasuredError::Alignment(_) => true,
+        MeasuredError::Sim(s) => sim(s),
+    }
+}
+
+fn transmissibility(e: &TransmissibilityError) -> bool {
+    match e {
+        TransmissibilityError::UnknownOutput { .. }
+        | TransmissibilityError::UnknownStation(_)
+        | TransmissibilityError::MissingChannel(_)
+        | TransmissibilityError::BadSetting(_) => true,
+        TransmissibilityError::Solve { .. } => false,
+    }
+}
+
+/// Whether `e` (anywhere in its chain) is the user's error.
+pub fn is_user_error(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.is::<trackride::InputError>()
+            || c.is::<UsageError>()
+            || c.is::<clap::Error>()
+            // Every comfort, DSP and loads error is about the signal or
+            // the parameters the user gave.
+            || c.is::<ComfortError>()
+            || c.is::<DspError>()
+            || c.is::<LoadsError>()
+            || c.downcast_ref::<SimError>().is_some_and(sim)
+            || c.downcast_ref::<StaticError>().is_some_and(statics)
+            || c.downcast_ref::<ModalError>().is_some_and(modal)
+            || c.downcast_ref::<RideLimitError>().is_some_and(ride_limit)
+            || c.downcast_ref::<SearchError>().is_some_and(search)
+            || c.downcast_ref::<MeasuredError>().is_some_and(measured)
+            || c.downcast_ref::<TransmissibilityError>()
+                .is_some_and(transmissibility)
+    })
+}
+
+/// The exit code for `e`.
+pub fn code(e: &anyhow::Error) -> u8 {
+    if is_user_error(e) {
+        USER_ERROR
+    } else {
+        INTERNAL_ERROR
+    }
+}
