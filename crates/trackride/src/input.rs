@@ -73,6 +73,20 @@ impl<'de> Deserialize<'de> for Param {
                     source: None,
                 })
             }
+            // Integers beyond 64 bits are numbers too; the range check
+            // that follows names the field.
+            fn visit_i128<E: de::Error>(self, v: i128) -> Result<Param, E> {
+                Ok(Param {
+                    value: v as f64,
+                    source: None,
+                })
+            }
+            fn visit_u128<E: de::Error>(self, v: u128) -> Result<Param, E> {
+                Ok(Param {
+                    value: v as f64,
+                    source: None,
+                })
+            }
             fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Param, A::Error> {
                 let mut value: Option<f64> = None;
                 let mut source: Option<String> = None;
@@ -102,11 +116,35 @@ impl<'de> Deserialize<'de> for Param {
 
 /// A key of a [`Param`] table. An unknown key fails while the key itself is
 /// read, so the error path names it (`hull.mass_kg.sorce`).
-#[derive(Deserialize)]
-#[serde(field_identifier, rename_all = "lowercase")]
 enum ParamKey {
     Value,
     Source,
+}
+
+/// The key under which the toml crate hands a date or time to serde.
+const TOML_DATETIME_KEY: &str = "$__toml_private_datetime";
+
+impl<'de> Deserialize<'de> for ParamKey {
+    fn deserialize<D: de::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct KeyVisitor;
+        impl Visitor<'_> for KeyVisitor {
+            type Value = ParamKey;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("`value` or `source`")
+            }
+            fn visit_str<E: de::Error>(self, k: &str) -> Result<ParamKey, E> {
+                match k {
+                    "value" => Ok(ParamKey::Value),
+                    "source" => Ok(ParamKey::Source),
+                    TOML_DATETIME_KEY => Err(E::custom(
+                        "found a date or time, expected a number or a table { value = NUMBER, source = \"...\" }",
+                    )),
+                    other => Err(E::unknown_field(other, &["value", "source"])),
+                }
+            }
+        }
+        d.deserialize_identifier(KeyVisitor)
+    }
 }
 
 /// A bare number (integer or float), for `value = …` inside a [`Param`] table.
@@ -127,6 +165,12 @@ impl<'de> Deserialize<'de> for NumberOnly {
                 Ok(NumberOnly(v as f64))
             }
             fn visit_u64<E: de::Error>(self, v: u64) -> Result<NumberOnly, E> {
+                Ok(NumberOnly(v as f64))
+            }
+            fn visit_i128<E: de::Error>(self, v: i128) -> Result<NumberOnly, E> {
+                Ok(NumberOnly(v as f64))
+            }
+            fn visit_u128<E: de::Error>(self, v: u128) -> Result<NumberOnly, E> {
                 Ok(NumberOnly(v as f64))
             }
         }
@@ -284,6 +328,7 @@ pub fn read_text(path: &std::path::Path, kind: FileKind) -> Result<String, Input
 fn clean_path(p: &str) -> String {
     let cleaned = p.replace(".$__serde_spanned_private_value", "");
     let cleaned = cleaned.replace("$__serde_spanned_private_value", "");
+    let cleaned = cleaned.replace(&format!(".{TOML_DATETIME_KEY}"), "");
     if cleaned.is_empty() || cleaned == "." {
         "(document)".to_string()
     } else {
@@ -341,7 +386,24 @@ impl<'a> FileCtx<'a> {
     fn toml_error(&self, path: &str, e: &toml::de::Error) -> InputError {
         let span = e.span().unwrap_or(0..0);
         let path = if path.is_empty() { "(document)" } else { path };
-        self.err(path, span, e.message().trim().to_string())
+        let mut reason = e.message().trim().to_string();
+        // serde sees a TOML date or time as a map; say what the user wrote.
+        if let Some(expected) = reason.strip_prefix("invalid type: map, expected ")
+            && self.is_datetime_at(span.start)
+        {
+            reason = format!("found a date or time, expected {expected}");
+        }
+        self.err(path, span, reason)
+    }
+
+    /// Whether the text at `offset` starts like a TOML date or time
+    /// (`1979-05-27`, `07:32:00`).
+    fn is_datetime_at(&self, offset: usize) -> bool {
+        let b = self.text.as_bytes().get(offset..).unwrap_or_default();
+        let digits =
+            |r: std::ops::Range<usize>| b.get(r).is_some_and(|d| d.iter().all(u8::is_ascii_digit));
+        (digits(0..4) && b.get(4) == Some(&b'-') && digits(5..7))
+            || (digits(0..2) && b.get(2) == Some(&b':') && digits(3..5))
     }
 
     fn quantity(
@@ -588,6 +650,84 @@ pub(crate) fn finite_cell(rec: &csv::StringRecord, ci: usize) -> Result<f64, Str
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn scratch(tag: &str) -> std::path::PathBuf {
+        let p = std::env::temp_dir().join(format!("trackride-input-{tag}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&p);
+        std::fs::create_dir_all(&p).unwrap();
+        p
+    }
+
+    #[test]
+    fn read_text_refuses_special_and_oversized_files() {
+        let d = scratch("special");
+        let e = read_text(&d, FileKind::Toml).unwrap_err().to_string();
+        assert!(e.contains("is a folder"), "{e}");
+        #[cfg(unix)]
+        {
+            let e = read_text(std::path::Path::new("/dev/zero"), FileKind::Csv)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains("not a regular file"), "{e}");
+        }
+        let big = d.join("big.toml");
+        std::fs::File::create(&big)
+            .unwrap()
+            .set_len(MAX_TOML_BYTES + 1)
+            .unwrap();
+        let e = read_text(&big, FileKind::Toml).unwrap_err().to_string();
+        assert!(e.contains("16.0 MiB limit for TOML files"), "{e}");
+        // The same size is fine for a CSV (its limit is 2 GiB).
+        assert_eq!(
+            read_text(&big, FileKind::Csv).unwrap().len() as u64,
+            MAX_TOML_BYTES + 1
+        );
+        let e = read_text(&d.join("missing.toml"), FileKind::Toml)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("missing.toml"), "{e}");
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+
+    #[test]
+    fn invalid_utf8_is_reported_at_its_line_and_column() {
+        let d = scratch("utf8");
+        let f = d.join("v.toml");
+        std::fs::write(&f, b"a = 1\nb = \"\xc3\xa9\xff\"\n").unwrap();
+        match read_text(&f, FileKind::Toml).unwrap_err() {
+            InputError::Invalid {
+                line,
+                column,
+                reason,
+                ..
+            } => {
+                // The column counts the character é as one.
+                assert_eq!((line, column), (2, 7));
+                assert!(reason.contains("0xff"), "{reason}");
+            }
+            other => panic!("{other:?}"),
+        }
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+
+    #[derive(Debug, serde::Deserialize)]
+    #[allow(dead_code)]
+    struct OneNumber {
+        x: Param,
+    }
+
+    #[test]
+    fn huge_integers_are_numbers_and_dates_are_named() {
+        let ctx = FileCtx::new("f.toml", "x = 99999999999999999999999\n");
+        let v: OneNumber = ctx.parse_toml().unwrap();
+        assert_eq!(v.x.value, 1e23);
+        for text in ["x = 1979-05-27\n", "x = { value = 07:32:00 }\n"] {
+            let ctx = FileCtx::new("f.toml", text);
+            let e = ctx.parse_toml::<OneNumber>().unwrap_err().to_string();
+            assert!(e.contains("found a date or time, expected a number"), "{e}");
+            assert!(!e.contains("$__toml"), "{e}");
+        }
+    }
 
     #[test]
     fn csv_column_reads_named_and_default_columns() {
