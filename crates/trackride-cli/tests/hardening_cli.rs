@@ -411,3 +411,106 @@ fn every_user_error_class_exits_2_naming_the_option() {
         assert!(!Path::new("x").exists(), "{args:?} made ./x");
     }
 }
+
+/// SplitMix64, for reproducible mutations without a dependency.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+}
+
+/// Whether printed output carries a non-finite number.
+fn has_non_finite(text: &str) -> bool {
+    text.split(|c: char| c.is_whitespace() || ",:[](){}\"".contains(c))
+        .any(|w| {
+            let w = w.trim_start_matches(['+', '-']);
+            w.eq_ignore_ascii_case("nan") || w.eq_ignore_ascii_case("inf") || w == "∞"
+        })
+}
+
+/// The binary on mutated vehicle files: exit 0 with finite output, or exit
+/// 2 with a message naming the file; never a panic or another code.
+#[test]
+fn mutated_vehicle_files_exit_0_with_finite_output_or_2() {
+    let s = Scratch::new("mutants");
+    let base = trackride::vehicle::BMP2_TOML;
+    // The numeric tokens of the file (bare numbers and `value = N`).
+    let numbers: Vec<(usize, usize)> = {
+        let b = base.as_bytes();
+        let mut v = Vec::new();
+        let mut i = 0;
+        while i < b.len() {
+            if b[i] == b'=' {
+                let mut j = i + 1;
+                while j < b.len() && b[j] == b' ' {
+                    j += 1;
+                }
+                let k0 = j;
+                while j < b.len() && (b[j].is_ascii_digit() || b".-+e".contains(&b[j])) {
+                    j += 1;
+                }
+                if j > k0 && b[k0..j].iter().any(u8::is_ascii_digit) {
+                    v.push((k0, j));
+                }
+                i = j;
+            } else {
+                i += 1;
+            }
+        }
+        v
+    };
+    assert!(numbers.len() > 50, "{}", numbers.len());
+    const SUBSTITUTES: &[&str] = &[
+        "0",
+        "-1",
+        "1e-300",
+        "1e300",
+        "nan",
+        "inf",
+        "1e9",
+        "1e-9",
+        "-0",
+        "0.001",
+        "1000000",
+        "99999999999999999999999",
+    ];
+    let mut rng = Rng(20261215);
+    for case in 0..150 {
+        let mut text = base.to_string();
+        // Replace one to three numbers, from the back so spans stay valid.
+        let mut picks: Vec<(usize, usize)> = (0..1 + rng.below(3))
+            .map(|_| numbers[rng.below(numbers.len())])
+            .collect();
+        picks.sort();
+        picks.dedup();
+        for (a, b) in picks.into_iter().rev() {
+            text.replace_range(a..b, SUBSTITUTES[rng.below(SUBSTITUTES.len())]);
+        }
+        let f = s.join(&format!("m{case}.toml"));
+        fs::write(&f, &text).unwrap();
+        let fa = f.to_str().unwrap();
+        for cmd in ["static", "modal", "params"] {
+            let o = trackride(&["--vehicle", fa, cmd]);
+            let (out, err) = (String::from_utf8_lossy(&o.stdout), stderr(&o));
+            match o.status.code() {
+                Some(0) => assert!(
+                    !has_non_finite(&out),
+                    "case {case} {cmd}: non-finite output\n{out}\nfile:\n{text}"
+                ),
+                Some(2) => assert!(err.contains(fa), "case {case} {cmd}: {err}"),
+                c => panic!("case {case} {cmd}: exit {c:?}: {err}\nfile:\n{text}"),
+            }
+            assert!(!err.contains("panicked"), "case {case} {cmd}: {err}");
+        }
+    }
+}
