@@ -16,6 +16,10 @@ table_only!(RawSine, RawBump, RawRandomBumps, RawIso, RawProfile);
 /// Longest course, m.
 const MAX_LENGTH_M: f64 = 1e6;
 
+/// Most grid points of a generated ISO 8608 profile per track (2²⁴: 128 MiB
+/// per track; 840 km at the default 0.05 m spacing).
+const MAX_ISO8608_POINTS: f64 = 16_777_216.0;
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawCourse {
@@ -239,6 +243,18 @@ pub(super) fn parse(text: &str, file: &str, dir: Option<&Path>) -> Result<Course
     } else if let Some(iso) = &raw.iso8608 {
         let spec = iso_spec(&ctx, iso)?;
         let length_m = length(true)?.expect("required");
+        // Bounded work: the profile is generated on a grid before any run.
+        let points = length_m / spec.spacing_m;
+        if points > MAX_ISO8608_POINTS {
+            return Err(ctx.err(
+                "length_m",
+                raw.length_m.as_ref().expect("given").span(),
+                format!(
+                    "{length_m} m at iso8608.spacing_m = {} m is {points:.0} grid points, above the limit of {MAX_ISO8608_POINTS}: shorten the course or coarsen the spacing",
+                    spec.spacing_m
+                ),
+            ));
+        }
         let t = spec.generate(length_m);
         let l = t.length_m();
         (CourseKind::Iso8608(spec), Surface::Tabulated(t), l)
@@ -616,6 +632,15 @@ mod tests {
             }) => (path, line, reason),
             other => panic!("expected an error, got {other:?}"),
         }
+    }
+
+    #[test]
+    fn an_iso8608_grid_too_large_to_generate_is_refused_before_generating() {
+        let (p, l, r) = err(
+            "name = \"x\"\nlength_m = 1000000\n[iso8608]\nclass = \"D\"\nspacing_m = 0.01\nseed = 1\n",
+        );
+        assert_eq!((p.as_str(), l), ("length_m", 2));
+        assert!(r.contains("grid points"), "{r}");
     }
 
     #[test]
