@@ -196,8 +196,14 @@ impl OutputDir {
                 }
             }
         } else {
-            fs::create_dir_all(path)
-                .with_context(|| format!("{}: cannot create folder", path.display()))?;
+            // The user chose the path: a folder that cannot be made there
+            // (a file on the way, no permission) is their error.
+            fs::create_dir_all(path).map_err(|e| {
+                UsageError(format!(
+                    "--out {}: cannot create folder: {e}",
+                    path.display()
+                ))
+            })?;
         }
         let mut dir = Self {
             path: path.to_path_buf(),

@@ -5,6 +5,10 @@ use crate::dsp::{self, DspError};
 use crate::sim::{ChannelKind, Response};
 use crate::units::STANDARD_GRAVITY_M_PER_S2;
 
+/// Shortest metrics window without a warning, s (five periods of a 0.5 Hz
+/// hull mode).
+pub const SHORT_WINDOW_S: f64 = 10.0;
+
 /// A time window `[start_s, end_s]`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Window {
@@ -31,6 +35,25 @@ impl Window {
         let start_s = response.course_entry_time_s;
         let end_s = response.course_exit_time_s.min(t_end).max(start_s);
         Self { start_s, end_s }
+    }
+
+    /// Length of the window, s.
+    pub fn duration_s(&self) -> f64 {
+        self.end_s - self.start_s
+    }
+
+    /// A warning when the window is shorter than [`SHORT_WINDOW_S`]: its
+    /// metrics and spectra say little (a 0.2 s window has a 5 Hz spectral
+    /// resolution at best and misses the hull modes below 2 Hz).
+    pub fn short_warning(&self) -> Option<String> {
+        (self.duration_s() < SHORT_WINDOW_S).then(|| {
+            format!(
+                "the metrics window {:.2}–{:.2} s is only {:.2} s long (under {SHORT_WINDOW_S} s): its metrics and spectra are unreliable; run longer",
+                self.start_s,
+                self.end_s,
+                self.duration_s()
+            )
+        })
     }
 
     /// Sample index range `[i0, i1)` of the window on a time grid.

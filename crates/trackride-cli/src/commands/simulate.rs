@@ -119,7 +119,11 @@ impl RunArgs {
                 },
                 _ => format!("--dt {}", self.dt),
             };
-            UsageError(format!("{flag}: {e}"))
+            let why = match &e {
+                sim::SimError::BadSetting { reason, .. } => reason.clone(),
+                other => other.to_string(),
+            };
+            UsageError(format!("{flag}: {why}"))
         })?;
         Ok(settings)
     }
@@ -473,8 +477,10 @@ pub fn run(
     args.run
         .check_memory(recorded.len(), spectra_channels, true)?;
     let mut out = OutputDir::prepare(&args.out, args.force)?;
-    let response = run_channels_with_progress(vehicle, &model, &loaded.course, &settings, select)?;
+    let mut response =
+        run_channels_with_progress(vehicle, &model, &loaded.course, &settings, select)?;
     let window = Window::default_for(&response);
+    response.warnings.extend(window.short_warning());
     let m = metrics::channel_metrics(&response, window).context("metrics window")?;
     out.write("channels.csv", &channels_csv(&response))?;
     let sp = spectra(&response, window)?;
