@@ -19,9 +19,11 @@ pub const TIME_STEP_TOLERANCE: f64 = 0.01;
 /// # Errors
 /// [`ComfortError::TooShort`] for fewer than 2 times;
 /// [`ComfortError::NonFinite`] at the first non-finite time;
-/// [`ComfortError::NonUniformTime`] at the first step that is not within
+/// [`ComfortError::NonUniformTime`] when a step is not within
 /// ±[`TIME_STEP_TOLERANCE`] of the mean step (this includes steps that do not
-/// increase, and a record whose times all coincide).
+/// increase, and a record whose times all coincide), naming the step as
+/// [`crate::dsp::irregular_step`] does: the first off the median step, so a
+/// gap is named where it is.
 pub fn sample_rate_from_time(time_s: &[f64]) -> Result<f64, ComfortError> {
     if time_s.len() < 2 {
         return Err(ComfortError::TooShort {
@@ -33,21 +35,17 @@ pub fn sample_rate_from_time(time_s: &[f64]) -> Result<f64, ComfortError> {
     super::error::check_finite(time_s)?;
     let n = time_s.len();
     let mean_step_s = (time_s[n - 1] - time_s[0]) / (n - 1) as f64;
-    for i in 0..n - 1 {
-        let step_s = time_s[i + 1] - time_s[i];
-        // Written so that a non-positive mean step fails at the first step too.
-        let ok =
-            mean_step_s > 0.0 && (step_s - mean_step_s).abs() <= TIME_STEP_TOLERANCE * mean_step_s;
-        if !ok {
-            return Err(ComfortError::NonUniformTime {
-                index: i,
-                t0_s: time_s[i],
-                t1_s: time_s[i + 1],
-                step_s,
-                mean_step_s,
-                tolerance: TIME_STEP_TOLERANCE,
-            });
-        }
+    // The check shared with measured records: the step named is the first
+    // off the typical (median) step, so a gap is named where it is.
+    if let Some(i) = crate::dsp::irregular_step(time_s, TIME_STEP_TOLERANCE) {
+        return Err(ComfortError::NonUniformTime {
+            index: i,
+            t0_s: time_s[i],
+            t1_s: time_s[i + 1],
+            step_s: time_s[i + 1] - time_s[i],
+            mean_step_s,
+            tolerance: TIME_STEP_TOLERANCE,
+        });
     }
     Ok(1.0 / mean_step_s)
 }
@@ -81,6 +79,21 @@ mod tests {
             ComfortError::NonUniformTime { index, step_s, .. } => {
                 assert_eq!(index, 39);
                 assert!((step_s - 0.02).abs() < 1e-12);
+            }
+            e => panic!("unexpected {e:?}"),
+        }
+    }
+
+    #[test]
+    fn a_long_gap_is_named_where_it_is_not_at_the_first_row() {
+        // 3 s at 1 kHz with 100 samples missing after sample 1500: the mean
+        // step is 3.4 % long, so every step is off the mean; the gap is step 1500.
+        let mut t: Vec<f64> = (0..3001).map(|i| i as f64 * 1e-3).collect();
+        t.drain(1501..1601);
+        match sample_rate_from_time(&t).unwrap_err() {
+            ComfortError::NonUniformTime { index, step_s, .. } => {
+                assert_eq!(index, 1500);
+                assert!((step_s - 0.101).abs() < 1e-9, "{step_s}");
             }
             e => panic!("unexpected {e:?}"),
         }

@@ -28,7 +28,7 @@ pub use complex::Complex;
 pub use correlation::{CorrelationPeak, CrossCorrelation, cross_correlation};
 pub use error::DspError;
 pub use filter::BandPass;
-pub use resample::resample_linear;
+pub use resample::{irregular_step, resample_linear};
 pub use spectrum::{Spectrum, SpectrumPlan, amplitude_spectrum};
 pub use stats::{Detrend, SignalStats, detrend_linear, detrend_mean, stats};
 pub use welch::{

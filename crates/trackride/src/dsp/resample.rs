@@ -10,8 +10,43 @@
 //! `cos(π f / f_s)` (half-way between samples) and 1 (on a sample): at
 //! `f = f_s/20` by at worst 1.2 %. Records should be sampled well above the
 //! frequencies compared.
+//!
+//! [`irregular_step`] is the one check of uniform sampling shared by every
+//! reader of a record with a time column (`trackride compare` records and
+//! `trackride comfort --signal`).
 
 use super::error::{DspError, check_finite};
+
+/// The step `t[i] → t[i+1]` (its index `i`) that breaks uniform sampling, or
+/// `None` when the times are uniform: the mean step
+/// `Δt = (t_{n−1} − t_0)/(n − 1)` is positive and every step lies within
+/// `±tolerance · Δt` of it (`tolerance` is a fraction, e.g. 0.01).
+///
+/// When they are not uniform, the step named is the first that differs by
+/// more than `tolerance` from the **median** step (the typical one), so a gap
+/// is named where it is even when it moves the mean so far that every step
+/// differs from the mean; when no step differs from the median that much
+/// (or the median step is not positive), the first step outside the
+/// tolerance of the mean. A step that does not increase, a non-finite time
+/// and a record whose times all coincide are never uniform. Fewer than two
+/// times are uniform (there is no step).
+pub fn irregular_step(time_s: &[f64], tolerance: f64) -> Option<usize> {
+    let n = time_s.len();
+    if n < 2 {
+        return None;
+    }
+    let mean = (time_s[n - 1] - time_s[0]) / (n - 1) as f64;
+    // Written so that a NaN or non-positive mean fails every step.
+    let near = |step: f64, reference: f64| {
+        reference > 0.0 && (step - reference).abs() <= tolerance * reference
+    };
+    let first_off_mean = (0..n - 1).find(|&i| !near(time_s[i + 1] - time_s[i], mean))?;
+    let mut steps: Vec<f64> = time_s.windows(2).map(|w| w[1] - w[0]).collect();
+    let mid = steps.len() / 2;
+    let median = *steps.select_nth_unstable_by(mid, f64::total_cmp).1;
+    let first_off_median = (0..n - 1).find(|&i| !near(time_s[i + 1] - time_s[i], median));
+    Some(first_off_median.unwrap_or(first_off_mean))
+}
 
 /// `x(t_0 + j Δt)` for `j = 0 … n−1`, by linear interpolation of `(time_s, x)`;
 /// `None` where the grid time lies outside `[t_first, t_last]`.
@@ -99,6 +134,31 @@ mod tests {
             }
         }
         assert_eq!(r.iter().filter(|v| v.is_some()).count(), 11);
+    }
+
+    #[test]
+    fn a_gap_is_named_where_it_is() {
+        // 1 kHz with 30 samples missing after sample 500: the gap moves the
+        // mean step by 1.5 %, so every step differs from the mean by more than
+        // 1 %, but only the gap differs from the median.
+        let mut t: Vec<f64> = (0..2000).map(|i| i as f64 * 1e-3).collect();
+        t.drain(501..531);
+        assert_eq!(irregular_step(&t, 0.01), Some(500));
+        // Uniform, jittered within the tolerance, and too short to judge.
+        let u: Vec<f64> = (0..100)
+            .map(|i| i as f64 * 0.005 + if i % 2 == 0 { 1e-5 } else { 0.0 })
+            .collect();
+        assert_eq!(irregular_step(&u, 0.01), None);
+        assert_eq!(irregular_step(&[1.0], 0.01), None);
+        // One late sample: the step to it and the one after are off.
+        let mut v: Vec<f64> = (0..50).map(|i| i as f64).collect();
+        v[20] += 0.5;
+        assert_eq!(irregular_step(&v, 0.01), Some(19));
+        // Coinciding, decreasing and non-finite times.
+        assert_eq!(irregular_step(&[2.0, 2.0, 2.0], 0.01), Some(0));
+        assert_eq!(irregular_step(&[3.0, 2.0, 1.0], 0.01), Some(0));
+        assert_eq!(irregular_step(&[0.0, 1.0, 1.0, 3.0], 0.01), Some(1));
+        assert_eq!(irregular_step(&[0.0, f64::NAN, 2.0], 0.01), Some(0));
     }
 
     #[test]
