@@ -17,14 +17,19 @@
 //!    cross-correlation ([`crate::dsp::correlation`]) of one conditioned
 //!    measured channel `u[k] = m(t₀ + kΔt)` with its simulated channel
 //!    `s[j] = s(jΔt)`: `u[k] = g s[k − d]` with `d = (L − t₀)/Δt`, the peak of
-//!    `r[d] = Σ u[k + d] s[k]` over `|L| ≤ max_lag_s`, optionally refined to
-//!    a fraction of a sample; then `L = t₀ + dΔt`. Or `L` is given.
+//!    `r[d] = Σ u[k + d] s[k]` over the lags with `|L| ≤ max_lag_s`,
+//!    optionally refined to a fraction of a sample; then `L = t₀ + dΔt`,
+//!    always inside the window searched. A peak at the bound of the window
+//!    or with `ρ` below [`MIN_PEAK_COEFFICIENT`] is warned about
+//!    ([`Lag::suspect`]). Or `L` is given.
 //! 5. **Compare** over the window where every aligned record overlaps the
 //!    simulation's metrics window (course entry to exit): peak-to-peak, RMS,
 //!    ratio simulated/measured and error `100 (sim − meas)/meas` %, the
 //!    least-squares gain `g = Σ m s / Σ s²` (measured over simulated), the
 //!    correlation coefficient `ρ = Σ (m − m̄)(s − s̄) / √(Σ (m − m̄)² Σ (s − s̄)²)`,
 //!    and the dominant frequency (largest Welch PSD bin above DC) of each.
+//!    A quantity with a zero denominator (a channel flat over the window,
+//!    see [`FLAT_FRACTION`]) is NaN, never ±∞, and a warning names the channel.
 
 use thiserror::Error;
 
@@ -32,7 +37,7 @@ use crate::dsp::{self, BandPass, DspError, Psd, SignalStats, WelchConfig};
 use crate::input::InputError;
 use crate::metrics::Window;
 use crate::model::Model;
-use crate::sim::{self, ChannelKind, Response, RunSettings, SimError};
+use crate::sim::{self, ChannelKind, Response, RoadInput, SimError, Simulator};
 use crate::transmissibility::{FrfInput, LinearOutput, frequency_response};
 use crate::units::kmh_to_mps;
 use crate::vehicle::Side;
@@ -40,7 +45,8 @@ use crate::vehicle::Side;
 use super::manifest::{Alignment, MeasurementSet};
 use super::record::{MIN_SAMPLES, Record};
 
-/// Errors of a comparison.
+/// Errors of a comparison. Each message says the whole story once (no
+/// error source is chained under it, so `{:#}` does not repeat it).
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum MeasuredError {
     /// A manifest or CSV file is invalid.
@@ -48,24 +54,43 @@ pub enum MeasuredError {
     Input(#[from] InputError),
     /// The simulation failed.
     #[error("simulation: {0}")]
-    Sim(#[from] SimError),
+    Sim(SimError),
     /// A signal-processing step refused its input.
-    #[error("{context}: {source}")]
+    #[error("{context}: {error}")]
     Dsp {
         /// Which step and channel.
         context: String,
         /// The error.
-        source: DspError,
+        error: DspError,
     },
-    /// The record and the simulation cannot be aligned or do not overlap.
+    /// The record and the simulation cannot be aligned or do not overlap:
+    /// the lag, its search bound, the course or the speed does not fit the
+    /// records (a user error: the CLI names
+    /// [`MeasurementSet::lag_field`](super::MeasurementSet::lag_field)).
     #[error("{0}")]
     Alignment(String),
 }
 
+impl From<SimError> for MeasuredError {
+    fn from(e: SimError) -> Self {
+        MeasuredError::Sim(e)
+    }
+}
+
 fn dsp_err(context: impl Into<String>) -> impl FnOnce(DspError) -> MeasuredError {
     let context = context.into();
-    move |source| MeasuredError::Dsp { context, source }
+    move |error| MeasuredError::Dsp { context, error }
 }
+
+/// Lowest normalised cross-correlation peak `ρ` trusted without a warning:
+/// below it the lag found is likely a side lobe (e.g. the true lag lies
+/// outside `±max_lag_s`). The synthetic example peaks at 0.945.
+pub const MIN_PEAK_COEFFICIENT: f64 = 0.5;
+
+/// A channel counts as flat over the comparison window when its
+/// peak-to-peak there is at most this fraction of its peak-to-peak over the
+/// whole (conditioned) record or run: ratios to it are then undefined.
+pub const FLAT_FRACTION: f64 = 1e-9;
 
 /// The lag found or given.
 #[derive(Clone, Debug, PartialEq)]
@@ -79,6 +104,10 @@ pub struct Lag {
     pub correlated: Option<(String, f64)>,
     /// Whether the peak was refined to a fraction of a sample.
     pub subsample: bool,
+    /// Why the lag found is doubtful, if it is: the peak lies at the bound
+    /// of the lags searched (the true lag may be beyond it), or its `ρ` is
+    /// below [`MIN_PEAK_COEFFICIENT`]. Also one of [`Comparison::warnings`].
+    pub suspect: Option<String>,
 }
 
 /// One measured channel beside its simulated channel, over the comparison window.
@@ -110,31 +139,59 @@ pub struct ChannelComparison {
     pub measured_psd: Psd,
     /// Welch PSD of `simulated`.
     pub simulated_psd: Psd,
-    /// Frequency of the largest PSD bin above DC, measured, Hz.
+    /// Frequency of the largest PSD bin above DC, measured, Hz (NaN when
+    /// the measured channel is flat).
     pub measured_dominant_hz: f64,
-    /// The same, simulated, Hz.
+    /// The same, simulated, Hz (NaN when the simulated channel is flat).
     pub simulated_dominant_hz: f64,
+    /// The measured channel is flat over the window (peak-to-peak at most
+    /// [`FLAT_FRACTION`] of the whole record's): the ratios and errors to it,
+    /// the correlation and its dominant frequency are NaN (undefined).
+    pub measured_flat: bool,
+    /// The simulated channel is flat over the window: the gain, the
+    /// correlation and its dominant frequency are NaN.
+    pub simulated_flat: bool,
 }
 
 impl ChannelComparison {
-    /// Peak-to-peak ratio simulated / measured.
+    /// Peak-to-peak ratio simulated / measured (NaN when the measured
+    /// channel is flat: the ratio is undefined).
     pub fn pp_ratio(&self) -> f64 {
-        self.simulated_stats.peak_to_peak / self.measured_stats.peak_to_peak
+        ratio(
+            self.simulated_stats.peak_to_peak,
+            self.measured_stats.peak_to_peak,
+            self.measured_flat,
+        )
     }
 
-    /// RMS ratio simulated / measured.
+    /// RMS ratio simulated / measured (NaN when the measured channel is flat).
     pub fn rms_ratio(&self) -> f64 {
-        self.simulated_stats.rms / self.measured_stats.rms
+        ratio(
+            self.simulated_stats.rms,
+            self.measured_stats.rms,
+            self.measured_flat,
+        )
     }
 
-    /// Peak-to-peak error `100 (sim − meas) / meas`, %.
+    /// Peak-to-peak error `100 (sim − meas) / meas`, % (NaN when undefined).
     pub fn pp_error_pct(&self) -> f64 {
         100.0 * (self.pp_ratio() - 1.0)
     }
 
-    /// RMS error `100 (sim − meas) / meas`, %.
+    /// RMS error `100 (sim − meas) / meas`, % (NaN when undefined).
     pub fn rms_error_pct(&self) -> f64 {
         100.0 * (self.rms_ratio() - 1.0)
+    }
+}
+
+/// `a / b`, or NaN when `flat` (`b` stands for nothing), `b` is zero or the
+/// quotient is not finite: an undefined ratio is NaN, never ±∞.
+pub fn ratio(a: f64, b: f64, flat: bool) -> f64 {
+    let q = a / b;
+    if flat || b == 0.0 || !q.is_finite() {
+        f64::NAN
+    } else {
+        q
     }
 }
 
@@ -147,13 +204,14 @@ pub struct PathTransmissibility {
     pub input: String,
     /// Output model channel.
     pub output: String,
-    /// Peak-to-peak ratio output/input, measured.
+    /// Peak-to-peak ratio output/input, measured (NaN when the input is flat).
     pub measured_pp_ratio: f64,
     /// The same, simulated.
     pub simulated_pp_ratio: f64,
     /// Frequency at which H1 is read: the dominant frequency of the measured input, Hz.
     pub frequency_hz: f64,
-    /// `|H1| = |S_xy / S_xx|` from the measured pair at that frequency.
+    /// `|H1| = |S_xy / S_xx|` from the measured pair at that frequency (NaN
+    /// for a flat input, as the coherences below).
     pub measured_h1: f64,
     /// Coherence `γ²` of the measured pair there.
     pub measured_coherence: f64,
@@ -321,32 +379,47 @@ fn h1_at(
 
 /// Simulate the test of `set` and compare every record with it.
 ///
+/// The run records only the channels the records are compared with, for
+/// [`MeasurementSet::simulated_duration_s`].
+///
 /// # Errors
 /// [`MeasuredError::Sim`] when the simulation fails (e.g. a step too coarse
-/// for the vehicle); [`MeasuredError::Alignment`] when the aligned records
-/// and the simulation's metrics window overlap by fewer than 64 samples;
+/// for the vehicle); [`MeasuredError::Input`] naming `conditions.speed_kmh`
+/// when the run ends before the vehicle reaches the course;
+/// [`MeasuredError::Alignment`] when the records cannot
+/// meet the simulation at any lag searched, or the aligned records and the
+/// simulation's metrics window overlap by fewer than 64 samples;
 /// [`MeasuredError::Dsp`] for a record too short for its spectrum.
 pub fn compare(set: &MeasurementSet) -> Result<Comparison, MeasuredError> {
     let dt = set.dt_s;
     let fs_hz = 1.0 / dt;
-    let lag_bound_s = match &set.alignment {
-        Alignment::CrossCorrelation { max_lag_s, .. } => *max_lag_s,
-        Alignment::Offset { lag_s } => lag_s.abs(),
-    };
-    let mut record_end_s: f64 = 0.0;
-    for r in &set.records {
-        record_end_s = record_end_s.max(r.time_s[r.time_s.len() - 1]);
-    }
-    let duration_s = set.duration_s.unwrap_or(record_end_s + lag_bound_s + 1.0);
+    let duration_s = set.simulated_duration_s();
     let model = Model::from_vehicle(&set.vehicle);
-    let settings = RunSettings {
-        speed_mps: kmh_to_mps(set.speed_kmh),
-        duration_s,
-        dt_s: dt,
-        solver: set.solver,
-    };
-    let response = sim::simulate(&set.vehicle, &model, &set.course, &settings, &mut |_| {})?;
+    let speed_mps = kmh_to_mps(set.speed_kmh);
+    let mut wanted: Vec<&str> = Vec::new();
+    for r in &set.records {
+        if !wanted.contains(&r.location.as_str()) {
+            wanted.push(&r.location);
+        }
+    }
+    let simulator = Simulator::new(&set.vehicle, &model, dt, set.solver, Some(&wanted))?;
+    let road = RoadInput::new(&set.vehicle, &set.course, speed_mps);
+    let response = simulator.run(&road, speed_mps, duration_s, &mut |_| {})?;
     let n_sim = response.time_s.len();
+    let t_end = response.time_s.last().copied().unwrap_or(0.0);
+    if response.course_entry_time_s >= t_end {
+        return Err(MeasuredError::Input(set.speed_field.error(format!(
+            "at {} km/h the front wheel reaches the course at {} s, after the simulated {} s end: nothing of the course would be compared (is the speed right?{})",
+            super::record::num(set.speed_kmh),
+            super::record::num(response.course_entry_time_s),
+            super::record::num(t_end),
+            if set.duration_s.is_some() {
+                " is simulation.duration_s long enough?"
+            } else {
+                ""
+            }
+        ))));
+    }
     let filter = match set.conditioning.band_pass_hz {
         Some((lo, hi)) => Some(BandPass::butterworth(lo, hi, fs_hz).map_err(dsp_err("band-pass"))?),
         None => None,
@@ -377,12 +450,14 @@ pub fn compare(set: &MeasurementSet) -> Result<Comparison, MeasuredError> {
         sim_cond.push(sc);
     }
 
+    let mut warnings = response.warnings.clone();
     let lag = match &set.alignment {
         Alignment::Offset { lag_s } => Lag {
             lag_s: *lag_s,
             lag_samples: lag_s / dt,
             correlated: None,
             subsample: false,
+            suspect: None,
         },
         Alignment::CrossCorrelation {
             channel,
@@ -396,24 +471,19 @@ pub fn compare(set: &MeasurementSet) -> Result<Comparison, MeasuredError> {
                 .ok_or_else(|| {
                     MeasuredError::Alignment(format!("no channel `{channel}` to correlate"))
                 })?;
-            let t0 = set.records[i].time_s[0];
-            let lo = ((-max_lag_s - t0) / dt).floor() as isize;
-            let hi = ((max_lag_s - t0) / dt).ceil() as isize;
-            let c = dsp::cross_correlation(&grid[i].1, &sim_cond[i], lo, hi)
-                .map_err(dsp_err(format!("cross-correlating `{channel}`")))?;
-            let p = c.peak();
-            let d = if *subsample {
-                p.lag_refined
-            } else {
-                p.lag as f64
-            };
-            let lag_s = t0 + d * dt;
-            Lag {
-                lag_s,
-                lag_samples: lag_s / dt,
-                correlated: Some((channel.clone(), p.coefficient)),
-                subsample: *subsample,
+            let lag = correlate(
+                &set.records[i],
+                &grid[i].1,
+                &sim_cond[i],
+                dt,
+                *max_lag_s,
+                *subsample,
+                duration_s,
+            )?;
+            if let Some(w) = &lag.suspect {
+                warnings.push(w.clone());
             }
+            lag
         }
     };
 
@@ -457,12 +527,35 @@ pub fn compare(set: &MeasurementSet) -> Result<Comparison, MeasuredError> {
         let what = format!("channel `{}`", r.name);
         let ms = dsp::stats(&m).map_err(dsp_err(what.clone()))?;
         let ss = dsp::stats(&s).map_err(dsp_err(what.clone()))?;
+        let whole_m = dsp::stats(&grid[k].1).map_err(dsp_err(what.clone()))?;
+        let whole_s = dsp::stats(&sim_cond[k]).map_err(dsp_err(what.clone()))?;
+        let measured_flat = ms.peak_to_peak <= FLAT_FRACTION * whole_m.peak_to_peak;
+        let simulated_flat = ss.peak_to_peak <= FLAT_FRACTION * whole_s.peak_to_peak;
+        for (flat, which, undefined) in [
+            (
+                measured_flat,
+                "measured record",
+                "the ratios and errors to it, the correlation and its dominant frequency",
+            ),
+            (
+                simulated_flat,
+                "simulated channel",
+                "the gain, the correlation and its dominant frequency",
+            ),
+        ] {
+            if flat {
+                warnings.push(format!(
+                    "channel `{}`: the {which} ({}) is flat over the comparison window {:.3}–{:.3} s: {undefined} are undefined (shown as —)",
+                    r.name, r.location, window.start_s, window.end_s
+                ));
+            }
+        }
         let (mut sms, mut sss) = (0.0, 0.0);
         for i in 0..m.len() {
             sms += m[i] * s[i];
             sss += s[i] * s[i];
         }
-        let gain = if sss > 0.0 { sms / sss } else { f64::NAN };
+        let gain = ratio(sms, sss, simulated_flat);
         let mp = dsp::psd(&m, fs_hz, &welch_config()).map_err(dsp_err(what.clone()))?;
         let sp = dsp::psd(&s, fs_hz, &welch_config()).map_err(dsp_err(what.clone()))?;
         if r.kind == ChannelKind::Force {
@@ -490,15 +583,28 @@ pub fn compare(set: &MeasurementSet) -> Result<Comparison, MeasuredError> {
                     .map(|c| rm.max / c.n_per_ue()),
             });
         }
+        let either_flat = measured_flat || simulated_flat;
         channels.push(ChannelComparison {
             name: r.name.clone(),
             location: r.location.clone(),
             kind: r.kind,
             unit: r.kind.unit(),
             file_unit: r.unit.name(),
-            correlation: pearson(&m, &s),
-            measured_dominant_hz: dominant_hz(&mp),
-            simulated_dominant_hz: dominant_hz(&sp),
+            correlation: if either_flat {
+                f64::NAN
+            } else {
+                pearson(&m, &s)
+            },
+            measured_dominant_hz: if measured_flat {
+                f64::NAN
+            } else {
+                dominant_hz(&mp)
+            },
+            simulated_dominant_hz: if simulated_flat {
+                f64::NAN
+            } else {
+                dominant_hz(&sp)
+            },
             measured_psd: mp,
             simulated_psd: sp,
             measured: m,
@@ -506,11 +612,12 @@ pub fn compare(set: &MeasurementSet) -> Result<Comparison, MeasuredError> {
             measured_stats: ms,
             simulated_stats: ss,
             gain,
+            measured_flat,
+            simulated_flat,
         });
     }
 
     let transmissibility = paths(set, &channels, fs_hz)?;
-    let mut warnings = response.warnings.clone();
     for r in &set.records {
         if r.fs_hz > fs_hz * 1.01 {
             warnings.push(format!(
@@ -520,6 +627,16 @@ pub fn compare(set: &MeasurementSet) -> Result<Comparison, MeasuredError> {
                 r.fs_hz,
                 0.45 * fs_hz
             ));
+        }
+        if let Some((_, hi)) = set.conditioning.band_pass_hz {
+            if hi > 0.5 * r.fs_hz {
+                warnings.push(format!(
+                    "channel `{}` is sampled at {:.1} Hz: the band-pass's high corner {hi} Hz (conditioning.band_pass_hz) is above its Nyquist frequency {:.1} Hz, so between them the record holds nothing the simulated channel can be compared with",
+                    r.name,
+                    r.fs_hz,
+                    0.5 * r.fs_hz
+                ));
+            }
         }
     }
     Ok(Comparison {
@@ -540,6 +657,69 @@ pub fn compare(set: &MeasurementSet) -> Result<Comparison, MeasuredError> {
             .map(|r| r.name.clone())
             .collect(),
         warnings,
+    })
+}
+
+/// The lag by cross-correlation of the conditioned record `uc` (on
+/// `t₀ + kΔt`) with its conditioned simulated channel `sc`: lags `d`
+/// (samples) with `L = t₀ + dΔt` inside `±max_lag_s`, i.e.
+/// `d ∈ [⌈(−max_lag_s − t₀)/Δt⌉, ⌊(max_lag_s − t₀)/Δt⌋]`, so the lag found
+/// (refined or not) never leaves the window searched.
+///
+/// # Errors
+/// [`MeasuredError::Alignment`] when no lag of the window leaves any
+/// overlap of the record and the run of `duration_s`.
+fn correlate(
+    r: &Record,
+    uc: &[f64],
+    sc: &[f64],
+    dt: f64,
+    max_lag_s: f64,
+    subsample: bool,
+    duration_s: f64,
+) -> Result<Lag, MeasuredError> {
+    let t0 = r.time_s[0];
+    // A hair of slack so that a bound on the grid counts as inside.
+    let eps = 1e-9;
+    let lo = ((-max_lag_s - t0) / dt - eps).ceil() as isize;
+    let hi = ((max_lag_s - t0) / dt + eps).floor() as isize;
+    let (nx, ny) = (uc.len() as isize, sc.len() as isize);
+    if lo > hi || hi < -(ny - 1) || lo > nx - 1 {
+        let t_end = r.time_s[r.time_s.len() - 1];
+        return Err(MeasuredError::Alignment(format!(
+            "channel `{}` spans record time {t0}…{t_end} s: at lags within ±{max_lag_s} s it never meets the simulated 0…{duration_s} s (record time = simulated time + lag); widen alignment.max_lag_s or give alignment.offset_s",
+            r.name
+        )));
+    }
+    let c = dsp::cross_correlation(uc, sc, lo, hi)
+        .map_err(dsp_err(format!("cross-correlating `{}`", r.name)))?;
+    let p = c.peak();
+    let d = if subsample {
+        p.lag_refined.clamp(lo as f64, hi as f64)
+    } else {
+        p.lag as f64
+    };
+    let lag_s = t0 + d * dt;
+    let at_bound = (p.lag == lo || p.lag == hi) && lo < hi;
+    let suspect = if at_bound {
+        Some(format!(
+            "alignment: the cross-correlation peak of `{}` (ρ = {:.3}) lies at the bound of the lags searched, {lag_s:.4} s of ±{max_lag_s} s (alignment.max_lag_s): the true lag may be beyond it; widen alignment.max_lag_s or give alignment.offset_s",
+            r.name, p.coefficient
+        ))
+    } else if p.coefficient < MIN_PEAK_COEFFICIENT {
+        Some(format!(
+            "alignment: the cross-correlation peak of `{}` is weak (ρ = {:.3}, below {MIN_PEAK_COEFFICIENT}): the lag {lag_s:.4} s may be a side lobe (is the true lag within ±{max_lag_s} s, alignment.max_lag_s? are the course and speed right?)",
+            r.name, p.coefficient
+        ))
+    } else {
+        None
+    };
+    Ok(Lag {
+        lag_s,
+        lag_samples: lag_s / dt,
+        correlated: Some((r.name.clone(), p.coefficient)),
+        subsample,
+        suspect,
     })
 }
 
@@ -586,16 +766,38 @@ fn paths(
         let (Some(i), Some(o)) = (find(&input), find(&output)) else {
             continue;
         };
+        // A flat input has no dominant frequency and no H1 (NaN, undefined).
         let f = i.measured_dominant_hz;
-        let (mh, mc) = h1_at(&i.measured, &o.measured, fs_hz, f, label)?;
-        let (sh, sc) = h1_at(&i.simulated, &o.simulated, fs_hz, f, label)?;
-        let model_frf = model_ratio(set, &input, &output, f);
+        let nan = (f64::NAN, f64::NAN);
+        let (mh, mc) = if i.measured_flat {
+            nan
+        } else {
+            h1_at(&i.measured, &o.measured, fs_hz, f, label)?
+        };
+        let (sh, sc) = if i.measured_flat || i.simulated_flat {
+            nan
+        } else {
+            h1_at(&i.simulated, &o.simulated, fs_hz, f, label)?
+        };
+        let model_frf = if i.measured_flat {
+            None
+        } else {
+            model_ratio(set, &input, &output, f).filter(|h| h.is_finite())
+        };
         out.push(PathTransmissibility {
             label: label.to_string(),
             input,
             output,
-            measured_pp_ratio: o.measured_stats.peak_to_peak / i.measured_stats.peak_to_peak,
-            simulated_pp_ratio: o.simulated_stats.peak_to_peak / i.simulated_stats.peak_to_peak,
+            measured_pp_ratio: ratio(
+                o.measured_stats.peak_to_peak,
+                i.measured_stats.peak_to_peak,
+                i.measured_flat,
+            ),
+            simulated_pp_ratio: ratio(
+                o.simulated_stats.peak_to_peak,
+                i.simulated_stats.peak_to_peak,
+                i.simulated_flat,
+            ),
             frequency_hz: f,
             measured_h1: mh,
             measured_coherence: mc,

@@ -11,11 +11,13 @@ use toml::Spanned;
 
 use crate::input::{FileCtx, InputError, Num, read_text};
 use crate::loads::StrainCalibration;
-use crate::sim::{ChannelKind, NonlinearOptions, Solver, Tolerances};
+use crate::model::Model;
+use crate::sim::{self, ChannelKind, NonlinearOptions, RunSettings, SimError, Solver, Tolerances};
 use crate::terrain::Course;
+use crate::units::kmh_to_mps;
 use crate::vehicle::{BMP2_FILE_NAME, BMP2_TOML, Vehicle};
 
-use super::record::{self, ReadSpec, Record, Timing};
+use super::record::{self, ReadSpec, Record, Timing, num};
 use super::unit::{Unit, quantity_name};
 
 /// File name of the manifest inside a measurement-set folder.
@@ -29,6 +31,21 @@ pub const MAX_TIME_S: f64 = 86_400.0;
 
 /// Default largest lag searched by cross-correlation, s.
 pub const DEFAULT_MAX_LAG_S: f64 = 5.0;
+
+/// Longest simulation of a comparison, s: the bound of an explicit
+/// `simulation.duration_s`, and of the duration the records and the lag
+/// bound imply without one (the longest record's end + the lag bound + 1 s).
+pub const MAX_DURATION_S: f64 = 3600.0;
+
+/// Largest lag bound `alignment.max_lag_s`, s.
+pub const MAX_LAG_BOUND_S: f64 = 600.0;
+
+/// Lowest band-pass corner accepted, Hz (a 100 s period: below it a
+/// high-pass of a ride record removes nothing but drift).
+pub const MIN_BAND_LOW_HZ: f64 = 0.01;
+
+/// Largest calibration load, N, and strain, µm/m, of `strain_calibration`.
+pub const MAX_CALIBRATION: (f64, f64) = (1e9, 1e5);
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -80,7 +97,7 @@ enum RawMethod {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawAlignment {
-    method: RawMethod,
+    method: Spanned<RawMethod>,
     channel: Option<Spanned<String>>,
     max_lag_s: Option<Num>,
     #[serde(default)]
@@ -141,6 +158,54 @@ pub struct Conditioning {
     pub resample_nonuniform: bool,
 }
 
+/// Where a field or column is written, so that an error found after the
+/// manifest was read (by [`super::compare()`]) can name it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FieldRef {
+    /// The file: the manifest, or a record's CSV file.
+    pub file: String,
+    /// Field path (`alignment.max_lag_s`) or CSV column (``column `time_s` ``).
+    pub path: String,
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column.
+    pub column: usize,
+}
+
+impl FieldRef {
+    /// The place of `span` of the file read by `ctx`.
+    fn at(ctx: &FileCtx<'_>, file: &str, path: &str, span: std::ops::Range<usize>) -> Self {
+        let (line, column) = ctx.line_col(span.start);
+        Self {
+            file: file.to_string(),
+            path: path.to_string(),
+            line,
+            column,
+        }
+    }
+
+    /// A field that is not written (its default applies): line 1 of the manifest.
+    fn unset(file: &str, path: &str) -> Self {
+        Self {
+            file: file.to_string(),
+            path: path.to_string(),
+            line: 1,
+            column: 1,
+        }
+    }
+
+    /// An [`InputError::Invalid`] here.
+    pub fn error(&self, reason: impl Into<String>) -> InputError {
+        InputError::Invalid {
+            file: self.file.clone(),
+            path: self.path.clone(),
+            line: self.line,
+            column: self.column,
+            reason: reason.into(),
+        }
+    }
+}
+
 /// A measurement set, read and checked.
 #[derive(Clone, Debug)]
 pub struct MeasurementSet {
@@ -176,6 +241,36 @@ pub struct MeasurementSet {
     pub conditioning: Conditioning,
     /// The channels, in manifest order.
     pub records: Vec<Record>,
+    /// The manifest field that sets the lag or its search
+    /// (`alignment.max_lag_s`, `alignment.offset_s`, `alignment.method`), to
+    /// name in an alignment error of [`super::compare()`].
+    pub lag_field: FieldRef,
+    /// Where `conditions.speed_kmh` is written.
+    pub speed_field: FieldRef,
+}
+
+impl MeasurementSet {
+    /// Largest |lag| the alignment may give, s: `max_lag_s`, or |offset|.
+    pub fn lag_bound_s(&self) -> f64 {
+        match &self.alignment {
+            Alignment::CrossCorrelation { max_lag_s, .. } => *max_lag_s,
+            Alignment::Offset { lag_s } => lag_s.abs(),
+        }
+    }
+
+    /// Simulated time, s: `duration_s`, or else the latest record end
+    /// `t_end` (record time) + [`Self::lag_bound_s`] + 1 s, which covers every
+    /// record at any lag the alignment may give (record time = simulated
+    /// time + lag). [`load`] keeps it within [`MAX_DURATION_S`].
+    pub fn simulated_duration_s(&self) -> f64 {
+        self.duration_s.unwrap_or_else(|| {
+            let mut end: f64 = 0.0;
+            for r in &self.records {
+                end = end.max(r.time_s[r.time_s.len() - 1]);
+            }
+            end + self.lag_bound_s() + 1.0
+        })
+    }
 }
 
 /// Kind of the model channel called `name` for `vehicle`, if the simulation
@@ -238,6 +333,16 @@ fn parse_calibration(
     let (l, e) = text.split_once('@').ok_or_else(bad)?;
     let load: f64 = l.trim().parse().map_err(|_| bad())?;
     let strain: f64 = e.trim().parse().map_err(|_| bad())?;
+    let (max_load, max_strain) = MAX_CALIBRATION;
+    if load > max_load || strain > max_strain {
+        return Err(ctx.err(
+            path,
+            s.span(),
+            format!(
+                "`{text}`: the load must be ≤ {max_load:e} N and the strain ≤ {max_strain:e} µm/m"
+            ),
+        ));
+    }
     StrainCalibration::new(load, strain).map_err(|_| bad())
 }
 
@@ -252,7 +357,18 @@ fn parse_calibration(
 /// produce, a unit that is not the location's quantity (deg/s on an
 /// acceleration), a strain channel without calibration, neither or both of
 /// `time_column` and `sample_rate_hz`, duplicate channel names, and every
-/// CSV check of [`record::read`].
+/// CSV check of [`record::read`] (plausible values, no constant record, time
+/// within ±[`MAX_TIME_S`], uniform steps, …); `alignment.max_lag_s` shorter
+/// than one step `dt_s` (no lag to search), a band-pass corner below
+/// [`MIN_BAND_LOW_HZ`], a calibration beyond [`MAX_CALIBRATION`], a record
+/// longer than [`MAX_DURATION_S`] (naming its time column or
+/// `sample_rate_hz`); and the run the set implies (see `check_run`): records
+/// that fall before the run at every lag searched, an implied duration
+/// beyond [`MAX_DURATION_S`] (naming the record's time column,
+/// `sample_rate_hz` or `start_time_s`, or the lag field, whichever makes it
+/// long), and a step or duration the simulation refuses
+/// ([`crate::sim::check_settings`]: naming `simulation.dt_s` or
+/// `simulation.duration_s`).
 pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
     let path = dir.join(MANIFEST_FILE);
     let file = path.display().to_string();
@@ -307,6 +423,8 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
         .transpose()?;
 
     let (mut dt_s, mut duration_s) = (DEFAULT_DT_S, None);
+    let mut dt_field = None;
+    let mut duration_field = None;
     let mut solver = Solver::Linear;
     if let Some(s) = &raw.simulation {
         if s.solver == RawSolver::Nonlinear {
@@ -317,9 +435,14 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
         }
         if let Some(d) = &s.dt_s {
             dt_s = ctx.positive("simulation.dt_s", d, 0.1, "s")?.value;
+            dt_field = Some(FieldRef::at(&ctx, &file, "simulation.dt_s", d.span()));
         }
         if let Some(d) = &s.duration_s {
-            duration_s = Some(ctx.positive("simulation.duration_s", d, 3600.0, "s")?.value);
+            duration_s = Some(
+                ctx.positive("simulation.duration_s", d, MAX_DURATION_S, "s")?
+                    .value,
+            );
+            duration_field = Some(FieldRef::at(&ctx, &file, "simulation.duration_s", d.span()));
         }
     }
     let fs_hz = 1.0 / dt_s;
@@ -336,11 +459,11 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
                 Some(b) => {
                     let v = b.get_ref();
                     let top = crate::dsp::filter::MAX_CORNER_FRACTION * fs_hz;
-                    if v.len() != 2 || !(v[0] > 0.0 && v[0] < v[1] && v[1] <= top) {
+                    if v.len() != 2 || !(v[0] >= MIN_BAND_LOW_HZ && v[0] < v[1] && v[1] <= top) {
                         return Err(ctx.err(
                             "conditioning.band_pass_hz",
                             b.span(),
-                            format!("expected [LOW_HZ, HIGH_HZ] with 0 < low < high ≤ {top} Hz (0.45 × the {fs_hz} Hz simulation rate), got {v:?}"),
+                            format!("expected [LOW_HZ, HIGH_HZ] with 0 < low < high ≤ {top} Hz (0.45 × the {fs_hz} Hz simulation rate, set by simulation.dt_s) and low ≥ {MIN_BAND_LOW_HZ} Hz, got {v:?}"),
                         ));
                     }
                     Some((v[0], v[1]))
@@ -355,6 +478,8 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
     };
 
     let mut records: Vec<Record> = Vec::with_capacity(raw.channels.len());
+    // Where each record's times come from, to name it when they are wrong.
+    let mut time_fields: Vec<FieldRef> = Vec::with_capacity(raw.channels.len());
     if raw.channels.is_empty() {
         return Err(ctx.err(
             "channels",
@@ -470,16 +595,52 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
                 allow_nonuniform: conditioning.resample_nonuniform,
             },
         )?;
+        let time_field = match (&timing, &ch.sample_rate_hz) {
+            (Timing::Rate { fs_hz, start_s }, Some(fs)) => {
+                let span_s = (rec.values.len() - 1) as f64 / fs_hz;
+                if span_s > MAX_DURATION_S {
+                    return Err(ctx.err(
+                        &p("sample_rate_hz"),
+                        fs.span(),
+                        format!(
+                            "{} samples at {} Hz span {} s, longer than the {MAX_DURATION_S} s a comparison may simulate: is the rate in Hz?",
+                            rec.values.len(),
+                            num(*fs_hz),
+                            num(span_s)
+                        ),
+                    ));
+                }
+                match &ch.start_time_s {
+                    Some(st) if start_s.abs() > span_s => {
+                        FieldRef::at(&ctx, &file, &p("start_time_s"), st.span())
+                    }
+                    _ => FieldRef::at(&ctx, &file, &p("sample_rate_hz"), fs.span()),
+                }
+            }
+            _ => FieldRef {
+                file: rec.file.clone(),
+                path: format!(
+                    "column `{}`",
+                    ch.time_column
+                        .as_ref()
+                        .map_or("time", |t| t.get_ref().as_str())
+                ),
+                line: rec.last_line,
+                column: 1,
+            },
+        };
         records.push(rec);
+        time_fields.push(time_field);
     }
 
+    let mut lag_field = FieldRef::unset(&file, "alignment.max_lag_s");
     let alignment = match &raw.alignment {
         None => Alignment::CrossCorrelation {
             channel: records[0].name.clone(),
             max_lag_s: DEFAULT_MAX_LAG_S,
             subsample: true,
         },
-        Some(a) => match a.method {
+        Some(a) => match a.method.get_ref() {
             RawMethod::Xcorr => {
                 let channel = match &a.channel {
                     None => records[0].name.clone(),
@@ -495,8 +656,26 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
                     }
                 };
                 let max_lag_s = match &a.max_lag_s {
-                    Some(m) => ctx.positive("alignment.max_lag_s", m, 600.0, "s")?.value,
-                    None => DEFAULT_MAX_LAG_S,
+                    Some(m) => {
+                        let v = ctx
+                            .positive("alignment.max_lag_s", m, MAX_LAG_BOUND_S, "s")?
+                            .value;
+                        if v < dt_s {
+                            return Err(ctx.err(
+                                "alignment.max_lag_s",
+                                m.span(),
+                                format!(
+                                    "{v} s is shorter than one step of the common rate (simulation.dt_s = {dt_s} s): the search would hold no lag; give at least {dt_s} s, or method = \"none\" for lag 0"
+                                ),
+                            ));
+                        }
+                        lag_field = FieldRef::at(&ctx, &file, "alignment.max_lag_s", m.span());
+                        v
+                    }
+                    None => {
+                        lag_field = FieldRef::at(&ctx, &file, "alignment.method", a.method.span());
+                        DEFAULT_MAX_LAG_S
+                    }
                 };
                 Alignment::CrossCorrelation {
                     channel,
@@ -506,20 +685,29 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
             }
             RawMethod::Offset => {
                 let Some(o) = &a.offset_s else {
-                    return Err(ctx.err("alignment", 0..0, "method = \"offset\" needs offset_s"));
+                    return Err(ctx.err(
+                        "alignment.method",
+                        a.method.span(),
+                        "method = \"offset\" needs offset_s",
+                    ));
                 };
+                lag_field = FieldRef::at(&ctx, &file, "alignment.offset_s", o.span());
                 Alignment::Offset {
                     lag_s: ctx
                         .within("alignment.offset_s", o, -MAX_TIME_S, MAX_TIME_S, "s")?
                         .value,
                 }
             }
-            RawMethod::None => Alignment::Offset { lag_s: 0.0 },
+            RawMethod::None => {
+                lag_field = FieldRef::at(&ctx, &file, "alignment.method", a.method.span());
+                Alignment::Offset { lag_s: 0.0 }
+            }
         },
     };
 
-    Ok(MeasurementSet {
-        manifest_file: file,
+    let speed_field = FieldRef::at(&ctx, &file, "conditions.speed_kmh", c.speed_kmh.span());
+    let set = MeasurementSet {
+        manifest_file: file.clone(),
         description: raw.description.unwrap_or_default(),
         synthetic: raw.synthetic,
         vehicle,
@@ -534,5 +722,125 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
         alignment,
         conditioning,
         records,
+        lag_field,
+        speed_field,
+    };
+    check_run(
+        &set,
+        &time_fields,
+        duration_field.as_ref(),
+        dt_field.as_ref(),
+    )?;
+    Ok(set)
+}
+
+/// The run the comparison needs: the records must be able to reach the
+/// simulation at some lag the alignment allows, the implied duration must
+/// stay within [`MAX_DURATION_S`], and step and duration must pass the
+/// simulation's own checks ([`crate::sim::check_settings`]: sample limit,
+/// step against the highest mode). Each error names the field that makes
+/// the run so: a record's time column or rate, the lag field, or
+/// `simulation.dt_s` / `simulation.duration_s`.
+fn check_run(
+    set: &MeasurementSet,
+    time_fields: &[FieldRef],
+    duration_field: Option<&FieldRef>,
+    dt_field: Option<&FieldRef>,
+) -> Result<(), InputError> {
+    // The record that ends last, in record time.
+    let mut last = 0;
+    for (i, r) in set.records.iter().enumerate() {
+        if r.time_s[r.time_s.len() - 1]
+            > set.records[last].time_s[set.records[last].time_s.len() - 1]
+        {
+            last = i;
+        }
+    }
+    let r = &set.records[last];
+    let t_end = r.time_s[r.time_s.len() - 1];
+    let lag_bound = set.lag_bound_s();
+    // With cross-correlation, the simulated time of the record's end at the
+    // most favourable lag (simulated time = record time − lag) must not be
+    // before the run starts. (A given offset that misses the run is the
+    // comparison's alignment error, which names the offset.)
+    if let Alignment::CrossCorrelation { max_lag_s, .. } = &set.alignment {
+        if t_end + max_lag_s < 0.0 {
+            return Err(time_fields[last].error(format!(
+                "channel `{}` ends at record time {} s, and every channel ends no later: at lags within ±{max_lag_s} s ({}) they all fall before the simulation starts at 0 s (record time = simulated time + lag); check the record's times or the alignment",
+                r.name,
+                num(t_end),
+                set.lag_field.path
+            )));
+        }
+    }
+    let duration_s = set.simulated_duration_s();
+    if set.duration_s.is_none() && duration_s > MAX_DURATION_S {
+        let at = if t_end >= lag_bound {
+            &time_fields[last]
+        } else {
+            &set.lag_field
+        };
+        let hint = if at.path.starts_with("column") {
+            "is the time column in seconds?".to_string()
+        } else {
+            format!("is {} right?", at.path)
+        };
+        return Err(at.error(format!(
+            "the simulation would have to last {} s (channel `{}` ends at record time {} s, plus lags up to {} s, plus 1 s), longer than the {MAX_DURATION_S} s allowed (the bound of simulation.duration_s): {hint}",
+            num(duration_s),
+            r.name,
+            num(t_end),
+            num(lag_bound)
+        )));
+    }
+    if let (Some(d), Some(at)) = (set.duration_s, duration_field) {
+        if d < set.dt_s {
+            return Err(at.error(format!(
+                "{d} s is shorter than one step (simulation.dt_s = {} s)",
+                set.dt_s
+            )));
+        }
+    }
+    // Each record on the common grid (`span/Δt + 1` samples) within the
+    // simulation's sample limit.
+    for (r, at) in set.records.iter().zip(time_fields) {
+        let span_s = r.time_s[r.time_s.len() - 1] - r.time_s[0];
+        let n = (span_s / set.dt_s).floor() + 1.0;
+        if n > sim::MAX_SAMPLES as f64 {
+            let dt_at = dt_field.unwrap_or(at);
+            return Err(dt_at.error(format!(
+                "channel `{}` spans {span_s} s: at dt = {} s that is {n} samples, more than the limit of {}",
+                r.name,
+                set.dt_s,
+                sim::MAX_SAMPLES
+            )));
+        }
+    }
+    let settings = RunSettings {
+        speed_mps: kmh_to_mps(set.speed_kmh),
+        duration_s,
+        dt_s: set.dt_s,
+        solver: set.solver,
+    };
+    let model = Model::from_vehicle(&set.vehicle);
+    sim::check_settings(&model, &settings).map_err(|e| {
+        let at = match &e {
+            SimError::BadSetting {
+                name: "duration_s", ..
+            } => duration_field.unwrap_or(&time_fields[last]).clone(),
+            SimError::BadSetting { .. } | SimError::StepTooCoarse { .. } => dt_field
+                .cloned()
+                .unwrap_or_else(|| FieldRef::unset(&set.manifest_file, "simulation.dt_s")),
+            _ => FieldRef::unset(&set.manifest_file, "conditions.vehicle"),
+        };
+        let default = if dt_field.is_none() && at.path == "simulation.dt_s" {
+            format!(" (not set: the default {DEFAULT_DT_S} s)")
+        } else {
+            String::new()
+        };
+        at.error(format!(
+            "the simulation of {duration_s} s at dt = {} s{default} is refused: {e}",
+            set.dt_s
+        ))
     })
 }

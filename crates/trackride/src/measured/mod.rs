@@ -28,6 +28,6 @@ pub use compare::{
     ChannelComparison, Comparison, Lag, LoadComparison, MeasuredError, PathTransmissibility,
     compare,
 };
-pub use manifest::{Alignment, Conditioning, MANIFEST_FILE, MeasurementSet, load};
+pub use manifest::{Alignment, Conditioning, FieldRef, MANIFEST_FILE, MeasurementSet, load};
 pub use record::Record;
 pub use unit::Unit;

@@ -5,7 +5,8 @@ use crate::input::{CsvColumn, InputError, column_error, csv_column};
 use crate::loads::StrainCalibration;
 use crate::sim::ChannelKind;
 
-use super::unit::Unit;
+use super::manifest::{MAX_DURATION_S, MAX_TIME_S};
+use super::unit::{MAX_ABS_STRAIN_UE, Unit, max_abs_model, quantity_name};
 
 /// Fewest samples a measured channel may have.
 pub const MIN_SAMPLES: usize = 64;
@@ -13,6 +14,10 @@ pub const MIN_SAMPLES: usize = 64;
 /// Largest deviation of one time step from the mean step accepted as
 /// uniform sampling, as a fraction of the mean step (±1 %).
 pub const UNIFORM_STEP_TOLERANCE: f64 = 0.01;
+
+/// A record is constant when its peak-to-peak is at most this fraction of
+/// its largest |value| (nine significant digits: rounding, not a signal).
+pub const CONSTANT_FRACTION: f64 = 1e-9;
 
 /// How the sample times of a channel are given.
 #[derive(Clone, Debug, PartialEq)]
@@ -53,6 +58,10 @@ pub struct Record {
     /// resampled by linear interpolation (allowed by
     /// `conditioning.resample_nonuniform`).
     pub nonuniform: bool,
+    /// 1-based line of the first data row in the file.
+    pub first_line: usize,
+    /// 1-based line of the last data row in the file.
+    pub last_line: usize,
 }
 
 /// What [`read`] needs besides the file.
@@ -81,15 +90,23 @@ pub struct ReadSpec<'a> {
 /// ([`Unit::factor_to_model`]), or for strain `F = (F_cal / ε_cal) · ε`.
 ///
 /// # Errors
-/// [`InputError::Invalid`] naming the file, the column and the line for a
+/// [`InputError::Invalid`] naming the file, the column and the line for: a
 /// missing column, an unparsable or non-finite value (csv_column), fewer
-/// than [`MIN_SAMPLES`] rows, time not strictly increasing, and time steps
-/// that differ from their mean by more than ±1 % unless
-/// `allow_nonuniform`.
+/// than [`MIN_SAMPLES`] rows; with a time column, a time beyond
+/// ±[`MAX_TIME_S`], time not strictly increasing, time steps that differ
+/// from their mean by more than ±1 % unless `allow_nonuniform` (the row
+/// named is the first whose step is off the median step, see
+/// [`crate::dsp::irregular_step`]), and a record longer than
+/// [`MAX_DURATION_S`]; a value beyond the plausible range of its quantity
+/// ([`super::unit::max_abs_model`], [`MAX_ABS_STRAIN_UE`]); and a constant
+/// record (peak-to-peak at most [`CONSTANT_FRACTION`] of its largest
+/// |value|), which has nothing to compare and would make every ratio to it
+/// undefined.
 pub fn read(text: &str, file: &str, spec: &ReadSpec<'_>) -> Result<Record, InputError> {
     let bad = |line: usize, col: &str, reason: String| column_error(file, col, line, reason);
     let col: CsvColumn = csv_column(text, file, Some(spec.column))?;
     let n = col.values.len();
+    let first_line = col.lines.first().copied().unwrap_or(1);
     let last_line = col.lines.last().copied().unwrap_or(1);
     if n < MIN_SAMPLES {
         return Err(bad(
@@ -112,7 +129,8 @@ pub fn read(text: &str, file: &str, spec: &ReadSpec<'_>) -> Result<Record, Input
             t
         }
     };
-    let nonuniform = !steps_uniform(&time_s);
+    check_values(&col, spec, file)?;
+    let nonuniform = crate::dsp::irregular_step(&time_s, UNIFORM_STEP_TOLERANCE).is_some();
     let fs_hz = (n - 1) as f64 / (time_s[n - 1] - time_s[0]);
     let values = match spec.unit.factor_to_model() {
         Some(f) => col.values.iter().map(|v| v * f).collect(),
@@ -124,13 +142,23 @@ pub fn read(text: &str, file: &str, spec: &ReadSpec<'_>) -> Result<Record, Input
                     "a strain record (unit ue) needs conditions.strain_calibration = \"LOAD_N@STRAIN_UE\" in the manifest".into(),
                 ));
             };
-            cal.convert(&col.values).map_err(|e| {
-                bad(
-                    col.lines.first().copied().unwrap_or(1),
+            let loads = cal
+                .convert(&col.values)
+                .map_err(|e| bad(first_line, &col.name, e.to_string()))?;
+            let top = max_abs_model(ChannelKind::Force);
+            if let Some(k) = loads.iter().position(|f| f.abs() > top) {
+                return Err(bad(
+                    col.lines[k],
                     &col.name,
-                    e.to_string(),
-                )
-            })?
+                    format!(
+                        "strain {} µm/m is a load of {} N through the calibration ({} N per µm/m), beyond the plausible ±{top:e} N: is the calibration right?",
+                        num(col.values[k]),
+                        num(loads[k]),
+                        num(cal.n_per_ue())
+                    ),
+                ));
+            }
+            loads
         }
     };
     Ok(Record {
@@ -144,17 +172,77 @@ pub fn read(text: &str, file: &str, spec: &ReadSpec<'_>) -> Result<Record, Input
         values,
         fs_hz,
         nonuniform,
+        first_line,
+        last_line,
     })
 }
 
-/// Whether every step is within ±[`UNIFORM_STEP_TOLERANCE`] of the mean step.
-fn steps_uniform(t: &[f64]) -> bool {
-    let n = t.len();
-    let mean = (t[n - 1] - t[0]) / (n - 1) as f64;
-    (1..n).all(|k| ((t[k] - t[k - 1]) - mean).abs() <= UNIFORM_STEP_TOLERANCE * mean)
+/// `v` for a message: plain, or in exponent form when very large or small
+/// (so 1e300 is not three hundred digits).
+pub(crate) fn num(v: f64) -> String {
+    if v != 0.0 && (v.abs() >= 1e7 || v.abs() < 1e-4) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
 }
 
-/// Strictly increasing time, and uniform steps unless `allow_nonuniform`.
+/// The values in the file's unit: each within the plausible range of its
+/// quantity, and not all the same.
+fn check_values(col: &CsvColumn, spec: &ReadSpec<'_>, file: &str) -> Result<(), InputError> {
+    let bad = |line: usize, reason: String| column_error(file, &col.name, line, reason);
+    let unit = spec.unit.name();
+    let model_unit = spec.kind.unit();
+    let (top, note) = match spec.unit.factor_to_model() {
+        Some(f) => {
+            let m = max_abs_model(spec.kind);
+            let note = if f == 1.0 {
+                String::new()
+            } else {
+                format!(" ({m:e} {model_unit})")
+            };
+            (m / f, note)
+        }
+        None => (MAX_ABS_STRAIN_UE, String::new()),
+    };
+    if let Some(k) = col.values.iter().position(|v| v.abs() > top) {
+        return Err(bad(
+            col.lines[k],
+            format!(
+                "value {} {unit} is beyond the plausible ±{} {unit}{note} for {}: is the unit right?",
+                num(col.values[k]),
+                (top * 1e3).round() / 1e3,
+                quantity_name(spec.kind)
+            ),
+        ));
+    }
+    let (mut lo, mut hi, mut big) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
+    for &v in &col.values {
+        lo = lo.min(v);
+        hi = hi.max(v);
+        big = big.max(v.abs());
+    }
+    if hi - lo <= CONSTANT_FRACTION * big {
+        let what = if hi == lo {
+            format!("every value is {lo} {unit}")
+        } else {
+            format!(
+                "the values vary by only {} {unit} around {lo} {unit}",
+                hi - lo
+            )
+        };
+        return Err(bad(
+            col.lines.first().copied().unwrap_or(1),
+            format!(
+                "{what}: a constant record (a dead or disconnected sensor?) has nothing to compare, and every ratio to it would be undefined"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Strictly increasing time within ±[`MAX_TIME_S`], no longer than
+/// [`MAX_DURATION_S`], and uniform steps unless `allow_nonuniform`.
 fn check_time(
     t: &[f64],
     lines: &[usize],
@@ -163,6 +251,15 @@ fn check_time(
     file: &str,
 ) -> Result<(), InputError> {
     let bad = |k: usize, reason: String| column_error(file, name, lines[k], reason);
+    if let Some(k) = t.iter().position(|v| v.abs() > MAX_TIME_S) {
+        return Err(bad(
+            k,
+            format!(
+                "time {} s is beyond ±{MAX_TIME_S} s (a day): is the time column in seconds?",
+                num(t[k])
+            ),
+        ));
+    }
     for k in 1..t.len() {
         if t[k] <= t[k - 1] {
             return Err(bad(
@@ -175,23 +272,33 @@ fn check_time(
             ));
         }
     }
+    let n = t.len();
+    let span = t[n - 1] - t[0];
+    if span > MAX_DURATION_S {
+        return Err(bad(
+            n - 1,
+            format!(
+                "the record spans {} s ({} s … {} s), longer than the {MAX_DURATION_S} s a comparison may simulate: is the time column in seconds?",
+                num(span),
+                num(t[0]),
+                num(t[n - 1])
+            ),
+        ));
+    }
     if allow_nonuniform {
         return Ok(());
     }
-    let n = t.len();
-    let mean = (t[n - 1] - t[0]) / (n - 1) as f64;
-    for k in 1..n {
-        let step = t[k] - t[k - 1];
-        if (step - mean).abs() > UNIFORM_STEP_TOLERANCE * mean {
-            return Err(bad(
-                k,
-                format!(
-                    "time is not uniformly sampled: the step to this row ({} s → {} s) is {step:.6} s, the mean step is {mean:.6} s (allowed ±1 %); set conditioning.resample_nonuniform = true to resample by linear interpolation",
-                    t[k - 1],
-                    t[k]
-                ),
-            ));
-        }
+    let mean = span / (n - 1) as f64;
+    if let Some(i) = crate::dsp::irregular_step(t, UNIFORM_STEP_TOLERANCE) {
+        let k = i + 1;
+        let step = t[k] - t[i];
+        return Err(bad(
+            k,
+            format!(
+                "time is not uniformly sampled: the step to this row ({} s → {} s) is {step:.6} s, the mean step is {mean:.6} s (allowed ±1 %); set conditioning.resample_nonuniform = true to resample by linear interpolation",
+                t[i], t[k]
+            ),
+        ));
     }
     Ok(())
 }

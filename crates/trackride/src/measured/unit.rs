@@ -13,6 +13,18 @@
 //!
 //! The simulation's angular rates are in deg/s (its `pitch_rate`,
 //! `roll_rate` channels), so a record in rad/s is converted to deg/s.
+//!
+//! Plausible values ([`max_abs_model`], [`MAX_ABS_STRAIN_UE`]): a value beyond
+//! these is a unit or logging error, not a measurement of a vehicle's ride,
+//! and is refused naming the file, the line and the column.
+//!
+//! | quantity | largest \|value\| accepted |
+//! |---|---|
+//! | acceleration | 10⁴ m/s² (≈ 1,020 g) |
+//! | angular rate | 10⁴ deg/s (≈ 175 rad/s) |
+//! | force | 10⁹ N |
+//! | strain | 10⁵ µm/m (10 %), and the load it gives ≤ 10⁹ N |
+//! | displacement | 10³ m |
 
 use crate::sim::ChannelKind;
 use crate::units::STANDARD_GRAVITY_M_PER_S2;
@@ -106,6 +118,21 @@ impl Unit {
             .filter(|(_, u)| u.kind() == kind)
             .map(|(n, _)| *n)
             .collect()
+    }
+}
+
+/// Largest plausible |strain| of a record, µm/m (10 %: steel yields near 0.2 %).
+pub const MAX_ABS_STRAIN_UE: f64 = 1e5;
+
+/// Largest plausible |value| of a measured channel of kind `kind`, in the
+/// model channel's unit (m/s², deg/s, N, m; see the [module docs](self)).
+pub fn max_abs_model(kind: ChannelKind) -> f64 {
+    match kind {
+        ChannelKind::Acceleration => 1e4,
+        ChannelKind::AngularRate => 1e4,
+        ChannelKind::Force => 1e9,
+        ChannelKind::Displacement => 1e3,
+        ChannelKind::State => 1.0,
     }
 }
 
