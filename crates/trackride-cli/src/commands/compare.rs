@@ -24,11 +24,16 @@ pub struct CompareArgs {
     pub json: bool,
 }
 
-/// A comparison error, keeping an input-file error as [`trackride::InputError`]
-/// so that it exits with code 2.
-pub fn to_anyhow(e: MeasuredError) -> anyhow::Error {
+/// A comparison error as the CLI reports it: an input-file error stays a
+/// [`trackride::InputError`], and an alignment that cannot be made (the
+/// records never meet the run at the lags allowed) becomes one at the
+/// manifest field that sets the lag ([`MeasurementSet::lag_field`]), so
+/// both exit with code 2; the rest (a failed simulation or signal step) are
+/// internal failures.
+pub fn to_anyhow(set: &MeasurementSet, e: MeasuredError) -> anyhow::Error {
     match e {
         MeasuredError::Input(i) => i.into(),
+        MeasuredError::Alignment(reason) => set.lag_field.error(reason).into(),
         other => other.into(),
     }
 }
@@ -36,10 +41,11 @@ pub fn to_anyhow(e: MeasuredError) -> anyhow::Error {
 /// Load and compare a measurement set.
 ///
 /// # Errors
-/// A bad manifest or CSV ([`trackride::InputError`]), or a failed comparison.
+/// A bad manifest or CSV, or records that cannot be aligned
+/// ([`trackride::InputError`]); a failed comparison.
 pub fn load_and_compare(dir: &std::path::Path) -> Result<(MeasurementSet, Comparison)> {
     let set = measured::load(dir)?;
-    let c = measured::compare(&set).map_err(to_anyhow)?;
+    let c = measured::compare(&set).map_err(|e| to_anyhow(&set, e))?;
     Ok((set, c))
 }
 
@@ -55,14 +61,21 @@ pub enum Val {
 }
 
 impl Val {
+    /// The cell as text: an undefined (non-finite) number or percentage is "—".
     fn render(&self) -> String {
         match self {
             Val::Text(s) => s.clone(),
             Val::Num(v, d) if v.is_finite() => grouped(*v, *d),
-            Val::Num(..) => "—".into(),
-            Val::Pct(p) => format!("{p:+.1} %"),
+            Val::Pct(p) if p.is_finite() => format!("{p:+.1} %"),
+            Val::Num(..) | Val::Pct(_) => "—".into(),
         }
     }
+}
+
+/// Error `100 (sim − meas) / meas` %, NaN (shown "—") when `meas` is zero
+/// or not finite.
+fn error_pct(sim: f64, meas: f64) -> f64 {
+    100.0 * (measured::compare::ratio(sim, meas, !meas.is_finite()) - 1.0)
 }
 
 /// A comparison table: id (CSV file stem), caption, header, rows.
@@ -161,7 +174,7 @@ pub fn tables(c: &Comparison) -> Vec<TableData> {
                     Val::Text(format!("{} → {}", t.input, t.output)),
                     Val::Num(t.measured_pp_ratio, 3),
                     Val::Num(t.simulated_pp_ratio, 3),
-                    Val::Pct(100.0 * (t.simulated_pp_ratio / t.measured_pp_ratio - 1.0)),
+                    Val::Pct(error_pct(t.simulated_pp_ratio, t.measured_pp_ratio)),
                     Val::Num(t.frequency_hz, 3),
                     Val::Num(t.measured_h1, 3),
                     Val::Num(t.measured_coherence, 3),
@@ -213,7 +226,7 @@ pub fn tables(c: &Comparison) -> Vec<TableData> {
                         .map_or(Val::Text("—".into()), |u| Val::Num(u, 2)),
                     Val::Num(l.measured_max_n, 0),
                     Val::Num(l.simulated_max_n, 0),
-                    Val::Pct(100.0 * (l.simulated_max_n / l.measured_max_n - 1.0)),
+                    Val::Pct(error_pct(l.simulated_max_n, l.measured_max_n)),
                     Val::Num(l.measured_pp_n, 0),
                     Val::Num(l.simulated_pp_n, 0),
                 ]
@@ -251,11 +264,16 @@ pub fn alignment_text(set: &MeasurementSet, c: &Comparison) -> String {
             },
             Some((_, rho)),
         ) => format!(
-            "cross-correlation (FFT) of `{channel}` with its simulated channel within ±{max_lag_s} s, peak ρ = {rho:.3}{}",
+            "cross-correlation (FFT) of `{channel}` with its simulated channel within ±{max_lag_s} s, peak ρ = {rho:.3}{}{}",
             if lag.subsample {
                 ", refined by a parabola to a fraction of a sample"
             } else {
                 ", whole samples"
+            },
+            if lag.suspect.is_some() {
+                "; DOUBTFUL, see the warning"
+            } else {
+                ""
             }
         ),
         _ => "given offset".to_string(),
@@ -356,6 +374,7 @@ fn json_of(set: &MeasurementSet, c: &Comparison) -> Value {
             "subsample": c.lag.subsample,
             "channel": c.lag.correlated.as_ref().map(|(n, _)| n.clone()),
             "peak_coefficient": c.lag.correlated.as_ref().map(|(_, r)| *r),
+            "warning": c.lag.suspect,
             "convention": "measured time = simulated time + lag",
         },
         "window_s": [c.window.start_s, c.window.end_s],
@@ -374,6 +393,8 @@ fn json_of(set: &MeasurementSet, c: &Comparison) -> Value {
             "gain_meas_over_sim": ch.gain,
             "correlation": ch.correlation,
             "psd_resolution_hz": ch.measured_psd.resolution_hz,
+            "measured_flat": ch.measured_flat,
+            "simulated_flat": ch.simulated_flat,
         })).collect::<Vec<_>>(),
         "transmissibility": c.transmissibility.iter().map(|t| json!({
             "path": t.label,

@@ -23,8 +23,18 @@ fn cell(v: &Val) -> Cell {
     match v {
         Val::Text(s) => Cell::text(s.clone()),
         Val::Num(x, d) if x.is_finite() => Cell::Num(*x, *d),
-        Val::Num(..) => Cell::Blank,
-        Val::Pct(p) => Cell::Pct(*p),
+        Val::Pct(p) if p.is_finite() => Cell::Pct(*p),
+        // Undefined (a zero denominator): "—" in the page, empty in the CSV.
+        Val::Num(..) | Val::Pct(_) => Cell::Blank,
+    }
+}
+
+/// `x` with `decimals` decimals, or "—" when it is undefined (not finite).
+fn fixed(x: f64, decimals: usize) -> String {
+    if x.is_finite() {
+        format!("{x:.decimals$}")
+    } else {
+        "—".into()
     }
 }
 
@@ -141,8 +151,12 @@ pub fn write(page: &mut Page, set: &MeasurementSet, c: &Comparison) -> Result<()
         figs.push(Figure {
             svg: p.render()?,
             caption: format!(
-                "Time history of {} (file unit {}, shown in {}), measured after conditioning and alignment (lag {:.4} s) and simulated; correlation {:.3}.",
-                ch.name, ch.file_unit, ch.unit, c.lag.lag_s, ch.correlation
+                "Time history of {} (file unit {}, shown in {}), measured after conditioning and alignment (lag {:.4} s) and simulated; correlation {}.",
+                ch.name,
+                ch.file_unit,
+                ch.unit,
+                c.lag.lag_s,
+                fixed(ch.correlation, 3)
             ),
         });
     }
@@ -185,11 +199,11 @@ pub fn write(page: &mut Page, set: &MeasurementSet, c: &Comparison) -> Result<()
         figs.push(Figure {
             svg: p.render()?,
             caption: format!(
-                "Welch PSD of {} over the comparison window (Hann, 50 % overlap, linear detrend, {:.3} Hz bins); dominant {:.3} Hz measured, {:.3} Hz simulated.",
+                "Welch PSD of {} over the comparison window (Hann, 50 % overlap, linear detrend, {:.3} Hz bins); dominant {} Hz measured, {} Hz simulated.",
                 ch.name,
                 ch.measured_psd.resolution_hz,
-                ch.measured_dominant_hz,
-                ch.simulated_dominant_hz
+                fixed(ch.measured_dominant_hz, 3),
+                fixed(ch.simulated_dominant_hz, 3)
             ),
         });
     }
