@@ -211,11 +211,17 @@ impl OutputDir {
             record,
             written: BTreeSet::new(),
         };
+        let had_pending = !dir.record.pending.is_empty();
         dir.recover_pending()?;
         dir.previous = dir.record.files.clone();
         dir.record.note = NOTE.into();
         dir.record.written_by = format!("trackride {}", env!("CARGO_PKG_VERSION"));
-        dir.save()?;
+        // The marker is written with the first file (a run refused before
+        // it writes leaves a foreign folder as it was), or now when a killed
+        // run's record was just settled.
+        if had_pending {
+            dir.save()?;
+        }
         Ok(dir)
     }
 
@@ -512,9 +518,11 @@ mod tests {
         assert!(e.contains("--force"), "{e}");
         assert!(!p.join(MARKER).exists());
         let mut d = OutputDir::prepare(&p, true).unwrap();
-        // --force writes beside the user's files but never replaces one.
+        // --force writes beside the user's files but never replaces one; a
+        // refused write leaves the folder as it was, no marker added.
         let e = d.write("precious.txt", b"new").unwrap_err().to_string();
         assert!(e.contains("not written by trackride"), "{e}");
+        assert!(!p.join(MARKER).exists());
         d.write("ours.txt", b"x").unwrap();
         d.finish().unwrap();
         assert_eq!(fs::read(p.join("precious.txt")).unwrap(), b"keep");
