@@ -174,18 +174,17 @@ fn load_vehicle(path: Option<&PathBuf>) -> Result<Vehicle, trackride::VehicleErr
 fn load_vehicle_text(
     path: Option<&PathBuf>,
 ) -> Result<(Vehicle, String, String), trackride::VehicleError> {
-    match path {
-        Some(p) => {
-            let text = trackride::input::read_text(p)?;
-            let label = p.display().to_string();
-            Ok((Vehicle::from_toml_str(&text, &label)?, text, label))
-        }
-        None => Ok((
-            Vehicle::from_toml_str(BMP2_TOML, BMP2_FILE_NAME)?,
-            BMP2_TOML.to_string(),
-            BMP2_FILE_NAME.to_string(),
-        )),
+    let (text, label) = match path {
+        Some(p) => (trackride::input::read_text(p)?, p.display().to_string()),
+        None => (BMP2_TOML.to_string(), BMP2_FILE_NAME.to_string()),
+    };
+    // The physical checks (mechanism, wheel lift, attitude, sag) refuse the
+    // file for every command; their warnings go to stderr.
+    let checked = Vehicle::from_toml_str_checked(&text, &label)?;
+    for w in &checked.warnings {
+        eprintln!("warning: {w}");
     }
+    Ok((checked.vehicle, text, label))
 }
 
 fn run(cli: Cli) -> Result<()> {
@@ -199,7 +198,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Vehicle {
             action: VehicleAction::Check { file },
         } => {
-            let v = Vehicle::from_file(&file)?;
+            let v = Vehicle::from_file_checked(&file)?;
             out!(
                 "{}",
                 commands::vehicle::check_summary(&file.display().to_string(), &v)

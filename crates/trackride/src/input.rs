@@ -177,6 +177,17 @@ pub fn read_text(path: &std::path::Path) -> Result<String, InputError> {
     })
 }
 
+/// `v` as written in plain decimals, or in exponent form when that would
+/// take more than a few dozen digits (`1e-300`, not 300 zeros).
+fn readable(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && !(1e-6..1e16).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
 /// Drop serde_spanned's private marker from a path.
 fn clean_path(p: &str) -> String {
     let cleaned = p.replace(".$__serde_spanned_private_value", "");
@@ -267,7 +278,10 @@ impl<'a> FileCtx<'a> {
             return Err(self.err(
                 path,
                 n.span(),
-                format!("{what}: got {v} {unit}, allowed {lo_word} {lo} and ≤ {hi} {unit}"),
+                format!(
+                    "{what}: got {} {unit}, allowed {lo_word} {lo} and ≤ {hi} {unit}",
+                    readable(v)
+                ),
             ));
         }
         Ok(Quantity {

@@ -1,22 +1,37 @@
-//! Static equilibrium under gravity (MODEL.md §4.1): `K q = f_g`.
+//! Static equilibrium under gravity (MODEL.md §4.1): `K q = f_g`, and the
+//! test of whether every motion is supported at all.
 
 use thiserror::Error;
 
 use crate::linalg::{self, LinalgError};
-use crate::modal::{self, ModalError};
+use crate::modal::{self, ModalError, UndampedMode};
 use crate::model::{ElementKind, Model, dof};
 use crate::vehicle::{Side, Vehicle};
+
+/// Lowest natural frequency of a supported motion, Hz.
+///
+/// A mode below it (a period longer than 100 s) is a mechanism or so close
+/// to one that K is numerically singular: nothing holds that motion, and a
+/// static or dynamic answer along it is round-off. The test is on
+/// `λ = ω²`, the eigenvalues of `M^{-1/2} K M^{-1/2}`, which are scaled by
+/// the masses, so it does not depend on the units of a DOF; modes with
+/// `|λ| ≤ 1e-10 λ_max` are zero already ([`modal::undamped`]), which covers
+/// round-off in very stiff models.
+pub const MIN_SUPPORTED_FREQUENCY_HZ: f64 = 0.01;
 
 /// Errors of the static analysis.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum StaticError {
-    /// The gravity load drives a zero-stiffness mode: no equilibrium exists.
+    /// The gravity load drives a mode without stiffness: no equilibrium exists.
     #[error(
-        "no static equilibrium: gravity loads the zero-stiffness mode `{mode}` (the vehicle is a mechanism)"
+        "no static equilibrium: gravity loads `{mode}`, a motion that nothing supports \
+         (mode at {frequency_hz:.3e} Hz, below {MIN_SUPPORTED_FREQUENCY_HZ} Hz: the vehicle is a mechanism)"
     )]
     Mechanism {
-        /// Name of the unsupported mode.
+        /// Name of the unsupported mode (`hull pitch`, …).
         mode: String,
+        /// Its natural frequency, Hz (0 for an exact mechanism).
+        frequency_hz: f64,
     },
     /// Eigen-decomposition of the fallback path failed.
     #[error(transparent)]
@@ -60,22 +75,45 @@ pub struct StaticSolution {
     pub used_pseudo_inverse: bool,
 }
 
-/// Solve `K q = f_g` (f_g = −m g on translational DOFs) and recover element forces.
-///
-/// LU is used first; if K is singular (a vehicle with a mechanism, e.g. one
-/// station per side has no pitch stiffness) the modal pseudo-inverse
-/// `q = Σ φ_k φ_kᵀ f / ω_k²` over non-zero modes is used, provided gravity
-/// does not load a zero mode.
+/// The undamped modes that nothing supports: natural frequency below
+/// [`MIN_SUPPORTED_FREQUENCY_HZ`] (zero for an exact mechanism, e.g. pitch
+/// when each side has one station and both stand at the same x), lowest first.
 ///
 /// # Errors
-/// [`StaticError::Mechanism`] when gravity loads a zero-stiffness mode,
-/// [`StaticError::Modal`] when the fallback eigen-decomposition fails.
+/// [`ModalError`] when the eigen-decomposition fails.
+pub fn unsupported_modes(model: &Model) -> Result<Vec<UndampedMode>, ModalError> {
+    Ok(modal::undamped(model)?
+        .into_iter()
+        .filter(|m| m.frequency_hz < MIN_SUPPORTED_FREQUENCY_HZ)
+        .collect())
+}
+
+/// Solve `K q = f_g` (f_g = −m g on translational DOFs) and recover element forces.
+///
+/// The undamped modes are computed first. When every natural frequency is
+/// at least [`MIN_SUPPORTED_FREQUENCY_HZ`], K is regular and LU solves the
+/// system. Otherwise (a mechanism, or a K so close to singular that LU would
+/// return round-off, e.g. Z_h ≈ 1e18 m) the modal pseudo-inverse
+/// `q = Σ φ_k φ_kᵀ f / ω_k²` over the supported modes is used, provided
+/// gravity does not load an unsupported mode.
+///
+/// # Errors
+/// [`StaticError::Mechanism`] when gravity loads an unsupported mode,
+/// [`StaticError::Modal`] when the eigen-decomposition or LU fails.
 pub fn solve(vehicle: &Vehicle, model: &Model) -> Result<StaticSolution, StaticError> {
     let f = model.gravity_load();
-    let (q, used_pseudo_inverse) = match linalg::solve(&model.K, &f) {
-        Ok(q) => (q, false),
-        Err(LinalgError::Singular) => (pseudo_inverse_solve(model, &f)?, true),
-        Err(e) => return Err(StaticError::Modal(ModalError::Linalg(e))),
+    let modes = modal::undamped(model)?;
+    let supported = modes
+        .iter()
+        .all(|m| m.frequency_hz >= MIN_SUPPORTED_FREQUENCY_HZ);
+    let (q, used_pseudo_inverse) = if supported {
+        match linalg::solve(&model.K, &f) {
+            Ok(q) => (q, false),
+            Err(LinalgError::Singular) => (pseudo_inverse_solve(&modes, &f)?, true),
+            Err(e) => return Err(StaticError::Modal(ModalError::Linalg(e))),
+        }
+    } else {
+        (pseudo_inverse_solve(&modes, &f)?, true)
     };
     let r = vec![0.0; model.n_stations()];
     let mut stations: Vec<StationStatic> = vehicle
@@ -129,18 +167,20 @@ pub fn solve(vehicle: &Vehicle, model: &Model) -> Result<StaticSolution, StaticE
     })
 }
 
-fn pseudo_inverse_solve(model: &Model, f: &[f64]) -> Result<Vec<f64>, StaticError> {
-    let modes = modal::undamped(model)?;
-    let n = model.n_dofs();
+/// `q = Σ φ_k φ_kᵀ f / ω_k²` over the supported modes; an unsupported mode
+/// that `f` loads is an error.
+fn pseudo_inverse_solve(modes: &[UndampedMode], f: &[f64]) -> Result<Vec<f64>, StaticError> {
+    let n = f.len();
     let f_norm = f.iter().map(|v| v * v).sum::<f64>().sqrt();
     let mut q = vec![0.0; n];
-    for m in &modes {
+    for m in modes {
         let p: f64 = m.shape.iter().zip(f).map(|(a, b)| a * b).sum();
-        if m.omega_rad_per_s == 0.0 {
+        if m.frequency_hz < MIN_SUPPORTED_FREQUENCY_HZ {
             let phi_norm = m.shape.iter().map(|v| v * v).sum::<f64>().sqrt();
             if p.abs() > 1e-9 * phi_norm * f_norm {
                 return Err(StaticError::Mechanism {
                     mode: m.name.clone(),
+                    frequency_hz: m.frequency_hz,
                 });
             }
             continue;

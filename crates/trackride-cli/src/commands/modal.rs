@@ -56,6 +56,7 @@ pub fn run(v: &Vehicle, json: bool) -> Result<()> {
             "undamped": undamped,
             "damped": damped,
             "paper_table4": table4,
+            "warnings": super::statics::physical_warnings(v)?,
         }));
     }
 

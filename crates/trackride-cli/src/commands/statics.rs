@@ -4,6 +4,7 @@ use anyhow::Result;
 use serde_json::json;
 use trackride::model::dof;
 use trackride::vehicle::Side;
+use trackride::vehicle::physical::{self, Severity};
 use trackride::{Model, Vehicle, paper, statics};
 
 use super::{grouped, pct, print_json};
@@ -17,10 +18,21 @@ fn paper_load(v: &Vehicle, station: usize) -> Option<f64> {
     paper::TABLE6_STATIC_WHEEL_LOADS_N.get(k).copied()
 }
 
+/// The messages of the physical warnings of `v` (the loader printed them on
+/// stderr with file and line; JSON carries them too).
+pub fn physical_warnings(v: &Vehicle) -> Result<Vec<String>> {
+    Ok(physical::assess(v)?
+        .into_iter()
+        .filter(|f| f.severity == Severity::Warning)
+        .map(|f| f.message)
+        .collect())
+}
+
 pub fn run(v: &Vehicle, json: bool) -> Result<()> {
     let model = Model::from_vehicle(v);
     let sol = statics::solve(v, &model)?;
     if json {
+        let warnings = physical_warnings(v)?;
         let stations: Vec<_> = sol
             .stations
             .iter()
@@ -49,6 +61,7 @@ pub fn run(v: &Vehicle, json: bool) -> Result<()> {
             "hull_roll_rad": sol.q[dof::HULL_ROLL],
             "seat_bounce_m": sol.q[dof::SEAT_BOUNCE],
             "used_pseudo_inverse": sol.used_pseudo_inverse,
+            "warnings": warnings,
             "stations": stations,
             "paper_table6_sum_one_side_n": paper::TABLE6_STATIC_WHEEL_LOADS_N.iter().sum::<f64>(),
         }));

@@ -1,10 +1,11 @@
 //! `trackride vehicle check`: validation summary.
 
-use trackride::vehicle::{Side, TrackTension, Vehicle};
+use trackride::vehicle::{CheckedVehicle, Side, TrackTension};
 use trackride::{Model, units};
 
-/// A short summary of a valid vehicle.
-pub fn check_summary(file: &str, v: &Vehicle) -> String {
+/// A short summary of a valid vehicle, ending with its physical warnings.
+pub fn check_summary(file: &str, checked: &CheckedVehicle) -> String {
+    let v = &checked.vehicle;
     let n_left = v.side_stations(Side::Left).count();
     let n_right = v.side_stations(Side::Right).count();
     let model = Model::from_vehicle(v);
@@ -70,6 +71,9 @@ pub fn check_summary(file: &str, v: &Vehicle) -> String {
     }
     if (v.gravity_m_per_s2.value - units::STANDARD_GRAVITY_M_PER_S2).abs() > 1e-9 {
         s += "  note            gravity differs from standard gravity\n";
+    }
+    for w in &checked.warnings {
+        s += &format!("warning: {w}\n");
     }
     s
 }

@@ -3,10 +3,14 @@
 //! Data flow: TOML text → `raw` serde structs (unknown fields rejected) →
 //! [`Vehicle`] (SI units, every value checked once, rates resolved from
 //! geometry). A `Vehicle` can only be built by [`Vehicle::from_toml_str`] or
-//! [`Vehicle::from_file`], so it cannot be invalid.
+//! [`Vehicle::from_file`], so it cannot be invalid. The `_checked` variants
+//! also run the [`physical`] checks (a mechanism, a wheel that lifts, a hull
+//! that leans, a spring too soft for its load), which need the assembled
+//! model: every command of the tool loads its vehicle through them.
 
 pub mod derived;
 mod listing;
+pub mod physical;
 pub(crate) mod raw;
 mod validate;
 
@@ -373,6 +377,28 @@ impl Vehicle {
         validate::parse(text, file)
     }
 
+    /// [`Vehicle::from_toml_str`], then the [`physical`] checks: a vehicle
+    /// with a physical error is refused, naming the field the error is about
+    /// (the station, spring or pad) and its line; warnings come back with it.
+    ///
+    /// # Errors
+    /// As [`Vehicle::from_toml_str`], and [`VehicleError::Invalid`] for the
+    /// first physical error ([`physical::assess`]).
+    pub fn from_toml_str_checked(text: &str, file: &str) -> Result<CheckedVehicle, VehicleError> {
+        validate::parse_checked(text, file)
+    }
+
+    /// [`Vehicle::from_file`] with the [`physical`] checks of
+    /// [`Vehicle::from_toml_str_checked`].
+    ///
+    /// # Errors
+    /// [`VehicleError::Io`] when the file cannot be read, otherwise as
+    /// [`Vehicle::from_toml_str_checked`].
+    pub fn from_file_checked(path: &Path) -> Result<CheckedVehicle, VehicleError> {
+        let text = crate::input::read_text(path)?;
+        Self::from_toml_str_checked(&text, &path.display().to_string())
+    }
+
     /// Read, parse and validate a vehicle file.
     ///
     /// # Errors
@@ -405,6 +431,40 @@ impl Vehicle {
                 .iter()
                 .map(|s| s.wheel_mass_kg.value)
                 .sum::<f64>()
+    }
+}
+
+/// A vehicle that passed the [`physical`] checks, with their warnings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CheckedVehicle {
+    /// The vehicle.
+    pub vehicle: Vehicle,
+    /// Physical warnings, each pointing at a field of the file.
+    pub warnings: Vec<VehicleWarning>,
+}
+
+/// A physical warning about a vehicle file (shown, not refused).
+#[derive(Clone, Debug, PartialEq)]
+pub struct VehicleWarning {
+    /// File name as given.
+    pub file: String,
+    /// Field path the warning is about, e.g. `suspensions.undamped.travel.bump_m`.
+    pub path: String,
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column.
+    pub column: usize,
+    /// What the user should look at.
+    pub message: String,
+}
+
+impl std::fmt::Display for VehicleWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{}:{}:{}: {}: {}",
+            self.file, self.line, self.column, self.path, self.message
+        )
     }
 }
 

@@ -3,17 +3,21 @@
 //! Allowed ranges (documented in README, "Vehicle file"): they reject typos and
 //! unit mistakes (mm for m, g for kg), not unusual vehicles.
 
+use std::ops::Range;
+
 use toml::Spanned;
 
 use crate::input::FileCtx;
 
+use super::physical::{self, Severity, Subject};
 use super::raw::{
     Num, RawDamper, RawDamperGeometry, RawGround, RawSide, RawSpring, RawSuspension, RawTorsionBar,
     RawTravel, RawVehicle,
 };
 use super::{
-    Damper, DamperGeometry, Ground, Hull, LinearDamping, Quantity, RateOrigin, Seat, Sensor, Side,
-    Spring, Station, TorsionBar, TrackTension, Travel, Vehicle, VehicleError,
+    CheckedVehicle, Damper, DamperGeometry, Ground, Hull, LinearDamping, Quantity, RateOrigin,
+    Seat, Sensor, Side, Spring, Station, TorsionBar, TrackTension, Travel, Vehicle, VehicleError,
+    VehicleWarning,
 };
 
 /// Maximum |x| of any point, m.
@@ -24,15 +28,118 @@ const MAX_ABS_Y_M: f64 = 5.0;
 const MIN_ABS_STATION_Y_M: f64 = 0.05;
 /// Two stations of a side closer than this in x are "at the same point", m.
 const SAME_POINT_M: f64 = 1e-3;
+/// Lower bound for any stiffness, N/m. The physical bound on the springs
+/// that carry weight is tighter and depends on the masses: a static
+/// deflection of at most 1 m ([`super::physical::MAX_STATIC_DEFLECTION_M`]).
+const MIN_STIFFNESS: f64 = 1.0;
 /// Upper bound for any stiffness, N/m.
 const MAX_STIFFNESS: f64 = 1e12;
+/// Lower bound for gravity, m/s² (the Moon's is 1.62).
+const MIN_GRAVITY: f64 = 1.0;
+/// Lower bound for a belt's static tension, N.
+const MIN_TENSION_N: f64 = 1.0;
 /// Upper bound for any damping, N·s/m.
 const MAX_DAMPING: f64 = 1e9;
 
 pub(super) fn parse(text: &str, file: &str) -> Result<Vehicle, VehicleError> {
     let ctx = FileCtx::new(file, text);
     let raw: RawVehicle = ctx.parse_toml()?;
-    Validator { ctx }.vehicle(raw)
+    Validator { ctx }.vehicle(&raw)
+}
+
+/// [`parse`], then the physical checks of [`physical::assess`]: the first
+/// error refuses the file, the warnings come back with the vehicle; both
+/// point at the field the finding is about.
+pub(super) fn parse_checked(text: &str, file: &str) -> Result<CheckedVehicle, VehicleError> {
+    let ctx = FileCtx::new(file, text);
+    let raw: RawVehicle = ctx.parse_toml()?;
+    let vehicle = Validator { ctx }.vehicle(&raw)?;
+    let ctx = FileCtx::new(file, text);
+    let findings = physical::assess(&vehicle).map_err(|e| {
+        ctx.err(
+            "(document)",
+            0..0,
+            format!("cannot check the vehicle's static equilibrium: {e}"),
+        )
+    })?;
+    let mut warnings = Vec::new();
+    for f in findings {
+        let (path, span) = locate(&vehicle, &raw, &f.subject);
+        match f.severity {
+            Severity::Error => return Err(ctx.err(&path, span, f.message)),
+            Severity::Warning => {
+                let (line, column) = ctx.line_col(span.start);
+                warnings.push(VehicleWarning {
+                    file: file.to_string(),
+                    path,
+                    line,
+                    column,
+                    message: f.message,
+                });
+            }
+        }
+    }
+    Ok(CheckedVehicle { vehicle, warnings })
+}
+
+/// The field path and span a physical finding points at.
+fn locate(vehicle: &Vehicle, raw: &RawVehicle, subject: &Subject) -> (String, Range<usize>) {
+    let station = |i: usize| {
+        let s = &vehicle.stations[i];
+        (s, raw.stations.get_ref()[s.file_index].get_ref())
+    };
+    let suspension = |name: &str| raw.suspensions.get_ref().get(name).map(|t| t.get_ref());
+    match *subject {
+        Subject::Stations => {
+            let span = raw
+                .stations
+                .get_ref()
+                .first()
+                .map_or(raw.stations.span(), |s| s.get_ref().x_m.span());
+            ("stations".into(), span)
+        }
+        Subject::Station(i) => {
+            let (s, r) = station(i);
+            (format!("stations[{}].x_m", s.file_index), r.x_m.span())
+        }
+        Subject::Spring(i) => {
+            let (s, r) = station(i);
+            let base = format!("suspensions.{}.spring", s.suspension_type);
+            match suspension(&s.suspension_type).map(|t| t.spring.get_ref()) {
+                Some(sp) => match (&sp.wheel_rate_n_per_m, &sp.torsion_bar) {
+                    (Some(k), _) => (format!("{base}.wheel_rate_n_per_m"), k.span()),
+                    (None, Some(tb)) => (format!("{base}.torsion_bar"), tb.span()),
+                    (None, None) => (base, r.suspension.span()),
+                },
+                None => (base, r.suspension.span()),
+            }
+        }
+        Subject::Ground(i) => {
+            let (s, r) = station(i);
+            match &r.ground {
+                Some(g) => (
+                    format!("stations[{}].ground.stiffness_n_per_m", s.file_index),
+                    g.get_ref().stiffness_n_per_m.span(),
+                ),
+                None => (
+                    "ground.stiffness_n_per_m".into(),
+                    raw.ground.get_ref().stiffness_n_per_m.span(),
+                ),
+            }
+        }
+        Subject::BumpTravel(i) => {
+            let (s, r) = station(i);
+            let path = format!("suspensions.{}.travel.bump_m", s.suspension_type);
+            let span = suspension(&s.suspension_type)
+                .and_then(|t| t.travel.as_ref())
+                .map_or(r.suspension.span(), |t| t.get_ref().bump_m.span());
+            (path, span)
+        }
+        Subject::Seat => (
+            "seat.stiffness_n_per_m".into(),
+            raw.seat.get_ref().stiffness_n_per_m.span(),
+        ),
+    }
 }
 
 /// Validation with a [`FileCtx`] for messages; derefs to it for the checks.
@@ -48,13 +155,18 @@ impl<'a> std::ops::Deref for Validator<'a> {
 }
 
 impl Validator<'_> {
-    fn vehicle(&self, raw: RawVehicle) -> Result<Vehicle, VehicleError> {
+    /// A stiffness in [`MIN_STIFFNESS`, `MAX_STIFFNESS`] N/m.
+    fn stiffness(&self, path: &str, n: &Num) -> Result<Quantity, VehicleError> {
+        self.within(path, n, MIN_STIFFNESS, MAX_STIFFNESS, "N/m")
+    }
+
+    fn vehicle(&self, raw: &RawVehicle) -> Result<Vehicle, VehicleError> {
         let name = raw.name.get_ref().trim().to_string();
         if name.is_empty() {
             return Err(self.err("name", raw.name.span(), "must not be empty"));
         }
         let gravity_m_per_s2 = match &raw.gravity_m_per_s2 {
-            Some(g) => self.positive("gravity_m_per_s2", g, 30.0, "m/s²")?,
+            Some(g) => self.within("gravity_m_per_s2", g, MIN_GRAVITY, 30.0, "m/s²")?,
             None => Quantity {
                 value: crate::units::STANDARD_GRAVITY_M_PER_S2,
                 source: Some("standard gravity (default)".into()),
@@ -122,12 +234,7 @@ impl Validator<'_> {
         let s = raw.seat.get_ref();
         let seat = Seat {
             mass_kg: self.within("seat.mass_kg", &s.mass_kg, 0.1, 2000.0, "kg")?,
-            stiffness_n_per_m: self.positive(
-                "seat.stiffness_n_per_m",
-                &s.stiffness_n_per_m,
-                MAX_STIFFNESS,
-                "N/m",
-            )?,
+            stiffness_n_per_m: self.stiffness("seat.stiffness_n_per_m", &s.stiffness_n_per_m)?,
             damping_n_s_per_m: self.non_negative(
                 "seat.damping_n_s_per_m",
                 &s.damping_n_s_per_m,
@@ -157,7 +264,7 @@ impl Validator<'_> {
         }
 
         let default_ground = self.ground("ground", raw.ground.get_ref())?;
-        let track_tension = self.track_tension(&raw)?;
+        let track_tension = self.track_tension(raw)?;
 
         // Suspension types.
         let mut types = std::collections::BTreeMap::new();
@@ -392,12 +499,8 @@ impl Validator<'_> {
 
     fn ground(&self, path: &str, g: &RawGround) -> Result<Ground, VehicleError> {
         Ok(Ground {
-            stiffness_n_per_m: self.positive(
-                &format!("{path}.stiffness_n_per_m"),
-                &g.stiffness_n_per_m,
-                MAX_STIFFNESS,
-                "N/m",
-            )?,
+            stiffness_n_per_m: self
+                .stiffness(&format!("{path}.stiffness_n_per_m"), &g.stiffness_n_per_m)?,
             damping_n_s_per_m: match &g.damping_n_s_per_m {
                 Some(c) => self.non_negative(
                     &format!("{path}.damping_n_s_per_m"),
@@ -451,12 +554,7 @@ impl Validator<'_> {
                 forbid("idler_x_m", &t.idler_x_m, "parallel")?;
                 let k = need("stiffness_n_per_m", &t.stiffness_n_per_m, "parallel")?;
                 Ok(TrackTension::Parallel {
-                    stiffness_n_per_m: self.positive(
-                        "track_tension.stiffness_n_per_m",
-                        &k,
-                        MAX_STIFFNESS,
-                        "N/m",
-                    )?,
+                    stiffness_n_per_m: self.stiffness("track_tension.stiffness_n_per_m", &k)?,
                 })
             }
             "belt" => {
@@ -465,7 +563,13 @@ impl Validator<'_> {
                 let sp = need("sprocket_x_m", &t.sprocket_x_m, "belt")?;
                 let id = need("idler_x_m", &t.idler_x_m, "belt")?;
                 Ok(TrackTension::Belt {
-                    tension_n: self.positive("track_tension.tension_n", &tension, 1e8, "N")?,
+                    tension_n: self.within(
+                        "track_tension.tension_n",
+                        &tension,
+                        MIN_TENSION_N,
+                        1e8,
+                        "N",
+                    )?,
                     sprocket_x_m: self.within(
                         "track_tension.sprocket_x_m",
                         &sp,
@@ -567,7 +671,7 @@ impl Validator<'_> {
                     None => None,
                 };
                 Ok(Spring {
-                    wheel_rate_n_per_m: self.positive(&format!("{path}.wheel_rate_n_per_m"), k, MAX_STIFFNESS, "N/m")?,
+                    wheel_rate_n_per_m: self.stiffness(&format!("{path}.wheel_rate_n_per_m"), k)?,
                     origin: RateOrigin::Stated,
                     geometry,
                 })
@@ -582,8 +686,12 @@ impl Validator<'_> {
                 }
                 let bar = self.torsion_bar(&format!("{path}.torsion_bar"), tb.get_ref())?;
                 let k = bar.wheel_rate_n_per_m();
-                if !(k.is_finite() && k > 0.0 && k <= MAX_STIFFNESS) {
-                    return Err(self.err(&format!("{path}.torsion_bar"), tb.span(), format!("geometry gives a wheel rate of {k} N/m")));
+                if !(k.is_finite() && (MIN_STIFFNESS..=MAX_STIFFNESS).contains(&k)) {
+                    return Err(self.err(
+                        &format!("{path}.torsion_bar"),
+                        tb.span(),
+                        format!("geometry gives a wheel rate of {k} N/m, allowed ≥ {MIN_STIFFNESS} and ≤ {MAX_STIFFNESS} N/m"),
+                    ));
                 }
                 Ok(Spring {
                     wheel_rate_n_per_m: Quantity { value: k, source: Some("Eq. 2 from torsion_bar geometry".into()) },
@@ -709,11 +817,9 @@ impl Validator<'_> {
         Ok(Travel {
             bump_m: self.within(&format!("{path}.bump_m"), &t.bump_m, 1e-3, 2.0, "m")?,
             rebound_m: self.within(&format!("{path}.rebound_m"), &t.rebound_m, 1e-3, 2.0, "m")?,
-            stop_stiffness_n_per_m: self.positive(
+            stop_stiffness_n_per_m: self.stiffness(
                 &format!("{path}.stop_stiffness_n_per_m"),
                 &t.stop_stiffness_n_per_m,
-                MAX_STIFFNESS,
-                "N/m",
             )?,
         })
     }
