@@ -7,6 +7,7 @@
 //! Every vehicle is the embedded BMP-II text with a precise edit; expected
 //! lines are found in the edited text, never hard-coded.
 
+use trackride::terrain::{Course, Tabulated};
 use trackride::vehicle::physical::{self, MAX_STATIC_DEFLECTION_M, Severity};
 use trackride::vehicle::{BMP2_TOML, CheckedVehicle};
 use trackride::{InputError, Model, Vehicle, modal, statics};
@@ -444,4 +445,161 @@ fn belt_tension_has_a_physical_lower_bound() {
     // A real tension passes.
     let ok = text.replace("tension_n = 1e-300", "tension_n = 30000");
     checked(&ok).expect("a belt under 30 kN is physical");
+}
+
+// --------------------------------------------------------------- courses --
+
+/// The error of a course text: (path, line, reason).
+fn course_refused(text: &str) -> (String, usize, String) {
+    match Course::from_toml_str(text, "c.toml", None) {
+        Err(InputError::Invalid {
+            path, line, reason, ..
+        }) => (path, line, reason),
+        other => panic!("expected an error, got {other:?}"),
+    }
+}
+
+/// The error of a profile CSV: (path, line, reason), naming the file.
+fn profile_refused(csv: &str) -> (String, usize, String) {
+    match Tabulated::from_csv_str(csv, "p.csv") {
+        Err(InputError::Invalid {
+            file,
+            path,
+            line,
+            reason,
+            ..
+        }) => {
+            assert_eq!(file, "p.csv");
+            (path, line, reason)
+        }
+        other => panic!("expected an error, got {other:?}"),
+    }
+}
+
+#[test]
+fn profile_heights_are_bounded_relative_to_the_first_row() {
+    // The issue's ±500 km profile.
+    let (path, line, reason) =
+        profile_refused("distance_m,left_m,right_m\n0,0,0\n1,0.01,0\n2,5e5,-5e5\n3,0,0\n");
+    assert_eq!((path.as_str(), line), ("column `left_m`", 4));
+    assert!(
+        reason.contains("500000 m") && reason.contains("±10 m"),
+        "{reason}"
+    );
+    // Right track, after a comment line: the line counts the comment.
+    let (path, line, _) =
+        profile_refused("distance_m,left_m,right_m\n# note\n0,0,0\n10,0,0\n20,0,-10.5\n30,0,0\n");
+    assert_eq!((path.as_str(), line), ("column `right_m`", 5));
+    // An elevation offset is removed first: 352 m above sea level is fine.
+    let p = Tabulated::from_csv_str(
+        "distance_m,left_m\n0,352.1\n10,352.2\n20,352.0\n30,352.1\n",
+        "p.csv",
+    )
+    .unwrap();
+    assert!(p.left_m.iter().all(|h| h.abs() < 0.2));
+}
+
+#[test]
+fn profile_slopes_are_bounded() {
+    let (path, line, reason) = profile_refused("distance_m,left_m\n0,0\n1,0.5\n1.1,1.2\n2,0\n");
+    assert_eq!((path.as_str(), line), ("column `left_m`", 4));
+    assert!(
+        reason.contains("slope 7.000") && reason.contains("steeper than ±5"),
+        "{reason}"
+    );
+    // A steep but physical flank (slope 2, a bump sampled every 5 cm) passes.
+    Tabulated::from_csv_str(
+        "distance_m,left_m\n0,0\n0.05,0.1\n0.1,0.12\n0.15,0\n",
+        "p.csv",
+    )
+    .unwrap();
+}
+
+#[test]
+fn a_sine_steeper_than_five_is_refused() {
+    let (path, line, reason) =
+        course_refused("name = \"x\"\nlength_m = 10\n[sine]\nwavelength_m = 1\namplitude_m = 1\n");
+    assert_eq!((path.as_str(), line), ("sine.amplitude_m", 5));
+    assert!(reason.contains("6.283"), "{reason}");
+    // The paper's sine (0.1 m over 7 m, slope 0.09) is fine.
+    assert!(Course::builtin("sine-7m").is_some());
+}
+
+#[test]
+fn an_iso_road_rougher_than_two_metres_rms_is_refused() {
+    let (path, _, reason) = course_refused(
+        "name = \"x\"\nlength_m = 100\n[iso8608]\ngd_n0_m3 = 1\nwaviness = 4\nband_cycles_per_m = [1e-4, 2.83]\nseed = 1\n",
+    );
+    assert_eq!(path, "iso8608");
+    assert!(
+        reason.contains("RMS height") && reason.contains("beyond 2 m"),
+        "{reason}"
+    );
+    // Class H, the roughest class, passes.
+    Course::from_toml_str(
+        "name = \"h\"\nlength_m = 100\n[iso8608]\nclass = \"H\"\nseed = 1\n",
+        "c.toml",
+        None,
+    )
+    .unwrap();
+}
+
+#[test]
+fn course_lower_bounds_are_physical() {
+    for (text, field) in [
+        (
+            "name = \"x\"\n[[bumps]]\nshape = \"half-sine\"\nheight_m = 1e-300\nlength_m = 1\nposition_m = 2\n",
+            "bumps[0].height_m",
+        ),
+        (
+            "name = \"x\"\nlength_m = 1e-300\n[iso8608]\nclass = \"D\"\nseed = 1\n",
+            "length_m",
+        ),
+        (
+            "name = \"x\"\nlength_m = 100\n[iso8608]\ngd_n0_m3 = 1e-300\nseed = 1\n",
+            "iso8608.gd_n0_m3",
+        ),
+        (
+            "name = \"x\"\nlength_m = 100\n[iso8608]\nclass = \"D\"\nseed = 1\nleft_right = \"coherent\"\ncoherence_length_m = 1e-300\n",
+            "iso8608.coherence_length_m",
+        ),
+        (
+            "name = \"x\"\nlength_m = 100\nenvelope_length_m = 1e-300\n[iso8608]\nclass = \"D\"\nseed = 1\n",
+            "envelope_length_m",
+        ),
+        (
+            "name = \"x\"\nlength_m = 100\n[random_bumps]\nseed = 1\ncount = 2\nheights_m = [0.1, 1e-9]\nlength_range_m = [1, 2]\nspacing_range_m = [5, 6]\nshapes = [\"half-sine\"]\n",
+            "random_bumps.heights_m",
+        ),
+    ] {
+        let (path, _, reason) = course_refused(text);
+        assert_eq!(path, field, "{reason}");
+    }
+}
+
+#[test]
+fn enveloping_a_course_too_long_for_its_grid_is_refused() {
+    // 1000 km on a 5 mm grid would be 2e8 points.
+    let (path, _, reason) = course_refused(
+        "name = \"x\"\nlength_m = 1e6\nenvelope_length_m = 0.1\n[iso8608]\nclass = \"D\"\nseed = 1\nspacing_m = 1\nband_cycles_per_m = [0.011, 0.5]\n",
+    );
+    assert_eq!(path, "envelope_length_m");
+    assert!(reason.contains("grid points"), "{reason}");
+}
+
+#[test]
+fn obstacle_height_and_contact_length_have_lower_bounds() {
+    use trackride::mobility::obstacle::ObstacleSettings;
+    assert!(ObstacleSettings::new(1e-300).check().is_err());
+    assert!(ObstacleSettings::new(0.2).check().is_ok());
+    let tiny = ObstacleSettings {
+        envelope_m: 1e-300,
+        ..ObstacleSettings::new(0.2)
+    };
+    assert!(tiny.check().is_err());
+    let bare = ObstacleSettings {
+        envelope_m: 0.0,
+        ..ObstacleSettings::new(0.2)
+    };
+    assert!(bare.check().is_ok());
 }

@@ -60,6 +60,12 @@ pub const DEFAULT_SCAN_POINTS: usize = 41;
 /// Highest obstacle accepted, m (a guard against unit slips).
 pub const MAX_HEIGHT_M: f64 = 2.0;
 
+/// Lowest obstacle accepted, m (as the course files' bumps).
+pub const MIN_HEIGHT_M: f64 = 1e-3;
+
+/// Shortest positive contact length accepted, m.
+pub const MIN_ENVELOPE_M: f64 = 1e-3;
+
 /// Settings of the obstacle ride limit.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ObstacleSettings {
@@ -104,17 +110,33 @@ impl ObstacleSettings {
     /// Check the settings before any run.
     ///
     /// # Errors
-    /// [`RideLimitError::BadSetting`] for a height outside (0, 2 m], a
+    /// [`RideLimitError::BadSetting`] for a height outside [1 mm, 2 m], a
     /// non-positive limit, step or settling time, a negative run-in, or a
-    /// contact length negative or longer than the chord.
+    /// contact length negative, positive below 1 mm, or longer than the chord.
     pub fn check(&self) -> Result<(), RideLimitError> {
         positive("height_m", self.height_m, "metres")?;
         positive("limit_mps2", self.limit_mps2, "m/s²")?;
         positive("dt_s", self.dt_s, "seconds")?;
         positive("settle_s", self.settle_s, "seconds")?;
         at_most("height_m", self.height_m, MAX_HEIGHT_M, "m")?;
+        if self.height_m < MIN_HEIGHT_M {
+            return Err(RideLimitError::BadSetting {
+                name: "height_m",
+                value: self.height_m,
+                reason: format!("below the lowest obstacle accepted, {MIN_HEIGHT_M} m"),
+            });
+        }
         non_negative("run_in_m", self.run_in_m, "metres")?;
         non_negative("envelope_m", self.envelope_m, "metres")?;
+        if self.envelope_m > 0.0 && self.envelope_m < MIN_ENVELOPE_M {
+            return Err(RideLimitError::BadSetting {
+                name: "envelope_m",
+                value: self.envelope_m,
+                reason: format!(
+                    "0 (the bare arc) or at least {MIN_ENVELOPE_M} m: the enveloped grid is L_c / 20"
+                ),
+            });
+        }
         at_most(
             "envelope_m",
             self.envelope_m,

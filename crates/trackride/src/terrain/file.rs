@@ -5,6 +5,7 @@ use std::path::Path;
 use serde::Deserialize;
 use toml::Spanned;
 
+use super::profile::MAX_SLOPE;
 use super::{
     Bump, BumpList, BumpShape, BumpSide, Course, CourseKind, Iso8608, LeftRight, RandomBumps, Sine,
     Surface, Tabulated, iso8608,
@@ -15,6 +16,20 @@ table_only!(RawSine, RawBump, RawRandomBumps, RawIso, RawProfile);
 
 /// Longest course, m.
 const MAX_LENGTH_M: f64 = 1e6;
+/// Shortest course, m (less than a road-wheel spacing is no course).
+const MIN_LENGTH_M: f64 = 1.0;
+/// Lowest bump height |h|, m (below a millimetre is surface texture).
+const MIN_BUMP_HEIGHT_M: f64 = 1e-3;
+/// Shortest track-enveloping contact length, m (a few centimetres of pad).
+const MIN_ENVELOPE_M: f64 = 0.05;
+/// Most grid points of an enveloped course (about 0.6 GB while enveloping).
+const MAX_ENVELOPE_POINTS: f64 = 1e7;
+/// Lowest ISO 8608 `G_d(n₀)`, m³ (1/16000 of class A's: RMS well below a millimetre).
+const MIN_GD_N0_M3: f64 = 1e-9;
+/// Largest RMS height of an ISO 8608 road over its band, m (the bumps' ±2 m).
+const MAX_ISO_RMS_M: f64 = 2.0;
+/// Shortest coherence length of the two tracks, m.
+const MIN_COHERENCE_LENGTH_M: f64 = 0.01;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -141,7 +156,10 @@ pub(super) fn parse(text: &str, file: &str, dir: Option<&Path>) -> Result<Course
     };
     let length = |required: bool| -> Result<Option<f64>, InputError> {
         match &raw.length_m {
-            Some(n) => Ok(Some(ctx.positive("length_m", n, MAX_LENGTH_M, "m")?.value)),
+            Some(n) => Ok(Some(
+                ctx.within("length_m", n, MIN_LENGTH_M, MAX_LENGTH_M, "m")?
+                    .value,
+            )),
             None if required => Err(ctx.err(
                 "length_m",
                 raw.name.span(),
@@ -159,6 +177,17 @@ pub(super) fn parse(text: &str, file: &str, dir: Option<&Path>) -> Result<Course
         let amplitude_m = ctx
             .within("sine.amplitude_m", &r.amplitude_m, 0.0, 5.0, "m")?
             .value;
+        let slope = std::f64::consts::TAU * amplitude_m / wavelength_m;
+        if slope > MAX_SLOPE {
+            return Err(ctx.err(
+                "sine.amplitude_m",
+                r.amplitude_m.span(),
+                format!(
+                    "the sine's steepest slope 2π A / λ = {slope:.3} is steeper than {MAX_SLOPE} (79°): \
+                     lower the amplitude or lengthen the wavelength"
+                ),
+            ));
+        }
         let right_phase_rad = match &r.right_phase_deg {
             Some(p) => {
                 ctx.angle_deg("sine.right_phase_deg", p, -360.0, 360.0)?
@@ -283,7 +312,21 @@ pub(super) fn parse(text: &str, file: &str, dir: Option<&Path>) -> Result<Course
     };
     match &raw.envelope_length_m {
         Some(n) => {
-            let lc = ctx.positive("envelope_length_m", n, 5.0, "m")?.value;
+            let lc = ctx
+                .within("envelope_length_m", n, MIN_ENVELOPE_M, 5.0, "m")?
+                .value;
+            // The grid of Course::enveloped: min(L_c / 20, 1 cm).
+            let points = (course.length_m + 2.0 * lc) / (lc / 20.0).min(0.01);
+            if points > MAX_ENVELOPE_POINTS {
+                return Err(ctx.err(
+                    "envelope_length_m",
+                    n.span(),
+                    format!(
+                        "enveloping {} m of course needs {points:.3e} grid points, more than {MAX_ENVELOPE_POINTS:e}: shorten the course",
+                        course.length_m
+                    ),
+                ));
+            }
             Ok(course.enveloped(lc))
         }
         None => Ok(course),
@@ -300,11 +343,13 @@ fn bump(ctx: &FileCtx, path: &str, b: &RawBump) -> Result<Bump, InputError> {
     let height_m = ctx
         .within(&format!("{path}.height_m"), &b.height_m, -2.0, 2.0, "m")?
         .value;
-    if height_m == 0.0 {
+    if height_m.abs() < MIN_BUMP_HEIGHT_M {
         return Err(ctx.err(
             &format!("{path}.height_m"),
             b.height_m.span(),
-            "must not be zero",
+            format!(
+                "{height_m} m is below {MIN_BUMP_HEIGHT_M} m in magnitude: give a bump at least 1 mm high (or deep)"
+            ),
         ));
     }
     let length_m = ctx
@@ -424,12 +469,12 @@ fn random_bumps(ctx: &FileCtx, rb: &Spanned<RawRandomBumps>) -> Result<RandomBum
     if heights.is_empty()
         || heights
             .iter()
-            .any(|h| !h.is_finite() || *h == 0.0 || h.abs() > 2.0)
+            .any(|h| !h.is_finite() || h.abs() < MIN_BUMP_HEIGHT_M || h.abs() > 2.0)
     {
         return Err(ctx.err(
             "random_bumps.heights_m",
             r.heights_m.span(),
-            "must list non-zero finite heights within ±2 m",
+            format!("must list finite heights of {MIN_BUMP_HEIGHT_M} m to 2 m in magnitude"),
         ));
     }
     let length_range_m = range(
@@ -506,7 +551,10 @@ fn iso_spec(ctx: &FileCtx, iso: &Spanned<RawIso>) -> Result<Iso8608, InputError>
                 )
             })?
         }
-        (None, Some(g)) => ctx.positive("iso8608.gd_n0_m3", g, 1.0, "m³")?.value,
+        (None, Some(g)) => {
+            ctx.within("iso8608.gd_n0_m3", g, MIN_GD_N0_M3, 1.0, "m³")?
+                .value
+        }
         (Some(c), Some(_)) => {
             return Err(ctx.err(
                 "iso8608.class",
@@ -566,7 +614,13 @@ fn iso_spec(ctx: &FileCtx, iso: &Spanned<RawIso>) -> Result<Iso8608, InputError>
             };
             LeftRight::Coherent {
                 coherence_length_m: ctx
-                    .positive("iso8608.coherence_length_m", l, 1e4, "m")?
+                    .within(
+                        "iso8608.coherence_length_m",
+                        l,
+                        MIN_COHERENCE_LENGTH_M,
+                        1e4,
+                        "m",
+                    )?
                     .value,
             }
         }
@@ -594,7 +648,7 @@ fn iso_spec(ctx: &FileCtx, iso: &Spanned<RawIso>) -> Result<Iso8608, InputError>
         Some(t) => ctx.within("iso8608.taper_m", t, 0.0, 1e3, "m")?.value,
         None => 5.0,
     };
-    Ok(Iso8608 {
+    let spec = Iso8608 {
         gd_n0_m3,
         waviness,
         band_cycles_per_m,
@@ -602,7 +656,19 @@ fn iso_spec(ctx: &FileCtx, iso: &Spanned<RawIso>) -> Result<Iso8608, InputError>
         left_right,
         spacing_m,
         taper_m,
-    })
+    };
+    let rms_m = spec.band_variance_m2().sqrt();
+    if !(rms_m <= MAX_ISO_RMS_M) {
+        return Err(ctx.err(
+            "iso8608",
+            iso.span(),
+            format!(
+                "G_d(n₀), waviness and band give an RMS height of {rms_m:.3e} m over the band, beyond {MAX_ISO_RMS_M} m: \
+                 lower gd_n0_m3 or the waviness, or raise the band's lower end"
+            ),
+        ));
+    }
+    Ok(spec)
 }
 
 #[cfg(test)]

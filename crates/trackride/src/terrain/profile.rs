@@ -19,6 +19,45 @@ pub struct Tabulated {
 /// Fewest points a measured profile may have.
 pub const MIN_PROFILE_POINTS: usize = 4;
 
+/// Largest height of a measured profile relative to its first row, m. The
+/// ride model takes the road's roughness, not its elevation: the other
+/// course types stay within ±2 m (bumps) and ±5 m (sine amplitude); a
+/// profile beyond ±10 m is an elevation survey, or metres typed for
+/// millimetres.
+pub const MAX_PROFILE_HEIGHT_M: f64 = 10.0;
+
+/// Steepest slope `|dh/ds|` of a measured profile between two rows, and of
+/// a sine course (`2π A / λ`): 5, i.e. 79°. Terrain rarely exceeds 1 (45°);
+/// the bump obstacles of a test track sampled every 5 cm reach 2–3 on their
+/// flanks; a steeper slope is a wall, a spike or a unit slip.
+pub const MAX_SLOPE: f64 = 5.0;
+
+/// Row `i` of one track (heights `h` relative to the first row, distances
+/// `d` from it): its height within [`MAX_PROFILE_HEIGHT_M`] and the slope
+/// from the row before within [`MAX_SLOPE`].
+fn check_row(d: &[f64], h: &[f64], i: usize) -> Result<(), String> {
+    if h[i].abs() > MAX_PROFILE_HEIGHT_M {
+        return Err(format!(
+            "height {} m relative to the first row is beyond ±{MAX_PROFILE_HEIGHT_M} m: \
+             the ride model takes the road's roughness, not its elevation \
+             (remove the grade, or check the unit: heights are in metres)",
+            h[i]
+        ));
+    }
+    if i > 0 {
+        let slope = (h[i] - h[i - 1]) / (d[i] - d[i - 1]);
+        if slope.abs() > MAX_SLOPE {
+            return Err(format!(
+                "slope {slope:.3} from the row before (distance {} m to {} m from the first row) \
+                 is steeper than ±{MAX_SLOPE} (79°)",
+                d[i - 1],
+                d[i]
+            ));
+        }
+    }
+    Ok(())
+}
+
 impl Tabulated {
     /// Height and slope `(h, dh/ds)` by linear interpolation; beyond either
     /// end the end value is held (slope 0).
@@ -55,8 +94,10 @@ impl Tabulated {
     /// # Errors
     /// [`InputError::Io`] if unreadable; [`InputError::Invalid`] naming the file,
     /// the column and the row for a missing column, a non-numeric or
-    /// non-finite value, distances not strictly increasing, or fewer than
-    /// [`MIN_PROFILE_POINTS`] rows.
+    /// non-finite value, distances not strictly increasing, fewer than
+    /// [`MIN_PROFILE_POINTS`] rows, a height more than
+    /// [`MAX_PROFILE_HEIGHT_M`] from the first row's, or a slope between two
+    /// rows steeper than [`MAX_SLOPE`].
     pub fn from_csv_file(path: &Path) -> Result<Self, InputError> {
         let text = crate::input::read_text(path)?;
         Self::from_csv_str(&text, &path.display().to_string())
@@ -104,6 +145,7 @@ impl Tabulated {
             ));
         };
         let ci_r = find("right_m");
+        let mut lines = Vec::new();
         let mut out = Tabulated {
             distance_m: Vec::new(),
             left_m: Vec::new(),
@@ -136,6 +178,7 @@ impl Tabulated {
             out.distance_m.push(d);
             out.left_m.push(l);
             out.right_m.push(r);
+            lines.push(line);
         }
         if out.distance_m.len() < MIN_PROFILE_POINTS {
             return Err(bad(
@@ -153,6 +196,15 @@ impl Tabulated {
             out.left_m[i] -= l0;
             out.right_m[i] -= r0;
             out.distance_m[i] -= d0;
+        }
+        let mut tracks = vec![(headers.get(ci_l).unwrap_or("left_m"), &out.left_m)];
+        if let Some(ci) = ci_r {
+            tracks.push((headers.get(ci).unwrap_or("right_m"), &out.right_m));
+        }
+        for i in 0..out.distance_m.len() {
+            for &(name, h) in &tracks {
+                check_row(&out.distance_m, h, i).map_err(|reason| bad(lines[i], name, reason))?;
+            }
         }
         Ok(out)
     }
