@@ -213,3 +213,52 @@ pub fn assign_modes_to_dofs(shares: &[&[f64]], dofs: &[usize]) -> Vec<Option<usi
     }
     out
 }
+
+/// The step limit of a time simulation of a model: the linear solver needs
+/// at least [`crate::sim::MIN_SAMPLES_PER_PERIOD`] samples per period of the
+/// highest undamped mode, `dt ≤ dt_max = 1 / (N f_max)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepLimit {
+    /// Highest undamped natural frequency, Hz.
+    pub f_max_hz: f64,
+    /// Largest step that resolves it, s.
+    pub dt_max_s: f64,
+}
+
+impl StepLimit {
+    /// The limit of `model` from its undamped modes.
+    ///
+    /// # Errors
+    /// As [`undamped`].
+    pub fn of(model: &Model) -> Result<Self, ModalError> {
+        let f_max_hz = undamped(model)?.last().map_or(0.0, |m| m.frequency_hz);
+        Ok(Self {
+            f_max_hz,
+            dt_max_s: 1.0 / (crate::sim::MIN_SAMPLES_PER_PERIOD * f_max_hz),
+        })
+    }
+
+    /// Whether `dt_s` resolves the highest mode (with the simulator's own
+    /// relative tolerance of 1e-9).
+    pub fn admits(&self, dt_s: f64) -> bool {
+        dt_s <= self.dt_max_s * (1.0 + 1e-9)
+    }
+
+    /// The step to use when none is given: `preferred_s` when it resolves
+    /// the highest mode (so the defaults' numbers stay as they are), else the
+    /// largest step of the 1–2–5 series (…, 5 ms, 2 ms, 1 ms, 0.5 ms, …)
+    /// not above `dt_max`. Never above `preferred_s`.
+    pub fn step(&self, preferred_s: f64) -> f64 {
+        if self.admits(preferred_s) {
+            return preferred_s;
+        }
+        // 10^⌊log10 dt_max⌋ ≤ dt_max < preferred (to round-off, which
+        // `admits` allows for).
+        let decade = 10f64.powf(self.dt_max_s.log10().floor());
+        let m = [5.0, 2.0]
+            .into_iter()
+            .find(|m| self.admits(m * decade))
+            .unwrap_or(1.0);
+        m * decade
+    }
+}

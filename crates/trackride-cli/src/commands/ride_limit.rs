@@ -13,6 +13,7 @@ use serde_json::{Value, json};
 use trackride::mobility::obstacle::{self, ObstacleResult, ObstacleSettings};
 use trackride::mobility::ride_limit::{self, LevelResult, RideLimitSettings};
 use trackride::mobility::{LimitSpeed, Progress, RoughnessLevel, SearchSettings};
+use trackride::modal::StepLimit;
 use trackride::sim::{NonlinearOptions, Solver, Tolerances};
 use trackride::terrain::LeftRight;
 use trackride::units::{STANDARD_GRAVITY_M_PER_S2, kmh_to_mps, mps_to_kmh};
@@ -93,7 +94,7 @@ fn parse_rms(s: &str) -> Result<RmsList, String> {
 }
 
 /// A positive finite number (for limits, heights, lengths).
-fn parse_positive(s: &str) -> Result<f64, String> {
+pub fn parse_positive(s: &str) -> Result<f64, String> {
     let v: f64 = s
         .trim()
         .parse()
@@ -141,6 +142,13 @@ pub struct RideLimitArgs {
     /// Highest speed searched, km/h.
     #[arg(long, value_name = "V", default_value_t = 100.0, value_parser = parse_positive, allow_negative_numbers = true)]
     pub max_kmh: f64,
+    /// Output step of the absorbed-power runs, s (at most 0.01: the
+    /// absorbed-power filter needs 100 Hz). Default: 0.01 s, or the largest
+    /// of 5, 2, 1, 0.5 ms … that gives the vehicle's highest mode 10 samples
+    /// per period. The obstacle runs use 1 ms (or finer, likewise), or --dt
+    /// when it is finer.
+    #[arg(long, value_name = "S", value_parser = parse_positive, allow_negative_numbers = true)]
+    pub dt: Option<f64>,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
@@ -193,12 +201,46 @@ fn check_plot_target(path: &Path, force: bool) -> Result<()> {
     Ok(())
 }
 
+/// Check a user's `--dt` against the model's highest mode and the
+/// absorbed-power filter's lowest sample rate.
+///
+/// # Errors
+/// [`UsageError`] naming `--dt` when it is above 0.01 s or too coarse for
+/// the highest mode.
+pub fn check_dt(dt_s: f64, limit: &StepLimit) -> Result<(), UsageError> {
+    let max_filter_s = 1.0 / trackride::comfort::absorbed_power::MIN_SAMPLE_RATE_HZ;
+    if dt_s > max_filter_s {
+        return Err(UsageError(format!(
+            "--dt {dt_s}: the absorbed-power filter needs a sample rate of at least {} Hz: use --dt ≤ {max_filter_s} s",
+            trackride::comfort::absorbed_power::MIN_SAMPLE_RATE_HZ
+        )));
+    }
+    if !limit.admits(dt_s) {
+        return Err(UsageError(format!(
+            "--dt {dt_s}: too coarse for the vehicle's highest mode at {:.2} Hz: {} samples per period need --dt ≤ {:.3e} s (or leave --dt out to choose it)",
+            limit.f_max_hz,
+            trackride::sim::MIN_SAMPLES_PER_PERIOD,
+            limit.dt_max_s
+        )));
+    }
+    Ok(())
+}
+
 pub fn run(v: &Vehicle, a: &RideLimitArgs) -> Result<()> {
     if let Some(p) = &a.plot {
         check_plot_target(p, a.force)?;
     }
     let search = a.search()?;
     let solver = a.solver();
+    let model = Model::from_vehicle(v);
+    let limit = StepLimit::of(&model)?;
+    let dt_s = match a.dt {
+        Some(dt) => {
+            check_dt(dt, &limit)?;
+            dt
+        }
+        None => limit.step(ride_limit::DEFAULT_DT_S),
+    };
     let settings = RideLimitSettings {
         road: trackride::terrain::Iso8608 {
             seed: a.seed,
@@ -206,6 +248,7 @@ pub fn run(v: &Vehicle, a: &RideLimitArgs) -> Result<()> {
         },
         length_m: a.length_m,
         limit_w: a.limit_w,
+        dt_s,
         solver,
         search,
         ..RideLimitSettings::default()
@@ -228,6 +271,7 @@ pub fn run(v: &Vehicle, a: &RideLimitArgs) -> Result<()> {
     };
     let obstacle = a.obstacle_m.map(|h| ObstacleSettings {
         limit_mps2: a.obstacle_limit_g * STANDARD_GRAVITY_M_PER_S2,
+        dt_s: limit.step(obstacle::DEFAULT_DT_S).min(dt_s),
         solver,
         // The obstacle's peak is far from monotone in speed: its dense scan.
         search: SearchSettings {
@@ -236,7 +280,6 @@ pub fn run(v: &Vehicle, a: &RideLimitArgs) -> Result<()> {
         },
         ..ObstacleSettings::new(h)
     });
-    let model = Model::from_vehicle(v);
     let bar = progress_bar(levels.len() + usize::from(obstacle.is_some()));
     let progress = |p: Progress| {
         if let Some(b) = &bar {

@@ -41,6 +41,12 @@ pub struct ReportArgs {
     /// beside the simulation in an "Experiment vs simulation" section.
     #[arg(long, value_name = "DIR")]
     pub measured: Option<PathBuf>,
+    /// Output step of every simulation of the report, s (at most 0.01).
+    /// Default: 1 ms over the tracks and 10 ms for the ride-limit curve,
+    /// each the largest of 5, 2, 1, 0.5 ms … below it when the vehicle's
+    /// highest mode needs 10 samples per period.
+    #[arg(long, value_name = "S", value_parser = crate::commands::ride_limit::parse_positive, allow_negative_numbers = true)]
+    pub dt: Option<f64>,
 }
 
 /// A progress bar on stderr, shown only when stderr is a terminal.
@@ -122,13 +128,15 @@ pub fn run(
         .as_deref()
         .map(crate::commands::compare::load_and_compare)
         .transpose()?;
+    // The steps from the vehicle's highest mode, and a bad --dt, before any folder.
+    let steps = study::Steps::choose(&trackride::Model::from_vehicle(vehicle), args.dt)?;
     // Prepare the folder next so a bad --out fails before the study.
     let out = OutputDir::prepare(&args.out, args.force)?;
     let n_runs = 2 * study::RUN_SOURCES.len() as u64;
     let sections = 9 + u64::from(measured.is_some());
     let progress = Progress::new(n_runs * UNITS_PER_RUN + 10 + 20 + sections * 10 + 20);
     let result = (|| -> Result<()> {
-        let study = study::Study::compute(vehicle, args.speed_kmh, &progress)?;
+        let study = study::Study::compute(vehicle, args.speed_kmh, steps, &progress)?;
         let t0 = Instant::now();
         let input = sections::InputInfo {
             vehicle_label: vehicle_label.to_string(),
@@ -162,7 +170,8 @@ pub fn run(
                 "speed_kmh": study.speed_kmh,
                 "speed_mps": study.speed_mps,
                 "duration_s": study::DURATION_S,
-                "dt_s": study::DT_S,
+                "dt_s": study.steps.tracks_s,
+                "ride_limit_dt_s": study.steps.ride_limit_s,
                 "courses": study.tracks.iter().map(|t| t.course.name.clone()).collect::<Vec<_>>(),
                 "runs": study.tracks.iter().flat_map(|t| t.runs.iter().map(move |r| json!({
                     "course": t.course.name,

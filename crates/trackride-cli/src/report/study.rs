@@ -23,8 +23,43 @@ use super::plots::Source;
 
 /// Simulated time of every run, s (as the paper's records).
 pub const DURATION_S: f64 = 60.0;
-/// Output step, s.
+/// Output step of the runs over the tracks, s, when the vehicle's highest
+/// mode allows it (see [`Steps`]).
 pub const DT_S: f64 = 1e-3;
+
+/// The output steps of the report's simulations.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Steps {
+    /// Runs over the tracks, s.
+    pub tracks_s: f64,
+    /// Runs of the ride-limit curve, s.
+    pub ride_limit_s: f64,
+}
+
+impl Steps {
+    /// `--dt` for every simulation when given (checked against the highest
+    /// mode and the absorbed-power filter), else [`DT_S`] and the ride-limit
+    /// default, each made finer when the highest mode needs it.
+    ///
+    /// # Errors
+    /// [`crate::commands::UsageError`] naming `--dt` when it is refused.
+    pub fn choose(model: &Model, dt_s: Option<f64>) -> Result<Self> {
+        let limit = modal::StepLimit::of(model)?;
+        Ok(match dt_s {
+            Some(dt) => {
+                crate::commands::ride_limit::check_dt(dt, &limit)?;
+                Self {
+                    tracks_s: dt,
+                    ride_limit_s: dt,
+                }
+            }
+            None => Self {
+                tracks_s: limit.step(DT_S),
+                ride_limit_s: limit.step(trackride::mobility::ride_limit::DEFAULT_DT_S),
+            },
+        })
+    }
+}
 
 /// One simulated run and its metrics over the analysis window.
 pub struct Run {
@@ -207,6 +242,8 @@ pub struct Study<'v> {
     pub speed_kmh: f64,
     /// Speed, m/s.
     pub speed_mps: f64,
+    /// Output steps of the simulations.
+    pub steps: Steps,
     /// Both tracks.
     pub tracks: Vec<TrackStudy>,
     /// Frequency responses.
@@ -260,11 +297,11 @@ pub fn excitation(course: &Course, speed_mps: f64) -> Option<(f64, String)> {
     }
 }
 
-fn settings(speed_mps: f64, source: Source) -> RunSettings {
+fn settings(speed_mps: f64, dt_s: f64, source: Source) -> RunSettings {
     RunSettings {
         speed_mps,
         duration_s: DURATION_S,
-        dt_s: DT_S,
+        dt_s,
         solver: match source {
             Source::Nonlinear => Solver::Nonlinear {
                 options: NonlinearOptions::ALL,
@@ -280,6 +317,7 @@ fn one_run(
     model: &Model,
     course: &Course,
     speed_mps: f64,
+    dt_s: f64,
     source: Source,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Run> {
@@ -294,7 +332,7 @@ fn one_run(
         vehicle,
         model,
         &road,
-        &settings(speed_mps, source),
+        &settings(speed_mps, dt_s, source),
         progress,
     )
     .with_context(|| format!("{} over {}", source.label(), course.name))?;
@@ -319,7 +357,12 @@ impl<'v> Study<'v> {
     /// # Errors
     /// When an analysis fails (no static equilibrium, a singular system, a
     /// speed that is not positive).
-    pub fn compute(vehicle: &'v Vehicle, speed_kmh: f64, progress: &Progress) -> Result<Self> {
+    pub fn compute(
+        vehicle: &'v Vehicle,
+        speed_kmh: f64,
+        steps: Steps,
+        progress: &Progress,
+    ) -> Result<Self> {
         let speed_mps = units::kmh_to_mps(speed_kmh);
         if !(speed_mps.is_finite() && speed_mps > 0.0) {
             anyhow::bail!("--speed-kmh must be a positive number, got {speed_kmh}");
@@ -355,7 +398,15 @@ impl<'v> Study<'v> {
                     let model = &model;
                     let mut cb = progress.sim_callback();
                     handles.push(scope.spawn(move || {
-                        one_run(vehicle, model, course, speed_mps, source, &mut cb)
+                        one_run(
+                            vehicle,
+                            model,
+                            course,
+                            speed_mps,
+                            steps.tracks_s,
+                            source,
+                            &mut cb,
+                        )
                     }));
                 }
             }
@@ -404,6 +455,7 @@ impl<'v> Study<'v> {
             damped,
             speed_kmh,
             speed_mps,
+            steps,
             tracks,
             frf,
             timings,

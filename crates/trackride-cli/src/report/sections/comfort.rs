@@ -159,7 +159,10 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
 /// The ride-limiting speed curve over the ISO 8608 classes A–H with the
 /// `ride-limit` command's defaults (linear solver).
 fn ride_limit(page: &mut Page, s: &Study) -> Result<()> {
-    let settings = RideLimitSettings::default();
+    let settings = RideLimitSettings {
+        dt_s: s.steps.ride_limit_s,
+        ..RideLimitSettings::default()
+    };
     let levels: Vec<RoughnessLevel> = ('A'..='H')
         .map(|c| RoughnessLevel::class(c, &settings.road))
         .collect::<Result<_, _>>()?;

@@ -142,7 +142,7 @@ fn header(s: &Study, input: &InputInfo) -> String {
         escape(&input.vehicle_hash),
         crate::commands::grouped(s.speed_kmh, 1),
         study::DURATION_S,
-        study::DT_S,
+        s.steps.tracks_s,
     );
     h.push_str("<div class=\"key\"><b>Colours, the same in every plot and table header:</b>");
     for src in Source::ALL {

@@ -498,7 +498,7 @@ fn time_plots(page: &mut Page, s: &Study, t: &TrackStudy) -> Result<()> {
         for r in [lin, nl] {
             let (i0, i1) = r.indices();
             if let Some(c) = r.response.channel(ch) {
-                let fs = 1.0 / study::DT_S;
+                let fs = 1.0 / s.steps.tracks_s;
                 let psd = dsp::psd(&c.data[i0..i1], fs, &WelchConfig::default())?;
                 let pts: Vec<(f64, f64)> = psd
                     .freq_hz
