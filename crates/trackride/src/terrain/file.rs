@@ -658,7 +658,7 @@ fn iso_spec(ctx: &FileCtx, iso: &Spanned<RawIso>) -> Result<Iso8608, InputError>
         taper_m,
     };
     let rms_m = spec.band_variance_m2().sqrt();
-    if !(rms_m <= MAX_ISO_RMS_M) {
+    if rms_m.is_nan() || rms_m > MAX_ISO_RMS_M {
         return Err(ctx.err(
             "iso8608",
             iso.span(),
