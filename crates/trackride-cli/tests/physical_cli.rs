@@ -341,6 +341,7 @@ fn report_chooses_its_steps_for_a_15_hz_wheel_hop_and_refuses_a_coarse_dt() {
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["settings"]["dt_s"], 0.001);
     assert_eq!(summary["settings"]["ride_limit_dt_s"], 0.005);
+    assert_eq!(summary["vehicle"]["warnings"], serde_json::json!([]));
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert!(
         html.contains("output step 0.005 s"),

@@ -71,7 +71,8 @@ pub struct StaticSolution {
     pub total_weight_n: f64,
     /// Sum of every wheel load, N (equals the weight at equilibrium).
     pub sum_wheel_loads_n: f64,
-    /// Whether the singular-K (mechanism) path was used.
+    /// Whether K had a mode below [`MIN_SUPPORTED_FREQUENCY_HZ`] (or LU found
+    /// it singular) and the modal pseudo-inverse was used.
     pub used_pseudo_inverse: bool,
 }
 

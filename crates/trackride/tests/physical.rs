@@ -603,3 +603,33 @@ fn obstacle_height_and_contact_length_have_lower_bounds() {
     };
     assert!(bare.check().is_ok());
 }
+
+// ------------------------------------------------------------ time step --
+
+#[test]
+fn the_step_is_kept_when_it_resolves_the_highest_mode_and_refined_in_1_2_5_otherwise() {
+    use trackride::modal::StepLimit;
+    let m = Model::from_vehicle(&Vehicle::bmp2());
+    let l = StepLimit::of(&m).unwrap();
+    assert!(l.f_max_hz > 5.0 && l.f_max_hz < 10.0, "{}", l.f_max_hz);
+    // The defaults' steps stay exactly as they are.
+    assert_eq!(l.step(0.01), 0.01);
+    assert_eq!(l.step(1e-3), 1e-3);
+    let at = |dt_max_s: f64| StepLimit {
+        f_max_hz: 1.0 / (10.0 * dt_max_s),
+        dt_max_s,
+    };
+    for (dt_max, want) in [
+        (6.533e-3, 5e-3),
+        (2.5e-3, 2e-3),
+        (1.9e-3, 1e-3),
+        (9e-4, 5e-4),
+        (1e-3, 1e-3),
+        (0.01, 0.01),
+    ] {
+        let got = at(dt_max).step(0.01);
+        assert!((got - want).abs() <= 1e-15, "dt_max {dt_max}: {got}");
+        assert!(at(dt_max).admits(got));
+    }
+    assert!(!at(6.533e-3).admits(0.008));
+}

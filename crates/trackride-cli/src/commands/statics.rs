@@ -139,11 +139,6 @@ pub fn run(v: &Vehicle, json: bool) -> Result<()> {
         sol.q[dof::HULL_ROLL].to_degrees(),
         1e3 * sol.q[dof::SEAT_BOUNCE]
     );
-    if sol.used_pseudo_inverse {
-        outln!(
-            "note: K is singular (the vehicle has a zero-stiffness mode); solved by modal pseudo-inverse"
-        );
-    }
     outln!(
         "note: with equal wheel rates the linear model spreads the weight by station position only; \
          the weighbridge loads reflect the real vehicle's preload and CG, which Tables 2–3 do not give."

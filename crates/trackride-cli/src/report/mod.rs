@@ -165,6 +165,7 @@ pub fn run(
                 "name": vehicle.name,
                 "file": vehicle_label,
                 "fnv1a64": fnv1a_hex(vehicle_text.as_bytes()),
+                "warnings": crate::commands::statics::physical_warnings(vehicle)?,
             },
             "settings": {
                 "speed_kmh": study.speed_kmh,
