@@ -504,6 +504,7 @@ pub fn run(
         window,
         &m,
     );
+    summary["vehicle"]["warnings"] = json!(super::statics::physical_warnings(vehicle)?);
     summary["spectra"] = json!({
         "psd_file": "psd.csv",
         "spectrum_file": "spectrum.csv",

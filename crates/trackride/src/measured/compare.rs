@@ -450,7 +450,8 @@ pub fn compare(set: &MeasurementSet) -> Result<Comparison, MeasuredError> {
         sim_cond.push(sc);
     }
 
-    let mut warnings = response.warnings.clone();
+    let mut warnings = set.vehicle_warnings.clone();
+    warnings.extend(response.warnings.iter().cloned());
     let lag = match &set.alignment {
         Alignment::Offset { lag_s } => Lag {
             lag_s: *lag_s,

@@ -241,6 +241,8 @@ pub struct MeasurementSet {
     pub conditioning: Conditioning,
     /// The channels, in manifest order.
     pub records: Vec<Record>,
+    /// The physical checks' warnings about the vehicle (attitude, travel).
+    pub vehicle_warnings: Vec<String>,
     /// The manifest field that sets the lag or its search
     /// (`alignment.max_lag_s`, `alignment.offset_s`, `alignment.method`), to
     /// name in an alignment error of [`super::compare()`].
@@ -377,9 +379,10 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
     let raw: RawManifest = ctx.parse_toml()?;
     let c = &raw.conditions;
 
-    let (vehicle, vehicle_label, vehicle_text) = match c.vehicle.get_ref().as_str() {
+    // The physical checks of every command apply to the tested vehicle too.
+    let (checked, vehicle_label, vehicle_text) = match c.vehicle.get_ref().as_str() {
         "bmp2" => (
-            Vehicle::from_toml_str(BMP2_TOML, BMP2_FILE_NAME)?,
+            Vehicle::from_toml_str_checked(BMP2_TOML, BMP2_FILE_NAME)?,
             BMP2_FILE_NAME.to_string(),
             BMP2_TOML.to_string(),
         ),
@@ -393,9 +396,11 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
                 )
             })?;
             let label = vp.display().to_string();
-            (Vehicle::from_toml_str(&vt, &label)?, label, vt)
+            (Vehicle::from_toml_str_checked(&vt, &label)?, label, vt)
         }
     };
+    let vehicle = checked.vehicle;
+    let vehicle_warnings = checked.warnings.iter().map(ToString::to_string).collect();
     let course = match Course::builtin(c.course.get_ref()) {
         Some(course) => course,
         None => {
@@ -713,6 +718,7 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
         vehicle,
         vehicle_label,
         vehicle_text,
+        vehicle_warnings,
         course,
         speed_kmh,
         strain_calibration,
