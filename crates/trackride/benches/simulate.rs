@@ -16,6 +16,12 @@
 //!   fresh output memory.
 //! - `linear-seat/apg-bumps/60s@1kHz`, `nonlinear-seat/…`: a prepared
 //!   [`Simulator`] recording only the seat acceleration, as sweeps use it.
+//! - `long-seat/sine-7m/{2000s,8000s}@1kHz`: a prepared linear
+//!   [`Simulator`] recording the seat acceleration, far past the course end
+//!   (the rear wheel leaves `sine-7m` at 69 s and the motion decays): the
+//!   second must take about four times the first, the cost of a run being
+//!   linear in its duration (`cargo bench -p trackride --bench simulate --
+//!   long-seat`, about a minute).
 //! - `setup/*`: the one-off costs inside a run (discretisation, modal
 //!   analysis, static equilibrium).
 //! - `kernel/linear-step/60000`: the dense step of the linear solver alone, as
@@ -93,6 +99,48 @@ fn whole_runs(c: &mut Criterion) {
     bench_reused(c);
     bench_seat_only(c, "linear-seat", Solver::Linear);
     bench_seat_only(c, "nonlinear-seat", nonlinear_all());
+    bench_long(c);
+}
+
+/// Seat-only linear runs of 2,000 s and 8,000 s over `sine-7m` at 1 kHz,
+/// under `long-seat/sine-7m/<duration>s@1kHz`: most of either run is the
+/// decay after the course, where the state once became subnormal and each
+/// step 40 times slower.
+fn bench_long(c: &mut Criterion) {
+    let vehicle = Vehicle::bmp2();
+    let model = Model::from_vehicle(&vehicle);
+    let course = Course::builtin("sine-7m").expect("embedded course");
+    let speed_mps = SPEED_KMH / 3.6;
+    let sim = Simulator::new(
+        &vehicle,
+        &model,
+        DT_S,
+        Solver::Linear,
+        Some(&["accel_seat"]),
+    )
+    .expect("the BMP-2 prepares");
+    let road = RoadInput::new(&vehicle, &course, speed_mps);
+    let mut out = Response::empty();
+    let mut group = c.benchmark_group("long-seat");
+    group.sample_size(10);
+    group.warm_up_time(Duration::from_secs(1));
+    group.measurement_time(Duration::from_secs(10));
+    for duration_s in [2000.0, 8000.0] {
+        group.bench_function(format!("sine-7m/{duration_s}s@1kHz"), |b| {
+            b.iter(|| {
+                sim.run_into(
+                    black_box(&road),
+                    speed_mps,
+                    duration_s,
+                    &mut out,
+                    &mut |_| {},
+                )
+                .expect("the BMP-2 runs");
+                black_box(out.time_s.len())
+            });
+        });
+    }
+    group.finish();
 }
 
 /// Every channel, 60 s over `apg-bumps`, linear, into the buffers of the

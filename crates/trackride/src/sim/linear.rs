@@ -84,6 +84,13 @@ impl LinearDiscretization {
                 step_matrix[(ns + m + s) * ns + i] = g2;
             }
         }
+        // Coefficients too small to matter (decayed stiff modes) set to zero,
+        // so that no product with a state entry is a subnormal number.
+        for v in &mut step_matrix {
+            if v.abs() < TINY_COEFFICIENT {
+                *v = 0.0;
+            }
+        }
         let mut sparse = Vec::new();
         for i in 0..n {
             for k in 0..m {
@@ -114,6 +121,7 @@ impl LinearDiscretization {
         work[ns..ns + self.m].copy_from_slice(r0);
         work[ns + self.m..].copy_from_slice(r1);
         gemv_col_major(&self.step_matrix, work, &mut x_next[..ns]);
+        flush_tiny(&mut x_next[..ns]);
     }
 
     /// Non-zero entries `(dof, station, value)` of `M⁻¹ C_r`, 1/s · (N s/m)/kg.
@@ -183,3 +191,28 @@ fn gemv_col_major(a: &[f64], v: &[f64], y: &mut [f64]) {
 /// Rows of one register panel of [`gemv_col_major`]: the whole state of a
 /// six-wheel-a-side vehicle (2n = 32).
 const PANEL: usize = 32;
+
+/// Magnitude below which a state entry is set to zero (m, rad, m/s, rad/s).
+///
+/// After the road ends the state decays towards zero and, left alone, would
+/// reach the subnormal numbers below 2.2e-308, on which every multiply-add
+/// costs a hundred times more (a seat-only run of 8,000 s took 40 times as
+/// long as one of 2,000 s). No motion of a vehicle is 1e-150 m; products of
+/// entries above it with step-matrix entries above [`TINY_COEFFICIENT`] stay
+/// normal numbers.
+pub const TINY_STATE: f64 = 1e-150;
+
+/// Magnitude below which an entry of the step matrix is set to zero (in the
+/// units of its block: 1, s, 1/s): the contribution of such an entry is
+/// 1e-150 times the state entry it multiplies, and its product with an entry
+/// above [`TINY_STATE`] stays a normal number.
+pub const TINY_COEFFICIENT: f64 = 1e-150;
+
+/// Set the entries of `x` smaller in magnitude than [`TINY_STATE`] to zero.
+pub(crate) fn flush_tiny(x: &mut [f64]) {
+    for v in x {
+        if v.abs() < TINY_STATE {
+            *v = 0.0;
+        }
+    }
+}

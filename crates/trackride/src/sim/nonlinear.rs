@@ -6,6 +6,7 @@
 //! Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.6.
 
 use super::forces::{ForceModel, Kinematics, NonlinearOptions};
+use super::linear::flush_tiny;
 use super::road::{RoadCursor, RoadInput};
 
 /// Step budget of one run (accepted plus rejected): a run needing more
@@ -372,6 +373,8 @@ pub(crate) fn integrate(
         }
         t = t_new;
         std::mem::swap(&mut y, &mut y_new);
+        // Decayed motion set to exactly zero before it turns subnormal.
+        flush_tiny(&mut y);
         if to_break && !landing {
             // The road slope jumps here: the last stage saw the left limit, so
             // restart from the right limit instead of reusing it (no FSAL).
