@@ -2,7 +2,12 @@
 //! duration, and a model too stiff for the chosen solver is refused at once
 //! instead of running for minutes.
 
-use trackride::sim::{NonlinearOptions, RoadInput, Simulator, Solver, Tolerances};
+mod common;
+
+use trackride::sim::{
+    NonlinearOptions, RoadInput, RunSettings, SimError, Simulator, Solver, StiffCause, Tolerances,
+    simulate,
+};
 use trackride::terrain::Course;
 use trackride::{Model, Vehicle};
 
@@ -54,6 +59,296 @@ fn decayed_motion_never_becomes_subnormal() {
                 "{solver:?}: {} has not decayed to zero",
                 ch.name
             );
+        }
+    }
+}
+
+/// `f()` on another thread, failing the test if it has not returned within
+/// `minutes` (a watchdog for the "never hangs" tests: without the checks
+/// they test, these runs take hours; with them, well under a second).
+fn within_minutes<T: Send + 'static>(minutes: u64, f: impl FnOnce() -> T + Send + 'static) -> T {
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = tx.send(f());
+    });
+    rx.recv_timeout(std::time::Duration::from_secs(60 * minutes))
+        .expect("the run neither finished nor stopped: it hangs")
+}
+
+/// The BMP-II with `edits` applied (each `(from, to, count)`).
+fn edited(edits: &'static [(&'static str, &'static str, usize)]) -> Vehicle {
+    common::bmp2_edited(edits)
+}
+
+/// A 0.1 kg seat on a 1e9 N·s/m damper (both inside the allowed ranges).
+const STIFF_SEAT: &[(&str, &str, usize)] = &[
+    ("mass_kg = { value = 90,", "mass_kg = { value = 0.1,", 1),
+    (
+        "damping_n_s_per_m = { value = 636,",
+        "damping_n_s_per_m = { value = 1e9,",
+        1,
+    ),
+];
+
+/// Road wheels of 1 kg (every station) and bump stops of 1e12 N/m.
+const LIGHT_WHEELS_STIFF_STOPS: &[(&str, &str, usize)] = &[
+    (
+        "wheel_mass_kg = { value = 145.07,",
+        "wheel_mass_kg = { value = 1,",
+        6,
+    ),
+    (
+        "wheel_mass_kg = { value = 398.7,",
+        "wheel_mass_kg = { value = 1,",
+        6,
+    ),
+    (
+        "stop_stiffness_n_per_m = { value = 1.0e6,",
+        "stop_stiffness_n_per_m = { value = 1e12,",
+        3,
+    ),
+];
+
+/// As [`LIGHT_WHEELS_STIFF_STOPS`], with equal compression and rebound
+/// rates (no damper-direction switch to chatter on) and 1 mm of travel each
+/// way, so the stiff stops are engaged much of the time.
+const LIGHT_WHEELS_ENGAGED_STOPS: &[(&str, &str, usize)] = &[
+    (
+        "wheel_mass_kg = { value = 145.07,",
+        "wheel_mass_kg = { value = 1,",
+        6,
+    ),
+    (
+        "wheel_mass_kg = { value = 398.7,",
+        "wheel_mass_kg = { value = 1,",
+        6,
+    ),
+    (
+        "stop_stiffness_n_per_m = { value = 1.0e6,",
+        "stop_stiffness_n_per_m = { value = 1e12,",
+        3,
+    ),
+    (
+        "damper.rebound_n_s_per_m = { value = 690.93,",
+        "damper.rebound_n_s_per_m = { value = 4732,",
+        1,
+    ),
+    (
+        "damper.rebound_n_s_per_m = { value = 231.44,",
+        "damper.rebound_n_s_per_m = { value = 925.75,",
+        1,
+    ),
+    ("bump_m = { value = 0.15,", "bump_m = { value = 0.001,", 3),
+    (
+        "rebound_m = { value = 0.10,",
+        "rebound_m = { value = 0.001,",
+        3,
+    ),
+];
+
+/// A 60 s nonlinear run of the edited BMP-II over `sine-7m` at 15 km/h,
+/// under the watchdog.
+fn nonlinear_60s(edits: &'static [(&'static str, &'static str, usize)]) -> Result<(), SimError> {
+    within_minutes(5, move || {
+        let vehicle = edited(edits);
+        let model = Model::from_vehicle(&vehicle);
+        let course = Course::builtin("sine-7m").unwrap();
+        let settings = RunSettings {
+            speed_mps: 15.0 / 3.6,
+            duration_s: 60.0,
+            dt_s: 1e-3,
+            solver: Solver::Nonlinear {
+                options: NonlinearOptions::ALL,
+                tolerances: Tolerances::default(),
+            },
+        };
+        simulate(&vehicle, &model, &course, &settings, &mut |_| {}).map(|_| ())
+    })
+}
+
+/// The seat damper's rate c/m = 1e10 /s needs steps of 3.3e-10 s: 1.8e11
+/// for 60 s, refused before the run, naming the damper and its time scale.
+#[test]
+fn a_stiff_seat_damper_is_refused_before_the_run() {
+    match nonlinear_60s(STIFF_SEAT) {
+        Err(e @ SimError::TooStiff { .. }) => {
+            let SimError::TooStiff {
+                ref element,
+                ref cause,
+                t_s,
+                steps_needed,
+                budget,
+                ..
+            } = e
+            else {
+                unreachable!()
+            };
+            assert_eq!(element, "seat damper");
+            assert_eq!(t_s, None, "refused before the run");
+            let StiffCause::TimeScale { time_scale_s } = *cause else {
+                panic!("expected a time scale, got {cause:?}");
+            };
+            // m / c with m = 1 / (1/0.1 + 1/M_h + x²/I_p + y²/I_r) ≈ 0.1 kg.
+            assert!((time_scale_s / 1e-10 - 1.0).abs() < 1e-3, "{time_scale_s}");
+            assert!(steps_needed > 1e11 && (budget as f64) < 2e6, "{e}");
+            assert!(e.is_user_error());
+            let msg = e.to_string();
+            for needle in ["seat damper", "1.00e-10 s", "--solver linear", "60 s"] {
+                assert!(msg.contains(needle), "`{needle}` missing in: {msg}");
+            }
+        }
+        other => panic!("expected TooStiff, got {other:?}"),
+    }
+}
+
+/// 1 kg wheels chatter on their dampers' direction switch (and 1e12 N/m
+/// stops): the run stops after two progress windows naming the damper.
+#[test]
+fn a_chattering_damper_stops_the_run_early_and_is_named() {
+    match nonlinear_60s(LIGHT_WHEELS_STIFF_STOPS) {
+        Err(
+            e @ SimError::TooStiff {
+                cause: StiffCause::Switching { .. },
+                ..
+            },
+        ) => {
+            let SimError::TooStiff {
+                ref element,
+                t_s,
+                steps_needed,
+                budget,
+                ..
+            } = e
+            else {
+                unreachable!()
+            };
+            assert!(
+                element.starts_with("damper of station ")
+                    || element.starts_with("ground contact of station ")
+                    || element.contains("stop of station "),
+                "{e}"
+            );
+            let t = t_s.expect("stopped during the run");
+            assert!(t > 0.0 && t < 60.0, "{e}");
+            assert!(steps_needed > budget as f64, "{e}");
+            assert!(e.to_string().contains("chattering"), "{e}");
+        }
+        other => panic!("expected TooStiff by switching, got {other:?}"),
+    }
+}
+
+/// With the stops engaged much of the time, their 1e-6 s time scale keeps
+/// the step near 3.3e-6 s: the run stops early naming a stop.
+#[test]
+fn an_engaged_stiff_stop_stops_the_run_early_and_is_named() {
+    match nonlinear_60s(LIGHT_WHEELS_ENGAGED_STOPS) {
+        Err(
+            e @ SimError::TooStiff {
+                cause: StiffCause::TimeScale { .. },
+                ..
+            },
+        ) => {
+            let SimError::TooStiff {
+                ref element,
+                ref cause,
+                t_s,
+                ..
+            } = e
+            else {
+                unreachable!()
+            };
+            assert!(
+                element.starts_with("bump stop of station ")
+                    || element.starts_with("rebound stop of station "),
+                "{e}"
+            );
+            let StiffCause::TimeScale { time_scale_s } = *cause else {
+                unreachable!()
+            };
+            // √(m/k) for 1 kg (and the hull's share) on 1e12 N/m.
+            assert!((time_scale_s / 1e-6 - 1.0).abs() < 0.01, "{e}");
+            assert!(t_s.is_some_and(|t| t > 0.0 && t < 60.0), "{e}");
+        }
+        other => panic!("expected TooStiff by a stop's time scale, got {other:?}"),
+    }
+}
+
+/// The linear solver is exact at any stiffness: the locked seat of
+/// [`STIFF_SEAT`] moves with the floor under it.
+#[test]
+fn the_linear_solver_runs_the_stiff_seat_and_locks_it_to_the_floor() {
+    let vehicle = edited(STIFF_SEAT);
+    let model = Model::from_vehicle(&vehicle);
+    let course = Course::builtin("sine-7m").unwrap();
+    let r = common::run(
+        &vehicle,
+        &model,
+        &course,
+        15.0 / 3.6,
+        20.0,
+        1e-3,
+        Solver::Linear,
+    );
+    let seat = common::data(&r, "accel_seat");
+    let floor = common::data(&r, "accel_seat_floor");
+    let scale = common::max_abs(floor);
+    assert!(scale > 1.0, "the floor moves: {scale}");
+    let diff = seat
+        .iter()
+        .zip(floor)
+        .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+    assert!(diff < 1e-3 * scale, "seat {diff} off the floor of {scale}");
+}
+
+/// A 1e12 N/m pad under 1 kg wheels puts the highest mode at 159 kHz: both
+/// solvers refuse the default 1 ms step at once, saying the step needed.
+#[test]
+fn a_stiff_pad_on_light_wheels_is_refused_for_its_step() {
+    const STIFF_PAD: &[(&str, &str, usize)] = &[
+        (
+            "wheel_mass_kg = { value = 145.07,",
+            "wheel_mass_kg = { value = 1,",
+            6,
+        ),
+        (
+            "wheel_mass_kg = { value = 398.7,",
+            "wheel_mass_kg = { value = 1,",
+            6,
+        ),
+        (
+            "stiffness_n_per_m = { value = 75530, source = \"paper Table 2: stiffness of road wheel K_wi\" }",
+            "stiffness_n_per_m = { value = 1e12, source = \"test\" }",
+            1,
+        ),
+    ];
+    let vehicle = edited(STIFF_PAD);
+    let model = Model::from_vehicle(&vehicle);
+    let course = Course::builtin("sine-7m").unwrap();
+    for solver in [
+        Solver::Linear,
+        Solver::Nonlinear {
+            options: NonlinearOptions::ALL,
+            tolerances: Tolerances::default(),
+        },
+    ] {
+        let settings = RunSettings {
+            speed_mps: 15.0 / 3.6,
+            duration_s: 60.0,
+            dt_s: 1e-3,
+            solver,
+        };
+        match simulate(&vehicle, &model, &course, &settings, &mut |_| {}) {
+            Err(
+                e @ SimError::StepTooCoarse {
+                    f_max_hz, dt_max_s, ..
+                },
+            ) => {
+                assert!(f_max_hz > 1.5e5 && f_max_hz < 1.7e5, "{e}");
+                assert!(dt_max_s < 7e-7, "{e}");
+                assert!(e.is_user_error());
+                assert!(e.to_string().contains("dt ≤ 6.2"), "{e}");
+            }
+            other => panic!("expected StepTooCoarse, got {other:?}"),
         }
     }
 }

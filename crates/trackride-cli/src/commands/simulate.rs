@@ -158,7 +158,15 @@ pub fn run_channels_with_progress(
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    Ok(r?)
+    // A refusal caused by the options or the model (too stiff, step too
+    // coarse, …) is the user's to fix: exit code 2.
+    r.map_err(|e| {
+        if e.is_user_error() {
+            anyhow::Error::new(super::UsageError(e.to_string()))
+        } else {
+            e.into()
+        }
+    })
 }
 
 #[derive(Args, Debug)]

@@ -79,6 +79,89 @@ pub(crate) struct ForceElement {
     pub unilateral: bool,
     /// Static tension N₀ (negative = compressed), N.
     pub n0: f64,
+    /// Inverse effective mass `w = Σ_j a_j² / m_j`, 1/kg (1/(kg m²) terms
+    /// times the lever arms squared): `k w` and `c w` are the squared
+    /// frequency and the rate of the element's own motion (see
+    /// [`ForceModel::fastest_law`]).
+    pub inv_mass_eff: f64,
+    /// How the user knows it: `seat`, `station L3`, `belt left L2–L3`.
+    pub what: ElementWhat,
+}
+
+/// Which part of the vehicle an element is, for messages.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum ElementWhat {
+    /// The seat spring and damper.
+    Seat,
+    /// The suspension (torsion bar, damper, stops) of the named station.
+    Suspension(String),
+    /// The ground contact (pad and parallel track tension) of the named station.
+    Contact(String),
+    /// A belt span, with the model's label.
+    Belt(String),
+}
+
+/// One force law of an element, for messages and time scales.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Law {
+    /// The spring rate k.
+    Spring,
+    /// The damping rate c.
+    Damper,
+    /// The bump stop (compression beyond the bump travel).
+    BumpStop,
+    /// The rebound stop (extension beyond the rebound travel).
+    ReboundStop,
+    /// Switching of the damper between its compression and rebound rates.
+    DamperDirection,
+    /// Switching of the ground contact between contact and lift-off.
+    LiftOff,
+}
+
+impl ElementWhat {
+    /// The element's `law` as a phrase: `seat damper`, `bump stop of station
+    /// L3`, `lift-off of station R1`.
+    pub fn describe(&self, law: Law) -> String {
+        let part = match law {
+            Law::Spring => "spring",
+            Law::Damper => "damper",
+            Law::BumpStop => "bump stop",
+            Law::ReboundStop => "rebound stop",
+            Law::DamperDirection => "damper direction switch",
+            Law::LiftOff => "lift-off",
+        };
+        match self {
+            ElementWhat::Seat => format!("seat {part}"),
+            ElementWhat::Suspension(st) => match law {
+                Law::Spring => format!("suspension spring of station {st}"),
+                _ => format!("{part} of station {st}"),
+            },
+            ElementWhat::Contact(st) => match law {
+                Law::Spring => {
+                    format!("ground contact stiffness (pad and track tension) of station {st}")
+                }
+                Law::Damper => format!("ground contact damping of station {st}"),
+                Law::LiftOff => format!("ground contact of station {st}"),
+                _ => format!("{part} of station {st}"),
+            },
+            ElementWhat::Belt(label) => format!("{label} {part}"),
+        }
+    }
+}
+
+/// Fastest rate of the one-DOF motion `ẍ + λ ẋ + ω² x = 0` with `λ = c w`,
+/// `ω² = k w` (`w` the inverse effective mass, 1/kg): the largest root
+/// magnitude `|s|` of `s² + λ s + ω² = 0`, 1/s. Overdamped (`λ ≥ 2ω`) it is
+/// `(λ + √(λ² − 4ω²)) / 2 ≈ λ`; underdamped it is `ω`.
+pub(crate) fn fastest_rate(k: f64, c: f64, w: f64) -> f64 {
+    let lambda = (c * w).max(0.0);
+    let omega2 = (k * w).max(0.0);
+    let disc = lambda * lambda - 4.0 * omega2;
+    if disc >= 0.0 {
+        0.5 * (lambda + disc.sqrt())
+    } else {
+        omega2.sqrt()
+    }
 }
 
 /// An element padded to exactly [`PACKED_COUPLINGS`] couplings and one road
@@ -153,6 +236,7 @@ impl ForceModel {
         let mut couplings: Vec<(usize, f64)> = Vec::new();
         let mut suspension_of = vec![usize::MAX; n_st];
         let mut contact_of = vec![usize::MAX; n_st];
+        let inv_mass: Vec<f64> = model.mass_diag.iter().map(|m| 1.0 / m).collect();
         for e in &model.elements {
             let n0 = e.stiffness_n_per_m * e.stretch(&statics.q, &r0);
             match e.kind {
@@ -170,7 +254,20 @@ impl ForceModel {
             }
             let start = couplings.len();
             couplings.extend_from_slice(&e.coupling);
+            let station_name = |i: usize| vehicle.stations[i].name.clone();
+            let what = match &e.kind {
+                ElementKind::Seat => ElementWhat::Seat,
+                ElementKind::Suspension { station } => {
+                    ElementWhat::Suspension(station_name(*station))
+                }
+                ElementKind::Ground { station } | ElementKind::TrackTension { station } => {
+                    ElementWhat::Contact(station_name(*station))
+                }
+                ElementKind::BeltSpan { .. } => ElementWhat::Belt(e.label.clone()),
+            };
             let mut fe = ForceElement {
+                inv_mass_eff: e.coupling.iter().map(|&(j, a)| a * a * inv_mass[j]).sum(),
+                what,
                 span: (start, couplings.len()),
                 road: e.road,
                 k: e.stiffness_n_per_m,
@@ -251,7 +348,7 @@ impl ForceModel {
             packed,
             elements,
             couplings,
-            inv_mass: model.mass_diag.iter().map(|m| 1.0 / m).collect(),
+            inv_mass,
             suspension_of,
             contact_of,
             switch_offsets,
@@ -424,6 +521,107 @@ impl ForceModel {
         n
     }
 
+    /// The element law with the fastest time scale, `(element, law, rate
+    /// 1/s)`, the rate as [`fastest_rate`] gives it for the law's stiffness
+    /// and damping over the element's effective mass (`Σ a_j²/m_j`): an
+    /// explicit solver's step cannot much exceed 3.3 / rate (the real-axis
+    /// stability limit of Dormand–Prince 5(4)).
+    ///
+    /// With `state = None`, the laws that act all the time: springs, dampers
+    /// at the larger of their compression and rebound rates, contacts in
+    /// contact (stops, which act only beyond the travel, are left out). With
+    /// a state, the laws acting in it under `opts`: a lifted contact has no
+    /// stiffness, a damper its current direction's rate and an engaged stop
+    /// adds its stiffness to the spring.
+    pub(crate) fn fastest_law(
+        &self,
+        opts: NonlinearOptions,
+        state: Option<Kinematics>,
+    ) -> Option<(usize, Law, f64)> {
+        let mut best: Option<(usize, Law, f64)> = None;
+        let mut consider = |i: usize, law: Law, rate: f64| {
+            if rate.is_finite() && best.is_none_or(|b| rate > b.2) {
+                best = Some((i, law, rate));
+            }
+        };
+        for (i, e) in self.elements.iter().enumerate() {
+            let w = e.inv_mass_eff;
+            let (mut k, mut c) = (e.k, e.c_comp.max(e.c_reb).max(e.c));
+            let mut stop_law = None;
+            if let Some(s) = state {
+                let (d, dd) = self.stretch(e, s.q, s.qd, s.r, s.rd);
+                if opts.asymmetric_damping {
+                    c = if dd < 0.0 { e.c_comp } else { e.c_reb };
+                } else {
+                    c = e.c;
+                }
+                if opts.bump_stops {
+                    if let Some(st) = e.stop {
+                        if -d > st.bump_m {
+                            k += st.stiffness_n_per_m;
+                            stop_law = Some(Law::BumpStop);
+                        } else if d > st.rebound_m {
+                            k += st.stiffness_n_per_m;
+                            stop_law = Some(Law::ReboundStop);
+                        }
+                    }
+                }
+                if opts.lift_off && e.unilateral && e.n0 + e.k * d + e.c * dd > 0.0 {
+                    (k, c) = (0.0, 0.0);
+                }
+            }
+            let rate = fastest_rate(k, c, w);
+            // Name the law that makes the rate: damping when overdamped, the
+            // stiffness (an engaged stop if it is most of it) otherwise.
+            let law = if (c * w) * (c * w) >= 4.0 * k * w {
+                Law::Damper
+            } else {
+                match stop_law {
+                    Some(l) if k > 2.0 * e.k => l,
+                    _ => Law::Spring,
+                }
+            };
+            consider(i, law, rate);
+        }
+        best
+    }
+
+    /// The element and law of switching function `index` (see
+    /// [`ForceModel::switching`]).
+    pub(crate) fn switch_law(&self, index: usize) -> (usize, Law) {
+        let i = self
+            .switch_offsets
+            .partition_point(|&o| o <= index)
+            .saturating_sub(1);
+        let e = &self.elements[i];
+        let mut k = index - self.switch_offsets[i];
+        if e.unilateral {
+            if k == 0 {
+                return (i, Law::LiftOff);
+            }
+            k -= 1;
+        }
+        if e.c_comp != e.c_reb {
+            if k == 0 {
+                return (i, Law::DamperDirection);
+            }
+            k -= 1;
+        }
+        (
+            i,
+            if k == 0 {
+                Law::BumpStop
+            } else {
+                Law::ReboundStop
+            },
+        )
+    }
+
+    /// Element `i`'s `law` as the user knows it, e.g. `bump stop of station L3`.
+    pub(crate) fn describe(&self, i: usize, law: Law) -> String {
+        self.elements[i].what.describe(law)
+    }
+
     /// Switching functions whose sign changes mark a change of force law:
     /// contact (would-be total tension), damper direction (δ̇), stop
     /// engagement (compression − bump, extension − rebound).
@@ -467,5 +665,72 @@ impl ForceModel {
                 };
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Model;
+    use crate::statics;
+    use crate::vehicle::Vehicle;
+
+    fn bmp2() -> ForceModel {
+        let v = Vehicle::bmp2();
+        let m = Model::from_vehicle(&v);
+        let s = statics::solve(&v, &m).unwrap();
+        ForceModel::new(&v, &m, &s)
+    }
+
+    /// Every switching function maps back to its element, the laws of an
+    /// element in the order [`ForceModel::switching`] writes them.
+    #[test]
+    fn switch_law_inverts_the_switching_layout() {
+        let fm = bmp2();
+        let mut seen = Vec::new();
+        for index in 0..fm.n_switch {
+            let (i, law) = fm.switch_law(index);
+            assert!(
+                (fm.switch_offsets[i]..fm.switch_offsets[i + 1]).contains(&index),
+                "{index} → element {i}"
+            );
+            seen.push((i, law));
+        }
+        for (i, e) in fm.elements.iter().enumerate() {
+            let mut want = Vec::new();
+            if e.unilateral {
+                want.push(Law::LiftOff);
+            }
+            if e.c_comp != e.c_reb {
+                want.push(Law::DamperDirection);
+            }
+            if e.stop.is_some() {
+                want.extend([Law::BumpStop, Law::ReboundStop]);
+            }
+            let got: Vec<Law> = seen.iter().filter(|s| s.0 == i).map(|s| s.1).collect();
+            assert_eq!(got, want, "element {i} ({:?})", e.what);
+        }
+        assert_eq!(
+            fm.describe(fm.suspension_of[2], Law::BumpStop),
+            "bump stop of station L3"
+        );
+        assert_eq!(
+            fm.describe(fm.contact_of[6], Law::LiftOff),
+            "ground contact of station R1"
+        );
+    }
+
+    /// The BMP-II's fastest always-acting law is far slower than the
+    /// default largest step could resolve (it is never refused as stiff),
+    /// and the rate is that of a one-DOF oscillator.
+    #[test]
+    fn fastest_law_of_the_bmp2_is_slow_and_fastest_rate_is_the_root() {
+        let fm = bmp2();
+        let (_, _, rate) = fm.fastest_law(NonlinearOptions::ALL, None).unwrap();
+        assert!(rate > 1.0 && rate < 3.3 / 5e-3, "{rate}");
+        // Underdamped: ω; overdamped: the larger real root.
+        assert_eq!(fastest_rate(100.0, 0.0, 1.0), 10.0);
+        let r = fastest_rate(1.0, 10.0, 1.0);
+        assert!((r * r - 10.0 * r + 1.0).abs() < 1e-12, "{r}");
     }
 }

@@ -23,6 +23,7 @@ use crate::statics::{self, StaticError};
 use crate::terrain::Course;
 use crate::vehicle::Vehicle;
 use channels::{Block, Recorder};
+use forces::Law;
 
 /// Fewest output samples per period of the highest undamped mode.
 pub const MIN_SAMPLES_PER_PERIOD: f64 = 10.0;
@@ -171,6 +172,26 @@ pub enum SimError {
         /// Samples wanted.
         wanted: usize,
     },
+    /// The model is too stiff for the explicit nonlinear solver: refused
+    /// before the run from the elements' time scales, or stopped during it
+    /// when its pace would exceed the step budget.
+    #[error("{}", too_stiff_message(element, cause, *t_s, *duration_s, *steps_needed, *budget))]
+    TooStiff {
+        /// The element law, as the user knows it: `seat damper`, `bump stop
+        /// of station L3`, `lift-off of station R1`.
+        element: String,
+        /// What makes it expensive.
+        cause: StiffCause,
+        /// Simulated time at which the run stopped, s; `None` when refused
+        /// before it started.
+        t_s: Option<f64>,
+        /// Simulated time asked for, s.
+        duration_s: f64,
+        /// Steps the run would need (estimated), accepted plus rejected.
+        steps_needed: f64,
+        /// The step budget of the run ([`nonlinear::step_budget`]).
+        budget: usize,
+    },
     /// Static equilibrium failed.
     #[error(transparent)]
     Static(#[from] StaticError),
@@ -180,6 +201,88 @@ pub enum SimError {
     /// Discretisation failed.
     #[error("discretisation failed: {0}")]
     Linalg(#[from] LinalgError),
+}
+
+/// Why an element makes a nonlinear run too expensive ([`SimError::TooStiff`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum StiffCause {
+    /// The element's fastest motion has this time scale (1 / rate, the rate
+    /// `c/m` of a damper or `√(k/m)` of a spring or stop over the mass it
+    /// moves, `m = 1 / Σ a_j²/m_j`), s; the explicit solver's step cannot
+    /// much exceed 3.3 times it.
+    TimeScale {
+        /// Time scale, s.
+        time_scale_s: f64,
+    },
+    /// The element's force law switched `count` times in the last
+    /// `span_s` of simulated time (chattering), each switch a short step.
+    Switching {
+        /// What switched, e.g. `switched between its compression and
+        /// rebound rates`.
+        change: &'static str,
+        /// Sign changes of its switching function.
+        count: usize,
+        /// Simulated time they happened in, s.
+        span_s: f64,
+    },
+}
+
+/// The message of [`SimError::TooStiff`].
+fn too_stiff_message(
+    element: &str,
+    cause: &StiffCause,
+    t_s: Option<f64>,
+    duration_s: f64,
+    steps_needed: f64,
+    budget: usize,
+) -> String {
+    let head = match t_s {
+        None => format!("the nonlinear solver cannot run {duration_s} s of this vehicle"),
+        Some(t) => format!("the nonlinear solver stopped at t = {t:.4} s of {duration_s} s"),
+    };
+    let why = match cause {
+        StiffCause::TimeScale { time_scale_s } => format!(
+            "the {element} has a time scale of {time_scale_s:.2e} s, so the explicit Dormand–Prince solver needs steps of about {:.2e} s",
+            nonlinear::STABILITY_LIMIT * time_scale_s
+        ),
+        StiffCause::Switching {
+            change,
+            count,
+            span_s,
+        } => format!(
+            "the {element} {change} {count} times in {span_s:.3e} s of simulated time (chattering), each time a short step"
+        ),
+    };
+    let remedy = match cause {
+        StiffCause::TimeScale { .. } => {
+            format!("or make the {element} softer or the mass it moves heavier")
+        }
+        StiffCause::Switching { .. } => {
+            "or make the masses it acts on heavier (a light mass on a stiff element chatters)"
+                .to_string()
+        }
+    };
+    format!(
+        "{head}: {why}, and the run would take about {steps_needed:.2e} steps, more than its budget of {:.2e} (20 × duration / --h-max + 1e6); use the linear solver (--solver linear), exact at any stiffness but without the nonlinearities, {remedy}",
+        budget as f64
+    )
+}
+
+impl SimError {
+    /// Whether the error comes from the user's settings or model (a bad or
+    /// too fine setting, a step too coarse for the model, a model too stiff
+    /// for the nonlinear solver, tolerances it cannot meet) rather than from
+    /// a failure inside trackride: the command line exits with code 2 for
+    /// these.
+    pub fn is_user_error(&self) -> bool {
+        matches!(
+            self,
+            SimError::BadSetting { .. }
+                | SimError::StepTooCoarse { .. }
+                | SimError::TooStiff { .. }
+                | SimError::Incomplete { .. }
+        )
+    }
 }
 
 /// Check the settings against the model.
@@ -288,7 +391,9 @@ fn check_step(model: &Model, dt_s: f64, solver: Solver) -> Result<(), SimError> 
 ///
 /// # Errors
 /// As [`check_settings`]; [`SimError::Static`] when the vehicle has no
-/// static equilibrium; [`SimError::Linalg`] if the discretisation fails.
+/// static equilibrium; [`SimError::Linalg`] if the discretisation fails;
+/// [`SimError::TooStiff`] and [`SimError::Incomplete`] as
+/// [`Simulator::run`].
 pub fn simulate(
     vehicle: &Vehicle,
     model: &Model,
@@ -437,7 +542,14 @@ impl<'v> Simulator<'v> {
     /// # Errors
     /// [`SimError::BadSetting`] for a non-positive speed or duration, a road
     /// built for another speed or number of stations, or too many samples;
-    /// [`SimError::Incomplete`] when the nonlinear solver stops early.
+    /// for the nonlinear solver, [`SimError::TooStiff`] before the run when
+    /// an always-acting spring, damper or contact is too fast for the step
+    /// budget ([`nonlinear::step_budget`]: even steps at the stability limit
+    /// `3.3 τ` of its time scale τ would exceed it), or during the run when
+    /// at the pace of the last two [`nonlinear::PROGRESS_WINDOW`]s it would
+    /// exceed the budget because a law acting then is that fast or a switch
+    /// chatters; [`SimError::Incomplete`] when the step collapses or the
+    /// budget runs out for the tolerances' sake.
     pub fn run(
         &self,
         road: &RoadInput<'_>,
@@ -491,6 +603,13 @@ fn run_on(
     let fm = &sim.fm;
     let n_samples = (settings.duration_s / settings.dt_s).round() as usize + 1;
     let dt = settings.dt_s;
+    if let Solver::Nonlinear {
+        options,
+        tolerances,
+    } = settings.solver
+    {
+        check_stiffness(fm, options, tolerances, (n_samples - 1) as f64 * dt)?;
+    }
     let n = fm.n_dofs();
     let m = road.n_stations();
     let names: Option<Vec<&str>> = sim
@@ -564,7 +683,7 @@ fn run_on(
             let mut count = 0usize;
             let t_end = (n_samples - 1) as f64 * dt;
             let breaks = road.slope_break_times_s(t_end);
-            let stats = nonlinear::integrate(
+            let result = nonlinear::integrate(
                 &mut sys,
                 tolerances,
                 t_end,
@@ -585,6 +704,9 @@ fn run_on(
                     count += 1;
                 },
             );
+            let stats = result.map_err(|stall| {
+                stall_error(fm, options, &stall, t_end, time_s.len(), n_samples)
+            })?;
             rec.flush(fm, &mut block);
             SolverReport::Nonlinear {
                 options,
@@ -625,4 +747,105 @@ fn run_on(
         course_exit_time_s: exit,
         warnings,
     })
+}
+
+/// Refuse a nonlinear run of `t_end_s` whose always-acting laws (springs,
+/// dampers, contacts; [`ForceModel::fastest_law`] without a state) are so
+/// fast that even steps at Dormand–Prince's stability limit,
+/// `3.3 / rate`, exceed the run's [`nonlinear::step_budget`].
+fn check_stiffness(
+    fm: &ForceModel,
+    options: NonlinearOptions,
+    tolerances: Tolerances,
+    t_end_s: f64,
+) -> Result<(), SimError> {
+    let budget = nonlinear::step_budget(t_end_s, tolerances.h_max_s);
+    if let Some((i, law, rate)) = fm.fastest_law(options, None) {
+        let steps_needed = t_end_s * rate / nonlinear::STABILITY_LIMIT;
+        if steps_needed > budget as f64 {
+            return Err(SimError::TooStiff {
+                element: fm.describe(i, law),
+                cause: StiffCause::TimeScale {
+                    time_scale_s: 1.0 / rate,
+                },
+                t_s: None,
+                duration_s: t_end_s,
+                steps_needed,
+                budget,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The error for a nonlinear run that stopped early: [`SimError::TooStiff`]
+/// naming the chattering switch, or the stiffest law acting when the mean
+/// step of the last window is within ten times its stability limit;
+/// otherwise [`SimError::Incomplete`] (the tolerances, not a stiff element,
+/// keep the step short).
+fn stall_error(
+    fm: &ForceModel,
+    options: NonlinearOptions,
+    stall: &nonlinear::Stall,
+    t_end_s: f64,
+    samples: usize,
+    wanted: usize,
+) -> SimError {
+    let incomplete = SimError::Incomplete {
+        t_reached_s: stall.t_s,
+        samples,
+        wanted,
+    };
+    let nonlinear::StallKind::Budget {
+        projected_steps,
+        budget,
+    } = stall.kind
+    else {
+        return incomplete;
+    };
+    let too_stiff = |element, cause| SimError::TooStiff {
+        element,
+        cause,
+        t_s: Some(stall.t_s),
+        duration_s: t_end_s,
+        steps_needed: projected_steps,
+        budget,
+    };
+    if let Some((index, count, span_s)) = stall.chattering {
+        let (i, law) = fm.switch_law(index);
+        let (element, change) = match law {
+            Law::DamperDirection => (
+                fm.describe(i, Law::Damper),
+                "switched between its compression and rebound rates",
+            ),
+            Law::LiftOff => (fm.describe(i, law), "lifted off or touched down"),
+            _ => (fm.describe(i, law), "engaged or released"),
+        };
+        return too_stiff(
+            element,
+            StiffCause::Switching {
+                change,
+                count,
+                span_s,
+            },
+        );
+    }
+    let (q, qd) = stall.y.split_at(fm.n_dofs());
+    let state = Kinematics {
+        q,
+        qd,
+        r: &stall.r,
+        rd: &stall.rd,
+    };
+    match fm.fastest_law(options, Some(state)) {
+        Some((i, law, rate)) if nonlinear::STABILITY_LIMIT / rate <= 10.0 * stall.mean_step_s => {
+            too_stiff(
+                fm.describe(i, law),
+                StiffCause::TimeScale {
+                    time_scale_s: 1.0 / rate,
+                },
+            )
+        }
+        _ => incomplete,
+    }
 }

@@ -9,9 +9,37 @@ use super::forces::{ForceModel, Kinematics, NonlinearOptions};
 use super::linear::flush_tiny;
 use super::road::{RoadCursor, RoadInput};
 
-/// Step budget of one run (accepted plus rejected): a run needing more
-/// stops and is reported as incomplete rather than hanging.
+/// Most steps (accepted plus rejected) of any run, whatever its length.
 pub const MAX_STEPS: usize = 50_000_000;
+
+/// Steps a run may take per step of the largest size `h_max` it could
+/// take: normal runs take 1–3 (the step shortened on bumps, switches and
+/// rejections), so 20 is spent only by a model too stiff for the solver.
+pub const STEPS_PER_H_MAX: f64 = 20.0;
+
+/// Steps every run may take besides [`STEPS_PER_H_MAX`] per `h_max`.
+pub const BASE_STEPS: f64 = 1e6;
+
+/// Steps after which the progress of a run is measured: when, at the pace of
+/// the last two windows of this many steps, the run would exceed its
+/// budget, it stops (about a second of computing for the BMP-II).
+pub const PROGRESS_WINDOW: usize = 100_000;
+
+/// Real-axis stability limit of Dormand–Prince 5(4): `|R(z)| ≤ 1` on
+/// `[−3.31, 0]`; a step longer than `3.3 / rate` is unstable for a motion of
+/// that rate.
+pub const STABILITY_LIMIT: f64 = 3.3;
+
+/// Step budget of a run of `t_end_s` with largest step `h_max_s`:
+/// `min(MAX_STEPS, STEPS_PER_H_MAX · ⌈t_end / h_max⌉ + BASE_STEPS)`.
+pub fn step_budget(t_end_s: f64, h_max_s: f64) -> usize {
+    let b = STEPS_PER_H_MAX * (t_end_s / h_max_s).ceil() + BASE_STEPS;
+    if b.is_finite() {
+        (b as usize).min(MAX_STEPS)
+    } else {
+        MAX_STEPS
+    }
+}
 
 /// Error-control settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -144,6 +172,42 @@ impl<'a> System<'a> {
     }
 }
 
+/// Why [`integrate`] stopped before the end.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum StallKind {
+    /// The step fell to the time resolution at `t` (tolerances unreachable).
+    StepCollapse,
+    /// At its pace over the last windows the run needs `projected_steps`,
+    /// more than `budget`.
+    Budget {
+        /// Steps the whole run would take at that pace.
+        projected_steps: f64,
+        /// The budget ([`step_budget`]).
+        budget: usize,
+    },
+}
+
+/// Where and why [`integrate`] stopped early.
+#[derive(Clone, Debug)]
+pub(crate) struct Stall {
+    /// Simulated time reached, s.
+    pub t_s: f64,
+    /// The reason.
+    pub kind: StallKind,
+    /// Mean step over the last window, s.
+    pub mean_step_s: f64,
+    /// The switching function that changed sign most often in the last
+    /// window, with its count and the simulated time the window spans, when
+    /// switches made at least a tenth of the window's steps.
+    pub chattering: Option<(usize, usize, f64)>,
+    /// The state `[q, q̇]` reached.
+    pub y: Vec<f64>,
+    /// Road heights and velocities under the stations then, m and m/s.
+    pub r: Vec<f64>,
+    /// See `r`.
+    pub rd: Vec<f64>,
+}
+
 /// Dense-output coefficients of the last accepted step.
 struct Dense {
     t0: f64,
@@ -180,6 +244,11 @@ impl Dense {
 
 /// Integrate from rest (y = 0) over `[0, t_end]` and call `sample(t, y)` at
 /// every output time `k · dt_out`, in order.
+///
+/// # Errors
+/// A [`Stall`] when the step collapses to the time resolution, when the run
+/// reaches its [`step_budget`], or when at its pace over the last two
+/// [`PROGRESS_WINDOW`]s it would exceed it.
 pub(crate) fn integrate(
     sys: &mut System,
     tol: Tolerances,
@@ -188,7 +257,7 @@ pub(crate) fn integrate(
     n_samples: usize,
     breakpoints: &[f64],
     mut sample: impl FnMut(&mut System, f64, &[f64]),
-) -> StepStats {
+) -> Result<StepStats, Box<Stall>> {
     let ns = 2 * sys.n();
     let nsw = sys.fm.n_switch;
     let mut y = vec![0.0; ns];
@@ -216,10 +285,82 @@ pub(crate) fn integrate(
     let mut landing = false;
     let mut last_rejected = false;
     let mut next_bp = 0;
+    // Progress monitor: steps and time at the start of the window, sign
+    // changes of each switching function in it, windows in a row over budget.
+    let budget = step_budget(t_end, tol.h_max_s);
+    let (mut win_steps, mut win_t) = (0usize, 0.0_f64);
+    let mut win_switches = vec![0usize; nsw];
+    let mut over_budget = 0u32;
+    let stall = |sys: &mut System,
+                 kind,
+                 t: f64,
+                 win: (usize, f64),
+                 switches: &[usize],
+                 y: &[f64],
+                 steps_now: usize| {
+        sys.road.eval(t, &mut sys.r, &mut sys.rd);
+        let steps = steps_now - win.0;
+        let span = t - win.1;
+        let chattering = switches
+            .iter()
+            .enumerate()
+            .max_by_key(|&(_, &c)| c)
+            .filter(|&(_, &c)| c > 0 && 10 * c >= steps)
+            .map(|(i, &c)| (i, c, span));
+        Box::new(Stall {
+            t_s: t,
+            kind,
+            mean_step_s: if steps > 0 { span / steps as f64 } else { 0.0 },
+            chattering,
+            y: y.to_vec(),
+            r: sys.r.clone(),
+            rd: sys.rd.clone(),
+        })
+    };
 
     while t < t_end && next_out < n_samples {
-        if stats.accepted + stats.rejected >= MAX_STEPS {
-            break;
+        let steps = stats.accepted + stats.rejected;
+        if steps >= budget {
+            let kind = StallKind::Budget {
+                projected_steps: steps as f64,
+                budget,
+            };
+            return Err(stall(
+                sys,
+                kind,
+                t,
+                (win_steps, win_t),
+                &win_switches,
+                &y,
+                steps,
+            ));
+        }
+        if steps - win_steps >= PROGRESS_WINDOW {
+            let pace = (steps - win_steps) as f64 / (t - win_t);
+            let projected_steps = steps as f64 + (t_end - t) * pace;
+            // Not finite when the window made no progress at all.
+            if !(projected_steps <= budget as f64) {
+                over_budget += 1;
+            } else {
+                over_budget = 0;
+            }
+            if over_budget >= 2 {
+                let kind = StallKind::Budget {
+                    projected_steps,
+                    budget,
+                };
+                return Err(stall(
+                    sys,
+                    kind,
+                    t,
+                    (win_steps, win_t),
+                    &win_switches,
+                    &y,
+                    steps,
+                ));
+            }
+            (win_steps, win_t) = (steps, t);
+            win_switches.fill(0);
         }
         h = h.min(tol.h_max_s).min(t_end - t);
         // End the step on the next road slope break rather than across it
@@ -237,7 +378,15 @@ pub(crate) fn integrate(
         // test): relative to the current time, not the run's end, so that a
         // longer run does not give up where a shorter one succeeds.
         if h <= t_resolution {
-            break;
+            return Err(stall(
+                sys,
+                StallKind::StepCollapse,
+                t,
+                (win_steps, win_t),
+                &win_switches,
+                &y,
+                steps,
+            ));
         }
         // Stages.
         macro_rules! stage {
@@ -386,11 +535,14 @@ pub(crate) fn integrate(
         }
         if nsw > 0 {
             if landing {
-                sys.switching(t, &y, &mut g_old);
-            } else {
-                // Computed at this very point (t + h, y_new) before accepting.
-                std::mem::swap(&mut g_old, &mut g_new);
+                sys.switching(t, &y, &mut g_new);
             }
+            // Otherwise computed at this very point (t + h, y_new) before
+            // accepting.
+            for ((c, a), b) in win_switches.iter_mut().zip(&g_old).zip(&g_new) {
+                *c += usize::from((*a > 0.0) != (*b > 0.0));
+            }
+            std::mem::swap(&mut g_old, &mut g_new);
         }
         let mut fac = if err > 0.0 { 0.9 * err.powf(-0.2) } else { 5.0 };
         fac = fac.clamp(0.2, if last_rejected { 1.0 } else { 5.0 });
@@ -406,7 +558,7 @@ pub(crate) fn integrate(
     if stats.accepted == 0 {
         stats.h_min_s = 0.0;
     }
-    stats
+    Ok(stats)
 }
 
 /// Next point of the event search in `(lo, hi)` (step fractions): the
