@@ -26,9 +26,11 @@ pub const INTERNAL_ERROR: u8 = 1;
 
 fn sim(e: &SimError) -> bool {
     match e {
+        // The model or the tolerances the user chose cannot be run.
         SimError::BadSetting { .. }
         | SimError::StepTooCoarse { .. }
-        | SimError::Incomplete { .. } => true,
+        | SimError::Incomplete { .. }
+        | SimError::TooStiff { .. } => true,
         SimError::Static(s) => statics(s),
         SimError::Modal(m) => modal(m),
         SimError::Linalg(_) => false,

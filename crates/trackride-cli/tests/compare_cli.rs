@@ -165,7 +165,7 @@ fn bad_sets_exit_2_naming_file_field_and_line() {
         &["gyro_strain.csv:13:", "column `pitch_gyro`", "not finite"],
     );
 
-    let dir = broken_copy("report", "manifest.toml", |t| {
+    let dir = broken_copy("badspeed", "manifest.toml", |t| {
         t.replace("speed_kmh = 15.0", "speed_kmh = 0")
     });
     let out =
