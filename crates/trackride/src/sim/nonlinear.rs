@@ -339,10 +339,10 @@ pub(crate) fn integrate(
             let pace = (steps - win_steps) as f64 / (t - win_t);
             let projected_steps = steps as f64 + (t_end - t) * pace;
             // Not finite when the window made no progress at all.
-            if !(projected_steps <= budget as f64) {
-                over_budget += 1;
-            } else {
+            if projected_steps <= budget as f64 {
                 over_budget = 0;
+            } else {
+                over_budget += 1;
             }
             if over_budget >= 2 {
                 let kind = StallKind::Budget {
