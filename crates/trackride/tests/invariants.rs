@@ -18,9 +18,8 @@ use trackride::linalg::Matrix;
 use trackride::model::dof;
 use trackride::vehicle::BMP2_TOML;
 
-#[path = "support/spec.rs"]
-mod spec;
-use spec::{Spec, St, Track};
+mod common;
+use common::spec::{Spec, St, Track};
 use trackride::{Model, Vehicle, modal, statics};
 
 const EPS: f64 = f64::EPSILON;

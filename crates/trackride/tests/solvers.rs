@@ -30,8 +30,7 @@
 #![allow(clippy::needless_range_loop)]
 
 mod common;
-#[path = "support/spec.rs"]
-mod spec;
+use common::spec;
 
 use std::f64::consts::{PI, TAU};
 

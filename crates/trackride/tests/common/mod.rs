@@ -1,8 +1,13 @@
-//! Helpers shared by the simulation tests: courses and vehicle variants
-//! written as TOML text, one-call runs, and channel comparisons.
+//! Helpers shared by the engine tests: courses and vehicle variants
+//! written as TOML text, one-call runs, and channel comparisons; test
+//! vehicles as TOML ([`spec`]); canonical models with exact answers
+//! ([`models`]).
 
 // Each test crate that includes this module uses only part of it.
 #![allow(dead_code)]
+
+pub mod models;
+pub mod spec;
 
 use trackride::sim::{self, Channel, ChannelKind, Response, RunSettings, Solver, Tolerances};
 use trackride::terrain::Course;
