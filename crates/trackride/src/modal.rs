@@ -33,11 +33,15 @@ pub struct UndampedMode {
     pub frequency_hz: f64,
     /// Circular frequency ω, rad/s.
     pub omega_rad_per_s: f64,
-    /// Name after the dominant DOF by kinetic-energy share (`hull bounce`, `wheel L3 bounce`).
+    /// Name after the dominant DOF by kinetic-energy share (`hull bounce`,
+    /// `wheel L3 bounce`), or `wheel hop (k wheels) with hull bounce` when
+    /// the wheels together hold more energy than the dominant hull or seat
+    /// DOF.
     pub name: String,
-    /// Index of the dominant DOF.
+    /// Index of the DOF with the largest share.
     pub dominant_dof: usize,
-    /// Kinetic-energy share of the dominant DOF, 0–1.
+    /// Kinetic-energy share of what `name` names (the dominant DOF, or all
+    /// wheels together), 0–1.
     pub energy_share: f64,
     /// Kinetic-energy share of every DOF: `m_j φ_j²` (sums to 1).
     pub energy_shares: Vec<f64>,
@@ -58,11 +62,12 @@ pub struct DampedMode {
     pub damping_ratio: f64,
     /// Whether the mode oscillates (Im λ ≠ 0).
     pub oscillatory: bool,
-    /// Name after the dominant DOF by kinetic-energy share of the displacement part.
+    /// Name after the dominant DOF by kinetic-energy share of the
+    /// displacement part, as [`UndampedMode::name`].
     pub name: String,
-    /// Index of the dominant DOF.
+    /// Index of the DOF with the largest share.
     pub dominant_dof: usize,
-    /// Energy share of the dominant DOF, 0–1.
+    /// Energy share of what `name` names, 0–1.
     pub energy_share: f64,
     /// Energy share of every DOF (sums to 1).
     pub energy_shares: Vec<f64>,
@@ -95,12 +100,13 @@ pub fn undamped(model: &Model) -> Result<Vec<UndampedMode>, ModalError> {
         let shares: Vec<f64> = (0..n)
             .map(|j| model.mass_diag[j] * shape[j] * shape[j])
             .collect();
-        let (dominant_dof, energy_share, energy_shares) = dominant(shares);
+        let (dominant_dof, _, energy_shares) = dominant(shares);
+        let (name, energy_share) = mode_name(&energy_shares, dominant_dof, &model.station_names);
         let omega = lam.sqrt();
         modes.push(UndampedMode {
             frequency_hz: omega / TAU,
             omega_rad_per_s: omega,
-            name: dof::dof_motion_name(dominant_dof, &model.station_names),
+            name,
             dominant_dof,
             energy_share,
             energy_shares,
@@ -133,14 +139,52 @@ pub fn state_matrix(model: &Model) -> Matrix {
 /// [`ModalError::Linalg`] if the eigensolver fails.
 pub fn damped(model: &Model) -> Result<Vec<DampedMode>, ModalError> {
     let n = model.n_dofs();
-    let e = linalg::eig(&state_matrix(model))?;
+    let a = state_matrix(model);
+    let e = linalg::eig(&a)?;
     let scale = e.values.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let a_scale = a.max_abs().max(scale);
     let mut modes = Vec::with_capacity(n);
+    // Accepted displacement shapes (λ, q), to spot a repeated vector in a
+    // cluster of equal eigenvalues; the undamped modes that seed recomputed
+    // shapes, computed when first needed, and which of them are used.
+    let mut accepted: Vec<(Complex, Vec<Complex>)> = Vec::new();
+    let mut seeds: Option<(Vec<UndampedMode>, Vec<bool>)> = None;
     for (lam, vec) in e.values.iter().zip(&e.vectors) {
         let oscillatory = lam.im.abs() > 1e-9 * scale.max(1.0);
         if oscillatory && lam.im < 0.0 {
             continue;
         }
+        // In a cluster of equal eigenvalues (many identical stations) the
+        // general eigensolver may return vectors that are not eigenvectors
+        // (entries growing to 1e300 and beyond) or the same vector for
+        // several members: such a shape is recomputed from its eigenvalue.
+        let recomputed;
+        let vec = if state_residual(&a, *lam, vec) <= 1e-9 * a_scale
+            && !repeats(model, &accepted, *lam, &vec[..n])
+        {
+            vec
+        } else {
+            let (und, used) = match &mut seeds {
+                Some(s) => s,
+                None => {
+                    let und = undamped(model)?;
+                    let used = vec![false; und.len()];
+                    seeds.insert((und, used))
+                }
+            };
+            // The unused undamped mode nearest in frequency starts it.
+            let seed = (0..und.len()).filter(|&k| !used[k]).min_by(|&p, &q| {
+                let d = |k: usize| (und[k].omega_rad_per_s - lam.abs()).abs();
+                d(p).total_cmp(&d(q))
+            });
+            let start = seed.map(|k| {
+                used[k] = true;
+                und[k].shape.as_slice()
+            });
+            recomputed = shape_by_inverse_iteration(model, *lam, start)?;
+            &recomputed
+        };
+        accepted.push((*lam, vec[..n].to_vec()));
         let mag = lam.abs();
         let damping_ratio = if mag == 0.0 {
             0.0
@@ -150,7 +194,8 @@ pub fn damped(model: &Model) -> Result<Vec<DampedMode>, ModalError> {
         let shares: Vec<f64> = (0..n)
             .map(|j| model.mass_diag[j] * (vec[j].re * vec[j].re + vec[j].im * vec[j].im))
             .collect();
-        let (dominant_dof, energy_share, energy_shares) = dominant(shares);
+        let (dominant_dof, _, energy_shares) = dominant(shares);
+        let (name, energy_share) = mode_name(&energy_shares, dominant_dof, &model.station_names);
         modes.push(DampedMode {
             eigenvalue: Complex {
                 re: lam.re,
@@ -160,7 +205,7 @@ pub fn damped(model: &Model) -> Result<Vec<DampedMode>, ModalError> {
             natural_frequency_hz: mag / TAU,
             damping_ratio,
             oscillatory,
-            name: dof::dof_motion_name(dominant_dof, &model.station_names),
+            name,
             dominant_dof,
             energy_share,
             energy_shares,
@@ -172,6 +217,137 @@ pub fn damped(model: &Model) -> Result<Vec<DampedMode>, ModalError> {
             .then(a.damping_ratio.total_cmp(&b.damping_ratio))
     });
     Ok(modes)
+}
+
+/// `‖A v − λ v‖∞ / ‖v‖∞` (infinity for a vector that is not finite or zero).
+fn state_residual(a: &Matrix, lam: Complex, v: &[Complex]) -> f64 {
+    let big = v
+        .iter()
+        .fold(0.0_f64, |m, c| m.max(c.re.abs()).max(c.im.abs()));
+    if !(big.is_finite() && big > 0.0) {
+        return f64::INFINITY;
+    }
+    let mut worst = 0.0_f64;
+    for (i, vi) in v.iter().enumerate() {
+        let mut av = Complex { re: 0.0, im: 0.0 };
+        for (&aij, vj) in a.row(i).iter().zip(v) {
+            av += vj.scale(aij / big);
+        }
+        let r = av - lam * vi.scale(1.0 / big);
+        worst = worst.max(r.abs());
+    }
+    if worst.is_finite() {
+        worst
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// Whether the displacement shape `q` of eigenvalue `λ` is (to 1e-3) a
+/// multiple of one already accepted for an equal eigenvalue (within 1e-6
+/// of |λ|), in the mass inner product.
+fn repeats(
+    model: &Model,
+    accepted: &[(Complex, Vec<Complex>)],
+    lam: Complex,
+    q: &[Complex],
+) -> bool {
+    let dot = |a: &[Complex], b: &[Complex]| {
+        let mut s = Complex { re: 0.0, im: 0.0 };
+        for ((x, y), &m) in a.iter().zip(b).zip(&model.mass_diag) {
+            s += x.conj() * y.scale(m);
+        }
+        s
+    };
+    let qq = dot(q, q).re;
+    accepted.iter().any(|(l, p)| {
+        (*l - lam).abs() <= 1e-6 * lam.abs().max(1e-12) && {
+            let pq = dot(p, q).abs();
+            let pp = dot(p, p).re;
+            pq * pq >= (1.0 - 1e-3) * pp * qq
+        }
+    })
+}
+/// The displacement shape `q` of the damped mode with eigenvalue `λ`, from
+/// `(λ² M + λ C + K) q = 0` by two steps of inverse iteration at the shift
+/// `λ̃ = λ (1 + 1e-9) + 1e-9 |λ| i` (the near-singular solve amplifies the
+/// eigenvector), from `start` (an undamped shape) or else a fixed vector of
+/// no special structure: for a mode whose vector from the general
+/// eigensolver is unusable. Started from distinct undamped shapes, the
+/// members of a cluster of equal eigenvalues get distinct shapes of their
+/// common eigenspace, each near the undamped one.
+///
+/// # Errors
+/// [`ModalError::Linalg`] when no finite shape results.
+fn shape_by_inverse_iteration(
+    model: &Model,
+    lam: Complex,
+    start: Option<&[f64]>,
+) -> Result<Vec<Complex>, ModalError> {
+    let n = model.n_dofs();
+    let shift = Complex {
+        re: lam.re * (1.0 + 1e-9),
+        im: lam.im * (1.0 + 1e-9) + 1e-9 * lam.abs().max(1.0),
+    };
+    let s2 = shift * shift;
+    let mut a_re = Matrix::zeros(n, n);
+    let mut a_im = Matrix::zeros(n, n);
+    for i in 0..n {
+        for j in 0..n {
+            a_re[(i, j)] = s2.re * model.M[(i, j)] + shift.re * model.C[(i, j)] + model.K[(i, j)];
+            a_im[(i, j)] = s2.im * model.M[(i, j)] + shift.im * model.C[(i, j)];
+        }
+    }
+    let lu = linalg::ComplexLu::new(&a_re, &a_im)?;
+    let mut state = 0x9E37_79B9_7F4A_7C15_u64;
+    let mut q: Vec<Complex> = (0..n)
+        .map(|j| Complex {
+            re: match start {
+                Some(s) => s[j],
+                None => {
+                    state ^= state << 13;
+                    state ^= state >> 7;
+                    state ^= state << 17;
+                    (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+                }
+            },
+            im: 0.0,
+        })
+        .collect();
+    for _ in 0..2 {
+        q = lu.solve(&q)?;
+        let norm = q.iter().map(|c| c.norm_sqr()).sum::<f64>().sqrt();
+        if !(norm.is_finite() && norm > 0.0) {
+            return Err(ModalError::Linalg(LinalgError::Singular));
+        }
+        for c in &mut q {
+            *c = c.scale(1.0 / norm);
+        }
+    }
+    Ok(q)
+}
+
+/// Name of a mode from its energy shares and dominant DOF, with the share
+/// the name stands for: the dominant DOF's motion (`hull bounce`, `wheel L3
+/// bounce`) and its share; but when the dominant DOF is a hull or seat DOF
+/// and the road wheels together hold more energy than it (the collective
+/// wheel modes of a vehicle with many stations, where each wheel holds a few
+/// per cent), `wheel hop (k wheels) with hull bounce` and the wheels' total
+/// share, k counting the wheels that hold at least 1 % of it.
+fn mode_name(shares: &[f64], dominant_dof: usize, station_names: &[String]) -> (String, f64) {
+    let own = shares[dominant_dof];
+    let motion = dof::dof_motion_name(dominant_dof, station_names);
+    if dominant_dof >= dof::FIRST_WHEEL {
+        return (motion, own);
+    }
+    let wheels = &shares[dof::FIRST_WHEEL.min(shares.len())..];
+    let total: f64 = wheels.iter().sum();
+    if total <= own {
+        return (motion, own);
+    }
+    let k = wheels.iter().filter(|&&w| w >= 0.01 * total).count();
+    let plural = if k == 1 { "wheel" } else { "wheels" };
+    (format!("wheel hop ({k} {plural}) with {motion}"), total)
 }
 
 /// Normalise shares to sum 1 and pick the largest.

@@ -1,0 +1,196 @@
+//! A vehicle of 50 stations a side (104 DOF): modal analysis with finite
+//! energy shares and sensible names (issue #10 §2).
+
+#[path = "support/spec.rs"]
+mod spec;
+
+use trackride::model::dof;
+use trackride::{Model, Vehicle, modal};
+
+/// 50 identical stations a side, 0.1 m apart: clusters of dozens of equal
+/// wheel-hop eigenvalues.
+pub fn fifty_a_side() -> Vehicle {
+    let mut stations = Vec::new();
+    for left in [true, false] {
+        for i in 0..50 {
+            stations.push(spec::St {
+                left,
+                x: 2.45 - 0.1 * i as f64,
+                y: if left { 1.275 } else { -1.275 },
+                wheel_mass: 145.0,
+                k: 75_530.0,
+                damper: Some((4_732.0, 690.93)),
+                ground: None,
+            });
+        }
+    }
+    spec::Spec {
+        gravity: 9.80665,
+        linear_damping: "compression",
+        hull: (30_000.0, 150_000.0, 30_000.0),
+        seat: (90.0, 17_500.0, 636.0, 1.9, 0.45),
+        ground: (75_530.0, 1_000.0),
+        track: spec::Track::Parallel(65_672.0),
+        stations,
+    }
+    .vehicle()
+}
+
+/// Shares of every mode finite, in [0, 1] and summing to 1; the named share
+/// finite and positive.
+fn check_shares(what: &str, k: usize, shares: &[f64], named: f64) {
+    assert!(
+        shares
+            .iter()
+            .all(|s| s.is_finite() && (0.0..=1.0 + 1e-12).contains(s)),
+        "{what} mode {k}: shares {shares:?}"
+    );
+    let sum: f64 = shares.iter().sum();
+    assert!(
+        (sum - 1.0).abs() < 1e-9,
+        "{what} mode {k}: shares sum to {sum}"
+    );
+    assert!(
+        named.is_finite() && named > 0.0 && named <= 1.0 + 1e-12,
+        "{what} mode {k}: {named}"
+    );
+}
+
+/// Whether a name says the mode is the road wheels'.
+fn names_wheels(name: &str) -> bool {
+    name.starts_with("wheel ")
+}
+
+/// With 50 identical stations a side the general eigensolver returns, for
+/// the members of the cluster of equal wheel-hop eigenvalues, vectors that
+/// grow past 1e300 (shares NaN, the mode named `hull bounce` as the first
+/// DOF); and the collective modes in which every wheel moves with the hull
+/// were named after the hull DOF holding 7 % of the energy. Now every share
+/// is finite and sums to 1, every mode whose energy is mostly in the wheels
+/// is named as a wheel mode, and the cluster's members get distinct shapes.
+#[test]
+fn fifty_stations_a_side_have_finite_shares_and_wheel_names() {
+    let v = fifty_a_side();
+    let m = Model::from_vehicle(&v);
+    let undamped = modal::undamped(&m).unwrap();
+    let damped = modal::damped(&m).unwrap();
+    assert_eq!(undamped.len(), 104);
+    assert_eq!(damped.len(), 104, "all oscillatory: one per conjugate pair");
+    let wheel_total = |shares: &[f64]| shares[dof::FIRST_WHEEL..].iter().sum::<f64>();
+    for (what, list) in [
+        (
+            "undamped",
+            undamped
+                .iter()
+                .map(|md| {
+                    (
+                        md.name.as_str(),
+                        md.energy_share,
+                        md.energy_shares.as_slice(),
+                    )
+                })
+                .collect::<Vec<_>>(),
+        ),
+        (
+            "damped",
+            damped
+                .iter()
+                .map(|md| {
+                    (
+                        md.name.as_str(),
+                        md.energy_share,
+                        md.energy_shares.as_slice(),
+                    )
+                })
+                .collect(),
+        ),
+    ] {
+        for (k, (name, named, shares)) in list.iter().enumerate() {
+            check_shares(what, k, shares, *named);
+            if wheel_total(shares) > 0.5 {
+                assert!(
+                    names_wheels(name),
+                    "{what} mode {k} `{name}`: wheels hold {:.3}",
+                    wheel_total(shares)
+                );
+            }
+        }
+        // The hull and seat modes keep their names.
+        for dof_name in ["hull bounce", "hull pitch", "hull roll", "seat bounce"] {
+            assert!(
+                list.iter().any(|(n, s, _)| *n == dof_name && *s > 0.7),
+                "{what}: no {dof_name}"
+            );
+        }
+    }
+    // The damped wheel-hop cluster (all stations alike: 5.288 Hz damped).
+    let cluster: Vec<&modal::DampedMode> = damped
+        .iter()
+        // Modes 8 to 101 of 104 in frequency order.
+        .filter(|d| (d.frequency_hz - damped[30].frequency_hz).abs() < 1e-6)
+        .collect();
+    assert!(cluster.len() >= 90, "cluster of {}", cluster.len());
+    let mut names: Vec<&str> = cluster.iter().map(|d| d.name.as_str()).collect();
+    names.sort_unstable();
+    names.dedup();
+    assert!(
+        names.len() > cluster.len() / 2,
+        "{} distinct names in {}",
+        names.len(),
+        cluster.len()
+    );
+}
+
+/// The BMP-II's names are those of the paper's modes (unchanged by the
+/// collective-wheel rule).
+#[test]
+fn the_bmp2_mode_names_are_unchanged() {
+    let m = Model::from_vehicle(&Vehicle::bmp2());
+    let names: Vec<String> = modal::undamped(&m)
+        .unwrap()
+        .into_iter()
+        .map(|md| md.name)
+        .collect();
+    assert_eq!(
+        &names[..4],
+        ["hull pitch", "hull bounce", "hull roll", "seat bounce"]
+    );
+    assert!(
+        names[4..]
+            .iter()
+            .all(|n| n.starts_with("wheel ") && n.ends_with(" bounce") && !n.contains("hop"))
+    );
+}
+
+/// One factorisation per frequency for every input and output gives exactly
+/// the values of one solve per (input, output, frequency), for the BMP-II and
+/// for 50 stations a side (where the report used to spend minutes on the
+/// per-station solves).
+#[test]
+fn frequency_responses_of_many_inputs_equal_the_single_responses() {
+    use trackride::transmissibility::{
+        FrfInput, LinearOutput, frequency_response, frequency_responses,
+    };
+    for v in [Vehicle::bmp2(), fifty_a_side()] {
+        let m = Model::from_vehicle(&v);
+        let names = ["accel_hull_cg", "accel_seat", "pitch_rate"];
+        let outputs: Vec<LinearOutput> = names
+            .iter()
+            .map(|n| LinearOutput::by_name(&v, &m, n).unwrap())
+            .collect();
+        let refs: Vec<&LinearOutput> = outputs.iter().collect();
+        let mut inputs = vec![FrfInput::Road {
+            speed_mps: 4.0,
+            right_phase_rad: 0.5,
+        }];
+        inputs.extend((0..v.stations.len()).step_by(7).map(FrfInput::Station));
+        let freqs = [0.3, 1.7, 6.15, 12.0];
+        let all = frequency_responses(&v, &m, &refs, &inputs, &freqs).unwrap();
+        for (i, input) in inputs.iter().enumerate() {
+            for (k, o) in outputs.iter().enumerate() {
+                let one = frequency_response(&v, &m, o, None, *input, &freqs).unwrap();
+                assert_eq!(all[i][k], one, "{input:?} → {}", o.name);
+            }
+        }
+    }
+}
