@@ -306,25 +306,67 @@ pub fn solve_complex(
     a_im: &Matrix,
     b: &[Complex],
 ) -> Result<Vec<Complex>, LinalgError> {
-    let n = a_re.rows();
-    if a_re.cols() != n || a_im.rows() != n || a_im.cols() != n || b.len() != n {
+    if b.len() != a_re.rows() {
         return Err(LinalgError::Dimension(
             "solve_complex needs square A and len(b) = n",
         ));
     }
-    let a = Mat::<faer::c64>::from_fn(n, n, |i, j| faer::c64::new(a_re[(i, j)], a_im[(i, j)]));
-    let rhs = Mat::<faer::c64>::from_fn(n, 1, |i, _| faer::c64::new(b[i].re, b[i].im));
-    let x = a.partial_piv_lu().solve(&rhs);
-    let out: Vec<Complex> = (0..n)
-        .map(|i| Complex {
-            re: x[(i, 0)].re,
-            im: x[(i, 0)].im,
+    ComplexLu::new(a_re, a_im)?.solve(b)
+}
+
+/// The LU factorisation (partial pivoting) of a complex square matrix
+/// `A = a_re + i a_im`, for solving `A x = b` with many right-hand sides at
+/// the cost of one factorisation (O(n³)) and one O(n²) solve each. Each
+/// solve gives exactly what [`solve_complex`] gives for that `b`.
+pub struct ComplexLu {
+    lu: faer::linalg::solvers::PartialPivLu<faer::c64>,
+    n: usize,
+}
+
+impl ComplexLu {
+    /// Factorise `a_re + i a_im`.
+    ///
+    /// # Errors
+    /// [`LinalgError::Dimension`] unless both parts are square of one size.
+    pub fn new(a_re: &Matrix, a_im: &Matrix) -> Result<Self, LinalgError> {
+        let n = a_re.rows();
+        if a_re.cols() != n || a_im.rows() != n || a_im.cols() != n {
+            return Err(LinalgError::Dimension(
+                "solve_complex needs square A and len(b) = n",
+            ));
+        }
+        let a = Mat::<faer::c64>::from_fn(n, n, |i, j| faer::c64::new(a_re[(i, j)], a_im[(i, j)]));
+        Ok(Self {
+            lu: a.partial_piv_lu(),
+            n,
         })
-        .collect();
-    if out.iter().any(|c| !(c.re.is_finite() && c.im.is_finite())) {
-        return Err(LinalgError::Singular);
     }
-    Ok(out)
+
+    /// `x` with `A x = b`.
+    ///
+    /// # Errors
+    /// [`LinalgError::Dimension`] unless `len(b) = n`; [`LinalgError::Singular`]
+    /// when the solution is not finite.
+    pub fn solve(&self, b: &[Complex]) -> Result<Vec<Complex>, LinalgError> {
+        let n = self.n;
+        if b.len() != n {
+            return Err(LinalgError::Dimension(
+                "solve_complex needs square A and len(b) = n",
+            ));
+        }
+        let rhs = Mat::<faer::c64>::from_fn(n, 1, |i, _| faer::c64::new(b[i].re, b[i].im));
+        let x = self.lu.solve(&rhs);
+        let out: Vec<Complex> = (0..n)
+            .map(|i| Complex {
+                re: x[(i, 0)].re,
+                im: x[(i, 0)].im,
+            })
+            .collect();
+        if out.iter().any(|c| !(c.re.is_finite() && c.im.is_finite())) {
+            return Err(LinalgError::Singular);
+        }
+        Ok(out)
+    }
 }
 
 /// Matrix exponential `e^A` of a square matrix (nalgebra: scaling and

@@ -8,6 +8,7 @@
 
 use std::f64::consts::TAU;
 
+use rayon::prelude::*;
 use thiserror::Error;
 
 use crate::complex::Complex;
@@ -378,6 +379,114 @@ pub fn frequency_response(
             h = div(h, rf.response(w, &q, &r));
         }
         out.push(FrfPoint { frequency_hz: f, h });
+    }
+    Ok(out)
+}
+
+/// Frequency responses of every output in `outputs` to every input in
+/// `inputs`, `h[input][output][frequency]`: the same values as
+/// [`frequency_response`] without a reference, with one factorisation of
+/// the dynamic stiffness `K − ω² M + iω C` per frequency for all of them
+/// (O(n³ + inputs · n²) per frequency instead of O(inputs · outputs · n³):
+/// the response to each of 100 stations of a 104-DOF vehicle costs one
+/// triangular solve).
+///
+/// # Errors
+/// As [`frequency_response`].
+pub fn frequency_responses(
+    vehicle: &Vehicle,
+    model: &Model,
+    outputs: &[&LinearOutput],
+    inputs: &[FrfInput],
+    frequencies_hz: &[f64],
+) -> Result<Vec<Vec<Vec<FrfPoint>>>, TransmissibilityError> {
+    for input in inputs {
+        if let FrfInput::Road { speed_mps, .. } = *input {
+            if !(speed_mps.is_finite() && speed_mps > 0.0) {
+                return Err(TransmissibilityError::BadSetting(format!(
+                    "speed must be positive, got {speed_mps} m/s"
+                )));
+            }
+        }
+    }
+    let n = model.n_dofs();
+    let m = model.n_stations();
+    // One frequency: h[input][output], from one factorisation. The
+    // frequencies are independent: computed in parallel, the same values.
+    let at = |f: f64| -> Result<Vec<Vec<FrfPoint>>, TransmissibilityError> {
+        if !(f.is_finite() && f > 0.0) {
+            return Err(TransmissibilityError::BadSetting(format!(
+                "frequencies must be positive, got {f} Hz"
+            )));
+        }
+        let w = TAU * f;
+        let mut a_re = Matrix::zeros(n, n);
+        let mut a_im = Matrix::zeros(n, n);
+        for i in 0..n {
+            for j in 0..n {
+                a_re[(i, j)] = model.K[(i, j)] - w * w * model.M[(i, j)];
+                a_im[(i, j)] = w * model.C[(i, j)];
+            }
+        }
+        let failed = |source| TransmissibilityError::Solve {
+            frequency_hz: f,
+            source,
+        };
+        let lu = linalg::ComplexLu::new(&a_re, &a_im).map_err(failed)?;
+        inputs
+            .iter()
+            .map(|input| {
+                let r = input_vector(vehicle, *input, w);
+                let mut b = vec![Complex { re: 0.0, im: 0.0 }; n];
+                for i in 0..n {
+                    for s in 0..m {
+                        // A station without road input adds ±0 (b stays as
+                        // it would be): skipped, so one station's input costs
+                        // O(n).
+                        if r[s].re == 0.0 && r[s].im == 0.0 {
+                            continue;
+                        }
+                        let z = Complex {
+                            re: model.K_r[(i, s)],
+                            im: w * model.C_r[(i, s)],
+                        };
+                        b[i] += z * r[s];
+                    }
+                }
+                let q = lu.solve(&b).map_err(failed)?;
+                Ok(outputs
+                    .iter()
+                    .map(|o| FrfPoint {
+                        frequency_hz: f,
+                        h: o.response(w, &q, &r),
+                    })
+                    .collect())
+            })
+            .collect()
+    };
+    // Collected in order, so that a failure names the lowest failing
+    // frequency as a sequential loop would.
+    let per_frequency: Vec<Vec<Vec<FrfPoint>>> = frequencies_hz
+        .par_iter()
+        .map(|&f| at(f))
+        .collect::<Vec<_>>()
+        .into_iter()
+        .collect::<Result<_, _>>()?;
+    let mut out: Vec<Vec<Vec<FrfPoint>>> = inputs
+        .iter()
+        .map(|_| {
+            outputs
+                .iter()
+                .map(|_| Vec::with_capacity(frequencies_hz.len()))
+                .collect()
+        })
+        .collect();
+    for h in per_frequency {
+        for (per_output, h_in) in out.iter_mut().zip(h) {
+            for (points, p) in per_output.iter_mut().zip(h_in) {
+                points.push(p);
+            }
+        }
     }
     Ok(out)
 }

@@ -447,23 +447,21 @@ fn frequency_responses(
         speed_mps,
         right_phase_rad: 0.0,
     };
+    // The road, then every station alone: h[input][output][frequency], one
+    // factorisation per frequency for all of them.
+    let inputs: Vec<FrfInput> = std::iter::once(road)
+        .chain((0..v.stations.len()).map(FrfInput::Station))
+        .collect();
+    let output_refs: Vec<&LinearOutput> = outputs.iter().collect();
+    let h = transmissibility::frequency_responses(v, model, &output_refs, &inputs, &freqs)?;
     // h[output][frequency]
     let mut delayed: Vec<Vec<Complex>> = Vec::new();
     let mut undelayed: Vec<Vec<Complex>> = Vec::new();
-    for o in &outputs {
-        let d = transmissibility::frequency_response(v, model, o, None, road, &freqs)?;
-        delayed.push(d.iter().map(|p| p.h).collect());
+    for k in 0..outputs.len() {
+        delayed.push(h[0][k].iter().map(|p| p.h).collect());
         let mut sum = vec![Complex { re: 0.0, im: 0.0 }; freqs.len()];
-        for st in 0..v.stations.len() {
-            let p = transmissibility::frequency_response(
-                v,
-                model,
-                o,
-                None,
-                FrfInput::Station(st),
-                &freqs,
-            )?;
-            for (acc, q) in sum.iter_mut().zip(&p) {
+        for per_station in &h[1..] {
+            for (acc, q) in sum.iter_mut().zip(&per_station[k]) {
                 *acc += q.h;
             }
         }
