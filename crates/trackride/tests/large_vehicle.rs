@@ -194,3 +194,59 @@ fn frequency_responses_of_many_inputs_equal_the_single_responses() {
         }
     }
 }
+
+/// A state larger than one register panel marches with the road terms of a
+/// block of steps in one product (`LinearDiscretization::batched`): the
+/// same motion as the plain step `x ← Φ x + (Γ₁ − Γ₂) r₀ + Γ₂ r₁`, to
+/// round-off, for 50 stations a side over the bumps.
+#[test]
+fn the_batched_linear_march_equals_the_plain_step() {
+    use trackride::sim::{LinearDiscretization, RoadInput, Simulator, Solver};
+    use trackride::terrain::Course;
+    let v = fifty_a_side();
+    let m = Model::from_vehicle(&v);
+    let course = Course::builtin("apg-bumps").unwrap();
+    let (speed, dt, duration) = (15.0 / 3.6, 1e-3, 9.0);
+    let names = ["disp_hull_cg", "disp_seat", "pitch_rate", "accel_seat"];
+    let sim = Simulator::new(&v, &m, dt, Solver::Linear, Some(&names)).unwrap();
+    let road = RoadInput::new(&v, &course, speed);
+    let r = sim.run(&road, speed, duration, &mut |_| {}).unwrap();
+    // The plain step, one sample at a time.
+    let disc = LinearDiscretization::new(&m, dt).unwrap();
+    let (n, st) = (m.n_dofs(), m.n_stations());
+    let mut x = vec![0.0; 2 * n];
+    let mut x_next = vec![0.0; 2 * n];
+    let mut work = vec![0.0; 2 * n + 2 * st];
+    let (mut r0, mut rd) = (vec![0.0; st], vec![0.0; st]);
+    let mut r1 = vec![0.0; st];
+    let (mut q, mut qd) = (vec![0.0; n], vec![0.0; n]);
+    road.eval(0.0, &mut r0, &mut rd);
+    let mut want: [Vec<f64>; 3] = [vec![0.0], vec![0.0], vec![0.0]];
+    for k in 1..r.time_s.len() {
+        road.eval(r.time_s[k], &mut r1, &mut rd);
+        disc.step(&x, &r0, &r1, &mut work, &mut x_next);
+        std::mem::swap(&mut x, &mut x_next);
+        std::mem::swap(&mut r0, &mut r1);
+        disc.q_and_qd(&x, &r0, &mut q, &mut qd);
+        want[0].push(q[dof::HULL_BOUNCE]);
+        want[1].push(q[dof::SEAT_BOUNCE]);
+        want[2].push(qd[dof::HULL_PITCH].to_degrees());
+    }
+    for (name, want) in names.iter().zip(&want) {
+        let got = &r.channel(name).unwrap().data;
+        let scale = want.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+        assert!(scale > 0.0, "{name} moves");
+        let err = got
+            .iter()
+            .zip(want)
+            .fold(0.0_f64, |a, (g, w)| a.max((g - w).abs()));
+        assert!(err <= 1e-11 * scale, "{name}: {err:e} of {scale:e}");
+    }
+    assert!(
+        r.channel("accel_seat")
+            .unwrap()
+            .data
+            .iter()
+            .all(|v| v.is_finite())
+    );
+}

@@ -124,6 +124,45 @@ impl LinearDiscretization {
         flush_tiny(&mut x_next[..ns]);
     }
 
+    /// Whether a time march should use [`LinearDiscretization::road_terms`]
+    /// and [`LinearDiscretization::step_with`] rather than
+    /// [`LinearDiscretization::step`]: for states larger than one register
+    /// panel (2n > 32, bigger than the BMP-II's), whose step matrix no longer
+    /// fits the L1 cache. Each step then reads only Φ (2n × 2n) and the road
+    /// columns (2n × 2m) are read once per four steps, in a product over a
+    /// block of steps whose road inputs are known beforehand; the sums are
+    /// grouped differently, so the results differ from
+    /// [`LinearDiscretization::step`]'s in the last bits.
+    pub(crate) fn batched(&self) -> bool {
+        2 * self.n > PANEL
+    }
+
+    /// The road terms `u_j = (Γ₁ − Γ₂) r_j + Γ₂ r_{j+1}` of `count` steps:
+    /// `roads` holds `count + 1` road vectors of m entries one after the
+    /// other, `out` receives `count` vectors of 2n entries.
+    pub(crate) fn road_terms(&self, roads: &[f64], count: usize, out: &mut [f64]) {
+        let ns = 2 * self.n;
+        road_terms_kernel(
+            &self.step_matrix[ns * ns..],
+            ns,
+            self.m,
+            &roads[..(count + 1) * self.m],
+            &mut out[..count * ns],
+        );
+    }
+
+    /// One step with its road terms `u` from
+    /// [`LinearDiscretization::road_terms`]: `x_next = Φ x + u`.
+    pub(crate) fn step_with(&self, x: &[f64], u: &[f64], x_next: &mut [f64]) {
+        let ns = 2 * self.n;
+        let x_next = &mut x_next[..ns];
+        gemv_col_major(&self.step_matrix[..ns * ns], &x[..ns], x_next);
+        for (v, &ui) in x_next.iter_mut().zip(&u[..ns]) {
+            *v += ui;
+        }
+        flush_tiny(x_next);
+    }
+
     /// Non-zero entries `(dof, station, value)` of `M⁻¹ C_r`, 1/s · (N s/m)/kg.
     pub(crate) fn minv_cr(&self) -> &[(usize, usize, f64)] {
         &self.minv_cr
@@ -191,6 +230,93 @@ fn gemv_col_major(a: &[f64], v: &[f64], y: &mut [f64]) {
 /// Rows of one register panel of [`gemv_col_major`]: the whole state of a
 /// six-wheel-a-side vehicle (2n = 32).
 const PANEL: usize = 32;
+
+/// Steps per register tile of [`road_terms_kernel`].
+const TILE_STEPS: usize = 4;
+
+/// `out_j = G₀ r_j + G₁ r_{j+1}` for the steps j of `out` (ns entries
+/// each), `g = [G₀ | G₁]` column-major with ns rows and 2m columns, `roads`
+/// the m-entry road vectors one after the other. Tiles of [`PANEL`] rows
+/// (then 8, then 1) by [`TILE_STEPS`] steps: each column of `g` is loaded
+/// once per tile and feeds `TILE_STEPS` independent accumulator chains, so
+/// the product runs at the multiply-add rate rather than the cache's. The
+/// sum over columns is in column order with fused multiply-adds, the same
+/// on every machine.
+#[multiversion::multiversion(targets(
+    "x86_64+avx512f+avx2+fma",
+    "x86_64+avx2+fma",
+    "aarch64+neon"
+))]
+fn road_terms_kernel(g: &[f64], ns: usize, m: usize, roads: &[f64], out: &mut [f64]) {
+    let count = out.len() / ns;
+    // The tile's road weights column after column of g, TILE_STEPS (or 1)
+    // steps each: w[c * T + t] multiplies column c for step j0 + t.
+    let mut w = vec![0.0; 2 * m * TILE_STEPS];
+    let mut j = 0;
+    while j < count {
+        let t_len = if j + TILE_STEPS <= count {
+            TILE_STEPS
+        } else {
+            1
+        };
+        for c in 0..2 * m {
+            // Columns 0..m multiply r_j, columns m..2m multiply r_{j+1}.
+            let (s, lag) = if c < m { (c, 0) } else { (c - m, 1) };
+            for t in 0..t_len {
+                w[c * t_len + t] = roads[(j + t + lag) * m + s];
+            }
+        }
+        let w = &w[..2 * m * t_len];
+        if t_len == TILE_STEPS {
+            road_tile::<TILE_STEPS>(g, ns, w, j, out);
+        } else {
+            road_tile::<1>(g, ns, w, j, out);
+        }
+        j += t_len;
+    }
+}
+
+/// Steps `j0 .. j0 + T` of [`road_terms_kernel`], every row.
+#[inline(always)]
+fn road_tile<const T: usize>(g: &[f64], ns: usize, w: &[f64], j0: usize, out: &mut [f64]) {
+    let mut row = 0;
+    while row + PANEL <= ns {
+        road_rows::<PANEL, T>(g, ns, w, j0, row, out);
+        row += PANEL;
+    }
+    while row + 8 <= ns {
+        road_rows::<8, T>(g, ns, w, j0, row, out);
+        row += 8;
+    }
+    while row < ns {
+        road_rows::<1, T>(g, ns, w, j0, row, out);
+        row += 1;
+    }
+}
+
+/// Rows `row .. row + R` of steps `j0 .. j0 + T` of [`road_terms_kernel`].
+#[inline(always)]
+fn road_rows<const R: usize, const T: usize>(
+    g: &[f64],
+    ns: usize,
+    w: &[f64],
+    j0: usize,
+    row: usize,
+    out: &mut [f64],
+) {
+    let mut acc = [[0.0; R]; T];
+    for (col, wc) in g.chunks_exact(ns).zip(w.chunks_exact(T)) {
+        let col: &[f64; R] = col[row..row + R].try_into().expect("whole rows");
+        for (acc_t, &w) in acc.iter_mut().zip(wc) {
+            for i in 0..R {
+                acc_t[i] = col[i].mul_add(w, acc_t[i]);
+            }
+        }
+    }
+    for (t, acc_t) in acc.iter().enumerate() {
+        out[(j0 + t) * ns + row..(j0 + t) * ns + row + R].copy_from_slice(acc_t);
+    }
+}
 
 /// Magnitude below which a state entry is set to zero (m, rad, m/s, rad/s).
 ///

@@ -22,7 +22,7 @@ use crate::model::Model;
 use crate::statics::{self, StaticError};
 use crate::terrain::Course;
 use crate::vehicle::Vehicle;
-use channels::{Block, Recorder};
+use channels::{BLOCK, Block, Recorder};
 use forces::Law;
 
 /// Fewest output samples per period of the highest undamped mode.
@@ -648,25 +648,78 @@ fn run_on(
             let (mut r0, mut rd0) = (vec![0.0; m], vec![0.0; m]);
             let (mut r1, mut rd1) = (vec![0.0; m], vec![0.0; m]);
             let mut cursor = road.cursor();
-            cursor.eval(0.0, &mut r0, &mut rd0);
-            for k in 0..n_samples {
-                let t = k as f64 * dt;
-                if k > 0 {
-                    cursor.eval(t, &mut r1, &mut rd1);
-                    disc.step(&x, &r0, &r1, &mut work, &mut x_next);
-                    std::mem::swap(&mut x, &mut x_next);
-                    std::mem::swap(&mut r0, &mut r1);
-                    std::mem::swap(&mut rd0, &mut rd1);
+            if disc.batched() {
+                // A large state: chunks of BLOCK samples, the chunk's road
+                // first (slot j + 1 holds sample k0 + j, slot 0 the sample
+                // before the chunk), its road terms in one product, then the
+                // steps.
+                let ns = 2 * n;
+                let mut roads = vec![0.0; (BLOCK + 1) * m];
+                let mut rds = vec![0.0; (BLOCK + 1) * m];
+                let mut u = vec![0.0; BLOCK * ns];
+                let mut k0 = 0;
+                while k0 < n_samples {
+                    let len = BLOCK.min(n_samples - k0);
+                    for j in 0..len {
+                        let t = (k0 + j) as f64 * dt;
+                        let slot = (j + 1) * m..(j + 2) * m;
+                        cursor.eval(t, &mut roads[slot.clone()], &mut rds[slot]);
+                    }
+                    if k0 == 0 {
+                        // No step into sample 0: slot 0 is never used.
+                        roads.copy_within(m..2 * m, 0);
+                    }
+                    disc.road_terms(&roads, len, &mut u);
+                    for j in 0..len {
+                        let k = k0 + j;
+                        let t = k as f64 * dt;
+                        if k > 0 {
+                            disc.step_with(&x, &u[j * ns..(j + 1) * ns], &mut x_next);
+                            std::mem::swap(&mut x, &mut x_next);
+                        }
+                        let slot = (j + 1) * m..(j + 2) * m;
+                        block.push(
+                            &x[..n],
+                            &x[n..],
+                            None,
+                            &roads[slot.clone()],
+                            &rds[slot],
+                            None,
+                        );
+                        time_s.push(t);
+                        if block.is_full() || k + 1 == n_samples {
+                            block.complete_linear(fm, disc.minv_cr(), &elements);
+                            rec.flush(fm, &mut block);
+                        }
+                        if k % report_every == 0 {
+                            progress(k as f64 / n_samples as f64);
+                        }
+                    }
+                    roads.copy_within(len * m..(len + 1) * m, 0);
+                    rds.copy_within(len * m..(len + 1) * m, 0);
+                    k0 += len;
                 }
-                // q and p now; q̇, forces and q̈ along time per block.
-                block.push(&x[..n], &x[n..], None, &r0, &rd0, None);
-                time_s.push(t);
-                if block.is_full() || k + 1 == n_samples {
-                    block.complete_linear(fm, disc.minv_cr(), &elements);
-                    rec.flush(fm, &mut block);
-                }
-                if k % report_every == 0 {
-                    progress(k as f64 / n_samples as f64);
+            } else {
+                cursor.eval(0.0, &mut r0, &mut rd0);
+                for k in 0..n_samples {
+                    let t = k as f64 * dt;
+                    if k > 0 {
+                        cursor.eval(t, &mut r1, &mut rd1);
+                        disc.step(&x, &r0, &r1, &mut work, &mut x_next);
+                        std::mem::swap(&mut x, &mut x_next);
+                        std::mem::swap(&mut r0, &mut r1);
+                        std::mem::swap(&mut rd0, &mut rd1);
+                    }
+                    // q and p now; q̇, forces and q̈ along time per block.
+                    block.push(&x[..n], &x[n..], None, &r0, &rd0, None);
+                    time_s.push(t);
+                    if block.is_full() || k + 1 == n_samples {
+                        block.complete_linear(fm, disc.minv_cr(), &elements);
+                        rec.flush(fm, &mut block);
+                    }
+                    if k % report_every == 0 {
+                        progress(k as f64 / n_samples as f64);
+                    }
                 }
             }
             SolverReport::Linear { dt_s: dt }

@@ -338,12 +338,9 @@ pub(crate) fn integrate(
         if steps - win_steps >= PROGRESS_WINDOW {
             let pace = (steps - win_steps) as f64 / (t - win_t);
             let projected_steps = steps as f64 + (t_end - t) * pace;
-            // Not finite when the window made no progress at all.
-            if !(projected_steps <= budget as f64) {
-                over_budget += 1;
-            } else {
-                over_budget = 0;
-            }
+            // Not finite (infinite) when the window made no progress at all.
+            let within = projected_steps.is_finite() && projected_steps <= budget as f64;
+            over_budget = if within { 0 } else { over_budget + 1 };
             if over_budget >= 2 {
                 let kind = StallKind::Budget {
                     projected_steps,
