@@ -26,7 +26,37 @@ pub fn positive(s: &str) -> Result<f64, String> {
     if v > 0.0 {
         Ok(v)
     } else {
-        Err(format!("must be positive, got {v}"))
+        Err(format!("must be positive, got {}", s.trim()))
+    }
+}
+
+/// Slowest vehicle speed accepted, km/h (a course at 0.1 km/h already
+/// takes minutes of simulated time per metre of wheelbase).
+pub const MIN_SPEED_KMH: f64 = 0.1;
+
+/// Fastest vehicle speed accepted, km/h.
+pub const MAX_SPEED_KMH: f64 = 500.0;
+
+/// A vehicle speed, km/h: [`MIN_SPEED_KMH`] to [`MAX_SPEED_KMH`].
+pub fn speed_kmh(s: &str) -> Result<f64, String> {
+    let v = positive(s)?;
+    if (MIN_SPEED_KMH..=MAX_SPEED_KMH).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!(
+            "must be {MIN_SPEED_KMH} to {MAX_SPEED_KMH} km/h, got {}",
+            s.trim()
+        ))
+    }
+}
+
+/// A frequency, Hz: 0.001 to 10,000.
+pub fn frequency_hz(s: &str) -> Result<f64, String> {
+    let v = positive(s)?;
+    if (1e-3..=1e4).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("must be 0.001 to 10000 Hz, got {}", s.trim()))
     }
 }
 
@@ -49,7 +79,7 @@ pub fn memory_gib(s: &str) -> Result<f64, String> {
     if v <= 1024.0 {
         Ok(v)
     } else {
-        Err(format!("must be at most 1024 GiB, got {v}"))
+        Err(format!("must be at most 1024 GiB, got {}", s.trim()))
     }
 }
 
@@ -69,6 +99,11 @@ mod tests {
             assert!(sweep_points(bad).is_err(), "{bad}");
         }
         assert_eq!(memory_gib("4"), Ok(4.0));
+        assert_eq!(speed_kmh("15"), Ok(15.0));
+        for bad in ["1e-320", "0.0001", "1e6", "-inf"] {
+            assert!(speed_kmh(bad).is_err(), "{bad}");
+        }
+        assert!(frequency_hz("1e-300").unwrap_err().contains("got 1e-300"));
         assert!(memory_gib("2048").is_err());
     }
 }

@@ -135,6 +135,9 @@ fn pid_alive(temporary: &str) -> bool {
 
 /// A folder prepared for writing.
 pub struct OutputDir {
+    /// Whether this run created the folder (removed again if the run ends
+    /// without writing into it).
+    created: bool,
     path: PathBuf,
     /// Files recorded before this run (what may be replaced or cleaned).
     previous: BTreeMap<String, Entry>,
@@ -157,6 +160,14 @@ impl OutputDir {
     /// cannot be created or written.
     pub fn prepare(path: &Path, force: bool) -> Result<Self> {
         let mut record = Record::default();
+        let mut created = false;
+        if fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink()) {
+            return Err(UsageError(format!(
+                "--out {}: is a symbolic link; trackride does not write through links: give the folder itself",
+                path.display()
+            ))
+            .into());
+        }
         if path.exists() {
             if !path.is_dir() {
                 return Err(UsageError(format!(
@@ -181,11 +192,19 @@ impl OutputDir {
                     }
                 }
                 Found::File(_) => {
-                    // A marker that does not parse (an older trackride's text
-                    // marker, or a damaged one) records no file: nothing in
-                    // the folder is taken as trackride's.
+                    // A marker that does not parse as trackride's record is
+                    // not trackride's: the folder is the user's.
                     let text = fs::read_to_string(&marker).unwrap_or_default();
-                    record = serde_json::from_str(&text).unwrap_or_default();
+                    match serde_json::from_str::<Record>(&text) {
+                        Ok(r) if r.written_by.starts_with("trackride") => record = r,
+                        _ => {
+                            return Err(UsageError(format!(
+                                "{}: is not a trackride record (a file of yours?); trackride keeps it and will not write into this folder: move it away or choose another --out",
+                                marker.display()
+                            ))
+                            .into());
+                        }
+                    }
                 }
                 _ => {
                     return Err(UsageError(format!(
@@ -204,8 +223,10 @@ impl OutputDir {
                     path.display()
                 ))
             })?;
+            created = true;
         }
         let mut dir = Self {
+            created,
             path: path.to_path_buf(),
             previous: BTreeMap::new(),
             record,
@@ -234,14 +255,19 @@ impl OutputDir {
     /// pending file that reached its place with the recorded content is
     /// recorded as written.
     fn recover_pending(&mut self) -> Result<()> {
+        let mut still_running = Vec::new();
         for p in std::mem::take(&mut self.record.pending) {
             let Ok(tmp) = self.resolve(&p.temporary) else {
                 continue;
             };
-            if p.temporary.contains(TMP_TAG)
-                && !pid_alive(&p.temporary)
-                && matches!(look(&tmp)?, Found::File(_))
-            {
+            // A temporary of a process that still exists (another run, or
+            // one just killed and not yet reaped) stays recorded, so a later
+            // run removes it.
+            if pid_alive(&p.temporary) {
+                still_running.push(p);
+                continue;
+            }
+            if p.temporary.contains(TMP_TAG) && matches!(look(&tmp)?, Found::File(_)) {
                 fs::remove_file(&tmp)
                     .with_context(|| format!("{}: cannot remove", tmp.display()))?;
             }
@@ -252,6 +278,7 @@ impl OutputDir {
                 self.record.files.insert(p.file, p.entry);
             }
         }
+        self.record.pending = still_running;
         // The marker's own temporary (not recorded: it writes the record).
         if let Ok(rd) = fs::read_dir(&self.path) {
             let prefix = format!(".{MARKER}{TMP_TAG}");
@@ -361,6 +388,7 @@ impl OutputDir {
             targets.push(path);
         }
         let pid = std::process::id();
+        let others: Vec<Pending> = std::mem::take(&mut self.record.pending);
         self.record.pending = files
             .iter()
             .map(|(rel, bytes)| {
@@ -377,6 +405,8 @@ impl OutputDir {
                 }
             })
             .collect();
+        let mine = self.record.pending.len();
+        self.record.pending.extend(others);
         self.save()?;
         for (path, (_, bytes)) in targets.iter().zip(files) {
             if let Some(parent) = path.parent() {
@@ -385,7 +415,8 @@ impl OutputDir {
             }
             write_atomic(path, bytes)?;
         }
-        for p in std::mem::take(&mut self.record.pending) {
+        let others = self.record.pending.split_off(mine);
+        for p in std::mem::replace(&mut self.record.pending, others) {
             self.written.insert(p.file.clone());
             self.record.files.insert(p.file, p.entry);
         }
@@ -435,6 +466,16 @@ impl OutputDir {
         }
         self.save()?;
         Ok(kept)
+    }
+}
+
+impl Drop for OutputDir {
+    /// A folder this run created and never wrote into (the run failed after
+    /// the folder was made) is removed again.
+    fn drop(&mut self) {
+        if self.created && self.written.is_empty() {
+            let _ = fs::remove_dir(&self.path);
+        }
     }
 }
 

@@ -379,6 +379,41 @@ fn every_user_error_class_exits_2_naming_the_option() {
             &["ride-limit", "--min-kmh", "50", "--max-kmh", "10"],
             "--min-kmh",
         ),
+        (
+            &["simulate", "--speed-kmh", "-inf", "--out", "x"],
+            "--speed-kmh",
+        ),
+        (
+            &["simulate", "--speed-kmh", "1e-320", "--out", "x"],
+            "--speed-kmh",
+        ),
+        (&["report", "--speed-kmh", "0.0001"], "--speed-kmh"),
+        (&["frf", "--to", "accel_seat", "--fmin", "1e-300"], "--fmin"),
+        (
+            &["frf", "--to", "accel_seat", "--speed-kmh", "1e-320"],
+            "--speed-kmh",
+        ),
+        (
+            &["ride-limit", "--classes", "F", "--length-m", "1e5"],
+            "--length-m",
+        ),
+        (&["ride-limit", "--plot", "/nonexistent/x.svg"], "--plot"),
+        (
+            &[
+                "simulate",
+                "--duration",
+                "5",
+                "--cross",
+                "lift_off_L1,accel_seat",
+                "--out",
+                "x",
+            ],
+            "constant",
+        ),
+        (
+            &["simulate", "--duration", "0.001", "--out", "x"],
+            "--duration",
+        ),
         // Unknown names.
         (&["course", "show", "nope"], "nope"),
         (&["simulate", "--course", "", "--out", "x"], "empty"),
@@ -513,4 +548,44 @@ fn mutated_vehicle_files_exit_0_with_finite_output_or_2() {
             assert!(!err.contains("panicked"), "case {case} {cmd}: {err}");
         }
     }
+}
+
+#[test]
+fn a_marker_that_is_not_trackrides_is_the_users_file() {
+    let s = Scratch::new("fake-marker");
+    let out = s.join("o");
+    fs::create_dir_all(&out).unwrap();
+    fs::write(out.join("notes.txt"), "mine").unwrap();
+    fs::write(out.join(".trackride-output"), "my own text").unwrap();
+    for extra in [&[][..], &["--force"][..]] {
+        let o = short_simulate(&s.arg("o"), extra);
+        assert_user_error(&o, ".trackride-output");
+    }
+    assert_eq!(
+        fs::read_to_string(out.join(".trackride-output")).unwrap(),
+        "my own text"
+    );
+    assert_eq!(names(&out), [".trackride-output", "notes.txt"]);
+}
+
+#[cfg(unix)]
+#[test]
+fn an_out_folder_that_is_a_link_is_refused() {
+    let s = Scratch::new("out-link");
+    fs::create_dir_all(s.join("real")).unwrap();
+    std::os::unix::fs::symlink(s.join("real"), s.join("link")).unwrap();
+    for extra in [&[][..], &["--force"][..]] {
+        let o = short_simulate(&s.arg("link"), extra);
+        assert_user_error(&o, "symbolic link");
+    }
+    assert!(names(&s.join("real")).is_empty());
+}
+
+#[test]
+fn a_run_that_fails_after_making_its_folder_removes_it() {
+    let s = Scratch::new("late-failure");
+    // The window error comes from the run itself, after the folder is made.
+    let o = trackride(&["simulate", "--duration", "0.001", "--out", &s.arg("o")]);
+    assert_eq!(o.status.code(), Some(USER_ERROR), "{}", stderr(&o));
+    assert!(!s.join("o").exists(), "left {:?}", s.join("o"));
 }

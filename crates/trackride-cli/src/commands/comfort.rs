@@ -59,13 +59,13 @@ pub struct ComfortArgs {
     #[arg(long, value_name = "NAME", requires = "signal")]
     pub column: Option<String>,
     /// Sample rate of the record, Hz (default: from its time column).
-    #[arg(long, value_name = "HZ", requires = "signal", value_parser = crate::args::positive, allow_negative_numbers = true)]
+    #[arg(long, value_name = "HZ", requires = "signal", value_parser = crate::args::positive, allow_hyphen_values = true)]
     pub rate: Option<f64>,
     /// Frequency weighting (absorbed power is given for vertical weightings only).
     #[arg(long, value_enum, default_value_t = WeightingArg::Wk)]
     pub weighting: WeightingArg,
     /// Absorbed-power limit, W.
-    #[arg(long, default_value_t = absorbed_power::DEFAULT_LIMIT_W, value_name = "W", value_parser = crate::args::positive, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = absorbed_power::DEFAULT_LIMIT_W, value_name = "W", value_parser = crate::args::positive, allow_hyphen_values = true)]
     pub limit_w: f64,
     /// Print JSON.
     #[arg(long)]

@@ -30,22 +30,22 @@ pub struct FrfArgs {
     #[arg(long, default_value = "road", value_name = "STATION|road")]
     pub input: String,
     /// Speed for the road input, km/h.
-    #[arg(long, default_value_t = 15.0, value_name = "V", value_parser = crate::args::positive, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 15.0, value_name = "V", value_parser = crate::args::speed_kmh, allow_hyphen_values = true)]
     pub speed_kmh: f64,
     /// Left/right phase of the road input.
     #[arg(long, value_enum, default_value_t = Tracks::InPhase)]
     pub tracks: Tracks,
     /// Lowest frequency, Hz.
-    #[arg(long, default_value_t = 0.1, value_name = "HZ", value_parser = crate::args::positive, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.1, value_name = "HZ", value_parser = crate::args::frequency_hz, allow_hyphen_values = true)]
     pub fmin: f64,
     /// Highest frequency, Hz.
-    #[arg(long, default_value_t = 30.0, value_name = "HZ", value_parser = crate::args::positive, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 30.0, value_name = "HZ", value_parser = crate::args::frequency_hz, allow_hyphen_values = true)]
     pub fmax: f64,
     /// Number of log-spaced points.
-    #[arg(long, default_value_t = 300, value_parser = crate::args::sweep_points, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 300, value_parser = crate::args::sweep_points, allow_hyphen_values = true)]
     pub points: usize,
     /// Road wavelength whose excitation frequency v/λ is marked, m.
-    #[arg(long, default_value_t = 7.0, value_name = "M", value_parser = crate::args::positive, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 7.0, value_name = "M", value_parser = crate::args::positive, allow_hyphen_values = true)]
     pub wavelength_m: f64,
     /// Print JSON.
     #[arg(long)]

@@ -114,40 +114,40 @@ pub struct RideLimitArgs {
     pub classes: Option<Classes>,
     /// RMS road heights instead of classes, mm, comma-separated (converted
     /// to G_d(n0) on the generator's band).
-    #[arg(long, value_name = "LIST", value_parser = parse_rms, allow_negative_numbers = true)]
+    #[arg(long, value_name = "LIST", value_parser = parse_rms, allow_hyphen_values = true)]
     pub rms_mm: Option<RmsList>,
     /// Absorbed-power limit at the seat, W.
-    #[arg(long, value_name = "W", default_value_t = trackride::comfort::DEFAULT_LIMIT_W, value_parser = parse_positive, allow_negative_numbers = true)]
+    #[arg(long, value_name = "W", default_value_t = trackride::comfort::DEFAULT_LIMIT_W, value_parser = parse_positive, allow_hyphen_values = true)]
     pub limit_w: f64,
     /// Also find the speed at which a half-round obstacle of this height
     /// (chord twice the height, under both tracks) reaches the peak seat
     /// acceleration limit, m.
-    #[arg(long, value_name = "H", value_parser = parse_positive, allow_negative_numbers = true)]
+    #[arg(long, value_name = "H", value_parser = parse_positive, allow_hyphen_values = true)]
     pub obstacle_m: Option<f64>,
     /// Peak seat acceleration limit over the obstacle, g.
-    #[arg(long, value_name = "G", default_value_t = 2.5, value_parser = parse_positive, allow_negative_numbers = true)]
+    #[arg(long, value_name = "G", default_value_t = 2.5, value_parser = parse_positive, allow_hyphen_values = true)]
     pub obstacle_limit_g: f64,
     /// Solver (nonlinear: asymmetric dampers, lift-off and bump stops).
     #[arg(long, value_enum, default_value_t = SolverArg::Linear)]
     pub solver: SolverArg,
     /// Road length driven at every speed, m.
-    #[arg(long, value_name = "M", default_value_t = ride_limit::DEFAULT_LENGTH_M, value_parser = parse_positive, allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", default_value_t = ride_limit::DEFAULT_LENGTH_M, value_parser = parse_positive, allow_hyphen_values = true)]
     pub length_m: f64,
     /// Seed of the random road (the same road at every speed).
     #[arg(long, default_value_t = ride_limit::DEFAULT_SEED)]
     pub seed: u64,
     /// Lowest speed searched, km/h.
-    #[arg(long, value_name = "V", default_value_t = 1.0, value_parser = parse_positive, allow_negative_numbers = true)]
+    #[arg(long, value_name = "V", default_value_t = 1.0, value_parser = parse_positive, allow_hyphen_values = true)]
     pub min_kmh: f64,
     /// Highest speed searched, km/h.
-    #[arg(long, value_name = "V", default_value_t = 100.0, value_parser = parse_positive, allow_negative_numbers = true)]
+    #[arg(long, value_name = "V", default_value_t = 100.0, value_parser = parse_positive, allow_hyphen_values = true)]
     pub max_kmh: f64,
     /// Output step of the absorbed-power runs, s (at most 0.01: the
     /// absorbed-power filter needs 100 Hz). Default: 0.01 s, or the largest
     /// of 5, 2, 1, 0.5 ms … that gives the vehicle's highest mode 10 samples
     /// per period. The obstacle runs use 1 ms (or finer, likewise), or --dt
     /// when it is finer.
-    #[arg(long, value_name = "S", value_parser = parse_positive, allow_negative_numbers = true)]
+    #[arg(long, value_name = "S", value_parser = parse_positive, allow_hyphen_values = true)]
     pub dt: Option<f64>,
     /// Print JSON.
     #[arg(long)]
@@ -179,6 +179,17 @@ impl RideLimitArgs {
                 ride_limit::MAX_LENGTH_M
             );
         }
+        // The slowest run is the longest: bound it before any simulation.
+        let longest_s = (self.length_m + 2.0) / kmh_to_mps(self.min_kmh);
+        let samples = longest_s / 1e-3;
+        if samples > trackride::sim::MAX_SAMPLES as f64 {
+            usage_bail!(
+                "--length-m {} at --min-kmh {}: the slowest run lasts {longest_s:.0} s, too long to simulate (at most {} samples); shorten --length-m or raise --min-kmh",
+                self.length_m,
+                self.min_kmh,
+                trackride::sim::MAX_SAMPLES
+            );
+        }
         if self.min_kmh >= self.max_kmh {
             return Err(UsageError(format!(
                 "--min-kmh {} must be below --max-kmh {}",
@@ -198,6 +209,17 @@ impl RideLimitArgs {
 fn check_plot_target(path: &Path, force: bool) -> Result<()> {
     if path.is_dir() {
         usage_bail!("--plot {}: is a folder", path.display());
+    }
+    let parent = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    if !parent.is_dir() {
+        usage_bail!(
+            "--plot {}: the folder {} does not exist",
+            path.display(),
+            parent.display()
+        );
     }
     if path.exists() && !force {
         usage_bail!(

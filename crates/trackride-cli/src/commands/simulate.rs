@@ -3,7 +3,7 @@
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::{Args, ValueEnum};
 use serde_json::{Value, json};
 use trackride::dsp;
@@ -35,29 +35,29 @@ pub struct RunArgs {
     #[arg(long, default_value = "sine-7m", value_name = "NAME|FILE")]
     pub course: String,
     /// Vehicle speed, km/h.
-    #[arg(long, default_value_t = 15.0, value_name = "V", value_parser = crate::args::positive, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 15.0, value_name = "V", value_parser = crate::args::speed_kmh, allow_hyphen_values = true)]
     pub speed_kmh: f64,
     /// Simulated time, s.
-    #[arg(long, default_value_t = 60.0, value_name = "S", value_parser = crate::args::positive, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 60.0, value_name = "S", value_parser = crate::args::positive, allow_hyphen_values = true)]
     pub duration: f64,
     /// Output step, s (also the linear solver's step).
-    #[arg(long, default_value_t = 1e-3, value_name = "S", value_parser = crate::args::positive, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 1e-3, value_name = "S", value_parser = crate::args::positive, allow_hyphen_values = true)]
     pub dt: f64,
     /// Solver.
     #[arg(long, value_enum, default_value_t = SolverArg::Linear)]
     pub solver: SolverArg,
     /// Nonlinear solver: relative tolerance.
-    #[arg(long, default_value_t = Tolerances::default().rtol, value_parser = crate::args::positive, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = Tolerances::default().rtol, value_parser = crate::args::positive, allow_hyphen_values = true)]
     pub rtol: f64,
     /// Nonlinear solver: absolute tolerance (m, rad, m/s, rad/s).
-    #[arg(long, default_value_t = Tolerances::default().atol, value_parser = crate::args::positive, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = Tolerances::default().atol, value_parser = crate::args::positive, allow_hyphen_values = true)]
     pub atol: f64,
     /// Nonlinear solver: largest step, s.
-    #[arg(long, default_value_t = Tolerances::default().h_max_s, value_parser = crate::args::positive, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = Tolerances::default().h_max_s, value_parser = crate::args::positive, allow_hyphen_values = true)]
     pub h_max: f64,
     /// Refuse a run whose recorded channels and outputs would need more
     /// memory than this, GiB (`--channels` records fewer).
-    #[arg(long, default_value_t = DEFAULT_MAX_MEMORY_GIB, value_name = "GIB", value_parser = crate::args::memory_gib, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = DEFAULT_MAX_MEMORY_GIB, value_name = "GIB", value_parser = crate::args::memory_gib, allow_hyphen_values = true)]
     pub max_memory_gb: f64,
 }
 
@@ -417,6 +417,19 @@ fn cross_csv(r: &Response, window: Window, a: &str, b: &str) -> Result<(String, 
     };
     let (x, y) = (get(a)?, get(b)?);
     let (i0, i1) = window.indices(&r.time_s);
+    // H1 = S_xy / S_xx and the coherence are 0/0 for an input that does
+    // not move over the window.
+    let xs = &x.data[i0..i1];
+    let (lo, hi) = xs
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+            (l.min(v), h.max(v))
+        });
+    if !(hi > lo) {
+        usage_bail!(
+            "--cross {a},{b}: `{a}` is constant over the metrics window, so coherence and H1 are undefined; choose an input channel that moves"
+        );
+    }
     let fs = 1.0 / (r.time_s[1] - r.time_s[0]);
     let cs = dsp::cross_spectra(
         &x.data[i0..i1],
@@ -489,18 +502,30 @@ pub fn run(
         run_channels_with_progress(vehicle, &model, &loaded.course, &settings, select)?;
     let window = Window::default_for(&response);
     response.warnings.extend(window.short_warning());
-    let m = metrics::channel_metrics(&response, window).context("metrics window")?;
+    // Everything is computed before anything is written: a run refused
+    // here leaves no file (and the folder it made is removed).
+    let too_short = |e: anyhow::Error| -> anyhow::Error {
+        UsageError(format!(
+            "--duration {} at --speed-kmh {}: the metrics window {:.3}–{:.3} s is too short to evaluate ({e:#}); run longer",
+            args.run.duration, args.run.speed_kmh, window.start_s, window.end_s
+        ))
+        .into()
+    };
+    let m = metrics::channel_metrics(&response, window).map_err(|e| too_short(e.into()))?;
+    let sp = spectra(&response, window).map_err(too_short)?;
+    let mut cross_out = Vec::new();
+    for (a, b) in &cross {
+        cross_out.push(cross_csv(&response, window, a, b)?);
+    }
     out.write("channels.csv", &channels_csv(&response))?;
-    let sp = spectra(&response, window)?;
     out.write_all(&[
         ("psd.csv", sp.psd_csv.as_slice()),
         ("spectrum.csv", sp.spectrum_csv.as_slice()),
     ])?;
     let mut cross_files = Vec::new();
-    for (a, b) in &cross {
-        let (name, bytes) = cross_csv(&response, window, a, b)?;
-        out.write(&name, &bytes)?;
-        cross_files.push(name);
+    for (name, bytes) in &cross_out {
+        out.write(name, bytes)?;
+        cross_files.push(name.clone());
     }
     let mut summary = summary_json(
         vehicle,

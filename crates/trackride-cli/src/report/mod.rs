@@ -32,7 +32,7 @@ pub struct ReportArgs {
     #[arg(long, default_value = "trackride-report", value_name = "DIR")]
     pub out: PathBuf,
     /// Vehicle speed on both tracks, km/h (the paper's trials: 15).
-    #[arg(long, default_value_t = 15.0, value_name = "V", value_parser = crate::args::positive, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 15.0, value_name = "V", value_parser = crate::args::speed_kmh, allow_hyphen_values = true)]
     pub speed_kmh: f64,
     /// Write into an existing folder that trackride did not create.
     #[arg(long)]
@@ -45,7 +45,7 @@ pub struct ReportArgs {
     /// Default: 1 ms over the tracks and 10 ms for the ride-limit curve,
     /// each the largest of 5, 2, 1, 0.5 ms … below it when the vehicle's
     /// highest mode needs 10 samples per period.
-    #[arg(long, value_name = "S", value_parser = crate::commands::ride_limit::parse_positive, allow_negative_numbers = true)]
+    #[arg(long, value_name = "S", value_parser = crate::commands::ride_limit::parse_positive, allow_hyphen_values = true)]
     pub dt: Option<f64>,
 }
 
