@@ -425,7 +425,7 @@ fn cross_csv(r: &Response, window: Window, a: &str, b: &str) -> Result<(String, 
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
             (l.min(v), h.max(v))
         });
-    if !(hi > lo) {
+    if hi <= lo {
         usage_bail!(
             "--cross {a},{b}: `{a}` is constant over the metrics window, so coherence and H1 are undefined; choose an input channel that moves"
         );
