@@ -6,10 +6,11 @@
 //! `realfft` touches the `dsp::fft` module only (the same choice as
 //! [`crate::linalg::Complex`], plus the arithmetic that spectra need).
 
+use serde::Serialize;
 use std::ops::{Add, AddAssign, Div, Mul, Sub};
 
 /// A complex number `re + i·im`.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct Complex {
     /// Real part.
     pub re: f64,

@@ -24,6 +24,7 @@ pub mod model;
 pub mod paper;
 pub mod sim;
 pub mod statics;
+pub mod study;
 pub mod terrain;
 pub mod transmissibility;
 pub mod units;

@@ -1,6 +1,7 @@
 //! Road loads into the hull (MODEL.md §4.7): the paper's closed-form Eq. 10
 //! (as printed and corrected) and the strain-gauge calibration.
 
+use serde::Serialize;
 use thiserror::Error;
 
 use crate::vehicle::Vehicle;
@@ -29,7 +30,7 @@ pub enum LoadsError {
 /// The paper's Eq. 10 for a sinusoidal road of amplitude Y and circular
 /// frequency ω = 2π v / λ, summed over every station's spring k_i and
 /// damper c_i (linear wheel rates).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Eq10 {
     /// Road amplitude Y, m.
     pub amplitude_m: f64,

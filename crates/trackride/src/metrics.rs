@@ -4,13 +4,14 @@
 use crate::dsp::{self, DspError};
 use crate::sim::{ChannelKind, Response};
 use crate::units::STANDARD_GRAVITY_M_PER_S2;
+use serde::Serialize;
 
 /// Shortest metrics window without a warning, s (five periods of a 0.5 Hz
 /// hull mode).
 pub const SHORT_WINDOW_S: f64 = 10.0;
 
 /// A time window `[start_s, end_s]`.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Window {
     /// Start, s.
     pub start_s: f64,
@@ -65,7 +66,7 @@ impl Window {
 }
 
 /// Metrics of one channel.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ChannelMetrics {
     /// Channel name.
     pub name: String,

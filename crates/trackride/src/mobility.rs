@@ -20,6 +20,7 @@ pub use ride_limit::{
 };
 pub use roughness::RoughnessLevel;
 
+use serde::Serialize;
 use thiserror::Error;
 
 /// Errors of the speed search.
@@ -39,7 +40,7 @@ pub enum SearchError {
 }
 
 /// The outcome of a ride-limit search.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub enum LimitSpeed {
     /// The measure reaches the limit at `speed_mps`, bracketed by `[lo, hi]`.
     Found {
@@ -92,7 +93,7 @@ impl LimitSpeed {
 }
 
 /// Settings of the search.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct SearchSettings {
     /// Lowest speed, m/s.
     pub min_speed_mps: f64,

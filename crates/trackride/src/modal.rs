@@ -1,6 +1,7 @@
 //! Modal analysis (MODEL.md §4.2, paper Eq. 5): undamped generalized symmetric
 //! eigenproblem and damped complex eigenvalues of the first-order system.
 
+use serde::Serialize;
 use std::f64::consts::TAU;
 
 use thiserror::Error;
@@ -27,7 +28,7 @@ pub enum ModalError {
 }
 
 /// One undamped mode.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize)]
 pub struct UndampedMode {
     /// Natural frequency f = ω / 2π, Hz.
     pub frequency_hz: f64,
@@ -46,7 +47,7 @@ pub struct UndampedMode {
 }
 
 /// One damped mode (a complex-conjugate pair counted once, or a real eigenvalue).
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize)]
 pub struct DampedMode {
     /// Eigenvalue λ of the first-order system (Im ≥ 0 member of a pair), 1/s.
     pub eigenvalue: Complex,

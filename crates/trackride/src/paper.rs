@@ -5,6 +5,7 @@
 //! as inputs.
 
 use crate::model::dof;
+use serde::Serialize;
 
 /// What a Table 4 row describes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -148,7 +149,7 @@ pub const STRAIN_EXAMPLE: (f64, f64) = (92.0, 26_708.94);
 pub const WHEEL_TO_HULL_TRANSMISSIBILITY_QUOTED: f64 = 0.6;
 
 /// Where a row of Tables 7 and 9 was measured.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub enum Location {
     /// On the hull at the wheel-arm pivot of wheel station k (1..6; the
     /// paper's accelerometers sat on the hull, not on the wheels).
@@ -162,7 +163,7 @@ pub enum Location {
 /// One row of an acceleration table (Tables 7, 9), as printed: peak-to-peak
 /// and RMS, experimental and simulated. The paper labels the columns g; their
 /// magnitudes match m/s² (MODEL.md §6).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct AccelerationRow {
     /// The row label as printed.
     pub label: &'static str,
@@ -306,7 +307,7 @@ pub const TABLE9_APG_ACCELERATIONS: [AccelerationRow; 8] = [
 ];
 
 /// Hull rotation of a rate table row.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub enum Rotation {
     /// Roll, about x.
     Roll,
@@ -316,7 +317,7 @@ pub enum Rotation {
 
 /// One row of a rate table (Tables 8, 10), deg/s: peak-to-peak and RMS,
 /// experimental and simulated.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct RateRow {
     /// Which rotation.
     pub rotation: Rotation,
@@ -353,7 +354,7 @@ pub const TABLE10_APG_RATES: [RateRow; 2] = [
 ];
 
 /// Test track of a transmissibility row.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub enum Track {
     /// The 7 m / 0.1 m sinusoidal track.
     Sinusoidal,
@@ -362,7 +363,7 @@ pub enum Track {
 }
 
 /// Source of a published value.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub enum Source {
     /// Measured on the vehicle.
     Experimental,
@@ -372,7 +373,7 @@ pub enum Source {
 
 /// One row of a transmissibility table (Tables 11, 12), as printed:
 /// peak-to-peak accelerations of input and output and their ratio.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct TransmissibilityRow {
     /// Track.
     pub track: Track,

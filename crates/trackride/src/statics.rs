@@ -1,6 +1,7 @@
 //! Static equilibrium under gravity (MODEL.md §4.1): `K q = f_g`, and the
 //! test of whether every motion is supported at all.
 
+use serde::Serialize;
 use thiserror::Error;
 
 use crate::linalg::{self, LinalgError};
@@ -39,7 +40,7 @@ pub enum StaticError {
 }
 
 /// Static state of one station.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize)]
 pub struct StationStatic {
     /// Station name (`L1`, …).
     pub name: String,
@@ -61,7 +62,7 @@ pub struct StationStatic {
 }
 
 /// Static equilibrium of a vehicle.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize)]
 pub struct StaticSolution {
     /// Static displacement of every DOF from the unloaded state (m, rad).
     pub q: Vec<f64>,

@@ -54,6 +54,7 @@
 //! [`WeightingFilter::max_phase_error_deg`] report the figures for the
 //! filter at hand.
 
+use serde::Serialize;
 use std::collections::HashMap;
 use std::sync::{Mutex, OnceLock};
 
@@ -64,7 +65,7 @@ use super::error::{ComfortError, check_finite, check_psd, check_sample_rate};
 use crate::complex::Complex;
 
 /// One of the ISO 2631-1 principal frequency weightings.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 pub enum Weighting {
     /// Vertical (z) acceleration, seated, standing, recumbent: health, comfort, perception.
     Wk,

@@ -25,6 +25,7 @@
 //! `VDV = A (3T/8)^{1/4}` (the mean of `sin⁴` is 3/8), so
 //! `VDV / (a_w T^{1/4}) = √2 (3/8)^{1/4} ≈ 1.107`.
 
+use serde::Serialize;
 use std::ops::Range;
 
 use super::error::{ComfortError, check_finite, check_sample_rate, check_signal_window};
@@ -197,7 +198,7 @@ pub fn running_rms(x: &[f64], fs_hz: f64, tau_s: f64) -> Result<RunningRms, Comf
 
 /// Whether the additional evaluation (running RMS / MTVV and VDV) is to be
 /// reported besides `a_w` (clauses 6.2.1 and 6.3.3).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct AdditionalEvaluation {
     /// Crest factor of the weighted signal (`None` for an all-zero signal).
     pub crest_factor: Option<f64>,
@@ -246,7 +247,7 @@ impl AdditionalEvaluation {
 
 /// A likely reaction to vibration magnitudes in public transport (ISO 2631-1
 /// Annex C, C.2.3), by the overall vibration total value in m/s².
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 pub enum ComfortClass {
     /// Less than 0.315 m/s².
     NotUncomfortable,
@@ -310,7 +311,7 @@ impl ComfortClass {
 
 /// The comfort class(es) of a vibration total value: one, or two where the
 /// standard's ranges overlap (0.5–0.63, 0.8–1, 1.25–1.6, 2–2.5 m/s²).
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 pub struct ComfortReaction {
     /// The classes whose range holds the value, least uncomfortable first.
     pub classes: Vec<ComfortClass>,
@@ -402,7 +403,7 @@ pub fn vector_sum(
 }
 
 /// The ISO 2631-1 evaluation of one weighted acceleration record.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ComfortMetrics {
     /// Weighting applied.
     pub weighting: Weighting,

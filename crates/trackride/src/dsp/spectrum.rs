@@ -18,12 +18,13 @@ use super::complex::Complex;
 use super::error::{DspError, check_finite, check_sample_rate};
 use super::fft::{RealDft, bin_frequencies, is_unpaired};
 use super::window::{Window, WindowCoefficients};
+use serde::Serialize;
 
 /// The smallest signal an amplitude spectrum is taken of.
 pub const MIN_SPECTRUM_LEN: usize = 2;
 
 /// A one-sided amplitude spectrum.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Spectrum {
     /// Bin frequencies `f_k = k·f_s/n`, Hz, `k = 0 … ⌊n/2⌋`.
     pub freq_hz: Vec<f64>,

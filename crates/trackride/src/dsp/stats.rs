@@ -10,9 +10,10 @@
 //! All are in the signal's own units (the crest factor is dimensionless).
 
 use super::error::{DspError, check_finite, check_len};
+use serde::Serialize;
 
 /// Summary statistics of one signal; see the [module docs](self) for the definitions.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct SignalStats {
     /// Number of samples.
     pub n: usize,

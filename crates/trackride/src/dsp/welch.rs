@@ -32,6 +32,7 @@ use super::error::{DspError, check_finite, check_sample_rate};
 use super::fft::{RealDft, bin_frequencies, is_unpaired};
 use super::stats::Detrend;
 use super::window::{Window, WindowCoefficients};
+use serde::Serialize;
 
 /// The default segment length is never below this (and the signal must be at least this long).
 pub const MIN_DEFAULT_SEGMENT_LEN: usize = 16;
@@ -128,7 +129,7 @@ pub fn default_segment_len(n: usize) -> Result<usize, DspError> {
 }
 
 /// One-sided power spectral density of one signal.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Psd {
     /// Bin frequencies `f_k = k·f_s/L`, Hz.
     pub freq_hz: Vec<f64>,

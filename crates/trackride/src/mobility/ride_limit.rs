@@ -36,6 +36,7 @@
 //! - [`DEFAULT_RUN_IN_M`] = 2 m: the vehicle starts at rest in its static
 //!   equilibrium, so no transient needs to die out before the road.
 
+use serde::Serialize;
 use std::collections::HashMap;
 use std::ops::Range;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -115,7 +116,7 @@ pub enum RideLimitError {
 }
 
 /// Settings of the absorbed-power ride limit.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RideLimitSettings {
     /// Road generator: seed, band, waviness, tracks, grid, fades (its
     /// `gd_n0_m3` is replaced by each level's).
@@ -321,7 +322,7 @@ fn absorbed_power_on(
 }
 
 /// The ride limit of one roughness level.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct LevelResult {
     /// The level.
     pub level: RoughnessLevel,

@@ -16,11 +16,12 @@
 
 use crate::terrain::iso8608::{CLASS_GD_N0_M3, class_gd_n0_m3};
 use crate::terrain::{Course, CourseKind, Iso8608, Surface};
+use serde::Serialize;
 
 use super::ride_limit::RideLimitError;
 
 /// One roughness level of a ride-limit curve.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RoughnessLevel {
     /// The ISO 8608 class, when the level is one.
     pub class: Option<char>,

@@ -3,9 +3,10 @@
 use super::forces::ForceModel;
 use crate::model::dof::{self, HULL_BOUNCE, HULL_PITCH, HULL_ROLL, SEAT_BOUNCE};
 use crate::vehicle::Vehicle;
+use serde::Serialize;
 
 /// Physical kind of a channel (selects units and metrics at the edges).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub enum ChannelKind {
     /// Vertical acceleration, m/s².
     Acceleration,
@@ -33,7 +34,7 @@ impl ChannelKind {
 }
 
 /// One recorded signal.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Channel {
     /// Machine name, e.g. `accel_hull_cg`, `susp_force_L4`.
     pub name: String,

@@ -9,9 +9,10 @@
 use crate::model::{ElementKind, Model};
 use crate::statics::StaticSolution;
 use crate::vehicle::Vehicle;
+use serde::Serialize;
 
 /// Which nonlinearities the force model applies.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub struct NonlinearOptions {
     /// Dampers use the compression rate when compressing and the rebound rate when extending.
     pub asymmetric_damping: bool,

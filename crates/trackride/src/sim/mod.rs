@@ -14,6 +14,7 @@ pub use linear::LinearDiscretization;
 pub use nonlinear::{StepStats, Tolerances};
 pub use road::{RoadCursor, RoadInput, WheelbaseDelay};
 
+use serde::Serialize;
 use thiserror::Error;
 
 use crate::linalg::LinalgError;
@@ -37,7 +38,7 @@ pub const MIN_H_MAX_S: f64 = 1e-6;
 pub const MAX_SAMPLES: usize = 20_000_000;
 
 /// Which solver to run.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub enum Solver {
     /// Exact first-order-hold discretisation of the linear model.
     Linear,
@@ -64,7 +65,7 @@ pub struct RunSettings {
 }
 
 /// How a run was solved.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub enum SolverReport {
     /// Linear exact discretisation with this step.
     Linear {
@@ -93,7 +94,7 @@ impl SolverReport {
 }
 
 /// A simulated run: time grid, channels and how it was obtained.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize)]
 pub struct Response {
     /// Output times, s.
     pub time_s: Vec<f64>,

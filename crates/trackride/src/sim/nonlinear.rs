@@ -7,13 +7,14 @@
 
 use super::forces::{ForceModel, Kinematics, NonlinearOptions};
 use super::road::{RoadCursor, RoadInput};
+use serde::Serialize;
 
 /// Step budget of one run (accepted plus rejected): a run needing more
 /// stops and is reported as incomplete rather than hanging.
 pub const MAX_STEPS: usize = 50_000_000;
 
 /// Error-control settings.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Tolerances {
     /// Relative tolerance.
     pub rtol: f64,
@@ -34,7 +35,7 @@ impl Default for Tolerances {
 }
 
 /// Step statistics of a nonlinear run.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct StepStats {
     /// Accepted steps.
     pub accepted: usize,

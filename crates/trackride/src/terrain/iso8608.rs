@@ -2,6 +2,7 @@
 //! `G_d(n) = G_d(n₀) (n / n₀)^(−w)`, n₀ = 0.1 cycle/m, generated as a sum of
 //! harmonics with seeded random phases by inverse FFT.
 
+use serde::Serialize;
 use std::f64::consts::TAU;
 
 use realfft::RealFftPlanner;
@@ -35,7 +36,7 @@ pub fn class_gd_n0_m3(class: char) -> Option<f64> {
 }
 
 /// How the right track relates to the left.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub enum LeftRight {
     /// Independent random phases.
     Independent,
@@ -50,7 +51,7 @@ pub enum LeftRight {
 }
 
 /// A random road specification.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Iso8608 {
     /// G_d(n₀), m³.
     pub gd_n0_m3: f64,

@@ -16,6 +16,7 @@ mod validate;
 
 pub use listing::ParameterRow;
 
+use serde::Serialize;
 use std::path::Path;
 
 pub use crate::input::InputError;
@@ -51,7 +52,7 @@ impl Quantity {
 }
 
 /// Vehicle side. Left is `y > 0` (z up, x forward).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 pub enum Side {
     /// Left track, `y > 0`.
     Left,

@@ -1,0 +1,103 @@
+//! Stations without a damper: the least-damped wheel mode they dominate,
+//! with and without the assumed track-pad damping.
+
+use std::f64::consts::TAU;
+
+use serde::Serialize;
+
+use crate::modal::{self, DampedMode};
+use crate::model::{ElementKind, Model, dof};
+
+use super::super::StudyError;
+use super::super::paper_study::Study;
+
+/// The least-damped mode of an undamped station's wheel.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct UndampedStations {
+    /// The stations without a damper.
+    pub stations: Vec<String>,
+    /// The pad damping of the first of them, N·s/m.
+    pub pad_damping_n_s_per_m: f64,
+    /// Damping ratio of the least-damped such mode with the pad damping
+    /// (NaN when there is none).
+    pub min_zeta_with_pad: f64,
+    /// Its natural frequency, Hz.
+    pub frequency_with_pad_hz: f64,
+    /// Time for its transient to decay by a factor e, `1 / (ζ ω)`, s.
+    pub decay_with_pad_s: f64,
+    /// The same without the pad damping.
+    pub min_zeta_without_pad: f64,
+    /// Its natural frequency, Hz.
+    pub frequency_without_pad_hz: f64,
+    /// Its decay time, s.
+    pub decay_without_pad_s: f64,
+}
+
+/// Take the track-pad damping out of C (the elements' damping on the
+/// ground springs).
+pub fn remove_ground_damping(m: &mut Model) {
+    let elements = m.elements.clone();
+    for e in &elements {
+        if let ElementKind::Ground { .. } = e.kind {
+            let c = e.damping_n_s_per_m;
+            for &(i, a) in &e.coupling {
+                for &(j, b) in &e.coupling {
+                    m.C[(i, j)] -= c * a * b;
+                }
+            }
+        }
+    }
+}
+
+impl UndampedStations {
+    /// `None` when every station has a damper.
+    ///
+    /// # Errors
+    /// [`StudyError::Modal`] when a damped modal analysis fails.
+    pub fn of(s: &Study) -> Result<Option<Self>, StudyError> {
+        let v = s.vehicle;
+        let stations: Vec<String> = v
+            .stations
+            .iter()
+            .filter(|x| x.damper.is_none())
+            .map(|x| x.name.clone())
+            .collect();
+        if stations.is_empty() {
+            return Ok(None);
+        }
+        let mut no_pad = s.model.clone();
+        remove_ground_damping(&mut no_pad);
+        let with = modal::damped(&s.model)?;
+        let without = modal::damped(&no_pad)?;
+        let is_undamped_wheel = |m: &DampedMode| {
+            m.dominant_dof >= dof::FIRST_WHEEL
+                && v.stations[m.dominant_dof - dof::FIRST_WHEEL]
+                    .damper
+                    .is_none()
+        };
+        let least = |ms: &[DampedMode]| {
+            ms.iter()
+                .filter(|m| m.oscillatory && is_undamped_wheel(m))
+                .min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio))
+                .map(|m| (m.damping_ratio, m.natural_frequency_hz))
+        };
+        let (z_with, f_with) = least(&with).unwrap_or((f64::NAN, 0.0));
+        let (z_without, f_without) = least(&without).unwrap_or((f64::NAN, 0.0));
+        let pad = v
+            .stations
+            .iter()
+            .find(|x| x.damper.is_none())
+            .map(|x| x.ground.damping_n_s_per_m.value)
+            .unwrap_or(0.0);
+        Ok(Some(Self {
+            stations,
+            pad_damping_n_s_per_m: pad,
+            min_zeta_with_pad: z_with,
+            frequency_with_pad_hz: f_with,
+            decay_with_pad_s: 1.0 / (z_with * TAU * f_with),
+            min_zeta_without_pad: z_without,
+            frequency_without_pad_hz: f_without,
+            decay_without_pad_s: 1.0 / (z_without * TAU * f_without),
+        }))
+    }
+}

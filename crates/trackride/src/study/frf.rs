@@ -1,0 +1,186 @@
+//! The study's frequency responses: road → hull CG, hull CG → seat, road →
+//! seat and hull at station 1 → hull CG, each with the wheelbase delay (tracks
+//! in phase) and with every station on one undelayed input (the sum of the
+//! single-station responses).
+
+use serde::Serialize;
+
+use crate::complex::Complex;
+use crate::transmissibility::{self, FrfInput, LinearOutput, TransmissibilityError};
+use crate::{Model, Vehicle};
+
+use super::tracks::station_channel;
+
+/// Lowest frequency of the grid, Hz.
+pub const F_MIN_HZ: f64 = 0.1;
+/// Highest frequency of the grid, Hz.
+pub const F_MAX_HZ: f64 = 30.0;
+/// Log-spaced points of the grid (before the excitation frequencies are added).
+pub const POINTS: usize = 400;
+
+/// Which path a curve follows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FrfPath {
+    /// Road → hull CG: `|a_hull CG| / |a_road|`.
+    RoadToHullCg,
+    /// Hull CG → driver seat: `|a_seat| / |a_hull CG|` (Table 12).
+    HullCgToSeat,
+    /// Road → driver seat: `|a_seat| / |a_road|`.
+    RoadToSeat,
+    /// Hull at station 1 → hull CG: `|a_hull CG| / |a_hull at station 1|` (Table 11).
+    Station1ToHullCg,
+}
+
+impl FrfPath {
+    /// Stable id (plot and table): `frf_road_to_hull_cg`, ….
+    pub fn id(self) -> &'static str {
+        match self {
+            FrfPath::RoadToHullCg => "frf_road_to_hull_cg",
+            FrfPath::HullCgToSeat => "frf_hull_cg_to_seat",
+            FrfPath::RoadToSeat => "frf_road_to_seat",
+            FrfPath::Station1ToHullCg => "frf_station1_to_hull_cg",
+        }
+    }
+
+    /// Which paper table compares (11 or 12), if any.
+    pub fn paper_table(self) -> Option<u8> {
+        match self {
+            FrfPath::HullCgToSeat => Some(12),
+            FrfPath::Station1ToHullCg => Some(11),
+            FrfPath::RoadToHullCg | FrfPath::RoadToSeat => None,
+        }
+    }
+}
+
+/// One frequency-response curve with and without the wheelbase delay.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FrfCurve {
+    /// The path.
+    pub path: FrfPath,
+    /// |H| with the wheelbase delays (in-phase tracks): (f Hz, |H| -).
+    pub delayed: Vec<(f64, f64)>,
+    /// |H| with every station on one undelayed input: (f Hz, |H| -).
+    pub undelayed: Vec<(f64, f64)>,
+}
+
+impl FrfCurve {
+    /// |H| (delayed, undelayed) at the grid point nearest `f_hz`.
+    pub fn at(&self, f_hz: f64) -> (f64, f64) {
+        let mut best = 0;
+        for (k, p) in self.delayed.iter().enumerate() {
+            if (p.0 - f_hz).abs() < (self.delayed[best].0 - f_hz).abs() {
+                best = k;
+            }
+        }
+        (self.delayed[best].1, self.undelayed[best].1)
+    }
+
+    /// Peak of the delayed curve: (f Hz, |H|).
+    pub fn peak(&self) -> (f64, f64) {
+        self.delayed.iter().copied().fold(
+            (0.0, f64::NEG_INFINITY),
+            |b, p| if p.1 > b.1 { p } else { b },
+        )
+    }
+}
+
+/// The curves of [`FrfPath`] on [`POINTS`] log-spaced frequencies from
+/// [`F_MIN_HZ`] to [`F_MAX_HZ`] plus `extra_hz` (the courses' excitation
+/// frequencies) inside that range. Responses to the road are acceleration
+/// transmissibilities `|H_accel| / ω²` (ω = 2πf); ratios are `|H_a| / |H_b|`.
+/// [`FrfPath::Station1ToHullCg`] is left out when the vehicle has no left
+/// station.
+///
+/// # Errors
+/// [`TransmissibilityError`] when an output is unknown or the dynamic
+/// stiffness is singular at some frequency.
+pub fn frequency_responses(
+    v: &Vehicle,
+    model: &Model,
+    speed_mps: f64,
+    extra_hz: &[f64],
+) -> Result<Vec<FrfCurve>, TransmissibilityError> {
+    let mut freqs = transmissibility::log_frequencies(F_MIN_HZ, F_MAX_HZ, POINTS)?;
+    for &f in extra_hz {
+        if f > F_MIN_HZ && f < F_MAX_HZ {
+            freqs.push(f);
+        }
+    }
+    freqs.sort_by(f64::total_cmp);
+    let names = match station_channel(v, 1) {
+        Some(l1) => vec!["accel_hull_cg".to_string(), "accel_seat".into(), l1],
+        None => vec!["accel_hull_cg".to_string(), "accel_seat".into()],
+    };
+    let outputs: Vec<LinearOutput> = names
+        .iter()
+        .map(|n| LinearOutput::by_name(v, model, n))
+        .collect::<Result<_, _>>()?;
+    let road = FrfInput::Road {
+        speed_mps,
+        right_phase_rad: 0.0,
+    };
+    // h[output][frequency]
+    let mut delayed: Vec<Vec<Complex>> = Vec::new();
+    let mut undelayed: Vec<Vec<Complex>> = Vec::new();
+    for o in &outputs {
+        let d = transmissibility::frequency_response(v, model, o, None, road, &freqs)?;
+        delayed.push(d.iter().map(|p| p.h).collect());
+        let mut sum = vec![Complex { re: 0.0, im: 0.0 }; freqs.len()];
+        for st in 0..v.stations.len() {
+            let p = transmissibility::frequency_response(
+                v,
+                model,
+                o,
+                None,
+                FrfInput::Station(st),
+                &freqs,
+            )?;
+            for (acc, q) in sum.iter_mut().zip(&p) {
+                *acc += q.h;
+            }
+        }
+        undelayed.push(sum);
+    }
+    let w2 = |f: f64| (std::f64::consts::TAU * f).powi(2);
+    let ratio = |a: Complex, b: Complex| a.abs() / b.abs();
+    let curve = |k: usize, h: &[Vec<Complex>]| -> Vec<(f64, f64)> {
+        freqs
+            .iter()
+            .zip(&h[k])
+            .map(|(&f, z)| (f, z.abs() / w2(f)))
+            .collect()
+    };
+    let quotient = |a: usize, b: usize, h: &[Vec<Complex>]| -> Vec<(f64, f64)> {
+        freqs
+            .iter()
+            .enumerate()
+            .map(|(i, &f)| (f, ratio(h[a][i], h[b][i])))
+            .collect()
+    };
+    let mut out = vec![
+        FrfCurve {
+            path: FrfPath::RoadToHullCg,
+            delayed: curve(0, &delayed),
+            undelayed: curve(0, &undelayed),
+        },
+        FrfCurve {
+            path: FrfPath::HullCgToSeat,
+            delayed: quotient(1, 0, &delayed),
+            undelayed: quotient(1, 0, &undelayed),
+        },
+        FrfCurve {
+            path: FrfPath::RoadToSeat,
+            delayed: curve(1, &delayed),
+            undelayed: curve(1, &undelayed),
+        },
+    ];
+    if outputs.len() == 3 {
+        out.push(FrfCurve {
+            path: FrfPath::Station1ToHullCg,
+            delayed: quotient(0, 2, &delayed),
+            undelayed: quotient(0, 2, &undelayed),
+        });
+    }
+    Ok(out)
+}

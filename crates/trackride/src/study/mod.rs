@@ -1,0 +1,125 @@
+//! The paper study in the engine: everything `trackride report` shows,
+//! computed without the CLI, as `Serialize` results.
+//!
+//! - [`Study::compute`] reruns the study of Gagneza & Chandramohan (2018):
+//!   static and modal analyses, the six 60 s runs (linear, nonlinear and the
+//!   undelayed diagnostic over the sine and APG courses) and the frequency
+//!   responses ([`frf`]), with the output step of [`Steps::choose`].
+//! - The matching of the model to the paper's tables: [`match_table4`]
+//!   (Table 4 modes), [`table6`] (weighbridge loads), [`location_channel`]
+//!   (rows of Tables 7 and 9), [`Run::lift_off_share`].
+//! - [`differences`]: the evidence for every difference from the paper,
+//!   one function per difference.
+//! - Beyond the paper: [`comfort`] (ISO 2631-1 and absorbed power at the
+//!   seat) and [`ride_limit`] (the ride-limiting speed over ISO 8608 roads).
+//! - Inputs of the study's commands: [`course::load_course`] (an embedded
+//!   course or a course file), [`measured::load_and_compare`] (a
+//!   measurement set against its simulation), [`spectra::dominant_frequency`],
+//!   [`vehicle_warnings`].
+
+pub mod comfort;
+pub mod course;
+pub mod differences;
+pub mod frf;
+pub mod measured;
+mod paper_study;
+pub mod ride_limit;
+mod run;
+pub mod spectra;
+mod steps;
+mod table1;
+mod table4;
+mod tracks;
+
+use thiserror::Error;
+
+use crate::comfort::ComfortError;
+use crate::dsp::DspError;
+use crate::loads::LoadsError;
+use crate::mobility::RideLimitError;
+use crate::modal::ModalError;
+use crate::sim::SimError;
+use crate::statics::StaticError;
+use crate::transmissibility::TransmissibilityError;
+use crate::vehicle::Vehicle;
+use crate::vehicle::physical::{self, Severity};
+
+pub use frf::{FrfCurve, FrfPath};
+pub use paper_study::{Progress, Stage, Study, Timing};
+pub use run::{DURATION_S, Run, RunKind};
+pub use steps::{DT_S, StepError, Steps, check_step};
+pub use table1::{suspension_types, table1_row};
+pub use table4::{Table4Match, match_table4, table6};
+pub use tracks::{
+    Excitation, ExcitationBasis, TrackKey, TrackStudy, location_channel, station_channel,
+};
+
+/// Errors of the study.
+#[derive(Debug, Error)]
+pub enum StudyError {
+    /// The speed is not positive and finite.
+    #[error("speed {speed_kmh} km/h: must be positive")]
+    Speed {
+        /// The speed given, km/h.
+        speed_kmh: f64,
+    },
+    /// An embedded course the study needs is missing.
+    #[error("embedded course {0} is missing")]
+    MissingCourse(&'static str),
+    /// The step of the simulations is refused.
+    #[error(transparent)]
+    Step(#[from] StepError),
+    /// No static equilibrium.
+    #[error(transparent)]
+    Statics(#[from] StaticError),
+    /// The modal analysis failed.
+    #[error(transparent)]
+    Modal(#[from] ModalError),
+    /// A simulation failed.
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    /// A signal-processing step failed.
+    #[error(transparent)]
+    Dsp(#[from] DspError),
+    /// A frequency response failed.
+    #[error(transparent)]
+    Transmissibility(#[from] TransmissibilityError),
+    /// A road-load estimate failed.
+    #[error(transparent)]
+    Loads(#[from] LoadsError),
+    /// A comfort evaluation failed.
+    #[error(transparent)]
+    Comfort(#[from] ComfortError),
+    /// The ride-limit study failed.
+    #[error("ride-limit curve: {0}")]
+    RideLimit(#[from] RideLimitError),
+    /// A channel the study needs was not recorded.
+    #[error("no channel {0}")]
+    MissingChannel(String),
+    /// One run of the study failed.
+    #[error("{} over {course}: {source}", kind.name())]
+    Run {
+        /// Which run.
+        kind: RunKind,
+        /// Over which course.
+        course: String,
+        /// Why.
+        source: Box<StudyError>,
+    },
+    /// A simulation thread panicked.
+    #[error("a simulation thread panicked")]
+    Panicked,
+}
+
+/// The messages of the physical checks' warnings on `v`
+/// ([`physical::assess`], errors left out: a vehicle that loads has none).
+///
+/// # Errors
+/// [`ModalError`] when the eigen-decomposition or the static solve fails.
+pub fn vehicle_warnings(v: &Vehicle) -> Result<Vec<String>, ModalError> {
+    Ok(physical::assess(v)?
+        .into_iter()
+        .filter(|f| f.severity == Severity::Warning)
+        .map(|f| f.message)
+        .collect())
+}

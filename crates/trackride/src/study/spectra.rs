@@ -1,0 +1,59 @@
+//! Spectra of a run's acceleration and rate channels over a window: the
+//! Welch PSD, the FFT amplitude spectrum and the dominant frequency.
+
+use serde::Serialize;
+
+use crate::dsp::{self, DspError, Psd, Spectrum, SpectrumPlan, WelchConfig};
+use crate::metrics::Window;
+use crate::sim::{ChannelKind, Response};
+
+/// The spectra of one channel.
+#[derive(Clone, Debug, Serialize)]
+pub struct ChannelSpectra {
+    /// Channel name.
+    pub name: String,
+    /// Unit of the channel's values.
+    pub unit: &'static str,
+    /// Welch PSD ([`WelchConfig::default`]: Hann, 50 % overlap, linear detrend).
+    pub psd: Psd,
+    /// FFT amplitude spectrum of the whole window (Hann).
+    pub amplitude: Spectrum,
+    /// [`dominant_frequency`] of the PSD, Hz.
+    pub dominant_hz: f64,
+}
+
+/// Frequency of the largest PSD bin above DC, Hz (the DC bin only when it
+/// is the only one).
+pub fn dominant_frequency(p: &Psd) -> f64 {
+    crate::measured::compare::dominant_hz(p)
+}
+
+/// [`ChannelSpectra`] of every acceleration and angular-rate channel of
+/// `r` over `window`, in channel order.
+///
+/// # Errors
+/// [`DspError`] when the window is too short for the Welch segments or the
+/// time step is not positive.
+pub fn channel_spectra(r: &Response, window: Window) -> Result<Vec<ChannelSpectra>, DspError> {
+    let (i0, i1) = window.indices(&r.time_s);
+    let fs = 1.0 / (r.time_s[1] - r.time_s[0]);
+    let cfg = WelchConfig::default();
+    let mut plan = SpectrumPlan::new(i1 - i0, fs, dsp::Window::Hann)?;
+    let mut out = Vec::new();
+    for c in r
+        .channels
+        .iter()
+        .filter(|c| matches!(c.kind, ChannelKind::Acceleration | ChannelKind::AngularRate))
+    {
+        let psd = dsp::psd(&c.data[i0..i1], fs, &cfg)?;
+        let amplitude = plan.amplitude(&c.data[i0..i1])?;
+        out.push(ChannelSpectra {
+            name: c.name.clone(),
+            unit: c.unit(),
+            dominant_hz: dominant_frequency(&psd),
+            psd,
+            amplitude,
+        });
+    }
+    Ok(out)
+}
