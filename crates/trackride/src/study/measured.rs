@@ -4,8 +4,8 @@ use std::path::Path;
 
 use crate::measured::{self, Comparison, MeasuredError, MeasurementSet};
 
-/// Load the measurement set in `dir` ([`measured::load`]) and compare it
-/// with the simulation of the same test ([`measured::compare`]). An
+/// Load the measurement set in `dir` ([`measured::load()`]) and compare it
+/// with the simulation of the same test ([`measured::compare()`]). An
 /// alignment that cannot be made (the records never meet the run at the
 /// lags allowed) is reported as an input error at the manifest field that
 /// sets the lag ([`MeasurementSet::lag_field`]).
