@@ -5,6 +5,10 @@
 //! (`allow_negative_numbers`), so `--speed-kmh -15` says "must be positive"
 //! instead of "unexpected argument".
 
+use trackride::study::StepError;
+
+use crate::usage::UsageError;
+
 /// Most points of a frequency-response sweep (`frf --points`).
 pub const MAX_FRF_POINTS: usize = 100_000;
 
@@ -28,6 +32,42 @@ pub fn positive(s: &str) -> Result<f64, String> {
     } else {
         Err(format!("must be positive, got {v}"))
     }
+}
+
+/// A finite number > 0 (`ride-limit` and `report` `--dt`, `--limit-w`, …),
+/// refused as "`S`: must be a positive number".
+pub fn parse_positive(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not a number"))?;
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("`{s}`: must be a positive number"))
+    }
+}
+
+/// A step the engine refuses ([`trackride::study::check_step`]), as the
+/// `--dt` usage error; a failed modal analysis stays the engine's error.
+pub fn dt_error(e: StepError) -> anyhow::Error {
+    let message = match &e {
+        StepError::FilterRate {
+            dt_s,
+            min_rate_hz,
+            max_dt_s,
+        } => format!(
+            "--dt {dt_s}: the absorbed-power filter needs a sample rate of at least {min_rate_hz} Hz: use --dt ≤ {max_dt_s} s"
+        ),
+        StepError::TooCoarse { dt_s, limit } => format!(
+            "--dt {dt_s}: too coarse for the vehicle's highest mode at {:.2} Hz: {} samples per period need --dt ≤ {:.3e} s (or leave --dt out to choose it)",
+            limit.f_max_hz,
+            trackride::sim::MIN_SAMPLES_PER_PERIOD,
+            limit.dt_max_s
+        ),
+        StepError::Modal(m) => return m.clone().into(),
+    };
+    UsageError(message).into()
 }
 
 /// Points of a frequency sweep: 2 to [`MAX_FRF_POINTS`].
@@ -56,6 +96,14 @@ pub fn memory_gib(s: &str) -> Result<f64, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn positive_number_parse() {
+        assert_eq!(parse_positive("6").unwrap(), 6.0);
+        for bad in ["0", "-1", "nan", "w"] {
+            assert!(parse_positive(bad).is_err(), "{bad}");
+        }
+    }
 
     #[test]
     fn parsers_accept_and_refuse() {

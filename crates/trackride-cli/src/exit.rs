@@ -15,9 +15,10 @@ use trackride::mobility::ride_limit::RideLimitError;
 use trackride::modal::ModalError;
 use trackride::sim::SimError;
 use trackride::statics::StaticError;
+use trackride::study::{StepError, StudyError};
 use trackride::transmissibility::TransmissibilityError;
 
-use crate::commands::UsageError;
+use crate::usage::UsageError;
 
 /// Exit code for a user error.
 pub const USER_ERROR: u8 = 2;
@@ -84,6 +85,25 @@ fn transmissibility(e: &TransmissibilityError) -> bool {
     }
 }
 
+fn study(e: &StudyError) -> bool {
+    match e {
+        StudyError::Speed { .. }
+        | StudyError::Dsp(_)
+        | StudyError::Loads(_)
+        | StudyError::Comfort(_) => true,
+        StudyError::Step(StepError::Modal(m)) | StudyError::Modal(m) => modal(m),
+        StudyError::Step(StepError::FilterRate { .. } | StepError::TooCoarse { .. }) => true,
+        StudyError::Statics(s) => statics(s),
+        StudyError::Sim(s) => sim(s),
+        StudyError::Transmissibility(t) => transmissibility(t),
+        StudyError::RideLimit(r) => ride_limit(r),
+        StudyError::Run { source, .. } => study(source),
+        StudyError::MissingCourse(_) | StudyError::MissingChannel(_) | StudyError::Panicked => {
+            false
+        }
+    }
+}
+
 /// Whether `e` (anywhere in its chain) is the user's error.
 pub fn is_user_error(e: &anyhow::Error) -> bool {
     e.chain().any(|c| {
@@ -101,6 +121,7 @@ pub fn is_user_error(e: &anyhow::Error) -> bool {
             || c.downcast_ref::<RideLimitError>().is_some_and(ride_limit)
             || c.downcast_ref::<SearchError>().is_some_and(search)
             || c.downcast_ref::<MeasuredError>().is_some_and(measured)
+            || c.downcast_ref::<StudyError>().is_some_and(study)
             || c.downcast_ref::<TransmissibilityError>()
                 .is_some_and(transmissibility)
     })

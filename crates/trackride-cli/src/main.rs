@@ -18,11 +18,11 @@ macro_rules! out {
     };
 }
 
-/// Return a [`commands::UsageError`] (exit code 2) from the enclosing
+/// Return a [`usage::UsageError`] (exit code 2) from the enclosing
 /// function: `usage_bail!("--points {n}: must be at least 2")`.
 macro_rules! usage_bail {
     ($($t:tt)*) => {
-        return Err($crate::commands::UsageError(format!($($t)*)).into())
+        return Err($crate::usage::UsageError(format!($($t)*)).into())
     };
 }
 
@@ -30,8 +30,11 @@ mod args;
 mod commands;
 mod exit;
 mod output;
+mod render;
 mod report;
+mod simulation;
 mod table;
+mod usage;
 
 use std::path::PathBuf;
 use std::process::ExitCode;

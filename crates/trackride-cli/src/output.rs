@@ -27,7 +27,7 @@ use std::path::{Component, Path, PathBuf};
 use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 
-use crate::commands::UsageError;
+use crate::usage::UsageError;
 
 /// Name of the marker file that records what trackride wrote into a folder.
 pub const MARKER: &str = ".trackride-output";

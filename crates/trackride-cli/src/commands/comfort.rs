@@ -16,7 +16,7 @@ use trackride::metrics::Window;
 use trackride::{Model, Vehicle};
 
 use super::print_json;
-use super::simulate::{RunArgs, load_course, run_with_progress};
+use crate::simulation::{RunArgs, load_course, run_with_progress};
 use crate::table::{Align, Table};
 
 /// The simulated channels evaluated: the seat, and the hull floor under it.

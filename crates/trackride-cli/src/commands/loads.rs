@@ -10,8 +10,8 @@ use trackride::metrics::{self, Window};
 use trackride::terrain::Surface;
 use trackride::{Model, Vehicle, paper};
 
-use super::simulate::{RunArgs, load_course, run_with_progress};
 use super::{UsageError, grouped, pct, print_json};
+use crate::simulation::{RunArgs, load_course, run_with_progress};
 use crate::table::{Align, Table};
 
 #[derive(Args, Debug)]

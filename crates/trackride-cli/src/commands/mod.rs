@@ -13,41 +13,9 @@ pub mod simulate;
 pub mod statics;
 pub mod vehicle;
 
-/// A bad combination of command-line arguments that clap cannot check on
-/// its own (e.g. a minimum above a maximum); exits with code 2 like clap's
-/// own argument errors.
-#[derive(Debug)]
-pub struct UsageError(pub String);
+pub use crate::usage::UsageError;
 
-impl std::fmt::Display for UsageError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for UsageError {}
-
-/// Format a number with a fixed number of decimals and thousands separators.
-pub fn grouped(value: f64, decimals: usize) -> String {
-    let s = format!("{:.*}", decimals, value.abs());
-    let (int, frac) = match s.find('.') {
-        Some(p) => (&s[..p], &s[p..]),
-        None => (s.as_str(), ""),
-    };
-    let mut out = String::new();
-    for (i, ch) in int.chars().enumerate() {
-        if i > 0 && (int.len() - i) % 3 == 0 {
-            out.push(',');
-        }
-        out.push(ch);
-    }
-    let sign = if value < 0.0 && s.chars().any(|c| c.is_ascii_digit() && c != '0') {
-        "-"
-    } else {
-        ""
-    };
-    format!("{sign}{out}{frac}")
-}
+pub use crate::render::grouped;
 
 /// Signed percentage difference `100 (a - b) / b`, formatted.
 pub fn pct(a: f64, b: f64) -> String {
@@ -83,13 +51,5 @@ mod tests {
         assert_eq!(fnv1a_hex(b""), "cbf29ce484222325");
         assert_eq!(fnv1a_hex(b"a"), "af63dc4c8601ec8c");
         assert_eq!(fnv1a_hex(b"foobar"), "85944171f73967e8");
-    }
-
-    #[test]
-    fn grouping() {
-        assert_eq!(grouped(75530.0, 0), "75,530");
-        assert_eq!(grouped(-1234567.891, 2), "-1,234,567.89");
-        assert_eq!(grouped(12.0, 1), "12.0");
-        assert_eq!(grouped(-0.0001, 2), "0.00");
     }
 }

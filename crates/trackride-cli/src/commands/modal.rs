@@ -2,7 +2,7 @@
 
 use anyhow::Result;
 use serde_json::json;
-use trackride::{Model, Vehicle, modal, paper};
+use trackride::{Model, Vehicle, modal};
 
 use super::{pct, print_json};
 use crate::table::{Align, Table};
@@ -11,7 +11,11 @@ pub fn run(v: &Vehicle, json: bool) -> Result<()> {
     let model = Model::from_vehicle(v);
     let und = modal::undamped(&model)?;
     let dam = modal::damped(&model)?;
-    let matches = match_table4(&model, &und);
+    let matches: Vec<(&str, f64, Option<usize>)> =
+        trackride::study::match_table4(&model, &und, &dam)
+            .into_iter()
+            .map(|m| (m.label, m.paper_hz, m.undamped))
+            .collect();
     if json {
         let undamped: Vec<_> = und
             .iter()
@@ -56,7 +60,7 @@ pub fn run(v: &Vehicle, json: bool) -> Result<()> {
             "undamped": undamped,
             "damped": damped,
             "paper_table4": table4,
-            "warnings": super::statics::physical_warnings(v)?,
+            "warnings": trackride::study::vehicle_warnings(v)?,
         }));
     }
 
@@ -177,22 +181,4 @@ fn second(model: &Model, shares: &[f64], dominant: usize) -> String {
         ),
         _ => String::new(),
     }
-}
-
-/// Table 4 rows with the index of the matching computed mode.
-pub fn match_table4(
-    model: &Model,
-    und: &[modal::UndampedMode],
-) -> Vec<(&'static str, f64, Option<usize>)> {
-    let rows: Vec<_> = paper::TABLE4_NATURAL_FREQUENCIES
-        .iter()
-        .filter_map(|(label, target, hz)| target.dof(model.n_stations()).map(|d| (*label, *hz, d)))
-        .collect();
-    let shares: Vec<&[f64]> = und.iter().map(|m| m.energy_shares.as_slice()).collect();
-    let dofs: Vec<usize> = rows.iter().map(|r| r.2).collect();
-    let assigned = modal::assign_modes_to_dofs(&shares, &dofs);
-    rows.iter()
-        .zip(assigned)
-        .map(|(r, a)| (r.0, r.1, a))
-        .collect()
 }

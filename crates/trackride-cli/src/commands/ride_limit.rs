@@ -19,12 +19,10 @@ use trackride::terrain::LeftRight;
 use trackride::units::{STANDARD_GRAVITY_M_PER_S2, kmh_to_mps, mps_to_kmh};
 use trackride::{Model, Vehicle};
 
-use super::simulate::SolverArg;
 use super::{UsageError, print_json};
 use crate::output::write_atomic;
-use crate::report::plots::{HLine, Marker, Scale, Series, Source, XyPlot, palette};
+use crate::simulation::SolverArg;
 use crate::table::{Align, Table};
-use plotters::style::RGBColor;
 
 /// ISO 8608 class letters parsed from `A-H`, `C,D,E`, `CDE` or `d`.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -93,19 +91,6 @@ fn parse_rms(s: &str) -> Result<RmsList, String> {
     Ok(RmsList(out))
 }
 
-/// A positive finite number (for limits, heights, lengths).
-pub fn parse_positive(s: &str) -> Result<f64, String> {
-    let v: f64 = s
-        .trim()
-        .parse()
-        .map_err(|_| format!("`{s}` is not a number"))?;
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        Err(format!("`{s}`: must be a positive number"))
-    }
-}
-
 #[derive(Args, Debug)]
 pub struct RideLimitArgs {
     /// ISO 8608 classes: a range (A-H), a list (C,D,E) or one letter.
@@ -117,37 +102,37 @@ pub struct RideLimitArgs {
     #[arg(long, value_name = "LIST", value_parser = parse_rms, allow_negative_numbers = true)]
     pub rms_mm: Option<RmsList>,
     /// Absorbed-power limit at the seat, W.
-    #[arg(long, value_name = "W", default_value_t = trackride::comfort::DEFAULT_LIMIT_W, value_parser = parse_positive, allow_negative_numbers = true)]
+    #[arg(long, value_name = "W", default_value_t = trackride::comfort::DEFAULT_LIMIT_W, value_parser = crate::args::parse_positive, allow_negative_numbers = true)]
     pub limit_w: f64,
     /// Also find the speed at which a half-round obstacle of this height
     /// (chord twice the height, under both tracks) reaches the peak seat
     /// acceleration limit, m.
-    #[arg(long, value_name = "H", value_parser = parse_positive, allow_negative_numbers = true)]
+    #[arg(long, value_name = "H", value_parser = crate::args::parse_positive, allow_negative_numbers = true)]
     pub obstacle_m: Option<f64>,
     /// Peak seat acceleration limit over the obstacle, g.
-    #[arg(long, value_name = "G", default_value_t = 2.5, value_parser = parse_positive, allow_negative_numbers = true)]
+    #[arg(long, value_name = "G", default_value_t = 2.5, value_parser = crate::args::parse_positive, allow_negative_numbers = true)]
     pub obstacle_limit_g: f64,
     /// Solver (nonlinear: asymmetric dampers, lift-off and bump stops).
     #[arg(long, value_enum, default_value_t = SolverArg::Linear)]
     pub solver: SolverArg,
     /// Road length driven at every speed, m.
-    #[arg(long, value_name = "M", default_value_t = ride_limit::DEFAULT_LENGTH_M, value_parser = parse_positive, allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", default_value_t = ride_limit::DEFAULT_LENGTH_M, value_parser = crate::args::parse_positive, allow_negative_numbers = true)]
     pub length_m: f64,
     /// Seed of the random road (the same road at every speed).
     #[arg(long, default_value_t = ride_limit::DEFAULT_SEED)]
     pub seed: u64,
     /// Lowest speed searched, km/h.
-    #[arg(long, value_name = "V", default_value_t = 1.0, value_parser = parse_positive, allow_negative_numbers = true)]
+    #[arg(long, value_name = "V", default_value_t = 1.0, value_parser = crate::args::parse_positive, allow_negative_numbers = true)]
     pub min_kmh: f64,
     /// Highest speed searched, km/h.
-    #[arg(long, value_name = "V", default_value_t = 100.0, value_parser = parse_positive, allow_negative_numbers = true)]
+    #[arg(long, value_name = "V", default_value_t = 100.0, value_parser = crate::args::parse_positive, allow_negative_numbers = true)]
     pub max_kmh: f64,
     /// Output step of the absorbed-power runs, s (at most 0.01: the
     /// absorbed-power filter needs 100 Hz). Default: 0.01 s, or the largest
     /// of 5, 2, 1, 0.5 ms … that gives the vehicle's highest mode 10 samples
     /// per period. The obstacle runs use 1 ms (or finer, likewise), or --dt
     /// when it is finer.
-    #[arg(long, value_name = "S", value_parser = parse_positive, allow_negative_numbers = true)]
+    #[arg(long, value_name = "S", value_parser = crate::args::parse_positive, allow_negative_numbers = true)]
     pub dt: Option<f64>,
     /// Print JSON.
     #[arg(long)]
@@ -208,31 +193,6 @@ fn check_plot_target(path: &Path, force: bool) -> Result<()> {
     Ok(())
 }
 
-/// Check a user's `--dt` against the model's highest mode and the
-/// absorbed-power filter's lowest sample rate.
-///
-/// # Errors
-/// [`UsageError`] naming `--dt` when it is above 0.01 s or too coarse for
-/// the highest mode.
-pub fn check_dt(dt_s: f64, limit: &StepLimit) -> Result<(), UsageError> {
-    let max_filter_s = 1.0 / trackride::comfort::absorbed_power::MIN_SAMPLE_RATE_HZ;
-    if dt_s > max_filter_s {
-        return Err(UsageError(format!(
-            "--dt {dt_s}: the absorbed-power filter needs a sample rate of at least {} Hz: use --dt ≤ {max_filter_s} s",
-            trackride::comfort::absorbed_power::MIN_SAMPLE_RATE_HZ
-        )));
-    }
-    if !limit.admits(dt_s) {
-        return Err(UsageError(format!(
-            "--dt {dt_s}: too coarse for the vehicle's highest mode at {:.2} Hz: {} samples per period need --dt ≤ {:.3e} s (or leave --dt out to choose it)",
-            limit.f_max_hz,
-            trackride::sim::MIN_SAMPLES_PER_PERIOD,
-            limit.dt_max_s
-        )));
-    }
-    Ok(())
-}
-
 pub fn run(v: &Vehicle, a: &RideLimitArgs) -> Result<()> {
     if let Some(p) = &a.plot {
         check_plot_target(p, a.force)?;
@@ -243,7 +203,7 @@ pub fn run(v: &Vehicle, a: &RideLimitArgs) -> Result<()> {
     let limit = StepLimit::of(&model)?;
     let dt_s = match a.dt {
         Some(dt) => {
-            check_dt(dt, &limit)?;
+            trackride::study::check_step(dt, &limit).map_err(crate::args::dt_error)?;
             dt
         }
         None => limit.step(ride_limit::DEFAULT_DT_S),
@@ -301,7 +261,12 @@ pub fn run(v: &Vehicle, a: &RideLimitArgs) -> Result<()> {
     }
     let study = study?;
     if let Some(p) = &a.plot {
-        let svg = plot_svg(v, &settings, &study.levels, study.obstacle.as_ref())?;
+        let svg = crate::render::ride_limit::plot_svg(
+            v,
+            &settings,
+            &study.levels,
+            study.obstacle.as_ref(),
+        )?;
         write_atomic(p, svg.as_bytes())?;
     }
     if a.json {
@@ -570,101 +535,6 @@ fn study_json(
     })
 }
 
-/// A marker at the edge of the search range; only the first of its kind
-/// (`*seen` false) carries the legend label.
-fn edge_marker(label: String, seen: &mut bool, color: RGBColor, at: (f64, f64)) -> Marker {
-    let label = if *seen { String::new() } else { label };
-    *seen = true;
-    Marker { label, color, at }
-}
-
-/// The curve: limit speed against RMS roughness (log), found points joined;
-/// levels outside the range as grey markers at the range edge, labelled so.
-pub(crate) fn plot_svg(
-    v: &Vehicle,
-    s: &RideLimitSettings,
-    levels: &[LevelResult],
-    obstacle: Option<&ObstacleResult>,
-) -> Result<String> {
-    let mut p = XyPlot::new(
-        "plot-ride-limit",
-        &format!(
-            "Ride-limiting speed of {}, {} W absorbed power",
-            v.name, s.limit_w
-        ),
-        "RMS road roughness [mm]",
-        "speed [km/h]",
-    );
-    p.x_scale = Scale::Log;
-    // Room beside the first and last level for their markers.
-    let (mut x_lo, mut x_hi) = (f64::INFINITY, 0.0f64);
-    for l in levels {
-        x_lo = x_lo.min(1e3 * l.level.rms_m);
-        x_hi = x_hi.max(1e3 * l.level.rms_m);
-    }
-    if x_lo.is_finite() && x_hi > 0.0 {
-        p.x_range = Some((x_lo / 1.25, x_hi * 1.25));
-    }
-    let min_kmh = mps_to_kmh(s.search.min_speed_mps);
-    let max_kmh = mps_to_kmh(s.search.max_speed_mps);
-    p.y_range = Some((0.0, 1.05 * max_kmh));
-    let source = match s.solver {
-        Solver::Linear => Source::Linear,
-        Solver::Nonlinear { .. } => Source::Nonlinear,
-    };
-    let mut found = Vec::new();
-    let (mut below, mut beyond) = (false, false);
-    for l in levels {
-        let x = 1e3 * l.level.rms_m;
-        match &l.outcome {
-            LimitSpeed::Found { speed_mps, .. } => {
-                let y = mps_to_kmh(*speed_mps);
-                found.push((x, y));
-                p.markers.push(Marker {
-                    label: String::new(),
-                    color: source.color(),
-                    at: (x, y),
-                });
-            }
-            LimitSpeed::BelowRange { .. } => {
-                let label = format!("limit below {min_kmh:.1} km/h (not found)");
-                p.markers
-                    .push(edge_marker(label, &mut below, palette::GHOST, (x, min_kmh)));
-            }
-            LimitSpeed::BeyondRange { .. } => {
-                let label = format!("limit above {max_kmh:.1} km/h (not found)");
-                p.markers
-                    .push(edge_marker(label, &mut beyond, palette::INK, (x, max_kmh)));
-            }
-        }
-    }
-    p.series.push(Series::new(
-        format!(
-            "speed at {} W ({} solver)",
-            s.limit_w,
-            solver_name(s.solver)
-        ),
-        source.color(),
-        found,
-    ));
-    if let Some(o) = obstacle
-        && let LimitSpeed::Found { speed_mps, .. } = o.outcome
-    {
-        p.hlines.push(HLine {
-            label: format!(
-                "half-round {} m obstacle: {:.1} g at {:.1} km/h",
-                o.height_m,
-                o.limit_mps2 / STANDARD_GRAVITY_M_PER_S2,
-                mps_to_kmh(speed_mps)
-            ),
-            color: palette::MARK,
-            y: mps_to_kmh(speed_mps),
-            dashed: true,
-        });
-    }
-    p.render()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -681,14 +551,10 @@ mod tests {
     }
 
     #[test]
-    fn rms_and_positive_parse() {
+    fn rms_parse() {
         assert_eq!(parse_rms("5, 10,20").unwrap().0, vec![5.0, 10.0, 20.0]);
         for bad in ["-5", "0", "x", "5,,6", "inf", "NaN"] {
             assert!(parse_rms(bad).is_err(), "{bad}");
-        }
-        assert_eq!(parse_positive("6").unwrap(), 6.0);
-        for bad in ["0", "-1", "nan", "w"] {
-            assert!(parse_positive(bad).is_err(), "{bad}");
         }
     }
 }

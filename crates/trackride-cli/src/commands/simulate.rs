@@ -1,275 +1,22 @@
 //! `trackride simulate`: one run over a course; channels.csv and summary.json.
 
-use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
-use clap::{Args, ValueEnum};
+use clap::Args;
 use serde_json::{Value, json};
 use trackride::dsp;
 use trackride::metrics::{self, ChannelMetrics, Window};
-use trackride::sim::{
-    self, ChannelKind, NonlinearOptions, Response, RunSettings, Solver, SolverReport, Tolerances,
-};
-use trackride::terrain::{BUILTIN_COURSES, Course};
+use trackride::sim::{self, ChannelKind, Response, RunSettings, SolverReport};
+use trackride::study::course::LoadedCourse;
+use trackride::study::spectra::channel_spectra;
 use trackride::transmissibility;
 use trackride::{Model, Vehicle, units};
 
 use super::{UsageError, fnv1a_hex, print_json};
 use crate::output::OutputDir;
+use crate::simulation::{RunArgs, load_course, run_channels_with_progress};
 use crate::table::{Align, Table};
-
-/// Solver choice on the command line.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum SolverArg {
-    /// Exact first-order-hold discretisation of the linear model.
-    Linear,
-    /// Adaptive Dormand–Prince 5(4) with asymmetric dampers, lift-off and bump stops.
-    Nonlinear,
-}
-
-/// Options shared by every command that runs a simulation.
-#[derive(Args, Clone, Debug)]
-pub struct RunArgs {
-    /// Course: an embedded name (sine-7m, apg-bumps, iso-d) or a course file.
-    #[arg(long, default_value = "sine-7m", value_name = "NAME|FILE")]
-    pub course: String,
-    /// Vehicle speed, km/h.
-    #[arg(long, default_value_t = 15.0, value_name = "V", value_parser = crate::args::positive, allow_negative_numbers = true)]
-    pub speed_kmh: f64,
-    /// Simulated time, s.
-    #[arg(long, default_value_t = 60.0, value_name = "S", value_parser = crate::args::positive, allow_negative_numbers = true)]
-    pub duration: f64,
-    /// Output step, s (also the linear solver's step).
-    #[arg(long, default_value_t = 1e-3, value_name = "S", value_parser = crate::args::positive, allow_negative_numbers = true)]
-    pub dt: f64,
-    /// Solver.
-    #[arg(long, value_enum, default_value_t = SolverArg::Linear)]
-    pub solver: SolverArg,
-    /// Nonlinear solver: relative tolerance.
-    #[arg(long, default_value_t = Tolerances::default().rtol, value_parser = crate::args::positive, allow_negative_numbers = true)]
-    pub rtol: f64,
-    /// Nonlinear solver: absolute tolerance (m, rad, m/s, rad/s).
-    #[arg(long, default_value_t = Tolerances::default().atol, value_parser = crate::args::positive, allow_negative_numbers = true)]
-    pub atol: f64,
-    /// Nonlinear solver: largest step, s.
-    #[arg(long, default_value_t = Tolerances::default().h_max_s, value_parser = crate::args::positive, allow_negative_numbers = true)]
-    pub h_max: f64,
-    /// Refuse a run whose recorded channels and outputs would need more
-    /// memory than this, GiB (`--channels` records fewer).
-    #[arg(long, default_value_t = DEFAULT_MAX_MEMORY_GIB, value_name = "GIB", value_parser = crate::args::memory_gib, allow_negative_numbers = true)]
-    pub max_memory_gb: f64,
-}
-
-impl RunArgs {
-    /// Engine settings from the arguments.
-    pub fn settings(&self) -> RunSettings {
-        RunSettings {
-            speed_mps: units::kmh_to_mps(self.speed_kmh),
-            duration_s: self.duration,
-            dt_s: self.dt,
-            solver: match self.solver {
-                SolverArg::Linear => Solver::Linear,
-                SolverArg::Nonlinear => Solver::Nonlinear {
-                    options: NonlinearOptions::ALL,
-                    tolerances: Tolerances {
-                        rtol: self.rtol,
-                        atol: self.atol,
-                        h_max_s: self.h_max,
-                    },
-                },
-            },
-        }
-    }
-}
-
-/// Default of `--max-memory-gb`, GiB.
-pub const DEFAULT_MAX_MEMORY_GIB: f64 = 4.0;
-
-/// Bytes per value of `channels.csv` and `spectrum.csv` as held in memory
-/// before writing: a shortest round-trip float (up to 23 characters) and a
-/// comma.
-const CSV_BYTES_PER_VALUE: f64 = 24.0;
-
-impl RunArgs {
-    /// The engine settings, checked against the model, with errors naming
-    /// the options as typed: `--dt` no longer than `--duration` and fine
-    /// enough for the highest mode, and the engine's own checks.
-    ///
-    /// # Errors
-    /// [`UsageError`] naming the option.
-    pub fn checked_settings(&self, model: &Model) -> Result<RunSettings> {
-        if self.dt > self.duration {
-            usage_bail!(
-                "--dt {} s is longer than --duration {} s",
-                self.dt,
-                self.duration
-            );
-        }
-        let settings = self.settings();
-        sim::check_settings(model, &settings).map_err(|e| {
-            let flag = match &e {
-                sim::SimError::BadSetting { name, .. } => match *name {
-                    "speed_mps" => format!("--speed-kmh {}", self.speed_kmh),
-                    "duration_s" => format!("--duration {}", self.duration),
-                    "rtol" => format!("--rtol {}", self.rtol),
-                    "atol" => format!("--atol {}", self.atol),
-                    "h_max_s" => format!("--h-max {}", self.h_max),
-                    _ => format!("--dt {}", self.dt),
-                },
-                _ => format!("--dt {}", self.dt),
-            };
-            let why = match &e {
-                sim::SimError::BadSetting { reason, .. } => reason.clone(),
-                other => other.to_string(),
-            };
-            UsageError(format!("{flag}: {why}"))
-        })?;
-        Ok(settings)
-    }
-
-    /// Refuse a run whose memory would exceed `--max-memory-gb`: the
-    /// recorded samples (`samples × (channels + 1) × 8 B`, time included),
-    /// the FFT amplitude spectra of the `spectra` acceleration and rate
-    /// channels (`samples / 2 × 8 B` each), and, when `csv`, the text of
-    /// `channels.csv` and `spectrum.csv`.
-    ///
-    /// # Errors
-    /// [`UsageError`] naming `--max-memory-gb`, `--channels`, `--duration`
-    /// and `--dt` when the estimate exceeds the budget.
-    pub fn check_memory(
-        &self,
-        channels: usize,
-        spectra: usize,
-        csv: bool,
-    ) -> Result<(), UsageError> {
-        let samples = (self.duration / self.dt).round() + 1.0;
-        let values = samples * (channels as f64 + 1.0);
-        let spectrum_values = 0.5 * samples * spectra as f64;
-        let mut bytes = 8.0 * (values + spectrum_values);
-        if csv {
-            bytes += CSV_BYTES_PER_VALUE * (values + spectrum_values);
-        }
-        let gib = bytes / f64::from(1u32 << 30);
-        if gib <= self.max_memory_gb {
-            return Ok(());
-        }
-        Err(UsageError(format!(
-            "--duration {} at --dt {} is {} samples × {channels} recorded channels: about {gib:.1} GiB of memory{}, above --max-memory-gb {}; record fewer channels with --channels (e.g. --channels accel_seat), shorten --duration, coarsen --dt, or raise --max-memory-gb",
-            self.duration,
-            self.dt,
-            super::grouped(samples, 0),
-            if csv { " with the CSV text" } else { "" },
-            self.max_memory_gb,
-        )))
-    }
-}
-
-/// A course with the text it came from (for the content hash).
-pub struct LoadedCourse {
-    pub course: Course,
-    pub label: String,
-    pub text: String,
-}
-
-/// Resolve an embedded course name or a course file.
-///
-/// # Errors
-/// [`UsageError`] for an empty name, or a name that is neither embedded
-/// nor a file (listing the embedded names); [`trackride::InputError`] for
-/// a file that cannot be read or is not a valid course.
-pub fn load_course(name_or_path: &str) -> Result<LoadedCourse> {
-    let embedded = || {
-        BUILTIN_COURSES
-            .iter()
-            .map(|(n, _)| *n)
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    if name_or_path.trim().is_empty() {
-        usage_bail!(
-            "--course '{name_or_path}': the course name is empty; give an embedded name ({}) or a course file",
-            embedded()
-        );
-    }
-    if let Some((n, text)) = BUILTIN_COURSES.iter().find(|(n, _)| *n == name_or_path) {
-        return Ok(LoadedCourse {
-            course: Course::builtin(n).expect("embedded course"),
-            label: format!("{n} (embedded)"),
-            text: text.to_string(),
-        });
-    }
-    let path = PathBuf::from(name_or_path);
-    if !path.exists() && std::fs::symlink_metadata(&path).is_err() {
-        usage_bail!(
-            "--course {name_or_path}: no embedded course and no file of that name; embedded: {}",
-            embedded()
-        );
-    }
-    let text = trackride::input::read_text(&path, trackride::input::FileKind::Toml)?;
-    let course = Course::from_toml_str(&text, &path.display().to_string(), path.parent())?;
-    Ok(LoadedCourse {
-        course,
-        label: path.display().to_string(),
-        text,
-    })
-}
-
-/// Run with a progress bar on stderr when stderr is a terminal.
-pub fn run_with_progress(
-    vehicle: &Vehicle,
-    model: &Model,
-    course: &Course,
-    settings: &RunSettings,
-) -> Result<Response> {
-    run_channels_with_progress(vehicle, model, course, settings, None)
-}
-
-/// As [`run_with_progress`], recording only the channels named in
-/// `channels` (all when `None`).
-pub fn run_channels_with_progress(
-    vehicle: &Vehicle,
-    model: &Model,
-    course: &Course,
-    settings: &RunSettings,
-    channels: Option<&[&str]>,
-) -> Result<Response> {
-    let bar = if std::io::stderr().is_terminal() {
-        let b = indicatif::ProgressBar::new(1000);
-        b.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{spinner} simulating {msg} [{bar:30}] {percent:>3}%",
-            )
-            .expect("valid template")
-            .progress_chars("=> "),
-        );
-        b.set_message(course.name.clone());
-        Some(b)
-    } else {
-        None
-    };
-    let mut progress = |f: f64| {
-        if let Some(b) = &bar {
-            b.set_position((f * 1000.0) as u64);
-        }
-    };
-    // Simulator::new checks the step and tolerances, run the rest.
-    let r = sim::Simulator::new(vehicle, model, settings.dt_s, settings.solver, channels).and_then(
-        |s| {
-            let road = sim::RoadInput::new(vehicle, course, settings.speed_mps);
-            s.run(
-                &road,
-                settings.speed_mps,
-                settings.duration_s,
-                &mut progress,
-            )
-        },
-    );
-    if let Some(b) = bar {
-        b.finish_and_clear();
-    }
-    Ok(r?)
-}
 
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
@@ -304,64 +51,46 @@ pub struct SpectraFiles {
     pub segment_len: usize,
 }
 
-/// Compute [`SpectraFiles`] for a response.
+/// Compute [`SpectraFiles`] for a response
+/// ([`trackride::study::spectra::channel_spectra`]).
 pub fn spectra(r: &Response, window: Window) -> Result<SpectraFiles> {
-    let (i0, i1) = window.indices(&r.time_s);
-    let fs = 1.0 / (r.time_s[1] - r.time_s[0]);
-    let cfg = dsp::WelchConfig::default();
-    let chans: Vec<_> = r
-        .channels
-        .iter()
-        .filter(|c| matches!(c.kind, ChannelKind::Acceleration | ChannelKind::AngularRate))
-        .collect();
-    let mut psds = Vec::with_capacity(chans.len());
-    let mut amps = Vec::with_capacity(chans.len());
-    let mut dominant_hz = Vec::with_capacity(chans.len());
-    let mut plan = dsp::SpectrumPlan::new(i1 - i0, fs, dsp::Window::Hann)?;
-    for c in &chans {
-        let p = dsp::psd(&c.data[i0..i1], fs, &cfg)?;
-        let mut best = 1;
-        for k in 1..p.density.len() {
-            if p.density[k] > p.density[best] {
-                best = k;
-            }
-        }
-        dominant_hz.push((c.name.clone(), p.freq_hz[best]));
-        amps.push(plan.amplitude(&c.data[i0..i1])?);
-        psds.push(p);
-    }
+    let chans = channel_spectra(r, window)?;
     let mut psd_csv = b"frequency [Hz]".to_vec();
     let mut spectrum_csv = b"frequency [Hz]".to_vec();
     for c in &chans {
-        psd_csv.extend_from_slice(format!(",{} [({})^2/Hz]", c.name, c.unit()).as_bytes());
-        spectrum_csv.extend_from_slice(format!(",{} [{}]", c.name, c.unit()).as_bytes());
+        psd_csv.extend_from_slice(format!(",{} [({})^2/Hz]", c.name, c.unit).as_bytes());
+        spectrum_csv.extend_from_slice(format!(",{} [{}]", c.name, c.unit).as_bytes());
     }
     psd_csv.push(b'\n');
     spectrum_csv.push(b'\n');
     let mut buf = ryu::Buffer::new();
-    if let Some(p0) = psds.first() {
+    if let Some(p0) = chans.first().map(|c| &c.psd) {
         for k in 0..p0.freq_hz.len() {
             psd_csv.extend_from_slice(buf.format(p0.freq_hz[k]).as_bytes());
-            for p in &psds {
+            for p in chans.iter().map(|c| &c.psd) {
                 psd_csv.push(b',');
                 psd_csv.extend_from_slice(buf.format(p.density[k]).as_bytes());
             }
             psd_csv.push(b'\n');
         }
     }
-    if let Some(a0) = amps.first() {
+    if let Some(a0) = chans.first().map(|c| &c.amplitude) {
         for k in 0..a0.freq_hz.len() {
             spectrum_csv.extend_from_slice(buf.format(a0.freq_hz[k]).as_bytes());
-            for a in &amps {
+            for a in chans.iter().map(|c| &c.amplitude) {
                 spectrum_csv.push(b',');
                 spectrum_csv.extend_from_slice(buf.format(a.amplitude[k]).as_bytes());
             }
             spectrum_csv.push(b'\n');
         }
     }
-    let (resolution_hz, segment_len) = psds
+    let (resolution_hz, segment_len) = chans
         .first()
-        .map_or((0.0, 0), |p| (p.resolution_hz, p.segment_len));
+        .map_or((0.0, 0), |c| (c.psd.resolution_hz, c.psd.segment_len));
+    let dominant_hz = chans
+        .iter()
+        .map(|c| (c.name.clone(), c.dominant_hz))
+        .collect();
     Ok(SpectraFiles {
         psd_csv,
         spectrum_csv,
@@ -504,7 +233,7 @@ pub fn run(
         window,
         &m,
     );
-    summary["vehicle"]["warnings"] = json!(super::statics::physical_warnings(vehicle)?);
+    summary["vehicle"]["warnings"] = json!(trackride::study::vehicle_warnings(vehicle)?);
     summary["spectra"] = json!({
         "psd_file": "psd.csv",
         "spectrum_file": "spectrum.csv",

@@ -3,36 +3,18 @@
 use anyhow::Result;
 use serde_json::json;
 use trackride::model::dof;
+use trackride::study::{table6, vehicle_warnings};
 use trackride::vehicle::Side;
-use trackride::vehicle::physical::{self, Severity};
 use trackride::{Model, Vehicle, paper, statics};
 
 use super::{grouped, pct, print_json};
 use crate::table::{Align, Table};
 
-/// Paper Table 6 value for a station: the k-th station of either side (1-based
-/// within its side) is compared with the paper's station k.
-fn paper_load(v: &Vehicle, station: usize) -> Option<f64> {
-    let s = &v.stations[station];
-    let k = v.side_stations(s.side).position(|t| t.number == s.number)?;
-    paper::TABLE6_STATIC_WHEEL_LOADS_N.get(k).copied()
-}
-
-/// The messages of the physical warnings of `v` (the loader printed them on
-/// stderr with file and line; JSON carries them too).
-pub fn physical_warnings(v: &Vehicle) -> Result<Vec<String>> {
-    Ok(physical::assess(v)?
-        .into_iter()
-        .filter(|f| f.severity == Severity::Warning)
-        .map(|f| f.message)
-        .collect())
-}
-
 pub fn run(v: &Vehicle, json: bool) -> Result<()> {
     let model = Model::from_vehicle(v);
     let sol = statics::solve(v, &model)?;
     if json {
-        let warnings = physical_warnings(v)?;
+        let warnings = vehicle_warnings(v)?;
         let stations: Vec<_> = sol
             .stations
             .iter()
@@ -47,7 +29,7 @@ pub fn run(v: &Vehicle, json: bool) -> Result<()> {
                     "suspension_force_n": s.suspension_force_n,
                     "suspension_deflection_m": s.suspension_deflection_m,
                     "ground_deflection_m": s.ground_deflection_m,
-                    "paper_table6_load_n": paper_load(v, i),
+                    "paper_table6_load_n": table6(v, i),
                 })
             })
             .collect();
@@ -94,7 +76,7 @@ pub fn run(v: &Vehicle, json: bool) -> Result<()> {
         ],
     );
     for (i, s) in sol.stations.iter().enumerate() {
-        let p = paper_load(v, i);
+        let p = table6(v, i);
         t.row(vec![
             s.name.clone(),
             s.number.to_string(),

@@ -11,7 +11,7 @@ use trackride::modal::UndampedMode;
 use trackride::model::dof;
 use trackride::vehicle::Side;
 
-use super::plots::{palette, pe, tag_svg};
+use crate::render::plots::{palette, pe, tag_svg};
 
 const FONT: &str = "sans-serif";
 /// Drawn wheel radius, m (schematic: the vehicle file has no wheel size).
@@ -109,7 +109,7 @@ fn chart_on<'a, 'b>(
     }
     let mut chart = b.build_cartesian_2d(xr.0..xr.1, zr.0..zr.1).map_err(pe)?;
     if let Some((xl, zl)) = axes {
-        let fmt = |v: &f64| super::plots::tick(*v);
+        let fmt = |v: &f64| crate::render::plots::tick(*v);
         chart
             .configure_mesh()
             .disable_mesh()

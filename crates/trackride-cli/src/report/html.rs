@@ -6,24 +6,8 @@ use std::fmt::Write as _;
 
 use serde_json::{Value, json};
 
-use super::plots::Source;
-use crate::commands::grouped;
-
-/// Escape text for HTML element content and attribute values.
-pub fn escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for ch in s.chars() {
-        match ch {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            c => out.push(c),
-        }
-    }
-    out
-}
+use crate::render::grouped;
+use crate::render::{Source, escape};
 
 /// One table cell.
 #[derive(Clone, Debug, PartialEq)]
@@ -239,7 +223,7 @@ impl Table {
 
 /// A figure: an inline SVG with a caption.
 pub struct Figure {
-    /// The SVG markup (from [`super::plots`]).
+    /// The SVG markup (from [`crate::render::plots`]).
     pub svg: String,
     /// Caption (plain text).
     pub caption: String,

@@ -2,28 +2,31 @@
 //! self-contained HTML page (inline CSS and SVG plots, no scripts, nothing
 //! fetched), every table of it as CSV, and a JSON summary.
 //!
-//! Flow: [`study::Study::compute`] runs every analysis once (static, modal,
-//! six 60 s simulations, frequency responses); the [`sections`] turn it into
-//! tables and [`plots`] / [`drawings`]; [`html::Page`] assembles the page;
-//! the files are written atomically into an [`OutputDir`].
+//! Flow: [`trackride::study::Study::compute`] runs every analysis once
+//! (static, modal, six 60 s simulations, frequency responses) and the
+//! engine's `study` module the differences, the comfort evaluation and the
+//! ride-limit curve; the [`sections`] render them into tables and plots
+//! ([`crate::render::plots`], [`drawings`]); [`html::Page`] assembles the
+//! page; the files are written atomically into an [`OutputDir`].
 
 mod drawings;
 mod html;
-pub(crate) mod plots;
 mod sections;
-mod study;
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
+use std::sync::Mutex;
 use std::time::Instant;
 
 use anyhow::Result;
 use clap::Args;
 use serde_json::json;
 use trackride::Vehicle;
+use trackride::study::{self, RunKind, Stage, Study, TrackKey};
 
 use crate::commands::fnv1a_hex;
 use crate::output::OutputDir;
+use crate::render::Source;
 
 /// Options of `trackride report`.
 #[derive(Args, Debug)]
@@ -45,7 +48,7 @@ pub struct ReportArgs {
     /// Default: 1 ms over the tracks and 10 ms for the ride-limit curve,
     /// each the largest of 5, 2, 1, 0.5 ms … below it when the vehicle's
     /// highest mode needs 10 samples per period.
-    #[arg(long, value_name = "S", value_parser = crate::commands::ride_limit::parse_positive, allow_negative_numbers = true)]
+    #[arg(long, value_name = "S", value_parser = crate::args::parse_positive, allow_negative_numbers = true)]
     pub dt: Option<f64>,
 }
 
@@ -56,6 +59,8 @@ pub struct Progress {
 
 /// Progress units of one simulation.
 const UNITS_PER_RUN: u64 = 100;
+/// Simulations of the study: every run kind over both tracks.
+const N_RUNS: usize = TrackKey::ALL.len() * RunKind::ALL.len();
 
 impl Progress {
     fn new(total: u64) -> Self {
@@ -88,16 +93,25 @@ impl Progress {
         }
     }
 
-    /// A simulation progress callback worth [`UNITS_PER_RUN`] units.
-    pub fn sim_callback(&self) -> impl FnMut(f64) + Send + 'static {
-        let bar = self.bar.clone();
-        let mut done = 0u64;
-        move |f: f64| {
-            if let Some(b) = &bar {
-                let now = ((f.clamp(0.0, 1.0)) * UNITS_PER_RUN as f64) as u64;
-                if now > done {
-                    b.inc(now - done);
-                    done = now;
+    /// The engine study's progress on the bar: stage names, and
+    /// [`UNITS_PER_RUN`] units per run.
+    pub fn study_observer(&self) -> impl Fn(study::Progress) + Sync + '_ {
+        let done = Mutex::new(vec![0u64; N_RUNS]);
+        move |p| match p {
+            study::Progress::Stage(Stage::Analyses) => self.stage("static and modal analyses"),
+            study::Progress::Stage(Stage::Runs) => {
+                self.inc(10);
+                self.stage("simulating both tracks (linear, nonlinear, undelayed)");
+            }
+            study::Progress::Stage(Stage::FrequencyResponses) => self.stage("frequency responses"),
+            study::Progress::Run { index, fraction } => {
+                let now = (fraction.clamp(0.0, 1.0) * UNITS_PER_RUN as f64) as u64;
+                let mut done = done.lock().unwrap_or_else(|e| e.into_inner());
+                if let Some(d) = done.get_mut(index)
+                    && now > *d
+                {
+                    self.inc(now - *d);
+                    *d = now;
                 }
             }
         }
@@ -126,23 +140,30 @@ pub fn run(
     let measured = args
         .measured
         .as_deref()
-        .map(crate::commands::compare::load_and_compare)
+        .map(study::measured::load_and_compare)
         .transpose()?;
     // The steps from the vehicle's highest mode, and a bad --dt, before any folder.
-    let steps = study::Steps::choose(&trackride::Model::from_vehicle(vehicle), args.dt)?;
+    let steps = study::Steps::choose(&trackride::Model::from_vehicle(vehicle), args.dt)
+        .map_err(crate::args::dt_error)?;
     // Prepare the folder next so a bad --out fails before the study.
     let mut out = OutputDir::prepare(&args.out, args.force)?;
-    let n_runs = 2 * study::RUN_SOURCES.len() as u64;
     let sections = 9 + u64::from(measured.is_some());
-    let progress = Progress::new(n_runs * UNITS_PER_RUN + 10 + 20 + sections * 10 + 20);
+    let progress = Progress::new(N_RUNS as u64 * UNITS_PER_RUN + 10 + 20 + sections * 10 + 20);
     let result = (|| -> Result<()> {
-        let study = study::Study::compute(vehicle, args.speed_kmh, steps, &progress)?;
+        let study = Study::compute(vehicle, args.speed_kmh, steps, &progress.study_observer())
+            .map_err(speed_error)?;
+        progress.inc(20);
         let t0 = Instant::now();
         let input = sections::InputInfo {
             vehicle_label: vehicle_label.to_string(),
             vehicle_hash: fnv1a_hex(vehicle_text.as_bytes()),
         };
-        let built = sections::build(&study, &input, measured.as_ref(), &progress)?;
+        let computed = sections::Computed {
+            differences: study::differences::Differences::of(&study)?,
+            comfort: study::comfort::seat_comfort(&study)?,
+            ride_limit: study::ride_limit::ride_limit_curve(vehicle, study.steps.ride_limit_s)?,
+        };
+        let built = sections::build(&study, &computed, &input, measured.as_ref(), &progress)?;
         let t_pages = t0.elapsed().as_secs_f64();
 
         progress.stage("writing files");
@@ -160,7 +181,7 @@ pub fn run(
         let mut timings: Vec<_> = study
             .timings
             .iter()
-            .map(|(s, t)| json!({"stage": s, "seconds": t}))
+            .map(|t| json!({"stage": t.stage, "seconds": t.seconds}))
             .collect();
         timings.push(json!({"stage": "tables, plots and page", "seconds": t_pages}));
         let summary = json!({
@@ -170,7 +191,7 @@ pub fn run(
                 "name": vehicle.name,
                 "file": vehicle_label,
                 "fnv1a64": fnv1a_hex(vehicle_text.as_bytes()),
-                "warnings": crate::commands::statics::physical_warnings(vehicle)?,
+                "warnings": study::vehicle_warnings(vehicle)?,
             },
             "settings": {
                 "speed_kmh": study.speed_kmh,
@@ -181,7 +202,7 @@ pub fn run(
                 "courses": study.tracks.iter().map(|t| t.course.name.clone()).collect::<Vec<_>>(),
                 "runs": study.tracks.iter().flat_map(|t| t.runs.iter().map(move |r| json!({
                     "course": t.course.name,
-                    "source": r.source.label(),
+                    "source": Source::from(r.kind).label(),
                     "solver": r.response.solver.name(),
                     "window_s": [r.window.start_s, r.window.end_s],
                     "elapsed_s": r.elapsed_s,
@@ -224,4 +245,14 @@ pub fn run(
     })();
     progress.finish();
     result
+}
+
+/// A speed the study refuses, as the `--speed-kmh` usage error.
+fn speed_error(e: study::StudyError) -> anyhow::Error {
+    match e {
+        study::StudyError::Speed { speed_kmh } => {
+            crate::usage::UsageError(format!("--speed-kmh {speed_kmh}: must be positive")).into()
+        }
+        other => other.into(),
+    }
 }

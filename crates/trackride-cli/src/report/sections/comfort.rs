@@ -3,41 +3,34 @@
 //! seat against the 6 W limit, and the ride-limiting speed over the ISO 8608
 //! road classes A–H.
 
-use anyhow::{Context, Result};
-use trackride::comfort::{self, ComfortMetrics, DEFAULT_LIMIT_W, Weighting};
-use trackride::mobility::ride_limit::RideLimitSettings;
-use trackride::mobility::{LimitSpeed, RoughnessLevel};
-use trackride::{Model, units};
+use anyhow::Result;
+use trackride::comfort::DEFAULT_LIMIT_W;
+use trackride::mobility::LimitSpeed;
+use trackride::study::comfort::{self, ComfortEvaluation};
+use trackride::study::ride_limit::RideLimitCurve;
+use trackride::units;
 
 use super::title;
+use crate::render::Source;
+use crate::render::plots::{BarChart, BarGroup};
 use crate::report::html::{Cell, Figure, Page, Table};
-use crate::report::plots::{BarChart, BarGroup, Source};
-use crate::report::study::{Run, Study, TrackKey};
+use trackride::study::{Study, TrackKey};
 
-/// The two locations evaluated: (channel, label).
-const LOCATIONS: [(&str, &str); 2] = [
-    ("accel_seat", "driver seat"),
-    ("accel_seat_floor", "floor under the seat"),
-];
-
-/// ISO 2631-1 metrics (Wk) and absorbed power of one channel of a run over
-/// its analysis window.
-fn evaluate(run: &Run, channel: &str) -> Result<(ComfortMetrics, f64)> {
-    let c = run
-        .response
-        .channel(channel)
-        .with_context(|| format!("no channel {channel}"))?;
-    let t = &run.response.time_s;
-    let fs_hz = 1.0 / (t[1] - t[0]);
-    let (i0, i1) = run.indices();
-    let m = comfort::metrics::evaluate(&c.data, fs_hz, Weighting::Wk, i0..i1)
-        .with_context(|| format!("ISO 2631-1 evaluation of {channel}"))?;
-    let p = comfort::absorbed_power::from_signal(&c.data, fs_hz, i0..i1)
-        .with_context(|| format!("absorbed power of {channel}"))?;
-    Ok((m, p))
+/// The label of an evaluated channel.
+fn location(channel: &str) -> &str {
+    match channel {
+        "accel_seat" => "driver seat",
+        "accel_seat_floor" => "floor under the seat",
+        other => other,
+    }
 }
 
-pub fn write(page: &mut Page, s: &Study) -> Result<()> {
+pub fn write(
+    page: &mut Page,
+    s: &Study,
+    evaluations: &[ComfortEvaluation],
+    curve: &RideLimitCurve,
+) -> Result<()> {
     page.section("comfort", title("comfort"));
     page.p(&format!(
         "Beyond the paper: how the vibration would be judged. The seat and the hull floor under it are evaluated by ISO 2631-1 \
@@ -65,24 +58,26 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
     let mut bars_aw: Vec<Vec<Option<f64>>> = vec![Vec::new(); 2];
     let mut bars_power: Vec<Vec<Option<f64>>> = vec![Vec::new(); 2];
     let mut categories = Vec::new();
-    for key in [TrackKey::Sine, TrackKey::Apg] {
-        let track = s.track(key);
-        categories.push(track.course.name.clone());
-        for (k, source) in [Source::Linear, Source::Nonlinear].into_iter().enumerate() {
-            let run = track.run(source);
+    for key in TrackKey::ALL {
+        categories.push(s.track(key).course.name.clone());
+        for (k, kind) in comfort::RUNS.into_iter().enumerate() {
             let mut seat_aw = None;
             let mut seat_power = None;
-            for (channel, label) in LOCATIONS {
-                let (m, p) = evaluate(run, channel)?;
-                let is_seat = channel == "accel_seat";
+            for e in evaluations
+                .iter()
+                .filter(|e| e.track == key && e.run == kind)
+            {
+                let m = &e.metrics;
+                let p = e.absorbed_power_w;
+                let is_seat = e.channel == "accel_seat";
                 if is_seat {
                     seat_aw = Some(m.a_w);
                     seat_power = Some(p);
                 }
                 t.row(vec![
-                    Cell::text(track.course.name.as_str()),
-                    Cell::text(source.label()),
-                    Cell::text(label),
+                    Cell::text(e.course.as_str()),
+                    Cell::text(Source::from(kind).label()),
+                    Cell::text(location(e.channel)),
                     Cell::opt(Some(m.a_w), 3),
                     Cell::opt(Some(m.mtvv), 3),
                     Cell::opt(Some(m.vdv), 2),
@@ -153,22 +148,13 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
         ],
         2,
     );
-    ride_limit(page, s)
+    ride_limit(page, s, curve)
 }
 
-/// The ride-limiting speed curve over the ISO 8608 classes A–H with the
-/// `ride-limit` command's defaults (linear solver).
-fn ride_limit(page: &mut Page, s: &Study) -> Result<()> {
-    let settings = RideLimitSettings {
-        dt_s: s.steps.ride_limit_s,
-        ..RideLimitSettings::default()
-    };
-    let levels: Vec<RoughnessLevel> = ('A'..='H')
-        .map(|c| RoughnessLevel::class(c, &settings.road))
-        .collect::<Result<_, _>>()?;
-    let model = Model::from_vehicle(s.vehicle);
-    let study = trackride::mobility::study(s.vehicle, &model, &levels, &settings, None, &|_| {})
-        .context("ride-limit curve")?;
+/// The ride-limiting speed curve over the ISO 8608 classes A–H
+/// ([`trackride::study::ride_limit::ride_limit_curve`]).
+fn ride_limit(page: &mut Page, s: &Study, curve: &RideLimitCurve) -> Result<()> {
+    let settings = &curve.settings;
     page.subsection("ride-limit", "Ride-limiting speed on ISO 8608 roads");
     page.p(&format!(
         "How fast the vehicle can go before the absorbed power at the seat reaches {} W, on seeded ISO 8608 random roads of \
@@ -198,7 +184,7 @@ fn ride_limit(page: &mut Page, s: &Study) -> Result<()> {
             "simulations",
         ],
     );
-    for l in &study.levels {
+    for l in &curve.levels {
         let (speed, bracket, power, evals) = match &l.outcome {
             LimitSpeed::Found {
                 speed_mps,
@@ -253,7 +239,7 @@ fn ride_limit(page: &mut Page, s: &Study) -> Result<()> {
         ]);
     }
     page.table(t);
-    let svg = crate::commands::ride_limit::plot_svg(s.vehicle, &settings, &study.levels, None)?;
+    let svg = crate::render::ride_limit::plot_svg(s.vehicle, settings, &curve.levels, None)?;
     page.figures(
         vec![Figure {
             svg,

@@ -2,52 +2,18 @@
 //! used and the paper's stated values.
 
 use trackride::paper;
-use trackride::vehicle::{Station, Vehicle};
+use trackride::vehicle::Station;
 
 use super::title;
+use crate::render::Source;
 use crate::report::html::{Cell, Page, Table};
-use crate::report::plots::Source;
-use crate::report::study::Study;
-
-/// Stations grouped by suspension type, in order of first appearance.
-pub fn suspension_types(v: &Vehicle) -> Vec<(String, Vec<&Station>)> {
-    let mut out: Vec<(String, Vec<&Station>)> = Vec::new();
-    for s in &v.stations {
-        match out.iter_mut().find(|(n, _)| *n == s.suspension_type) {
-            Some((_, list)) => list.push(s),
-            None => out.push((s.suspension_type.clone(), vec![s])),
-        }
-    }
-    out
-}
+use trackride::study::{Study, suspension_types, table1_row};
 
 fn names(list: &[&Station]) -> String {
     list.iter()
         .map(|s| s.name.as_str())
         .collect::<Vec<_>>()
         .join(" ")
-}
-
-/// The paper's Table 1 row for a suspension type: by the paper station
-/// numbers (1–2 or 6) of its left stations, for a 6 + 6 vehicle.
-pub fn table1_row(v: &Vehicle, list: &[&Station]) -> Option<(f64, f64)> {
-    if v.stations.len() != 12 {
-        return None;
-    }
-    let nums: Vec<usize> = list.iter().map(|s| s.number).collect();
-    if nums.contains(&1) || nums.contains(&2) {
-        Some((
-            paper::TABLE1_DAMPER_RATES_N_S_PER_M[0].1,
-            paper::TABLE1_DAMPER_RATES_N_S_PER_M[0].2,
-        ))
-    } else if nums.contains(&6) {
-        Some((
-            paper::TABLE1_DAMPER_RATES_N_S_PER_M[1].1,
-            paper::TABLE1_DAMPER_RATES_N_S_PER_M[1].2,
-        ))
-    } else {
-        None
-    }
 }
 
 pub fn write(page: &mut Page, s: &Study) {

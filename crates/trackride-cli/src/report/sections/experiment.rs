@@ -9,9 +9,11 @@ use trackride::measured::{ChannelComparison, Comparison, MeasurementSet};
 use trackride::sim::ChannelKind;
 
 use super::title;
-use crate::commands::compare::{self, Val};
-use crate::report::html::{Cell, Figure, Page, Table, escape};
-use crate::report::plots::{Scale, Series, Source, XyPlot, decimate_minmax};
+use crate::render::Source;
+use crate::render::comparison::{self, Val};
+use crate::render::escape;
+use crate::render::plots::{Scale, Series, XyPlot, decimate_minmax};
+use crate::report::html::{Cell, Figure, Page, Table};
 
 /// Buckets of the min/max decimation of a time history.
 const BUCKETS: usize = 1500;
@@ -86,7 +88,7 @@ pub fn write(page: &mut Page, set: &MeasurementSet, c: &Comparison) -> Result<()
     }
     // The header lines of `trackride compare`, one per line (the synthetic
     // label is already said above).
-    let lines: Vec<String> = compare::summary_lines(set, c)
+    let lines: Vec<String> = comparison::summary_lines(set, c)
         .iter()
         .filter(|l| !(set.synthetic && l.starts_with("SYNTHETIC set")))
         .map(|l| escape(l))
@@ -101,7 +103,7 @@ pub fn write(page: &mut Page, set: &MeasurementSet, c: &Comparison) -> Result<()
     let sim = simulated_source(c);
     let sim_label = format!("simulated ({})", sim.label());
     page.raw(&key_html(sim));
-    for t in compare::tables(c) {
+    for t in comparison::tables(c) {
         let mut ht = Table::new(
             t.id,
             t.caption.clone(),

@@ -2,38 +2,24 @@
 //! forces into the hull, per-station peaks, the strain calibration.
 
 use anyhow::Result;
-use trackride::loads::{Eq10, StrainCalibration};
+use trackride::loads::StrainCalibration;
 use trackride::paper;
-use trackride::terrain::Surface;
-use trackride::vehicle::Side;
 
 use super::title;
+use crate::render::Source;
+use crate::render::plots::{HLine, Series, XyPlot, decimate_minmax};
 use crate::report::html::{Cell, Figure, Page, Table};
-use crate::report::plots::{HLine, Series, Source, XyPlot, decimate_minmax};
-use crate::report::study::{Study, TrackKey};
-
-/// Eq. 10 on the sine course (or the paper's 0.1 m / 7 m if the course is not a sine).
-pub fn eq10(s: &Study) -> Result<(Eq10, f64, f64)> {
-    let sine = s.track(TrackKey::Sine);
-    let (amp, lambda) = match &sine.course.surface {
-        Surface::Sine(x) => (x.amplitude_m, x.wavelength_m),
-        _ => (paper::SINE_AMPLITUDE_M, paper::SINE_WAVELENGTH_M),
-    };
-    Ok((Eq10::new(s.vehicle, amp, s.speed_mps, lambda)?, amp, lambda))
-}
-
-/// Name of the paper's strain-gauge station (the 4th left station), if any.
-pub fn station4(s: &Study) -> Option<String> {
-    s.vehicle
-        .side_stations(Side::Left)
-        .nth(3)
-        .map(|x| x.name.clone())
-}
+use trackride::study::differences::{SineEq10, strain_station};
+use trackride::study::{RunKind, Study, TrackKey};
 
 pub fn write(page: &mut Page, s: &Study) -> Result<()> {
     let v = s.vehicle;
     page.section("loads", title("loads"));
-    let (e, amp, lambda) = eq10(s)?;
+    let SineEq10 {
+        eq10: e,
+        amplitude_m: amp,
+        wavelength_m: lambda,
+    } = SineEq10::of(s)?;
     page.p(&format!(
         "The paper estimates the dynamic force into the hull in closed form (Eq. 10): F_T = sqrt(Σ k_i² Y² + ω² Σ c_i² Y²), ω = 2π v / λ, \
          summed over all {} stations with the linear wheel rates. As printed, its damping term carries Y instead of Y². \
@@ -128,7 +114,7 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
             let dy = r.m("hull_force_dyn").map(|m| m.stats);
             t.row(vec![
                 Cell::text(&tr.course.name),
-                Cell::text(r.source.label()),
+                Cell::text(Source::from(r.kind).label()),
                 Cell::opt(stat, 0),
                 Cell::opt(tot.as_ref().map(|x| x.max), 0),
                 Cell::opt(tot.as_ref().map(|x| x.min), 0),
@@ -148,7 +134,8 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
     let mut header = vec!["station".to_string(), "static [N]".to_string()];
     let mut sources = vec![None, Some(Source::Linear)];
     for tr in &s.tracks {
-        for src in [Source::Linear, Source::Nonlinear] {
+        for kind in [RunKind::Linear, RunKind::Nonlinear] {
+            let src = Source::from(kind);
             header.push(format!(
                 "{} {} max [N]",
                 tr.course.name,
@@ -176,19 +163,19 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
         let ch = format!("susp_force_{}", st.name);
         let stat = s
             .track(TrackKey::Sine)
-            .run(Source::Linear)
+            .run(RunKind::Linear)
             .response
             .channel(&ch)
             .map(|c| c.data[0]);
         let mut row = vec![Cell::text(&st.name), Cell::opt(stat, 0)];
         for tr in &s.tracks {
-            for src in [Source::Linear, Source::Nonlinear] {
-                row.push(Cell::opt(tr.run(src).max(&ch), 0));
+            for kind in [RunKind::Linear, RunKind::Nonlinear] {
+                row.push(Cell::opt(tr.run(kind).max(&ch), 0));
             }
         }
         for tr in &s.tracks {
             row.push(Cell::opt(
-                tr.run(Source::Nonlinear).m(&ch).map(|m| m.stats.min),
+                tr.run(RunKind::Nonlinear).m(&ch).map(|m| m.stats.min),
                 0,
             ));
         }
@@ -198,7 +185,7 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
 
     let cal = StrainCalibration::new(paper::STRAIN_CALIBRATION.0, paper::STRAIN_CALIBRATION.1)?;
     let (peak_ue, paper_peak_n) = paper::STRAIN_EXAMPLE;
-    let st4 = station4(s);
+    let st4 = strain_station(s.vehicle);
     let sine = s.track(TrackKey::Sine);
     let mut t = Table::new(
         "strain_calibration",
@@ -237,8 +224,9 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
     ]);
     if let Some(n4) = &st4 {
         let ch = format!("susp_force_{n4}");
-        for src in [Source::Linear, Source::Nonlinear] {
-            let mx = sine.run(src).max(&ch);
+        for kind in [RunKind::Linear, RunKind::Nonlinear] {
+            let src = Source::from(kind);
+            let mx = sine.run(kind).max(&ch);
             t.row(vec![
                 Cell::text(format!(
                     "simulated peak suspension force at {n4}, sine, {}",
@@ -271,8 +259,9 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
             "time [s]",
             "suspension force [kN]",
         );
-        for src in [Source::Linear, Source::Nonlinear] {
-            let r = sine.run(src);
+        for kind in [RunKind::Linear, RunKind::Nonlinear] {
+            let src = Source::from(kind);
+            let r = sine.run(kind);
             if let Some(c) = r.response.channel(&ch) {
                 let kn: Vec<f64> = c.data.iter().map(|x| x / 1e3).collect();
                 p.series.push(
@@ -301,8 +290,9 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
         "time [s]",
         "dynamic hull force [kN]",
     );
-    for src in [Source::Linear, Source::Nonlinear] {
-        let r = sine.run(src);
+    for kind in [RunKind::Linear, RunKind::Nonlinear] {
+        let src = Source::from(kind);
+        let r = sine.run(kind);
         if let Some(c) = r.response.channel("hull_force_dyn") {
             let kn: Vec<f64> = c.data.iter().map(|x| x / 1e3).collect();
             p.series.push(

@@ -16,11 +16,15 @@ use std::fmt::Write as _;
 use anyhow::Result;
 use serde_json::Value;
 use trackride::measured::{Comparison, MeasurementSet};
+use trackride::study::comfort::ComfortEvaluation;
+use trackride::study::differences::Differences;
+use trackride::study::ride_limit::RideLimitCurve;
 
 use super::Progress;
-use super::html::{Page, Table, escape};
-use super::plots::Source;
-use super::study::{self, Study};
+use super::html::{Page, Table};
+use crate::render::Source;
+use crate::render::escape;
+use trackride::study::{self, Study};
 
 /// Where the inputs came from, for the page header.
 pub struct InputInfo {
@@ -28,6 +32,16 @@ pub struct InputInfo {
     pub vehicle_label: String,
     /// FNV-1a hash of the vehicle file.
     pub vehicle_hash: String,
+}
+
+/// What the engine computed beyond [`Study`] for the page.
+pub struct Computed {
+    /// Every difference from the paper.
+    pub differences: Differences,
+    /// ISO 2631-1 and absorbed power at the seat and the floor.
+    pub comfort: Vec<ComfortEvaluation>,
+    /// The ride-limit curve.
+    pub ride_limit: RideLimitCurve,
 }
 
 /// The finished page and what went into it.
@@ -82,6 +96,7 @@ fn title(id: &str) -> &'static str {
 /// When a plot cannot be drawn.
 pub fn build(
     s: &Study,
+    c: &Computed,
     input: &InputInfo,
     measured: Option<&(MeasurementSet, Comparison)>,
     progress: &Progress,
@@ -110,12 +125,12 @@ pub fn build(
     step(progress, "road loads");
     loads::write(&mut page, s)?;
     step(progress, "differences from the paper");
-    let differences = differences::write(&mut page, s)?;
+    let differences = differences::write(&mut page, s, &c.differences)?;
     step(progress, "ride comfort");
-    comfort::write(&mut page, s)?;
-    if let Some((set, c)) = measured {
+    comfort::write(&mut page, s, &c.comfort, &c.ride_limit)?;
+    if let Some((set, comparison)) = measured {
         step(progress, "experiment vs simulation");
-        experiment::write(&mut page, set, c)?;
+        experiment::write(&mut page, set, comparison)?;
     }
     let figure_count = page.figure_count();
     page.raw(&footer(s, &page));
@@ -140,7 +155,7 @@ fn header(s: &Study, input: &InputInfo) -> String {
         env!("CARGO_PKG_VERSION"),
         escape(&input.vehicle_label),
         escape(&input.vehicle_hash),
-        crate::commands::grouped(s.speed_kmh, 1),
+        crate::render::grouped(s.speed_kmh, 1),
         study::DURATION_S,
         s.steps.tracks_s,
     );
@@ -175,7 +190,7 @@ fn footer(s: &Study, page: &Page) -> String {
     let parts: Vec<String> = s
         .timings
         .iter()
-        .map(|(n, t)| format!("{} {:.0} ms", escape(n), 1e3 * t))
+        .map(|t| format!("{} {:.0} ms", escape(t.stage), 1e3 * t.seconds))
         .collect();
     f.push_str(&parts.join("; "));
     f.push_str(".</p>\n</footer>\n");

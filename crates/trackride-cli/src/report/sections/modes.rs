@@ -2,61 +2,18 @@
 //! drawings of the first mode shapes.
 
 use anyhow::Result;
-use trackride::modal::{self, DampedMode, UndampedMode};
 use trackride::model::Model;
 use trackride::model::dof;
-use trackride::paper;
 
 use super::title;
+use crate::render::Source;
+use crate::render::plots::{BarChart, BarGroup};
 use crate::report::drawings;
 use crate::report::html::{Cell, Figure, Page, Table};
-use crate::report::plots::{BarChart, BarGroup, Source};
-use crate::report::study::Study;
+use trackride::study::{Study, match_table4};
 
 /// Number of mode shapes drawn.
 const DRAWN_MODES: usize = 6;
-
-/// A row of Table 4 with the matching undamped and damped modes.
-pub struct Table4Match {
-    /// Paper row label.
-    pub label: &'static str,
-    /// Paper frequency, Hz.
-    pub paper_hz: f64,
-    /// The DOF the row names.
-    pub dof: usize,
-    /// Index into the undamped modes.
-    pub undamped: Option<usize>,
-    /// Index into the damped modes.
-    pub damped: Option<usize>,
-}
-
-/// Pair each Table 4 row with the undamped and the damped mode in which its
-/// DOF has the largest energy share (each mode used once).
-pub fn match_table4(model: &Model, und: &[UndampedMode], dam: &[DampedMode]) -> Vec<Table4Match> {
-    let rows: Vec<_> = paper::TABLE4_NATURAL_FREQUENCIES
-        .iter()
-        .filter_map(|(label, target, hz)| target.dof(model.n_stations()).map(|d| (*label, *hz, d)))
-        .collect();
-    let dofs: Vec<usize> = rows.iter().map(|r| r.2).collect();
-    let us: Vec<&[f64]> = und.iter().map(|m| m.energy_shares.as_slice()).collect();
-    let osc: Vec<usize> = (0..dam.len()).filter(|&i| dam[i].oscillatory).collect();
-    let ds: Vec<&[f64]> = osc
-        .iter()
-        .map(|&i| dam[i].energy_shares.as_slice())
-        .collect();
-    let ua = modal::assign_modes_to_dofs(&us, &dofs);
-    let da = modal::assign_modes_to_dofs(&ds, &dofs);
-    rows.iter()
-        .zip(ua.iter().zip(&da))
-        .map(|(r, (u, d))| Table4Match {
-            label: r.0,
-            paper_hz: r.1,
-            dof: r.2,
-            undamped: *u,
-            damped: d.map(|k| osc[k]),
-        })
-        .collect()
-}
 
 fn second(model: &Model, shares: &[f64], dominant: usize) -> String {
     let mut best: Option<usize> = None;

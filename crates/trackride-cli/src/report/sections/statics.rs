@@ -2,21 +2,14 @@
 
 use anyhow::Result;
 use trackride::paper;
-use trackride::vehicle::{Side, Vehicle};
+use trackride::vehicle::Side;
 
 use super::title;
-use crate::commands::grouped;
+use crate::render::Source;
+use crate::render::grouped;
+use crate::render::plots::{BarChart, BarGroup, palette};
 use crate::report::html::{Cell, Figure, Page, Table};
-use crate::report::plots::{BarChart, BarGroup, Source, palette};
-use crate::report::study::Study;
-
-/// Table 6 value of a station: the k-th station of its side is compared
-/// with the paper's station k (the paper weighed one side).
-pub fn table6(v: &Vehicle, station: usize) -> Option<f64> {
-    let s = &v.stations[station];
-    let k = v.side_stations(s.side).position(|t| t.number == s.number)?;
-    paper::TABLE6_STATIC_WHEEL_LOADS_N.get(k).copied()
-}
+use trackride::study::{Study, table6};
 
 pub fn write(page: &mut Page, s: &Study) -> Result<()> {
     let v = s.vehicle;

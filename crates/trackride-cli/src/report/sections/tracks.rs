@@ -5,44 +5,25 @@
 use anyhow::Result;
 use trackride::dsp::{self, WelchConfig};
 use trackride::paper::{self, Rotation};
-use trackride::sim::{ChannelKind, SolverReport};
+use trackride::sim::SolverReport;
 use trackride::terrain::CourseKind;
 use trackride::units::STANDARD_GRAVITY_M_PER_S2;
 
 use super::title;
-use crate::commands::grouped;
-use crate::report::html::{Cell, Figure, Page, Table};
-use crate::report::plots::{
-    BarChart, BarGroup, HLine, Scale, Series, Source, VLine, XyPlot, decimate_minmax, palette,
+use crate::render::Source;
+use crate::render::grouped;
+use crate::render::plots::{
+    BarChart, BarGroup, HLine, Scale, Series, VLine, XyPlot, decimate_minmax, palette,
 };
-use crate::report::study::{self, Run, Study, TrackKey, TrackStudy, location_channel};
+use crate::report::html::{Cell, Figure, Page, Table};
+use trackride::study::{
+    self, ExcitationBasis, Run, RunKind, Study, TrackKey, TrackStudy, location_channel,
+};
 
 /// Points kept per time-history curve (twice the buckets).
 const BUCKETS: usize = 1400;
 /// Highest frequency shown in the PSD plots, Hz.
 const PSD_MAX_HZ: f64 = 25.0;
-
-/// Share of the window's samples in which at least one wheel has no contact.
-pub fn lift_off_share(r: &Run) -> f64 {
-    let (i0, i1) = r.indices();
-    let chans: Vec<&[f64]> = r
-        .response
-        .channels
-        .iter()
-        .filter(|c| c.name.starts_with("lift_off_") && c.kind == ChannelKind::State)
-        .map(|c| &c.data[..])
-        .collect();
-    if i1 <= i0 || chans.is_empty() {
-        return 0.0;
-    }
-    let mut n = 0usize;
-    for k in i0..i1 {
-        if chans.iter().any(|c| c[k] > 0.5) {
-            n += 1;
-        }
-    }
-    n as f64 / (i1 - i0) as f64
-}
 
 /// The four locations of the plots: hull at station 1, station 2, hull CG, seat.
 pub fn plot_locations(s: &Study) -> Vec<(String, String)> {
@@ -59,6 +40,20 @@ pub fn plot_locations(s: &Study) -> Vec<(String, String)> {
     out
 }
 
+/// How an excitation frequency was found, in words.
+pub fn excitation_basis(b: &ExcitationBasis) -> String {
+    match b {
+        ExcitationBasis::Sine {
+            speed_mps,
+            wavelength_m,
+        } => format!("v/λ = {speed_mps:.3} m/s / {wavelength_m} m"),
+        ExcitationBasis::Bumps {
+            mean_spacing_m,
+            bumps,
+        } => format!("v over the mean bump spacing {mean_spacing_m:.2} m ({bumps} bumps)"),
+    }
+}
+
 fn section_id(key: TrackKey) -> &'static str {
     match key {
         TrackKey::Sine => "track-sine",
@@ -71,7 +66,7 @@ pub fn write(page: &mut Page, s: &Study, t: &TrackStudy) -> Result<()> {
     let id = t.key.id();
     page.section(sid, title(sid));
     let c = &t.course;
-    let lin = t.run(Source::Linear);
+    let lin = t.run(RunKind::Linear);
     let mut intro = format!(
         "Course {}: {}. Length {} m after a {} m flat run-in; {} km/h for {} s, so the vehicle covers {} m. ",
         c.name,
@@ -82,8 +77,12 @@ pub fn write(page: &mut Page, s: &Study, t: &TrackStudy) -> Result<()> {
         study::DURATION_S,
         grouped(s.speed_mps * study::DURATION_S, 0),
     );
-    if let Some((f, how)) = &t.excitation {
-        intro.push_str(&format!("Excitation frequency {f:.3} Hz ({how}). "));
+    if let Some(e) = &t.excitation {
+        intro.push_str(&format!(
+            "Excitation frequency {:.3} Hz ({}). ",
+            e.frequency_hz,
+            excitation_basis(&e.basis)
+        ));
     }
     intro.push_str(&format!(
         "Metrics use the window {:.2}–{:.2} s (from the front wheel reaching the course, skipping the run-in). \
@@ -136,9 +135,9 @@ pub fn write(page: &mut Page, s: &Study, t: &TrackStudy) -> Result<()> {
             ),
         };
         rt.row(vec![
-            Cell::text(r.source.label()),
+            Cell::text(Source::from(r.kind).label()),
             Cell::text(r.response.solver.name()),
-            Cell::text(if r.source == Source::Undelayed {
+            Cell::text(if Source::from(r.kind) == Source::Undelayed {
                 "every station under the front wheel"
             } else {
                 "each station with its wheelbase delay"
@@ -146,7 +145,7 @@ pub fn write(page: &mut Page, s: &Study, t: &TrackStudy) -> Result<()> {
             Cell::text(format!("{:.2}–{:.2}", r.window.start_s, r.window.end_s)),
             Cell::Num(1e3 * r.elapsed_s, 0),
             Cell::text(stats),
-            Cell::text(format!("{:.1} %", 100.0 * lift_off_share(r))),
+            Cell::text(format!("{:.1} %", 100.0 * r.lift_off_share())),
             Cell::text(r.response.warnings.join("; ")),
         ]);
     }
@@ -211,9 +210,9 @@ fn acceleration_tables(page: &mut Page, s: &Study, t: &TrackStudy) -> Result<()>
     let v = s.vehicle;
     let (num, rows) = t.key.acceleration_table();
     let id = t.key.id();
-    let lin = t.run(Source::Linear);
-    let nl = t.run(Source::Nonlinear);
-    let und = t.run(Source::Undelayed);
+    let lin = t.run(RunKind::Linear);
+    let nl = t.run(RunKind::Nonlinear);
+    let und = t.run(RunKind::Undelayed);
     page.subsection(
         &format!("{id}-accelerations"),
         &format!("Vertical accelerations: Table {num} layout"),
@@ -373,9 +372,9 @@ fn acceleration_tables(page: &mut Page, s: &Study, t: &TrackStudy) -> Result<()>
 fn rate_table(page: &mut Page, t: &TrackStudy) {
     let (num, rows) = t.key.rate_table();
     let id = t.key.id();
-    let lin = t.run(Source::Linear);
-    let nl = t.run(Source::Nonlinear);
-    let und = t.run(Source::Undelayed);
+    let lin = t.run(RunKind::Linear);
+    let nl = t.run(RunKind::Nonlinear);
+    let und = t.run(RunKind::Undelayed);
     page.subsection(
         &format!("{id}-rates"),
         &format!("Hull roll and pitch rates: Table {num} layout"),
@@ -437,8 +436,8 @@ fn rate_table(page: &mut Page, t: &TrackStudy) {
 
 fn time_plots(page: &mut Page, s: &Study, t: &TrackStudy) -> Result<()> {
     let id = t.key.id();
-    let lin = t.run(Source::Linear);
-    let nl = t.run(Source::Nonlinear);
+    let lin = t.run(RunKind::Linear);
+    let nl = t.run(RunKind::Nonlinear);
     let entry = lin.window.start_s;
     page.subsection(
         &format!("{id}-histories"),
@@ -462,10 +461,14 @@ fn time_plots(page: &mut Page, s: &Study, t: &TrackStudy) -> Result<()> {
             if let Some(c) = r.response.channel(ch) {
                 p.series.push(
                     Series::of(
-                        r.source,
+                        Source::from(r.kind),
                         decimate_minmax(&r.response.time_s, &c.data, BUCKETS),
                     )
-                    .width(if r.source == Source::Linear { 2 } else { 1 }),
+                    .width(if Source::from(r.kind) == Source::Linear {
+                        2
+                    } else {
+                        1
+                    }),
                 );
             }
         }
@@ -508,15 +511,19 @@ fn time_plots(page: &mut Page, s: &Study, t: &TrackStudy) -> Result<()> {
                     .map(|(f, d)| (*f, *d))
                     .collect();
                 top = pts.iter().fold(top, |m, p| m.max(p.1));
-                p.series.push(
-                    Series::of(r.source, pts).width(if r.source == Source::Linear { 2 } else { 1 }),
-                );
+                p.series.push(Series::of(Source::from(r.kind), pts).width(
+                    if Source::from(r.kind) == Source::Linear {
+                        2
+                    } else {
+                        1
+                    },
+                ));
             }
         }
         if top > 0.0 {
             p.y_range = Some((top * 1e-6, top * 3.0));
         }
-        if let Some((f, _)) = t.excitation {
+        if let Some(f) = t.excitation.map(|e| e.frequency_hz) {
             p.vlines.push(VLine {
                 label: format!("excitation {f:.3} Hz"),
                 color: palette::MARK,
@@ -549,10 +556,14 @@ fn time_plots(page: &mut Page, s: &Study, t: &TrackStudy) -> Result<()> {
             if let Some(c) = r.response.channel(ch) {
                 p.series.push(
                     Series::of(
-                        r.source,
+                        Source::from(r.kind),
                         decimate_minmax(&r.response.time_s, &c.data, BUCKETS),
                     )
-                    .width(if r.source == Source::Linear { 2 } else { 1 }),
+                    .width(if Source::from(r.kind) == Source::Linear {
+                        2
+                    } else {
+                        1
+                    }),
                 );
             }
         }

@@ -5,9 +5,30 @@ use anyhow::Result;
 use trackride::paper::{self, Source as PaperSource, TransmissibilityRow};
 
 use super::title;
+use crate::render::Source;
+use crate::render::plots::{Marker, Scale, Series, VLine, XyPlot, palette};
 use crate::report::html::{Cell, Figure, Page, Table};
-use crate::report::plots::{Marker, Scale, Series, Source, VLine, XyPlot, palette};
-use crate::report::study::{self, Study, TrackStudy};
+use trackride::study::{self, FrfCurve, FrfPath, RunKind, Study, TrackStudy};
+
+/// What a frequency-response curve is.
+fn frf_title(c: &FrfCurve) -> &'static str {
+    match c.path {
+        FrfPath::RoadToHullCg => "Road → hull CG: vertical acceleration transmissibility",
+        FrfPath::HullCgToSeat => "Hull CG → driver seat: acceleration ratio",
+        FrfPath::RoadToSeat => "Road → driver seat: vertical acceleration transmissibility",
+        FrfPath::Station1ToHullCg => "Hull at station 1 → hull CG: acceleration ratio",
+    }
+}
+
+/// The y-axis label of a frequency-response plot.
+fn frf_y_label(c: &FrfCurve) -> &'static str {
+    match c.path {
+        FrfPath::RoadToHullCg => "|a_hull CG| / |a_road| [-]",
+        FrfPath::HullCgToSeat => "|a_seat| / |a_hull CG| [-]",
+        FrfPath::RoadToSeat => "|a_seat| / |a_road| [-]",
+        FrfPath::Station1ToHullCg => "|a_hull CG| / |a_hull at station 1| [-]",
+    }
+}
 
 fn paper_rows(table: &[TransmissibilityRow], t: &TrackStudy) -> Vec<TransmissibilityRow> {
     table
@@ -54,7 +75,7 @@ fn ratio_table(
             let ratio = input.and_then(|i| run.ratio(output, i));
             t.row(vec![
                 Cell::text(tr.key.paper_name()),
-                Cell::text(run.source.label()),
+                Cell::text(Source::from(run.kind).label()),
                 Cell::opt(ratio.map(|r| r.input_pp), 3),
                 Cell::opt(ratio.map(|r| r.output_pp), 3),
                 Cell::opt(ratio.map(|r| r.ratio), 3),
@@ -112,7 +133,7 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
     // FRF values at the excitation frequencies.
     let mut header: Vec<String> = vec!["frequency response".into()];
     for t in &s.tracks {
-        if let Some((f, _)) = t.excitation {
+        if let Some(f) = t.excitation.map(|e| e.frequency_hz) {
             header.push(format!("{} at {:.3} Hz, delayed", t.course.name, f));
             header.push(format!("{} at {:.3} Hz, undelayed", t.course.name, f));
         }
@@ -136,9 +157,9 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
     )
     .with_sources(&sources);
     for c in &s.frf {
-        let mut row = vec![Cell::text(&c.title)];
+        let mut row = vec![Cell::text(frf_title(c))];
         for t in &s.tracks {
-            if let Some((f, _)) = t.excitation {
+            if let Some(f) = t.excitation.map(|e| e.frequency_hz) {
                 let (d, u) = c.at(f);
                 row.push(Cell::Num(d, 3));
                 row.push(Cell::Num(u, 3));
@@ -155,10 +176,10 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
     let mut figs = Vec::new();
     for c in &s.frf {
         let mut p = XyPlot::new(
-            &format!("plot-{}", c.id),
-            &c.title,
+            &format!("plot-{}", c.path.id()),
+            frf_title(c),
             "frequency [Hz]",
-            &c.y_label,
+            frf_y_label(c),
         );
         p.x_scale = Scale::Log;
         p.y_scale = Scale::Log;
@@ -172,7 +193,7 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
                 .label("trackride linear, undelayed input"),
         );
         for t in &s.tracks {
-            if let Some((f, _)) = t.excitation {
+            if let Some(f) = t.excitation.map(|e| e.frequency_hz) {
                 p.vlines.push(VLine {
                     label: format!("{} excitation {:.3} Hz", t.course.name, f),
                     color: if t.key == study::TrackKey::Sine {
@@ -186,10 +207,10 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
         }
         // The paper's peak-to-peak ratios on the sine, at its excitation frequency.
         if let (Some(table), Some(sine)) = (
-            c.paper_table,
+            c.path.paper_table(),
             s.tracks.iter().find(|t| t.key == study::TrackKey::Sine),
         ) {
-            if let Some((f, _)) = sine.excitation {
+            if let Some(f) = sine.excitation.map(|e| e.frequency_hz) {
                 let rows: &[TransmissibilityRow] = if table == 11 {
                     &paper::TABLE11_WHEEL_TO_HULL
                 } else {
@@ -208,7 +229,7 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
                 } else {
                     (Some("accel_hull_cg".to_string()), "accel_seat")
                 };
-                if let Some(ratio) = input.and_then(|i| sine.run(Source::Linear).ratio(output, &i))
+                if let Some(ratio) = input.and_then(|i| sine.run(RunKind::Linear).ratio(output, &i))
                 {
                     p.markers.push(Marker {
                         label: "trackride linear, sine p-p ratio (time domain)".into(),
@@ -222,7 +243,7 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
             svg: p.render()?,
             caption: format!(
                 "{}: linear model with the wheelbase delays (solid) and with every station on one undelayed input (dashed); excitation frequencies marked.",
-                c.title
+                frf_title(c)
             ),
         });
     }

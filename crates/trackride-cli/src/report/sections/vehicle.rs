@@ -5,10 +5,10 @@ use anyhow::Result;
 use trackride::vehicle::{Side, TrackTension};
 
 use super::title;
-use crate::commands::grouped;
+use crate::render::grouped;
 use crate::report::drawings;
 use crate::report::html::{Cell, Figure, Page, Table};
-use crate::report::study::Study;
+use trackride::study::Study;
 
 pub fn write(page: &mut Page, s: &Study) -> Result<()> {
     let v = s.vehicle;

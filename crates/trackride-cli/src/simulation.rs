@@ -1,0 +1,239 @@
+//! What every command that runs a simulation shares: the run options
+//! (`--course`, `--speed-kmh`, `--duration`, `--dt`, `--solver`, the
+//! tolerances and the memory budget) checked with errors that name them,
+//! the course by name or file, and a run with a progress bar.
+
+use std::io::IsTerminal;
+
+use anyhow::Result;
+use clap::{Args, ValueEnum};
+use trackride::sim::{self, NonlinearOptions, Response, RunSettings, Solver, Tolerances};
+use trackride::study::course::{self, CourseError, LoadedCourse};
+use trackride::terrain::Course;
+use trackride::{Model, Vehicle, units};
+
+use crate::usage::UsageError;
+
+/// Solver choice on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SolverArg {
+    /// Exact first-order-hold discretisation of the linear model.
+    Linear,
+    /// Adaptive Dormand–Prince 5(4) with asymmetric dampers, lift-off and bump stops.
+    Nonlinear,
+}
+
+/// Options shared by every command that runs a simulation.
+#[derive(Args, Clone, Debug)]
+pub struct RunArgs {
+    /// Course: an embedded name (sine-7m, apg-bumps, iso-d) or a course file.
+    #[arg(long, default_value = "sine-7m", value_name = "NAME|FILE")]
+    pub course: String,
+    /// Vehicle speed, km/h.
+    #[arg(long, default_value_t = 15.0, value_name = "V", value_parser = crate::args::positive, allow_negative_numbers = true)]
+    pub speed_kmh: f64,
+    /// Simulated time, s.
+    #[arg(long, default_value_t = 60.0, value_name = "S", value_parser = crate::args::positive, allow_negative_numbers = true)]
+    pub duration: f64,
+    /// Output step, s (also the linear solver's step).
+    #[arg(long, default_value_t = 1e-3, value_name = "S", value_parser = crate::args::positive, allow_negative_numbers = true)]
+    pub dt: f64,
+    /// Solver.
+    #[arg(long, value_enum, default_value_t = SolverArg::Linear)]
+    pub solver: SolverArg,
+    /// Nonlinear solver: relative tolerance.
+    #[arg(long, default_value_t = Tolerances::default().rtol, value_parser = crate::args::positive, allow_negative_numbers = true)]
+    pub rtol: f64,
+    /// Nonlinear solver: absolute tolerance (m, rad, m/s, rad/s).
+    #[arg(long, default_value_t = Tolerances::default().atol, value_parser = crate::args::positive, allow_negative_numbers = true)]
+    pub atol: f64,
+    /// Nonlinear solver: largest step, s.
+    #[arg(long, default_value_t = Tolerances::default().h_max_s, value_parser = crate::args::positive, allow_negative_numbers = true)]
+    pub h_max: f64,
+    /// Refuse a run whose recorded channels and outputs would need more
+    /// memory than this, GiB (`--channels` records fewer).
+    #[arg(long, default_value_t = DEFAULT_MAX_MEMORY_GIB, value_name = "GIB", value_parser = crate::args::memory_gib, allow_negative_numbers = true)]
+    pub max_memory_gb: f64,
+}
+
+impl RunArgs {
+    /// Engine settings from the arguments.
+    pub fn settings(&self) -> RunSettings {
+        RunSettings {
+            speed_mps: units::kmh_to_mps(self.speed_kmh),
+            duration_s: self.duration,
+            dt_s: self.dt,
+            solver: match self.solver {
+                SolverArg::Linear => Solver::Linear,
+                SolverArg::Nonlinear => Solver::Nonlinear {
+                    options: NonlinearOptions::ALL,
+                    tolerances: Tolerances {
+                        rtol: self.rtol,
+                        atol: self.atol,
+                        h_max_s: self.h_max,
+                    },
+                },
+            },
+        }
+    }
+}
+
+/// Default of `--max-memory-gb`, GiB.
+pub const DEFAULT_MAX_MEMORY_GIB: f64 = 4.0;
+
+/// Bytes per value of `channels.csv` and `spectrum.csv` as held in memory
+/// before writing: a shortest round-trip float (up to 23 characters) and a
+/// comma.
+const CSV_BYTES_PER_VALUE: f64 = 24.0;
+
+impl RunArgs {
+    /// The engine settings, checked against the model, with errors naming
+    /// the options as typed: `--dt` no longer than `--duration` and fine
+    /// enough for the highest mode, and the engine's own checks.
+    ///
+    /// # Errors
+    /// [`UsageError`] naming the option.
+    pub fn checked_settings(&self, model: &Model) -> Result<RunSettings> {
+        if self.dt > self.duration {
+            usage_bail!(
+                "--dt {} s is longer than --duration {} s",
+                self.dt,
+                self.duration
+            );
+        }
+        let settings = self.settings();
+        sim::check_settings(model, &settings).map_err(|e| {
+            let flag = match &e {
+                sim::SimError::BadSetting { name, .. } => match *name {
+                    "speed_mps" => format!("--speed-kmh {}", self.speed_kmh),
+                    "duration_s" => format!("--duration {}", self.duration),
+                    "rtol" => format!("--rtol {}", self.rtol),
+                    "atol" => format!("--atol {}", self.atol),
+                    "h_max_s" => format!("--h-max {}", self.h_max),
+                    _ => format!("--dt {}", self.dt),
+                },
+                _ => format!("--dt {}", self.dt),
+            };
+            let why = match &e {
+                sim::SimError::BadSetting { reason, .. } => reason.clone(),
+                other => other.to_string(),
+            };
+            UsageError(format!("{flag}: {why}"))
+        })?;
+        Ok(settings)
+    }
+
+    /// Refuse a run whose memory would exceed `--max-memory-gb`: the
+    /// recorded samples (`samples × (channels + 1) × 8 B`, time included),
+    /// the FFT amplitude spectra of the `spectra` acceleration and rate
+    /// channels (`samples / 2 × 8 B` each), and, when `csv`, the text of
+    /// `channels.csv` and `spectrum.csv`.
+    ///
+    /// # Errors
+    /// [`UsageError`] naming `--max-memory-gb`, `--channels`, `--duration`
+    /// and `--dt` when the estimate exceeds the budget.
+    pub fn check_memory(
+        &self,
+        channels: usize,
+        spectra: usize,
+        csv: bool,
+    ) -> Result<(), UsageError> {
+        let samples = (self.duration / self.dt).round() + 1.0;
+        let values = samples * (channels as f64 + 1.0);
+        let spectrum_values = 0.5 * samples * spectra as f64;
+        let mut bytes = 8.0 * (values + spectrum_values);
+        if csv {
+            bytes += CSV_BYTES_PER_VALUE * (values + spectrum_values);
+        }
+        let gib = bytes / f64::from(1u32 << 30);
+        if gib <= self.max_memory_gb {
+            return Ok(());
+        }
+        Err(UsageError(format!(
+            "--duration {} at --dt {} is {} samples × {channels} recorded channels: about {gib:.1} GiB of memory{}, above --max-memory-gb {}; record fewer channels with --channels (e.g. --channels accel_seat), shorten --duration, coarsen --dt, or raise --max-memory-gb",
+            self.duration,
+            self.dt,
+            crate::render::grouped(samples, 0),
+            if csv { " with the CSV text" } else { "" },
+            self.max_memory_gb,
+        )))
+    }
+}
+
+/// Resolve an embedded course name or a course file
+/// ([`trackride::study::course::load_course`]), with the errors worded for
+/// `--course`.
+///
+/// # Errors
+/// [`UsageError`] for an empty name, or a name that is neither embedded
+/// nor a file (listing the embedded names); [`trackride::InputError`] for
+/// a file that cannot be read or is not a valid course.
+pub fn load_course(name_or_path: &str) -> Result<LoadedCourse> {
+    course::load_course(name_or_path).map_err(|e| match e {
+        CourseError::EmptyName { name, embedded } => UsageError(format!(
+            "--course '{name}': the course name is empty; give an embedded name ({embedded}) or a course file"
+        ))
+        .into(),
+        CourseError::NotFound { name, embedded } => UsageError(format!(
+            "--course {name}: no embedded course and no file of that name; embedded: {embedded}"
+        ))
+        .into(),
+        CourseError::Input(i) => i.into(),
+    })
+}
+
+/// Run with a progress bar on stderr when stderr is a terminal.
+pub fn run_with_progress(
+    vehicle: &Vehicle,
+    model: &Model,
+    course: &Course,
+    settings: &RunSettings,
+) -> Result<Response> {
+    run_channels_with_progress(vehicle, model, course, settings, None)
+}
+
+/// As [`run_with_progress`], recording only the channels named in
+/// `channels` (all when `None`).
+pub fn run_channels_with_progress(
+    vehicle: &Vehicle,
+    model: &Model,
+    course: &Course,
+    settings: &RunSettings,
+    channels: Option<&[&str]>,
+) -> Result<Response> {
+    let bar = if std::io::stderr().is_terminal() {
+        let b = indicatif::ProgressBar::new(1000);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{spinner} simulating {msg} [{bar:30}] {percent:>3}%",
+            )
+            .expect("valid template")
+            .progress_chars("=> "),
+        );
+        b.set_message(course.name.clone());
+        Some(b)
+    } else {
+        None
+    };
+    let mut progress = |f: f64| {
+        if let Some(b) = &bar {
+            b.set_position((f * 1000.0) as u64);
+        }
+    };
+    // Simulator::new checks the step and tolerances, run the rest.
+    let r = sim::Simulator::new(vehicle, model, settings.dt_s, settings.solver, channels).and_then(
+        |s| {
+            let road = sim::RoadInput::new(vehicle, course, settings.speed_mps);
+            s.run(
+                &road,
+                settings.speed_mps,
+                settings.duration_s,
+                &mut progress,
+            )
+        },
+    );
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    Ok(r?)
+}
