@@ -8,6 +8,7 @@
 use super::forces::{ForceModel, Kinematics, NonlinearOptions};
 use super::linear::flush_tiny;
 use super::road::{RoadCursor, RoadInput};
+use serde::Serialize;
 
 /// Most steps (accepted plus rejected) of any run, whatever its length.
 pub const MAX_STEPS: usize = 50_000_000;
@@ -42,7 +43,7 @@ pub fn step_budget(t_end_s: f64, h_max_s: f64) -> usize {
 }
 
 /// Error-control settings.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Tolerances {
     /// Relative tolerance.
     pub rtol: f64,
@@ -63,7 +64,7 @@ impl Default for Tolerances {
 }
 
 /// Step statistics of a nonlinear run.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct StepStats {
     /// Accepted steps.
     pub accepted: usize,
