@@ -90,3 +90,102 @@ fn a_stiff_seat_damper_exits_2_naming_it_before_any_output() {
     let _ = std::fs::remove_dir_all(&out);
     let _ = std::fs::remove_file(&vehicle);
 }
+
+/// A vehicle file of `per_side` identical stations a side, 0.1 m apart.
+fn many_stations_toml(per_side: usize) -> String {
+    let mut s = String::from(
+        "name = \"many stations\"\n\
+         [hull]\nmass_kg = 30000.0\npitch_inertia_kg_m2 = 150000.0\nroll_inertia_kg_m2 = 30000.0\n\
+         [seat]\nmass_kg = 90.0\nstiffness_n_per_m = 17500.0\ndamping_n_s_per_m = 636.0\nx_m = 1.9\ny_m = 0.45\n\
+         [ground]\nstiffness_n_per_m = 75530.0\ndamping_n_s_per_m = 1000.0\n\
+         [track_tension]\nmodel = \"parallel\"\nstiffness_n_per_m = 65672.0\n\
+         [suspensions.s]\nspring.wheel_rate_n_per_m = 75530.0\n\
+         damper.compression_n_s_per_m = 4732.0\ndamper.rebound_n_s_per_m = 690.93\n",
+    );
+    for (side, y) in [("left", 1.275), ("right", -1.275)] {
+        for i in 0..per_side {
+            let x = 2.45 - 0.1 * i as f64;
+            s.push_str(&format!(
+                "[[stations]]\nside = \"{side}\"\nx_m = {x:.3}\ny_m = {y}\nwheel_mass_kg = 145.0\nsuspension = \"s\"\n"
+            ));
+        }
+    }
+    s
+}
+
+/// 50 stations a side: `modal` exits 0 with finite energy shares summing to
+/// 1 and no `NaN` (the damped shapes of the wheel-hop cluster were not
+/// finite), and no wheel mode is named after a hull DOF.
+#[test]
+fn modal_of_fifty_stations_a_side_has_finite_shares() {
+    let vehicle = tmp("fifty-modal.toml");
+    std::fs::write(&vehicle, many_stations_toml(50)).unwrap();
+    let o = run(&["modal", "--vehicle", vehicle.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(!text.contains("NaN") && !text.contains("inf"), "{text}");
+    let o = run(&["modal", "--json", "--vehicle", vehicle.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let und = v["undamped"].as_array().unwrap();
+    let dam = v["damped"].as_array().unwrap();
+    assert_eq!((und.len(), dam.len()), (104, 104));
+    for m in und {
+        let shares: Vec<f64> = m["energy_shares"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s.as_f64().expect("a finite number"))
+            .collect();
+        let sum: f64 = shares.iter().sum();
+        assert!((sum - 1.0).abs() < 1e-9, "{m}");
+        let wheels: f64 = shares[4..].iter().sum();
+        let name = m["name"].as_str().unwrap();
+        assert!(
+            wheels <= 0.5 || name.starts_with("wheel "),
+            "{name}: wheels {wheels}"
+        );
+    }
+    for m in dam {
+        let share = m["energy_share"].as_f64().expect("a finite share");
+        assert!(share > 0.0 && share <= 1.0 + 1e-12, "{m}");
+    }
+    let _ = std::fs::remove_file(&vehicle);
+}
+
+/// 50 stations a side (104 DOF): `report` completes (it took over a minute
+/// and 2 GB, most of it one factorisation per station and frequency) with
+/// no non-finite number in its tables.
+#[test]
+fn report_of_fifty_stations_a_side_completes_with_finite_tables() {
+    let vehicle = tmp("fifty-report.toml");
+    std::fs::write(&vehicle, many_stations_toml(50)).unwrap();
+    let out = tmp("fifty-report-out");
+    let o = run(&[
+        "report",
+        "--vehicle",
+        vehicle.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut tables = 0;
+    for entry in std::fs::read_dir(out.join("tables")).unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        for cell in text.lines().skip(1).flat_map(|l| l.split(',')) {
+            let c = cell.trim().trim_end_matches(" %").to_ascii_lowercase();
+            assert!(
+                !matches!(c.as_str(), "nan" | "inf" | "-inf" | "+inf"),
+                "{}: {cell}",
+                path.display()
+            );
+        }
+        tables += 1;
+    }
+    assert!(tables > 20, "{tables} tables");
+    let damped = std::fs::read_to_string(out.join("tables/modes_damped.csv")).unwrap();
+    assert!(!damped.contains("NaN"), "{damped}");
+    let _ = std::fs::remove_dir_all(&out);
+    let _ = std::fs::remove_file(&vehicle);
+}
