@@ -2,7 +2,7 @@
 //! checks"): the checks that need the assembled model and its static
 //! equilibrium, not one field at a time.
 //!
-//! The range checks of [`super::validate`] catch typos and unit slips in one
+//! The range checks of the file validation catch typos and unit slips in one
 //! value; a vehicle whose values are each plausible can still be physically
 //! meaningless as a whole. [`assess`] refuses (errors):
 //!
