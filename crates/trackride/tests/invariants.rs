@@ -325,7 +325,13 @@ fn check_statics(
     wheel_x_moment: f64,
     wheel_y_moment: f64,
 ) {
-    let s = statics::solve(v, m).expect("statics");
+    let s = match statics::solve(v, m) {
+        // A random vehicle so soft that a mode lies below 0.01 Hz (a static
+        // sag of kilometres) is refused by the physical checks: outside this
+        // invariant. An exact mechanism (0 Hz) still fails here.
+        Err(statics::StaticError::Mechanism { frequency_hz, .. }) if frequency_hz > 0.0 => return,
+        r => r.expect("statics"),
+    };
     assert!(
         !s.used_pseudo_inverse,
         "K is regular with ≥ 2 stations per side"
