@@ -43,9 +43,9 @@
 
 use std::ops::Range;
 
-use super::biquad::{AnalogSection, Biquad};
 use super::error::{ComfortError, check_finite, check_psd, check_sample_rate, check_signal_window};
 use crate::complex::Complex;
+use crate::dsp::biquad::{AnalogSection, Biquad};
 use crate::dsp::{self, WelchConfig};
 
 /// The tolerance limit of absorbed power at the driver's seat, W.

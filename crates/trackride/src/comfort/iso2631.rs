@@ -35,7 +35,7 @@
 //! # Digital realisation
 //!
 //! [`WeightingFilter`] transforms each factor to a biquad by the bilinear
-//! transform with pre-warping ([`super::biquad`]) and runs the four in
+//! transform with pre-warping ([`crate::dsp::biquad`]) and runs the four in
 //! cascade, state in a fixed array, no allocation per sample. With each
 //! factor pre-warped at its own corner ([`Prewarp::Corners`], the usual
 //! choice) the frequency compression of the bilinear transform leaves the
@@ -59,9 +59,9 @@ use std::sync::{Mutex, OnceLock};
 
 use std::f64::consts::{FRAC_1_SQRT_2, TAU};
 
-use super::biquad::{AnalogSection, Biquad, bilinear_constant, prewarp_for_constant};
 use super::error::{ComfortError, check_finite, check_psd, check_sample_rate};
 use crate::complex::Complex;
+use crate::dsp::biquad::{AnalogSection, Biquad, bilinear_constant, prewarp_for_constant};
 
 /// One of the ISO 2631-1 principal frequency weightings.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -10,7 +10,6 @@
 //! NaN.
 
 pub mod absorbed_power;
-pub mod biquad;
 mod error;
 pub mod iso2631;
 pub mod metrics;

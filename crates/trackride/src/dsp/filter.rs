@@ -4,7 +4,7 @@
 //! The analogue sections are `H_hp(s) = s² / (s² + √2 ω_l s + ω_l²)` and
 //! `H_lp(s) = ω_h² / (s² + √2 ω_h s + ω_h²)` (Butterworth, `Q = 1/√2`,
 //! `ω = 2π f`), made digital by the bilinear transform pre-warped at their
-//! own corner ([`crate::comfort::biquad`]), so each one-way section is
+//! own corner ([`super::biquad`]), so each one-way section is
 //! exactly 3 dB down at its corner. Running the cascade forward and then
 //! backward over the record squares the magnitude and cancels the phase:
 //!
@@ -16,8 +16,8 @@
 //! (`2x₀ − x_k`), three periods of the low corner long (at most the record
 //! length minus one), which keeps the start-up transients out of the record.
 
+use super::biquad::{AnalogSection, Biquad};
 use super::error::{DspError, check_finite, check_len, check_sample_rate};
-use crate::comfort::biquad::{AnalogSection, Biquad};
 use std::f64::consts::{SQRT_2, TAU};
 
 /// Highest corner accepted, as a fraction of the sample rate (below Nyquist

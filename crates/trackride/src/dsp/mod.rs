@@ -2,8 +2,9 @@
 //! detrending ([`stats`](mod@stats)), data windows ([`window`]), the FFT amplitude
 //! spectrum ([`spectrum`]), Welch estimates of power and cross-spectral
 //! density, coherence and H1 frequency response ([`welch`]), FFT
-//! cross-correlation ([`correlation`]), the zero-phase Butterworth band-pass
-//! ([`filter`]) and linear-interpolation resampling ([`resample`]).
+//! cross-correlation ([`correlation`]), analogue second-order sections and
+//! their bilinear-transform biquads ([`biquad`]), the zero-phase Butterworth
+//! band-pass ([`filter`]) and linear-interpolation resampling ([`resample`]).
 //!
 //! Conventions: samples are `f64` in SI units, uniformly spaced at the sample
 //! rate `fs_hz` (Hz); spectra are one-sided over `0 … f_s/2`; densities are in
@@ -13,6 +14,7 @@
 //! The FFT is `realfft`/`rustfft`, used in the private `fft` module only; the
 //! API's complex numbers are the plain [`Complex`] struct.
 
+pub mod biquad;
 pub use crate::complex;
 pub mod correlation;
 mod error;
