@@ -104,12 +104,12 @@ fn evaluate(
     name: &str,
     data: &[f64],
     fs_hz: f64,
-    weighting: Weighting,
+    filter: &WeightingFilter,
     window: std::ops::Range<usize>,
     t0_s: f64,
 ) -> Result<Evaluated, ComfortError> {
-    let metrics = comfort::evaluate(data, fs_hz, weighting, window.clone())?;
-    let absorbed = if weighting == Weighting::Wd {
+    let metrics = comfort::evaluate(data, filter, window.clone())?;
+    let absorbed = if filter.weighting() == Weighting::Wd {
         None
     } else {
         Some(AbsorbedPower {
@@ -161,7 +161,7 @@ fn run_simulation(v: &Vehicle, a: &ComfortArgs, weighting: Weighting) -> Result<
         let ch = response
             .channel(name)
             .with_context(|| format!("the run has no channel {name}"))?;
-        let e = evaluate(name, &ch.data, fs_hz, weighting, i0..i1, 0.0).with_context(|| {
+        let e = evaluate(name, &ch.data, fs_hz, &filter, i0..i1, 0.0).with_context(|| {
             format!(
                 "{name} over the metrics window {:.2}–{:.2} s",
                 window.start_s, window.end_s
@@ -261,7 +261,7 @@ fn run_signal(path: &Path, a: &ComfortArgs, weighting: Weighting) -> Result<()> 
     })?;
     let n = col.values.len();
     let t0_s = col.time_s.as_ref().map_or(0.0, |t| t[0]);
-    let e = evaluate(&col.name, &col.values, fs_hz, weighting, 0..n, t0_s).map_err(|e| {
+    let e = evaluate(&col.name, &col.values, fs_hz, &filter, 0..n, t0_s).map_err(|e| {
         let line = col.lines[n - 1];
         match e {
             ComfortError::TooShort { what, needed, got } => file_error(

@@ -195,6 +195,28 @@ impl AbsorbedPowerFilter {
         }
     }
 
+    /// Absorbed power in the time domain, W: `signal` (m/s², sampled at the
+    /// filter's rate) through a copy of this filter from rest at sample 0,
+    /// the mean of the squared output over the samples in `window`. The
+    /// filter itself is not changed, so one design serves every record.
+    ///
+    /// # Errors
+    /// [`ComfortError::BadParameter`] for an empty window or one past the
+    /// end; [`ComfortError::NonFinite`].
+    pub fn mean_square(&self, signal: &[f64], window: Range<usize>) -> Result<f64, ComfortError> {
+        check_signal_window(signal, &window)?;
+        let mut filter = self.clone();
+        filter.reset();
+        let mut sum = 0.0;
+        for (i, &x) in signal[..window.end].iter().enumerate() {
+            let y = filter.process(x);
+            if i >= window.start {
+                sum += y * y;
+            }
+        }
+        Ok(sum / window.len() as f64)
+    }
+
     /// The digital frequency response, √W per m/s².
     pub fn response(&self, f_hz: f64) -> Complex {
         self.sections[0].response(f_hz, self.fs_hz) * self.sections[1].response(f_hz, self.fs_hz)
@@ -203,22 +225,14 @@ impl AbsorbedPowerFilter {
 
 /// Absorbed power in the time domain, W: `signal` (m/s²) through
 /// [`AbsorbedPowerFilter`] from rest at sample 0, the mean of the squared
-/// output over the samples in `window`.
+/// output over the samples in `window` ([`AbsorbedPowerFilter::mean_square`]
+/// with a filter designed for this call).
 ///
 /// # Errors
 /// As [`AbsorbedPowerFilter::new`]; [`ComfortError::BadParameter`] for an
 /// empty window or one past the end; [`ComfortError::NonFinite`].
 pub fn from_signal(signal: &[f64], fs_hz: f64, window: Range<usize>) -> Result<f64, ComfortError> {
-    let mut filter = AbsorbedPowerFilter::new(fs_hz)?;
-    check_signal_window(signal, &window)?;
-    let mut sum = 0.0;
-    for (i, &x) in signal[..window.end].iter().enumerate() {
-        let y = filter.process(x);
-        if i >= window.start {
-            sum += y * y;
-        }
-    }
-    Ok(sum / window.len() as f64)
+    AbsorbedPowerFilter::new(fs_hz)?.mean_square(signal, window)
 }
 
 #[cfg(test)]

@@ -54,9 +54,6 @@
 //! [`WeightingFilter::max_phase_error_deg`] report the figures for the
 //! filter at hand.
 
-use std::collections::HashMap;
-use std::sync::{Mutex, OnceLock};
-
 use std::f64::consts::{FRAC_1_SQRT_2, TAU};
 
 use super::error::{ComfortError, check_finite, check_psd, check_sample_rate};
@@ -296,10 +293,13 @@ const OBJECTIVE_POINTS: usize = 120;
 /// Phase error (rad) that counts as much as a relative magnitude error of 1.
 const PHASE_WEIGHT_RAD: f64 = 5.0;
 
-/// Filters designed so far, by weighting, pre-warping and sample rate (bits).
-type Designs = HashMap<(Weighting, Prewarp, u64), WeightingFilter>;
-
 /// A digital ISO 2631-1 weighting filter for one sample rate, with its state.
+///
+/// Designing one ([`WeightingFilter::new`]) runs the minimax search of the
+/// [module docs](self), some 2,000 evaluations of the cascade (tens of
+/// milliseconds): a caller that weights many records designs once and
+/// clones the design (or [`WeightingFilter::reset`]s it) per record, or
+/// holds a [`Designs`] when the sample rates vary.
 ///
 /// ```
 /// use trackride::comfort::{Weighting, WeightingFilter};
@@ -310,6 +310,7 @@ type Designs = HashMap<(Weighting, Prewarp, u64), WeightingFilter>;
 #[derive(Clone, Debug, PartialEq)]
 pub struct WeightingFilter {
     weighting: Weighting,
+    prewarp: Prewarp,
     fs_hz: f64,
     sections: [Biquad; 4],
     prewarp_hz: [Option<f64>; 4],
@@ -349,24 +350,7 @@ impl WeightingFilter {
                 ),
             });
         }
-        // The design depends on nothing else, and the minimax search costs
-        // milliseconds: each one is made once per process and copied.
-        static DESIGNS: OnceLock<Mutex<Designs>> = OnceLock::new();
-        let key = (weighting, prewarp, fs_hz.to_bits());
-        let designs = DESIGNS.get_or_init(|| Mutex::new(HashMap::new()));
-        if let Some(f) = designs
-            .lock()
-            .unwrap_or_else(|poisoned| poisoned.into_inner())
-            .get(&key)
-        {
-            return Ok(f.clone());
-        }
-        let filter = Self::design(weighting, fs_hz, prewarp);
-        designs
-            .lock()
-            .unwrap_or_else(|poisoned| poisoned.into_inner())
-            .insert(key, filter.clone());
-        Ok(filter)
+        Ok(Self::design(weighting, fs_hz, prewarp))
     }
 
     /// The design of [`WeightingFilter::with_prewarp`], arguments checked.
@@ -395,6 +379,7 @@ impl WeightingFilter {
         }
         Self {
             weighting,
+            prewarp,
             fs_hz,
             sections,
             prewarp_hz,
@@ -406,6 +391,11 @@ impl WeightingFilter {
     /// The weighting realised.
     pub fn weighting(&self) -> Weighting {
         self.weighting
+    }
+
+    /// How the pre-warp frequencies were chosen.
+    pub fn prewarp(&self) -> Prewarp {
+        self.prewarp
     }
 
     /// Sample rate, Hz.
@@ -481,7 +471,80 @@ impl WeightingFilter {
     }
 }
 
-/// `signal` weighted by `weighting`, the filter starting at rest.
+/// Weighting filters designed once and lent out at rest, held by a caller
+/// that weights many records whose sample rates may differ (a report, a
+/// sweep): each design is made on the first request for its weighting,
+/// pre-warping and sample rate, and later requests return the same design.
+///
+/// ```
+/// use trackride::comfort::{Designs, Weighting};
+/// let mut designs = Designs::new();
+/// let wk = designs.filter(Weighting::Wk, 1000.0).unwrap().clone();
+/// assert_eq!(designs.filter(Weighting::Wk, 1000.0).unwrap(), &wk);
+/// assert_eq!(designs.len(), 1);
+/// ```
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Designs {
+    filters: Vec<WeightingFilter>,
+}
+
+impl Designs {
+    /// No designs yet.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The [`Prewarp::Minimax`] filter for `weighting` at `fs_hz`, at rest:
+    /// designed on the first request, the same design after.
+    ///
+    /// # Errors
+    /// As [`WeightingFilter::new`].
+    pub fn filter(
+        &mut self,
+        weighting: Weighting,
+        fs_hz: f64,
+    ) -> Result<&WeightingFilter, ComfortError> {
+        self.with_prewarp(weighting, fs_hz, Prewarp::Minimax)
+    }
+
+    /// The filter for `weighting` at `fs_hz` with the given pre-warping, at
+    /// rest: designed on the first request, the same design after.
+    ///
+    /// # Errors
+    /// As [`WeightingFilter::with_prewarp`].
+    pub fn with_prewarp(
+        &mut self,
+        weighting: Weighting,
+        fs_hz: f64,
+        prewarp: Prewarp,
+    ) -> Result<&WeightingFilter, ComfortError> {
+        let found = self.filters.iter().position(|f| {
+            f.weighting == weighting && f.prewarp == prewarp && f.fs_hz.to_bits() == fs_hz.to_bits()
+        });
+        let i = match found {
+            Some(i) => i,
+            None => {
+                let filter = WeightingFilter::with_prewarp(weighting, fs_hz, prewarp)?;
+                self.filters.push(filter);
+                self.filters.len() - 1
+            }
+        };
+        Ok(&self.filters[i])
+    }
+
+    /// Designs made so far.
+    pub fn len(&self) -> usize {
+        self.filters.len()
+    }
+
+    /// No design made yet.
+    pub fn is_empty(&self) -> bool {
+        self.filters.is_empty()
+    }
+}
+
+/// `signal` weighted by `weighting`, the filter starting at rest (designed
+/// for this call; see [`WeightingFilter`] on reusing a design).
 ///
 /// # Errors
 /// As [`WeightingFilter::new`]; [`ComfortError::NonFinite`] at the first
@@ -684,25 +747,36 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_cached_design_starts_at_rest_and_equals_a_fresh_one() {
-        // A sample rate no other test uses, so this test makes the design.
+    fn a_reused_design_starts_at_rest_and_equals_a_fresh_one() {
         let fs = 1234.5;
         let fresh = WeightingFilter::design(Weighting::Wk, fs, Prewarp::Minimax);
-        let mut first = WeightingFilter::new(Weighting::Wk, fs).unwrap();
+        let mut designs = Designs::new();
+        let mut first = designs.filter(Weighting::Wk, fs).unwrap().clone();
         assert_eq!(first, fresh);
         for k in 0..500 {
             first.process((0.01 * k as f64).sin());
         }
         assert_ne!(first, fresh, "the filter has state");
-        // A second request is served from the cache: at rest, the same design.
-        let second = WeightingFilter::new(Weighting::Wk, fs).unwrap();
+        // A second request reuses the design: at rest, the same design.
+        let second = designs.filter(Weighting::Wk, fs).unwrap().clone();
         assert_eq!(second, fresh);
-        let other = WeightingFilter::with_prewarp(Weighting::Wk, fs, Prewarp::Corners).unwrap();
+        assert_eq!(designs.len(), 1, "designed once");
+        // A used filter, reset, is the design again.
+        first.reset();
+        assert_eq!(first, fresh);
+        let other = designs
+            .with_prewarp(Weighting::Wk, fs, Prewarp::Corners)
+            .unwrap();
         assert_ne!(
             other.prewarp_hz(),
             second.prewarp_hz(),
             "keyed by pre-warping too"
         );
+        assert_eq!(
+            designs.filter(Weighting::Wk, 1000.0).unwrap().fs_hz(),
+            1000.0
+        );
+        assert_eq!(designs.len(), 3, "and by sample rate");
     }
 
     fn close(a: f64, b: f64, rel: f64) -> bool {

@@ -430,22 +430,25 @@ pub struct ComfortMetrics {
     pub comfort: ComfortReaction,
 }
 
-/// Weights `signal` (m/s², sampled at `fs_hz`; the filter starts at rest at
-/// sample 0) and evaluates the samples in `window` (the filter runs over the
-/// whole signal before the window, so its start-up transient can be skipped).
+/// Weights `signal` (m/s², sampled at the filter's rate) by a copy of the
+/// designed `filter` started at rest at sample 0, and evaluates the samples
+/// in `window` (the filter runs over the whole signal before the window, so
+/// its start-up transient can be skipped). `filter` itself is not changed,
+/// so one design serves every record at its sample rate.
 ///
 /// # Errors
-/// As [`WeightingFilter::new`]; [`ComfortError::BadParameter`] if `window`
-/// is empty or reaches past the end; [`ComfortError::TooShort`] if the window
-/// holds less than one running-RMS window (1 s); [`ComfortError::NonFinite`].
+/// [`ComfortError::BadParameter`] if `window` is empty or reaches past the
+/// end; [`ComfortError::TooShort`] if the window holds less than one
+/// running-RMS window (1 s); [`ComfortError::NonFinite`].
 pub fn evaluate(
     signal: &[f64],
-    fs_hz: f64,
-    weighting: Weighting,
+    filter: &WeightingFilter,
     window: Range<usize>,
 ) -> Result<ComfortMetrics, ComfortError> {
-    let mut filter = WeightingFilter::new(weighting, fs_hz)?;
     check_signal_window(signal, &window)?;
+    let (fs_hz, weighting) = (filter.fs_hz(), filter.weighting());
+    let mut filter = filter.clone();
+    filter.reset();
     let mut weighted = vec![0.0; window.end];
     filter.process_slice(&signal[..window.end], &mut weighted)?;
     let mut m = evaluate_weighted(&weighted[window.clone()], fs_hz, weighting)?;
@@ -713,7 +716,12 @@ mod tests {
     fn evaluate_filters_from_the_start_and_evaluates_the_window() {
         let fs = 1000.0;
         let x = cosine(1.0, 6.3, fs, 12_000);
-        let m = evaluate(&x, fs, Weighting::Wk, 2000..12_000).unwrap();
+        let wk = WeightingFilter::new(Weighting::Wk, fs).unwrap();
+        let m = evaluate(&x, &wk, 2000..12_000).unwrap();
+        // A filter with state gives the same: each evaluation starts at rest.
+        let mut used = wk.clone();
+        used.process(1.0);
+        assert_eq!(evaluate(&x, &used, 2000..12_000).unwrap(), m);
         let w = super::super::iso2631::weight(&x, fs, Weighting::Wk).unwrap();
         let expected = evaluate_weighted(&w[2000..], fs, Weighting::Wk).unwrap();
         assert_eq!(m.a_w, expected.a_w);
@@ -756,22 +764,24 @@ mod tests {
             Err(ComfortError::BadSampleRate { .. })
         ));
         let x = vec![0.0; 3000];
+        let wk = WeightingFilter::new(Weighting::Wk, fs).unwrap();
         #[allow(clippy::reversed_empty_ranges)]
         let windows = [0..0, 10..5, 0..3001];
         for w in windows {
             assert!(matches!(
-                evaluate(&x, fs, Weighting::Wk, w),
+                evaluate(&x, &wk, w),
                 Err(ComfortError::BadParameter { .. })
             ));
         }
         let mut y = x.clone();
         y[2500] = f64::NAN;
         assert!(matches!(
-            evaluate(&y, fs, Weighting::Wk, 0..3000),
+            evaluate(&y, &wk, 0..3000),
             Err(ComfortError::NonFinite { index: 2500, .. })
         ));
+        // A sample rate the weighting cannot take is refused at the design.
         assert!(matches!(
-            evaluate(&x, 100.0, Weighting::Wk, 0..3000),
+            WeightingFilter::new(Weighting::Wk, 100.0),
             Err(ComfortError::BadSampleRate { .. })
         ));
     }

@@ -17,7 +17,7 @@ pub mod signal;
 
 pub use absorbed_power::{AbsorbedPowerFilter, DEFAULT_LIMIT_W};
 pub use error::ComfortError;
-pub use iso2631::{Prewarp, Weighting, WeightingFilter, weight, weighted_rms_from_psd};
+pub use iso2631::{Designs, Prewarp, Weighting, WeightingFilter, weight, weighted_rms_from_psd};
 pub use metrics::{
     AdditionalEvaluation, AxisMultipliers, ComfortClass, ComfortMetrics, ComfortReaction,
     RunningRms, comfort_reaction, evaluate, evaluate_weighted, running_rms, vector_sum,

@@ -9,7 +9,7 @@
 //! `run_in_m`, then `length_m` of road, the run ending when the front wheel
 //! reaches the end of the road, `T = (run_in + length) / v`. The seat
 //! acceleration `a(t)` (m/s², channel `accel_seat`) goes through the TACOM
-//! filter `H_p` from rest at t = 0 ([`absorbed_power::from_signal`]), and
+//! filter `H_p` from rest at t = 0 ([`AbsorbedPowerFilter::mean_square`]), and
 //! `P = ⟨y²⟩` (W) is averaged from the front wheel reaching the road
 //! (`Response::course_entry_time_s`, the window the other metrics use) to
 //! the end of the run. Every speed of a level drives the same road (same
@@ -47,7 +47,7 @@ use thiserror::Error;
 use super::obstacle::{ObstacleResult, ObstacleSettings, obstacle_limit_speed};
 use super::roughness::RoughnessLevel;
 use super::{LimitSpeed, SearchError, SearchSettings, limit_speed};
-use crate::comfort::absorbed_power::{self, AbsorbedPowerFilter, DEFAULT_LIMIT_W};
+use crate::comfort::absorbed_power::{AbsorbedPowerFilter, DEFAULT_LIMIT_W};
 use crate::metrics::Window;
 use crate::model::Model;
 use crate::sim::{RoadInput, SimError, Simulator, Solver};
@@ -213,12 +213,21 @@ impl RideLimitSettings {
         positive("dt_s", self.dt_s, "seconds")?;
         at_most("length_m", self.length_m, MAX_LENGTH_M, "m")?;
         non_negative("run_in_m", self.run_in_m, "metres")?;
+        self.filter()?;
+        Ok(())
+    }
+
+    /// The absorbed-power filter at the sample rate `1/dt`, designed once
+    /// for every run.
+    ///
+    /// # Errors
+    /// [`RideLimitError::BadSetting`] when the filter cannot take the step.
+    fn filter(&self) -> Result<AbsorbedPowerFilter, RideLimitError> {
         AbsorbedPowerFilter::new(1.0 / self.dt_s).map_err(|e| RideLimitError::BadSetting {
             name: "dt_s",
             value: self.dt_s,
             reason: e.to_string(),
-        })?;
-        Ok(())
+        })
     }
 
     /// The road driven for `level`.
@@ -296,13 +305,16 @@ pub fn absorbed_power_w(
     speed_mps: f64,
     settings: &RideLimitSettings,
 ) -> Result<f64, RideLimitError> {
+    let filter = settings.filter()?;
     let sim = seat_simulator(vehicle, model, settings.dt_s, settings.solver)?;
-    absorbed_power_on(&sim, vehicle, course, speed_mps, settings)
+    absorbed_power_on(&sim, &filter, vehicle, course, speed_mps, settings)
 }
 
-/// [`absorbed_power_w`] with a prepared [`seat_simulator`].
+/// [`absorbed_power_w`] with a prepared [`seat_simulator`] and a designed
+/// absorbed-power filter at its sample rate.
 fn absorbed_power_on(
     sim: &Simulator<'_>,
+    filter: &AbsorbedPowerFilter,
     vehicle: &Vehicle,
     course: &Course,
     speed_mps: f64,
@@ -311,13 +323,13 @@ fn absorbed_power_on(
     positive("speed_mps", speed_mps, "m/s")?;
     let duration_s = (course.run_in_m + course.length_m) / speed_mps;
     let rec = seat_record(sim, vehicle, course, speed_mps, duration_s)?;
-    absorbed_power::from_signal(&rec.accel_mps2, 1.0 / settings.dt_s, rec.window).map_err(|e| {
-        RideLimitError::BadSetting {
+    filter
+        .mean_square(&rec.accel_mps2, rec.window)
+        .map_err(|e| RideLimitError::BadSetting {
             name: "dt_s",
             value: settings.dt_s,
             reason: e.to_string(),
-        }
-    })
+        })
 }
 
 /// The ride limit of one roughness level.
@@ -346,6 +358,8 @@ struct PowerModel<'a> {
     settings: &'a RideLimitSettings,
     /// Prepared once, shared by every run.
     sim: Simulator<'a>,
+    /// Designed once, copied from rest by every run.
+    filter: AbsorbedPowerFilter,
     /// Linear solver: the unit road and `P₁` by speed (bits of `v`); a
     /// thread asking for a speed another is simulating waits for it.
     unit: Option<(Course, PowerCache)>,
@@ -378,6 +392,7 @@ impl<'a> PowerModel<'a> {
             vehicle,
             settings,
             sim: seat_simulator(vehicle, model, settings.dt_s, settings.solver)?,
+            filter: settings.filter()?,
             unit,
         })
     }
@@ -393,7 +408,14 @@ impl<'a> PowerModel<'a> {
         on_simulation: &(dyn Fn() + Sync),
     ) -> Result<f64, RideLimitError> {
         let Some((unit_course, cache)) = &self.unit else {
-            let p = absorbed_power_on(&self.sim, self.vehicle, course, speed_mps, self.settings);
+            let p = absorbed_power_on(
+                &self.sim,
+                &self.filter,
+                self.vehicle,
+                course,
+                speed_mps,
+                self.settings,
+            );
             on_simulation();
             return p;
         };
@@ -406,6 +428,7 @@ impl<'a> PowerModel<'a> {
             .get_or_init(|| {
                 let p = absorbed_power_on(
                     &self.sim,
+                    &self.filter,
                     self.vehicle,
                     unit_course,
                     speed_mps,

@@ -4,7 +4,7 @@
 //! road classes A–H.
 
 use anyhow::{Context, Result};
-use trackride::comfort::{self, ComfortMetrics, DEFAULT_LIMIT_W, Weighting};
+use trackride::comfort::{self, ComfortMetrics, DEFAULT_LIMIT_W, Designs, Weighting};
 use trackride::mobility::ride_limit::RideLimitSettings;
 use trackride::mobility::{LimitSpeed, RoughnessLevel};
 use trackride::{Model, units};
@@ -21,8 +21,8 @@ const LOCATIONS: [(&str, &str); 2] = [
 ];
 
 /// ISO 2631-1 metrics (Wk) and absorbed power of one channel of a run over
-/// its analysis window.
-fn evaluate(run: &Run, channel: &str) -> Result<(ComfortMetrics, f64)> {
+/// its analysis window; the Wk filter is designed once per sample rate in `designs`.
+fn evaluate(run: &Run, channel: &str, designs: &mut Designs) -> Result<(ComfortMetrics, f64)> {
     let c = run
         .response
         .channel(channel)
@@ -30,7 +30,9 @@ fn evaluate(run: &Run, channel: &str) -> Result<(ComfortMetrics, f64)> {
     let t = &run.response.time_s;
     let fs_hz = 1.0 / (t[1] - t[0]);
     let (i0, i1) = run.indices();
-    let m = comfort::metrics::evaluate(&c.data, fs_hz, Weighting::Wk, i0..i1)
+    let m = designs
+        .filter(Weighting::Wk, fs_hz)
+        .and_then(|wk| comfort::metrics::evaluate(&c.data, wk, i0..i1))
         .with_context(|| format!("ISO 2631-1 evaluation of {channel}"))?;
     let p = comfort::absorbed_power::from_signal(&c.data, fs_hz, i0..i1)
         .with_context(|| format!("absorbed power of {channel}"))?;
@@ -65,6 +67,7 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
     let mut bars_aw: Vec<Vec<Option<f64>>> = vec![Vec::new(); 2];
     let mut bars_power: Vec<Vec<Option<f64>>> = vec![Vec::new(); 2];
     let mut categories = Vec::new();
+    let mut designs = Designs::new();
     for key in [TrackKey::Sine, TrackKey::Apg] {
         let track = s.track(key);
         categories.push(track.course.name.clone());
@@ -73,7 +76,7 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
             let mut seat_aw = None;
             let mut seat_power = None;
             for (channel, label) in LOCATIONS {
-                let (m, p) = evaluate(run, channel)?;
+                let (m, p) = evaluate(run, channel, &mut designs)?;
                 let is_seat = channel == "accel_seat";
                 if is_seat {
                     seat_aw = Some(m.a_w);
