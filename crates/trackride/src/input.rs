@@ -9,8 +9,6 @@ use serde::de::{self, DeserializeOwned, MapAccess, Visitor};
 use thiserror::Error;
 use toml::Spanned;
 
-use crate::vehicle::Quantity;
-
 /// Errors from reading an input file (vehicle, course, profile).
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum InputError {
@@ -38,67 +36,84 @@ pub enum InputError {
     },
 }
 
-/// A number with an optional provenance note.
+/// A number with an optional provenance note: as read from a file (a bare
+/// number or `{ value = NUMBER, source = "..." }`, in the unit its key
+/// names), and as validated (in SI units, the note carried along).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Param {
-    /// The value, in the unit the key names.
+pub struct Quantity {
+    /// The value: in the unit the key names as read, in SI units once validated.
     pub value: f64,
-    /// Where it comes from (`"paper Table 2"`, `"assumed: …"`).
+    /// Provenance note (`"paper Table 2"`, `"assumed: …"`), if the file gave one.
     pub source: Option<String>,
 }
 
-impl<'de> Deserialize<'de> for Param {
+impl Quantity {
+    /// A quantity with no provenance note.
+    pub fn bare(value: f64) -> Self {
+        Self {
+            value,
+            source: None,
+        }
+    }
+
+    /// The provenance note or `"(not stated)"`.
+    pub fn source_or_unstated(&self) -> &str {
+        self.source.as_deref().unwrap_or("(not stated)")
+    }
+}
+
+impl<'de> Deserialize<'de> for Quantity {
     fn deserialize<D: de::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct ParamVisitor;
-        impl<'de> Visitor<'de> for ParamVisitor {
-            type Value = Param;
+        struct QuantityVisitor;
+        impl<'de> Visitor<'de> for QuantityVisitor {
+            type Value = Quantity;
             fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
                 f.write_str("a number or a table { value = NUMBER, source = \"...\" }")
             }
-            fn visit_f64<E: de::Error>(self, v: f64) -> Result<Param, E> {
-                Ok(Param {
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<Quantity, E> {
+                Ok(Quantity {
                     value: v,
                     source: None,
                 })
             }
-            fn visit_i64<E: de::Error>(self, v: i64) -> Result<Param, E> {
-                Ok(Param {
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<Quantity, E> {
+                Ok(Quantity {
                     value: v as f64,
                     source: None,
                 })
             }
-            fn visit_u64<E: de::Error>(self, v: u64) -> Result<Param, E> {
-                Ok(Param {
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<Quantity, E> {
+                Ok(Quantity {
                     value: v as f64,
                     source: None,
                 })
             }
             // Integers beyond 64 bits are numbers too; the range check
             // that follows names the field.
-            fn visit_i128<E: de::Error>(self, v: i128) -> Result<Param, E> {
-                Ok(Param {
+            fn visit_i128<E: de::Error>(self, v: i128) -> Result<Quantity, E> {
+                Ok(Quantity {
                     value: v as f64,
                     source: None,
                 })
             }
-            fn visit_u128<E: de::Error>(self, v: u128) -> Result<Param, E> {
-                Ok(Param {
+            fn visit_u128<E: de::Error>(self, v: u128) -> Result<Quantity, E> {
+                Ok(Quantity {
                     value: v as f64,
                     source: None,
                 })
             }
-            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Param, A::Error> {
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Quantity, A::Error> {
                 let mut value: Option<f64> = None;
                 let mut source: Option<String> = None;
-                while let Some(key) = map.next_key::<ParamKey>()? {
+                while let Some(key) = map.next_key::<QuantityKey>()? {
                     match key {
-                        ParamKey::Value => {
+                        QuantityKey::Value => {
                             if value.is_some() {
                                 return Err(de::Error::duplicate_field("value"));
                             }
                             value = Some(map.next_value::<NumberOnly>()?.0);
                         }
-                        ParamKey::Source => {
+                        QuantityKey::Source => {
                             if source.is_some() {
                                 return Err(de::Error::duplicate_field("source"));
                             }
@@ -107,16 +122,16 @@ impl<'de> Deserialize<'de> for Param {
                     }
                 }
                 let value = value.ok_or_else(|| de::Error::missing_field("value"))?;
-                Ok(Param { value, source })
+                Ok(Quantity { value, source })
             }
         }
-        d.deserialize_any(ParamVisitor)
+        d.deserialize_any(QuantityVisitor)
     }
 }
 
-/// A key of a [`Param`] table. An unknown key fails while the key itself is
+/// A key of a [`Quantity`] table. An unknown key fails while the key itself is
 /// read, so the error path names it (`hull.mass_kg.sorce`).
-enum ParamKey {
+enum QuantityKey {
     Value,
     Source,
 }
@@ -124,18 +139,18 @@ enum ParamKey {
 /// The key under which the toml crate hands a date or time to serde.
 const TOML_DATETIME_KEY: &str = "$__toml_private_datetime";
 
-impl<'de> Deserialize<'de> for ParamKey {
+impl<'de> Deserialize<'de> for QuantityKey {
     fn deserialize<D: de::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         struct KeyVisitor;
         impl Visitor<'_> for KeyVisitor {
-            type Value = ParamKey;
+            type Value = QuantityKey;
             fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
                 f.write_str("`value` or `source`")
             }
-            fn visit_str<E: de::Error>(self, k: &str) -> Result<ParamKey, E> {
+            fn visit_str<E: de::Error>(self, k: &str) -> Result<QuantityKey, E> {
                 match k {
-                    "value" => Ok(ParamKey::Value),
-                    "source" => Ok(ParamKey::Source),
+                    "value" => Ok(QuantityKey::Value),
+                    "source" => Ok(QuantityKey::Source),
                     TOML_DATETIME_KEY => Err(E::custom(
                         "found a date or time, expected a number or a table { value = NUMBER, source = \"...\" }",
                     )),
@@ -147,7 +162,7 @@ impl<'de> Deserialize<'de> for ParamKey {
     }
 }
 
-/// A bare number (integer or float), for `value = …` inside a [`Param`] table.
+/// A bare number (integer or float), for `value = …` inside a [`Quantity`] table.
 struct NumberOnly(f64);
 
 impl<'de> Deserialize<'de> for NumberOnly {
@@ -179,7 +194,7 @@ impl<'de> Deserialize<'de> for NumberOnly {
 }
 
 /// A spanned number.
-pub type Num = Spanned<Param>;
+pub type Num = Spanned<Quantity>;
 
 /// Make the listed structs deserialize from a TOML table only.
 ///
@@ -727,7 +742,7 @@ mod tests {
     #[derive(Debug, serde::Deserialize)]
     #[allow(dead_code)]
     struct OneNumber {
-        x: Param,
+        x: Quantity,
     }
 
     #[test]

@@ -18,37 +18,13 @@ pub use listing::ParameterRow;
 
 use std::path::Path;
 
-pub use crate::input::InputError;
+pub use crate::input::{InputError, Quantity};
 
 /// The embedded default vehicle: the paper's ICV BMP-II (Tables 1–3).
 pub const BMP2_TOML: &str = include_str!("../../../../vehicles/bmp2.toml");
 
 /// Name used in messages for the embedded default file.
 pub const BMP2_FILE_NAME: &str = "vehicles/bmp2.toml (embedded)";
-
-/// A value with its provenance note from the vehicle file.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Quantity {
-    /// The value in SI units.
-    pub value: f64,
-    /// Provenance note (`"paper Table 2"`, `"assumed: …"`), if the file gave one.
-    pub source: Option<String>,
-}
-
-impl Quantity {
-    /// A quantity with no provenance note.
-    pub fn bare(value: f64) -> Self {
-        Self {
-            value,
-            source: None,
-        }
-    }
-
-    /// The provenance note or `"(not stated)"`.
-    pub fn source_or_unstated(&self) -> &str {
-        self.source.as_deref().unwrap_or("(not stated)")
-    }
-}
 
 /// Vehicle side. Left is `y > 0` (z up, x forward).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

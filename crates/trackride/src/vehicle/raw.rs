@@ -1,8 +1,9 @@
 //! The vehicle file as written: serde structs that mirror the TOML one to one.
 //!
-//! Every struct rejects unknown fields. Numbers are [`Param`]s, which accept a
-//! bare number or `{ value = NUMBER, source = "…" }`, and are wrapped in
-//! [`Spanned`] so validation errors can name the line.
+//! Every struct rejects unknown fields. Numbers are
+//! [`Quantity`](crate::input::Quantity)s, which accept a bare number or
+//! `{ value = NUMBER, source = "…" }`, and are wrapped in [`Spanned`] so
+//! validation errors can name the line.
 
 use std::collections::BTreeMap;
 
