@@ -8,6 +8,9 @@
 //!   which it reaches a limit, and the whole curve over levels in parallel.
 //! - [`obstacle`]: peak seat acceleration over a half-round obstacle and the
 //!   speed at which it reaches a limit.
+//!
+//! Shared by the three: the [`RideLimitError`] of every analysis, the checks
+//! of their settings, and the simulator that records the seat channel only.
 
 pub mod obstacle;
 pub mod ride_limit;
@@ -15,12 +18,51 @@ pub mod roughness;
 
 pub use obstacle::{ObstacleSettings, obstacle_limit_speed, peak_seat_accel_mps2};
 pub use ride_limit::{
-    LevelResult, Progress, RideLimitError, RideLimitSettings, Study, absorbed_power_w,
-    ride_limit_speed, study,
+    LevelResult, Progress, RideLimitSettings, Study, absorbed_power_w, ride_limit_speed, study,
 };
 pub use roughness::RoughnessLevel;
 
+use std::ops::Range;
+
 use thiserror::Error;
+
+use crate::metrics::Window;
+use crate::model::Model;
+use crate::sim::{RoadInput, SimError, Simulator, Solver};
+use crate::terrain::Course;
+use crate::vehicle::Vehicle;
+
+/// The seat acceleration channel every ride-limit run records and evaluates.
+pub const SEAT_CHANNEL: &str = "accel_seat";
+
+/// Errors of the ride-limit analyses.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum RideLimitError {
+    /// A setting is out of range.
+    #[error("{name} = {value}: {reason}")]
+    BadSetting {
+        /// Setting name.
+        name: &'static str,
+        /// Its value (NaN when not a number, e.g. a class letter).
+        value: f64,
+        /// Why it is rejected.
+        reason: String,
+    },
+    /// The simulation settings are invalid for the model.
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    /// The search for one level failed.
+    #[error("{what}: {source}")]
+    Search {
+        /// The level or obstacle searched.
+        what: String,
+        /// Cause.
+        source: SearchError,
+    },
+    /// The simulation did not record a channel the analysis needs.
+    #[error("the simulation has no channel `{0}`")]
+    MissingChannel(&'static str),
+}
 
 /// Errors of the speed search.
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -36,6 +78,99 @@ pub enum SearchError {
         /// Cause.
         message: String,
     },
+}
+
+/// `value` must be positive and finite, else [`RideLimitError::BadSetting`].
+fn positive(name: &'static str, value: f64, unit: &str) -> Result<(), RideLimitError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(RideLimitError::BadSetting {
+            name,
+            value,
+            reason: format!("must be a positive number of {unit}"),
+        })
+    }
+}
+
+/// `value` must be zero or positive and finite, else [`RideLimitError::BadSetting`].
+fn non_negative(name: &'static str, value: f64, unit: &str) -> Result<(), RideLimitError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(RideLimitError::BadSetting {
+            name,
+            value,
+            reason: format!("must be zero or a positive number of {unit}"),
+        })
+    }
+}
+
+/// `value` must not exceed `max` (a guard against unit slips), else
+/// [`RideLimitError::BadSetting`].
+fn at_most(name: &'static str, value: f64, max: f64, unit: &str) -> Result<(), RideLimitError> {
+    if value <= max {
+        Ok(())
+    } else {
+        Err(RideLimitError::BadSetting {
+            name,
+            value,
+            reason: format!("above the largest accepted, {max} {unit}"),
+        })
+    }
+}
+
+/// The seat acceleration of one run and the samples of its metrics window.
+struct SeatRecord {
+    /// Seat acceleration, m/s², from t = 0.
+    pub accel_mps2: Vec<f64>,
+    /// Samples from the front wheel reaching the course to the end of the run.
+    pub window: Range<usize>,
+}
+
+/// A simulator of `vehicle` at output step `dt_s` with `solver` that
+/// records only the seat acceleration: prepared once (static equilibrium,
+/// force model, discretisation) for every run of a search.
+///
+/// # Errors
+/// [`RideLimitError::Sim`] when the step or solver settings are refused or
+/// the vehicle has no static equilibrium.
+fn seat_simulator<'v>(
+    vehicle: &'v Vehicle,
+    model: &Model,
+    dt_s: f64,
+    solver: Solver,
+) -> Result<Simulator<'v>, RideLimitError> {
+    Ok(Simulator::new(
+        vehicle,
+        model,
+        dt_s,
+        solver,
+        Some(&[SEAT_CHANNEL]),
+    )?)
+}
+
+/// Run `sim` over `course` at `speed_mps` for `duration_s`; the seat
+/// acceleration and the samples from the front wheel reaching the course.
+fn seat_record(
+    sim: &Simulator<'_>,
+    vehicle: &Vehicle,
+    course: &Course,
+    speed_mps: f64,
+    duration_s: f64,
+) -> Result<SeatRecord, RideLimitError> {
+    let road = RoadInput::new(vehicle, course, speed_mps);
+    let response = sim.run(&road, speed_mps, duration_s, &mut |_| {})?;
+    let (i0, i1) = Window::default_for(&response).indices(&response.time_s);
+    let seat = response
+        .channels
+        .into_iter()
+        .find(|c| c.name == SEAT_CHANNEL)
+        .ok_or(RideLimitError::MissingChannel(SEAT_CHANNEL))?;
+    Ok(SeatRecord {
+        accel_mps2: seat.data,
+        window: i0..i1,
+    })
 }
 
 /// The outcome of a ride-limit search.

@@ -22,10 +22,10 @@
 //! over 1–100 km/h. A crossing between two scan points that falls back
 //! below the limit before the next one can still be missed.
 
-use super::ride_limit::{
-    RideLimitError, at_most, non_negative, positive, seat_record, seat_simulator,
+use super::{
+    LimitSpeed, RideLimitError, SearchSettings, at_most, limit_speed, non_negative, positive,
+    seat_record, seat_simulator,
 };
-use super::{LimitSpeed, SearchSettings, limit_speed};
 use crate::model::Model;
 use crate::sim::{RoadInput, Simulator, Solver};
 use crate::terrain::{Bump, BumpList, BumpShape, BumpSide, Course, CourseKind, Surface};

@@ -37,22 +37,24 @@
 //!   equilibrium, so no transient needs to die out before the road.
 
 use std::collections::HashMap;
-use std::ops::Range;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, OnceLock};
 
 use rayon::prelude::*;
-use thiserror::Error;
 
 use super::obstacle::{ObstacleResult, ObstacleSettings, obstacle_limit_speed};
 use super::roughness::RoughnessLevel;
-use super::{LimitSpeed, SearchError, SearchSettings, limit_speed};
+use super::{
+    LimitSpeed, SearchSettings, at_most, limit_speed, non_negative, positive, seat_record,
+    seat_simulator,
+};
 use crate::comfort::absorbed_power::{AbsorbedPowerFilter, DEFAULT_LIMIT_W};
-use crate::metrics::Window;
 use crate::model::Model;
-use crate::sim::{RoadInput, SimError, Simulator, Solver};
+use crate::sim::{Simulator, Solver};
 use crate::terrain::{Course, Iso8608, LeftRight};
 use crate::vehicle::Vehicle;
+
+pub use super::{RideLimitError, SEAT_CHANNEL};
 
 /// Road length of every evaluation, m.
 pub const DEFAULT_LENGTH_M: f64 = 1000.0;
@@ -65,9 +67,6 @@ pub const DEFAULT_RUN_IN_M: f64 = 2.0;
 
 /// Seed of the default road (the embedded `iso-d` course's).
 pub const DEFAULT_SEED: u64 = 8608;
-
-/// The channel evaluated.
-pub const SEAT_CHANNEL: &str = "accel_seat";
 
 /// The default random road of the ride-limit curve; its `gd_n0_m3` is
 /// replaced by each level's (see the module docs).
@@ -83,35 +82,6 @@ pub fn default_road() -> Iso8608 {
         spacing_m: 0.05,
         taper_m: 5.0,
     }
-}
-
-/// Errors of the ride-limit analyses.
-#[derive(Debug, Error, Clone, PartialEq)]
-pub enum RideLimitError {
-    /// A setting is out of range.
-    #[error("{name} = {value}: {reason}")]
-    BadSetting {
-        /// Setting name.
-        name: &'static str,
-        /// Its value (NaN when not a number, e.g. a class letter).
-        value: f64,
-        /// Why it is rejected.
-        reason: String,
-    },
-    /// The simulation settings are invalid for the model.
-    #[error(transparent)]
-    Sim(#[from] SimError),
-    /// The search for one level failed.
-    #[error("{what}: {source}")]
-    Search {
-        /// The level or obstacle searched.
-        what: String,
-        /// Cause.
-        source: SearchError,
-    },
-    /// The simulation did not record a channel the analysis needs.
-    #[error("the simulation has no channel `{0}`")]
-    MissingChannel(&'static str),
 }
 
 /// Settings of the absorbed-power ride limit.
@@ -151,55 +121,6 @@ impl Default for RideLimitSettings {
 /// Longest road accepted, m (a guard against unit slips).
 pub const MAX_LENGTH_M: f64 = 100_000.0;
 
-/// `value` must be positive and finite, else [`RideLimitError::BadSetting`].
-pub(crate) fn positive(name: &'static str, value: f64, unit: &str) -> Result<(), RideLimitError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(RideLimitError::BadSetting {
-            name,
-            value,
-            reason: format!("must be a positive number of {unit}"),
-        })
-    }
-}
-
-/// `value` must be zero or positive and finite, else [`RideLimitError::BadSetting`].
-pub(crate) fn non_negative(
-    name: &'static str,
-    value: f64,
-    unit: &str,
-) -> Result<(), RideLimitError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(RideLimitError::BadSetting {
-            name,
-            value,
-            reason: format!("must be zero or a positive number of {unit}"),
-        })
-    }
-}
-
-/// `value` must not exceed `max` (a guard against unit slips), else
-/// [`RideLimitError::BadSetting`].
-pub(crate) fn at_most(
-    name: &'static str,
-    value: f64,
-    max: f64,
-    unit: &str,
-) -> Result<(), RideLimitError> {
-    if value <= max {
-        Ok(())
-    } else {
-        Err(RideLimitError::BadSetting {
-            name,
-            value,
-            reason: format!("above the largest accepted, {max} {unit}"),
-        })
-    }
-}
-
 impl RideLimitSettings {
     /// Check the settings before any run.
     ///
@@ -234,59 +155,6 @@ impl RideLimitSettings {
     pub fn course(&self, level: &RoughnessLevel) -> Course {
         level.course(&self.road, self.length_m, self.run_in_m)
     }
-}
-
-/// The seat acceleration of one run and the samples of its metrics window.
-pub(crate) struct SeatRecord {
-    /// Seat acceleration, m/s², from t = 0.
-    pub accel_mps2: Vec<f64>,
-    /// Samples from the front wheel reaching the course to the end of the run.
-    pub window: Range<usize>,
-}
-
-/// A simulator of `vehicle` at output step `dt_s` with `solver` that
-/// records only the seat acceleration: prepared once (static equilibrium,
-/// force model, discretisation) for every run of a search.
-///
-/// # Errors
-/// [`RideLimitError::Sim`] when the step or solver settings are refused or
-/// the vehicle has no static equilibrium.
-pub(crate) fn seat_simulator<'v>(
-    vehicle: &'v Vehicle,
-    model: &Model,
-    dt_s: f64,
-    solver: Solver,
-) -> Result<Simulator<'v>, RideLimitError> {
-    Ok(Simulator::new(
-        vehicle,
-        model,
-        dt_s,
-        solver,
-        Some(&[SEAT_CHANNEL]),
-    )?)
-}
-
-/// Run `sim` over `course` at `speed_mps` for `duration_s`; the seat
-/// acceleration and the samples from the front wheel reaching the course.
-pub(crate) fn seat_record(
-    sim: &Simulator<'_>,
-    vehicle: &Vehicle,
-    course: &Course,
-    speed_mps: f64,
-    duration_s: f64,
-) -> Result<SeatRecord, RideLimitError> {
-    let road = RoadInput::new(vehicle, course, speed_mps);
-    let response = sim.run(&road, speed_mps, duration_s, &mut |_| {})?;
-    let (i0, i1) = Window::default_for(&response).indices(&response.time_s);
-    let seat = response
-        .channels
-        .into_iter()
-        .find(|c| c.name == SEAT_CHANNEL)
-        .ok_or(RideLimitError::MissingChannel(SEAT_CHANNEL))?;
-    Ok(SeatRecord {
-        accel_mps2: seat.data,
-        window: i0..i1,
-    })
 }
 
 /// Absorbed power at the seat, W, driving `course` at `speed_mps` (m/s):

@@ -17,7 +17,7 @@
 use crate::terrain::iso8608::{CLASS_GD_N0_M3, class_gd_n0_m3};
 use crate::terrain::{Course, CourseKind, Iso8608, Surface};
 
-use super::ride_limit::RideLimitError;
+use super::RideLimitError;
 
 /// One roughness level of a ride-limit curve.
 #[derive(Clone, Debug, PartialEq)]
