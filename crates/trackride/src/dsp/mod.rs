@@ -11,14 +11,15 @@
 //! units²/Hz. Every function checks its input (length, finiteness, sample
 //! rate, segmentation) and returns a [`DspError`] instead of a NaN-laden result.
 //!
-//! The FFT is `realfft`/`rustfft`, used in the private `fft` module only; the
+//! The FFT is `realfft`/`rustfft`, used in the `fft` module only (crate-private;
+//! the random road generator of [`crate::terrain`] uses its inverse too); the
 //! API's complex numbers are the plain [`Complex`] struct.
 
 pub mod biquad;
 pub use crate::complex;
 pub mod correlation;
 mod error;
-mod fft;
+pub(crate) mod fft;
 pub mod filter;
 pub mod resample;
 pub mod spectrum;

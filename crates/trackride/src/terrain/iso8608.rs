@@ -4,11 +4,10 @@
 
 use std::f64::consts::TAU;
 
-use realfft::RealFftPlanner;
-use realfft::num_complex::Complex64;
-
 use super::profile::Tabulated;
 use super::rng::SplitMix64;
+use crate::complex::Complex;
+use crate::dsp::fft::RealInverseDft;
 
 /// Reference spatial frequency n₀ of ISO 8608, cycle/m.
 pub const N0_CYCLES_PER_M: f64 = 0.1;
@@ -103,8 +102,8 @@ impl Iso8608 {
             }
         }
         // Phases: left, then right's independent part, drawn per bin in order.
-        let mut spec_l = vec![Complex64::new(0.0, 0.0); n_bins];
-        let mut spec_r = vec![Complex64::new(0.0, 0.0); n_bins];
+        let mut spec_l = vec![Complex::ZERO; n_bins];
+        let mut spec_r = vec![Complex::ZERO; n_bins];
         for k in 1..n / 2 {
             let phi = TAU * rng.next_f64();
             let psi = TAU * rng.next_f64();
@@ -118,18 +117,17 @@ impl Iso8608 {
                 LeftRight::Coherent { coherence_length_m } => (-nk * coherence_length_m).exp(),
             };
             let half = 0.5 * amp[k];
-            spec_l[k] = Complex64::from_polar(half, phi);
-            spec_r[k] = Complex64::from_polar(half * rho, phi)
-                + Complex64::from_polar(half * (1.0 - rho * rho).max(0.0).sqrt(), psi);
+            spec_l[k] = Complex::from_polar(half, phi);
+            spec_r[k] = Complex::from_polar(half * rho, phi)
+                + Complex::from_polar(half * (1.0 - rho * rho).max(0.0).sqrt(), psi);
         }
-        let mut planner = RealFftPlanner::<f64>::new();
-        let ifft = planner.plan_fft_inverse(n);
-        let mut left = ifft.make_output_vec();
-        let mut right = ifft.make_output_vec();
-        ifft.process(&mut spec_l, &mut left)
-            .expect("sizes from the plan");
-        ifft.process(&mut spec_r, &mut right)
-            .expect("sizes from the plan");
+        // h_i = Σ_k A_k cos(2π ik/N + φ_k) = Σ over ±k of (A_k/2) e^{±i(…)}:
+        // the unnormalised inverse DFT of the half-amplitude bins.
+        let mut ifft = RealInverseDft::new(n);
+        let mut left = vec![0.0; n];
+        let mut right = vec![0.0; n];
+        ifft.inverse(&spec_l, &mut left);
+        ifft.inverse(&spec_r, &mut right);
         left.truncate(n_raw);
         right.truncate(n_raw);
         let distance_m: Vec<f64> = (0..n_raw).map(|i| i as f64 * self.spacing_m).collect();
