@@ -225,6 +225,68 @@ macro_rules! table_only {
 }
 pub(crate) use table_only;
 
+/// Define a choice among fixed names in a file (`linear_damping = "mean"`):
+/// an enum that serde reads from a string, with one name table for reading
+/// (`TryFrom<String>`) and writing ([`as_str`](#method.as_str)).
+///
+/// serde's derive of a plain enum would read a TOML table as a variant
+/// (`{ a = 1 }` as variant `a`) and answer a number with "wanted string or
+/// table"; reading a `String` first gives "invalid type: integer `42`,
+/// expected a string", and a name that is not a choice gives
+/// "unknown NOUN `x`, expected `a`, `b` or `c`", at the value's line and
+/// column under its field path like every other error.
+macro_rules! choice {
+    (
+        $(#[$meta:meta])*
+        $vis:vis enum $name:ident ($noun:literal) {
+            $($(#[$vmeta:meta])* $variant:ident = $text:literal),+ $(,)?
+        }
+    ) => {
+        $(#[$meta])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Deserialize)]
+        #[serde(try_from = "String")]
+        $vis enum $name {
+            $($(#[$vmeta])* $variant),+
+        }
+
+        impl $name {
+            /// The names as written in a file, in the order listed.
+            #[allow(dead_code)]
+            pub const NAMES: &'static [&'static str] = &[$($text),+];
+
+            /// The name as written in a file.
+            #[allow(dead_code)]
+            pub fn as_str(self) -> &'static str {
+                match self {
+                    $($name::$variant => $text),+
+                }
+            }
+        }
+
+        impl TryFrom<String> for $name {
+            type Error = String;
+            fn try_from(s: String) -> Result<Self, String> {
+                match s.as_str() {
+                    $($text => Ok($name::$variant),)+
+                    other => Err($crate::input::unknown_choice($noun, other, Self::NAMES)),
+                }
+            }
+        }
+    };
+}
+pub(crate) use choice;
+
+/// "unknown NOUN `got`, expected `a`, `b` or `c`": the message for a name
+/// that is not one of `names`.
+pub(crate) fn unknown_choice(noun: &str, got: &str, names: &[&str]) -> String {
+    let quoted: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
+    let list = match quoted.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+        _ => quoted.join(""),
+    };
+    format!("unknown {noun} `{got}`, expected {list}")
+}
+
 /// Largest TOML file read (vehicle, course, manifest), bytes: 16 MiB.
 pub const MAX_TOML_BYTES: u64 = 16 << 20;
 
@@ -737,6 +799,59 @@ mod tests {
             other => panic!("{other:?}"),
         }
         std::fs::remove_dir_all(&d).unwrap();
+    }
+
+    choice! {
+        /// A test choice.
+        enum Fruit("fruit") {
+            Apple = "apple",
+            Pear = "pear",
+            Fig = "fig",
+        }
+    }
+
+    #[derive(Debug, serde::Deserialize)]
+    struct OneChoice {
+        x: Spanned<Fruit>,
+    }
+
+    #[test]
+    fn choices_read_their_names_and_name_the_others() {
+        let ctx = FileCtx::new("f.toml", "x = \"pear\"\n");
+        let v: OneChoice = ctx.parse_toml().unwrap();
+        assert_eq!(*v.x.get_ref(), Fruit::Pear);
+        assert_eq!(v.x.get_ref().as_str(), "pear");
+        assert_eq!(Fruit::NAMES, ["apple", "pear", "fig"]);
+        for (text, reason) in [
+            (
+                "x = \"kiwi\"",
+                "unknown fruit `kiwi`, expected `apple`, `pear` or `fig`",
+            ),
+            (
+                "x = \"Apple\"",
+                "unknown fruit `Apple`, expected `apple`, `pear` or `fig`",
+            ),
+            ("x = 42", "invalid type: integer `42`, expected a string"),
+            ("x = { apple = 1 }", "invalid type: map, expected a string"),
+        ] {
+            match FileCtx::new("f.toml", text).parse_toml::<OneChoice>() {
+                Err(InputError::Invalid {
+                    path,
+                    line,
+                    column,
+                    reason: r,
+                    ..
+                }) => {
+                    assert_eq!((path.as_str(), line, column), ("x", 1, 5), "{text}");
+                    assert_eq!(r, reason, "{text}");
+                }
+                other => panic!("{text}: {other:?}"),
+            }
+        }
+        assert_eq!(
+            unknown_choice("side", "up", &["left", "right"]),
+            "unknown side `up`, expected `left` or `right`"
+        );
     }
 
     #[derive(Debug, serde::Deserialize)]

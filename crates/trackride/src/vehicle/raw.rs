@@ -11,7 +11,7 @@ use serde::Deserialize;
 use toml::Spanned;
 
 pub use crate::input::Num;
-use crate::input::table_only;
+use crate::input::{choice, table_only};
 
 table_only!(
     RawHull,
@@ -38,7 +38,7 @@ pub struct RawVehicle {
     #[serde(default)]
     pub gravity_m_per_s2: Option<Num>,
     #[serde(default)]
-    pub linear_damping: Option<Spanned<String>>,
+    pub linear_damping: Option<RawLinearDamping>,
     pub hull: Spanned<RawHull>,
     pub seat: Spanned<RawSeat>,
     pub ground: Spanned<RawGround>,
@@ -76,10 +76,28 @@ pub struct RawGround {
     pub damping_n_s_per_m: Option<Num>,
 }
 
+choice! {
+    /// `linear_damping`: which damper rate the linear model uses.
+    pub enum RawLinearDamping("value") {
+        Compression = "compression",
+        Rebound = "rebound",
+        Mean = "mean",
+    }
+}
+
+choice! {
+    /// `track_tension.model`.
+    pub enum RawTrackTensionModel("model") {
+        None = "none",
+        Parallel = "parallel",
+        Belt = "belt",
+    }
+}
+
 #[derive(Debug, Deserialize)]
 #[serde(remote = "Self", deny_unknown_fields)]
 pub struct RawTrackTension {
-    pub model: Spanned<String>,
+    pub model: RawTrackTensionModel,
     #[serde(default)]
     pub stiffness_n_per_m: Option<Num>,
     #[serde(default)]
@@ -156,11 +174,12 @@ pub struct RawSuspension {
     pub travel: Option<Spanned<RawTravel>>,
 }
 
-#[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq)]
-#[serde(rename_all = "lowercase")]
-pub enum RawSide {
-    Left,
-    Right,
+choice! {
+    /// `stations[].side`.
+    pub enum RawSide("side") {
+        Left = "left",
+        Right = "right",
+    }
 }
 
 #[derive(Debug, Deserialize)]

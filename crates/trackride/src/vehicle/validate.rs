@@ -11,8 +11,8 @@ use crate::input::FileCtx;
 
 use super::physical::{self, Severity, Subject};
 use super::raw::{
-    Num, RawDamper, RawDamperGeometry, RawGround, RawSide, RawSpring, RawSuspension, RawTorsionBar,
-    RawTravel, RawVehicle,
+    Num, RawDamper, RawDamperGeometry, RawGround, RawLinearDamping, RawSide, RawSpring,
+    RawSuspension, RawTorsionBar, RawTrackTensionModel, RawTravel, RawVehicle,
 };
 use super::{
     CheckedVehicle, Damper, DamperGeometry, Ground, Hull, LinearDamping, Quantity, RateOrigin,
@@ -172,22 +172,10 @@ impl Validator<'_> {
                 source: Some("standard gravity (default)".into()),
             },
         };
-        let linear_damping = match &raw.linear_damping {
-            None => LinearDamping::Compression,
-            Some(s) => {
-                match s.get_ref().as_str() {
-                    "compression" => LinearDamping::Compression,
-                    "rebound" => LinearDamping::Rebound,
-                    "mean" => LinearDamping::Mean,
-                    other => {
-                        return Err(self.err(
-                        "linear_damping",
-                        s.span(),
-                        format!("unknown value `{other}`, expected `compression`, `rebound` or `mean`"),
-                    ));
-                    }
-                }
-            }
+        let linear_damping = match raw.linear_damping {
+            None | Some(RawLinearDamping::Compression) => LinearDamping::Compression,
+            Some(RawLinearDamping::Rebound) => LinearDamping::Rebound,
+            Some(RawLinearDamping::Mean) => LinearDamping::Mean,
         };
 
         let h = raw.hull.get_ref();
@@ -521,7 +509,8 @@ impl Validator<'_> {
             return Ok(TrackTension::None);
         };
         let t = tt.get_ref();
-        let forbid = |name: &str, v: &Option<Num>, model: &str| -> Result<(), VehicleError> {
+        let model = t.model.as_str();
+        let forbid = |name: &str, v: &Option<Num>| -> Result<(), VehicleError> {
             match v {
                 Some(n) => Err(self.err(
                     &format!("track_tension.{name}"),
@@ -531,7 +520,7 @@ impl Validator<'_> {
                 None => Ok(()),
             }
         };
-        let need = |name: &str, v: &Option<Num>, model: &str| -> Result<Num, VehicleError> {
+        let need = |name: &str, v: &Option<Num>| -> Result<Num, VehicleError> {
             v.clone().ok_or_else(|| {
                 self.err(
                     "track_tension",
@@ -540,28 +529,28 @@ impl Validator<'_> {
                 )
             })
         };
-        match t.model.get_ref().as_str() {
-            "none" => {
-                forbid("stiffness_n_per_m", &t.stiffness_n_per_m, "none")?;
-                forbid("tension_n", &t.tension_n, "none")?;
-                forbid("sprocket_x_m", &t.sprocket_x_m, "none")?;
-                forbid("idler_x_m", &t.idler_x_m, "none")?;
+        match t.model {
+            RawTrackTensionModel::None => {
+                forbid("stiffness_n_per_m", &t.stiffness_n_per_m)?;
+                forbid("tension_n", &t.tension_n)?;
+                forbid("sprocket_x_m", &t.sprocket_x_m)?;
+                forbid("idler_x_m", &t.idler_x_m)?;
                 Ok(TrackTension::None)
             }
-            "parallel" => {
-                forbid("tension_n", &t.tension_n, "parallel")?;
-                forbid("sprocket_x_m", &t.sprocket_x_m, "parallel")?;
-                forbid("idler_x_m", &t.idler_x_m, "parallel")?;
-                let k = need("stiffness_n_per_m", &t.stiffness_n_per_m, "parallel")?;
+            RawTrackTensionModel::Parallel => {
+                forbid("tension_n", &t.tension_n)?;
+                forbid("sprocket_x_m", &t.sprocket_x_m)?;
+                forbid("idler_x_m", &t.idler_x_m)?;
+                let k = need("stiffness_n_per_m", &t.stiffness_n_per_m)?;
                 Ok(TrackTension::Parallel {
                     stiffness_n_per_m: self.stiffness("track_tension.stiffness_n_per_m", &k)?,
                 })
             }
-            "belt" => {
-                forbid("stiffness_n_per_m", &t.stiffness_n_per_m, "belt")?;
-                let tension = need("tension_n", &t.tension_n, "belt")?;
-                let sp = need("sprocket_x_m", &t.sprocket_x_m, "belt")?;
-                let id = need("idler_x_m", &t.idler_x_m, "belt")?;
+            RawTrackTensionModel::Belt => {
+                forbid("stiffness_n_per_m", &t.stiffness_n_per_m)?;
+                let tension = need("tension_n", &t.tension_n)?;
+                let sp = need("sprocket_x_m", &t.sprocket_x_m)?;
+                let id = need("idler_x_m", &t.idler_x_m)?;
                 Ok(TrackTension::Belt {
                     tension_n: self.within(
                         "track_tension.tension_n",
@@ -586,11 +575,6 @@ impl Validator<'_> {
                     )?,
                 })
             }
-            other => Err(self.err(
-                "track_tension.model",
-                t.model.span(),
-                format!("unknown model `{other}`, expected `none`, `parallel` or `belt`"),
-            )),
         }
     }
 
