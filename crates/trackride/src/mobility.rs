@@ -1,4 +1,4 @@
-//! Ride-limiting speed (issue 5): the speed at which a ride measure (absorbed
+//! Ride-limiting speed: the speed at which a ride measure (absorbed
 //! power, peak seat acceleration) reaches a limit, found by a coarse scan
 //! followed by bracketed root finding ([`limit_speed`]).
 //!

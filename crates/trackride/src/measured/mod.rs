@@ -1,4 +1,4 @@
-//! Measured data against the model (issue 6): import a measurement set (a
+//! Measured data against the model: import a measurement set (a
 //! folder with `manifest.toml` and CSV files), put it on the simulation's
 //! clock, and compare channel by channel.
 //!

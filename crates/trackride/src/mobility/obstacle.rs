@@ -1,4 +1,4 @@
-//! Ride limit over a discrete obstacle (issue 5): the speed at which the
+//! Ride limit over a discrete obstacle: the speed at which the
 //! peak vertical acceleration at the driver's seat, crossing a half-round
 //! obstacle of height H under both tracks, reaches a limit (2.5 g by
 //! default).

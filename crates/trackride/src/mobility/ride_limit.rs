@@ -1,4 +1,4 @@
-//! Ride-limiting speed on random roads (issue 5): for each roughness level
+//! Ride-limiting speed on random roads: for each roughness level
 //! the speed at which the absorbed power at the driver's seat reaches a
 //! limit (6 W by default), and the whole curve over levels in parallel.
 //!
