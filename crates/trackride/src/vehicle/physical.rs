@@ -2,9 +2,10 @@
 //! checks"): the checks that need the assembled model and its static
 //! equilibrium, not one field at a time.
 //!
-//! The range checks of [`super::validate`] catch typos and unit slips in one
-//! value; a vehicle whose values are each plausible can still be physically
-//! meaningless as a whole. [`assess`] refuses (errors):
+//! The range checks of the validation (`vehicle/validate.rs`) catch typos
+//! and unit slips in one value; a vehicle whose values are each plausible
+//! can still be physically meaningless as a whole. [`assess`] refuses
+//! (errors):
 //!
 //! - a motion nothing supports: an undamped mode below
 //!   [`statics::MIN_SUPPORTED_FREQUENCY_HZ`] (e.g. one station a side, both at
