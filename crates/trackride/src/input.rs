@@ -9,8 +9,6 @@ use serde::de::{self, DeserializeOwned, MapAccess, Visitor};
 use thiserror::Error;
 use toml::Spanned;
 
-use crate::vehicle::Quantity;
-
 /// Errors from reading an input file (vehicle, course, profile).
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum InputError {
@@ -38,67 +36,84 @@ pub enum InputError {
     },
 }
 
-/// A number with an optional provenance note.
+/// A number with an optional provenance note: as read from a file (a bare
+/// number or `{ value = NUMBER, source = "..." }`, in the unit its key
+/// names), and as validated (in SI units, the note carried along).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Param {
-    /// The value, in the unit the key names.
+pub struct Quantity {
+    /// The value: in the unit the key names as read, in SI units once validated.
     pub value: f64,
-    /// Where it comes from (`"paper Table 2"`, `"assumed: …"`).
+    /// Provenance note (`"paper Table 2"`, `"assumed: …"`), if the file gave one.
     pub source: Option<String>,
 }
 
-impl<'de> Deserialize<'de> for Param {
+impl Quantity {
+    /// A quantity with no provenance note.
+    pub fn bare(value: f64) -> Self {
+        Self {
+            value,
+            source: None,
+        }
+    }
+
+    /// The provenance note or `"(not stated)"`.
+    pub fn source_or_unstated(&self) -> &str {
+        self.source.as_deref().unwrap_or("(not stated)")
+    }
+}
+
+impl<'de> Deserialize<'de> for Quantity {
     fn deserialize<D: de::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct ParamVisitor;
-        impl<'de> Visitor<'de> for ParamVisitor {
-            type Value = Param;
+        struct QuantityVisitor;
+        impl<'de> Visitor<'de> for QuantityVisitor {
+            type Value = Quantity;
             fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
                 f.write_str("a number or a table { value = NUMBER, source = \"...\" }")
             }
-            fn visit_f64<E: de::Error>(self, v: f64) -> Result<Param, E> {
-                Ok(Param {
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<Quantity, E> {
+                Ok(Quantity {
                     value: v,
                     source: None,
                 })
             }
-            fn visit_i64<E: de::Error>(self, v: i64) -> Result<Param, E> {
-                Ok(Param {
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<Quantity, E> {
+                Ok(Quantity {
                     value: v as f64,
                     source: None,
                 })
             }
-            fn visit_u64<E: de::Error>(self, v: u64) -> Result<Param, E> {
-                Ok(Param {
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<Quantity, E> {
+                Ok(Quantity {
                     value: v as f64,
                     source: None,
                 })
             }
             // Integers beyond 64 bits are numbers too; the range check
             // that follows names the field.
-            fn visit_i128<E: de::Error>(self, v: i128) -> Result<Param, E> {
-                Ok(Param {
+            fn visit_i128<E: de::Error>(self, v: i128) -> Result<Quantity, E> {
+                Ok(Quantity {
                     value: v as f64,
                     source: None,
                 })
             }
-            fn visit_u128<E: de::Error>(self, v: u128) -> Result<Param, E> {
-                Ok(Param {
+            fn visit_u128<E: de::Error>(self, v: u128) -> Result<Quantity, E> {
+                Ok(Quantity {
                     value: v as f64,
                     source: None,
                 })
             }
-            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Param, A::Error> {
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Quantity, A::Error> {
                 let mut value: Option<f64> = None;
                 let mut source: Option<String> = None;
-                while let Some(key) = map.next_key::<ParamKey>()? {
+                while let Some(key) = map.next_key::<QuantityKey>()? {
                     match key {
-                        ParamKey::Value => {
+                        QuantityKey::Value => {
                             if value.is_some() {
                                 return Err(de::Error::duplicate_field("value"));
                             }
                             value = Some(map.next_value::<NumberOnly>()?.0);
                         }
-                        ParamKey::Source => {
+                        QuantityKey::Source => {
                             if source.is_some() {
                                 return Err(de::Error::duplicate_field("source"));
                             }
@@ -107,16 +122,16 @@ impl<'de> Deserialize<'de> for Param {
                     }
                 }
                 let value = value.ok_or_else(|| de::Error::missing_field("value"))?;
-                Ok(Param { value, source })
+                Ok(Quantity { value, source })
             }
         }
-        d.deserialize_any(ParamVisitor)
+        d.deserialize_any(QuantityVisitor)
     }
 }
 
-/// A key of a [`Param`] table. An unknown key fails while the key itself is
+/// A key of a [`Quantity`] table. An unknown key fails while the key itself is
 /// read, so the error path names it (`hull.mass_kg.sorce`).
-enum ParamKey {
+enum QuantityKey {
     Value,
     Source,
 }
@@ -124,18 +139,18 @@ enum ParamKey {
 /// The key under which the toml crate hands a date or time to serde.
 const TOML_DATETIME_KEY: &str = "$__toml_private_datetime";
 
-impl<'de> Deserialize<'de> for ParamKey {
+impl<'de> Deserialize<'de> for QuantityKey {
     fn deserialize<D: de::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         struct KeyVisitor;
         impl Visitor<'_> for KeyVisitor {
-            type Value = ParamKey;
+            type Value = QuantityKey;
             fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
                 f.write_str("`value` or `source`")
             }
-            fn visit_str<E: de::Error>(self, k: &str) -> Result<ParamKey, E> {
+            fn visit_str<E: de::Error>(self, k: &str) -> Result<QuantityKey, E> {
                 match k {
-                    "value" => Ok(ParamKey::Value),
-                    "source" => Ok(ParamKey::Source),
+                    "value" => Ok(QuantityKey::Value),
+                    "source" => Ok(QuantityKey::Source),
                     TOML_DATETIME_KEY => Err(E::custom(
                         "found a date or time, expected a number or a table { value = NUMBER, source = \"...\" }",
                     )),
@@ -147,7 +162,7 @@ impl<'de> Deserialize<'de> for ParamKey {
     }
 }
 
-/// A bare number (integer or float), for `value = …` inside a [`Param`] table.
+/// A bare number (integer or float), for `value = …` inside a [`Quantity`] table.
 struct NumberOnly(f64);
 
 impl<'de> Deserialize<'de> for NumberOnly {
@@ -179,7 +194,7 @@ impl<'de> Deserialize<'de> for NumberOnly {
 }
 
 /// A spanned number.
-pub type Num = Spanned<Param>;
+pub type Num = Spanned<Quantity>;
 
 /// Make the listed structs deserialize from a TOML table only.
 ///
@@ -209,6 +224,68 @@ macro_rules! table_only {
     )*};
 }
 pub(crate) use table_only;
+
+/// Define a choice among fixed names in a file (`linear_damping = "mean"`):
+/// an enum that serde reads from a string, with one name table for reading
+/// (`TryFrom<String>`) and writing ([`as_str`](#method.as_str)).
+///
+/// serde's derive of a plain enum would read a TOML table as a variant
+/// (`{ a = 1 }` as variant `a`) and answer a number with "wanted string or
+/// table"; reading a `String` first gives "invalid type: integer `42`,
+/// expected a string", and a name that is not a choice gives
+/// "unknown NOUN `x`, expected `a`, `b` or `c`", at the value's line and
+/// column under its field path like every other error.
+macro_rules! choice {
+    (
+        $(#[$meta:meta])*
+        $vis:vis enum $name:ident ($noun:literal) {
+            $($(#[$vmeta:meta])* $variant:ident = $text:literal),+ $(,)?
+        }
+    ) => {
+        $(#[$meta])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Deserialize)]
+        #[serde(try_from = "String")]
+        $vis enum $name {
+            $($(#[$vmeta])* $variant),+
+        }
+
+        impl $name {
+            /// The names as written in a file, in the order listed.
+            #[allow(dead_code)]
+            pub const NAMES: &'static [&'static str] = &[$($text),+];
+
+            /// The name as written in a file.
+            #[allow(dead_code)]
+            pub fn as_str(self) -> &'static str {
+                match self {
+                    $($name::$variant => $text),+
+                }
+            }
+        }
+
+        impl TryFrom<String> for $name {
+            type Error = String;
+            fn try_from(s: String) -> Result<Self, String> {
+                match s.as_str() {
+                    $($text => Ok($name::$variant),)+
+                    other => Err($crate::input::unknown_choice($noun, other, Self::NAMES)),
+                }
+            }
+        }
+    };
+}
+pub(crate) use choice;
+
+/// "unknown NOUN `got`, expected `a`, `b` or `c`": the message for a name
+/// that is not one of `names`.
+pub(crate) fn unknown_choice(noun: &str, got: &str, names: &[&str]) -> String {
+    let quoted: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
+    let list = match quoted.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+        _ => quoted.join(""),
+    };
+    format!("unknown {noun} `{got}`, expected {list}")
+}
 
 /// Largest TOML file read (vehicle, course, manifest), bytes: 16 MiB.
 pub const MAX_TOML_BYTES: u64 = 16 << 20;
@@ -724,10 +801,63 @@ mod tests {
         std::fs::remove_dir_all(&d).unwrap();
     }
 
+    choice! {
+        /// A test choice.
+        enum Fruit("fruit") {
+            Apple = "apple",
+            Pear = "pear",
+            Fig = "fig",
+        }
+    }
+
+    #[derive(Debug, serde::Deserialize)]
+    struct OneChoice {
+        x: Spanned<Fruit>,
+    }
+
+    #[test]
+    fn choices_read_their_names_and_name_the_others() {
+        let ctx = FileCtx::new("f.toml", "x = \"pear\"\n");
+        let v: OneChoice = ctx.parse_toml().unwrap();
+        assert_eq!(*v.x.get_ref(), Fruit::Pear);
+        assert_eq!(v.x.get_ref().as_str(), "pear");
+        assert_eq!(Fruit::NAMES, ["apple", "pear", "fig"]);
+        for (text, reason) in [
+            (
+                "x = \"kiwi\"",
+                "unknown fruit `kiwi`, expected `apple`, `pear` or `fig`",
+            ),
+            (
+                "x = \"Apple\"",
+                "unknown fruit `Apple`, expected `apple`, `pear` or `fig`",
+            ),
+            ("x = 42", "invalid type: integer `42`, expected a string"),
+            ("x = { apple = 1 }", "invalid type: map, expected a string"),
+        ] {
+            match FileCtx::new("f.toml", text).parse_toml::<OneChoice>() {
+                Err(InputError::Invalid {
+                    path,
+                    line,
+                    column,
+                    reason: r,
+                    ..
+                }) => {
+                    assert_eq!((path.as_str(), line, column), ("x", 1, 5), "{text}");
+                    assert_eq!(r, reason, "{text}");
+                }
+                other => panic!("{text}: {other:?}"),
+            }
+        }
+        assert_eq!(
+            unknown_choice("side", "up", &["left", "right"]),
+            "unknown side `up`, expected `left` or `right`"
+        );
+    }
+
     #[derive(Debug, serde::Deserialize)]
     #[allow(dead_code)]
     struct OneNumber {
-        x: Param,
+        x: Quantity,
     }
 
     #[test]

@@ -2,21 +2,24 @@
 //! detrending ([`stats`](mod@stats)), data windows ([`window`]), the FFT amplitude
 //! spectrum ([`spectrum`]), Welch estimates of power and cross-spectral
 //! density, coherence and H1 frequency response ([`welch`]), FFT
-//! cross-correlation ([`correlation`]), the zero-phase Butterworth band-pass
-//! ([`filter`]) and linear-interpolation resampling ([`resample`]).
+//! cross-correlation ([`correlation`]), analogue second-order sections and
+//! their bilinear-transform biquads ([`biquad`]), the zero-phase Butterworth
+//! band-pass ([`filter`]) and linear-interpolation resampling ([`resample`]).
 //!
 //! Conventions: samples are `f64` in SI units, uniformly spaced at the sample
 //! rate `fs_hz` (Hz); spectra are one-sided over `0 … f_s/2`; densities are in
 //! units²/Hz. Every function checks its input (length, finiteness, sample
 //! rate, segmentation) and returns a [`DspError`] instead of a NaN-laden result.
 //!
-//! The FFT is `realfft`/`rustfft`, used in the private `fft` module only; the
+//! The FFT is `realfft`/`rustfft`, used in the `fft` module only (crate-private;
+//! the random road generator of [`crate::terrain`] uses its inverse too); the
 //! API's complex numbers are the plain [`Complex`] struct.
 
+pub mod biquad;
 pub use crate::complex;
 pub mod correlation;
 mod error;
-mod fft;
+pub(crate) mod fft;
 pub mod filter;
 pub mod resample;
 pub mod spectrum;

@@ -1,4 +1,4 @@
-//! Ride limit over a discrete obstacle (issue 5): the speed at which the
+//! Ride limit over a discrete obstacle: the speed at which the
 //! peak vertical acceleration at the driver's seat, crossing a half-round
 //! obstacle of height H under both tracks, reaches a limit (2.5 g by
 //! default).
@@ -22,10 +22,10 @@
 //! over 1–100 km/h. A crossing between two scan points that falls back
 //! below the limit before the next one can still be missed.
 
-use super::ride_limit::{
-    RideLimitError, at_most, non_negative, positive, seat_record, seat_simulator,
+use super::{
+    LimitSpeed, RideLimitError, SearchSettings, at_most, limit_speed, non_negative, positive,
+    seat_record, seat_simulator,
 };
-use super::{LimitSpeed, SearchSettings, limit_speed};
 use crate::model::Model;
 use crate::sim::{RoadInput, Simulator, Solver};
 use crate::terrain::{Bump, BumpList, BumpShape, BumpSide, Course, CourseKind, Surface};

@@ -1,4 +1,4 @@
-//! Ride-limiting speed on random roads (issue 5): for each roughness level
+//! Ride-limiting speed on random roads: for each roughness level
 //! the speed at which the absorbed power at the driver's seat reaches a
 //! limit (6 W by default), and the whole curve over levels in parallel.
 //!
@@ -9,7 +9,7 @@
 //! `run_in_m`, then `length_m` of road, the run ending when the front wheel
 //! reaches the end of the road, `T = (run_in + length) / v`. The seat
 //! acceleration `a(t)` (m/s², channel `accel_seat`) goes through the TACOM
-//! filter `H_p` from rest at t = 0 ([`absorbed_power::from_signal`]), and
+//! filter `H_p` from rest at t = 0 ([`AbsorbedPowerFilter::mean_square`]), and
 //! `P = ⟨y²⟩` (W) is averaged from the front wheel reaching the road
 //! (`Response::course_entry_time_s`, the window the other metrics use) to
 //! the end of the run. Every speed of a level drives the same road (same
@@ -38,22 +38,24 @@
 
 use serde::Serialize;
 use std::collections::HashMap;
-use std::ops::Range;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, OnceLock};
 
 use rayon::prelude::*;
-use thiserror::Error;
 
 use super::obstacle::{ObstacleResult, ObstacleSettings, obstacle_limit_speed};
 use super::roughness::RoughnessLevel;
-use super::{LimitSpeed, SearchError, SearchSettings, limit_speed};
-use crate::comfort::absorbed_power::{self, AbsorbedPowerFilter, DEFAULT_LIMIT_W};
-use crate::metrics::Window;
+use super::{
+    LimitSpeed, SearchSettings, at_most, limit_speed, non_negative, positive, seat_record,
+    seat_simulator,
+};
+use crate::comfort::absorbed_power::{AbsorbedPowerFilter, DEFAULT_LIMIT_W};
 use crate::model::Model;
-use crate::sim::{RoadInput, SimError, Simulator, Solver};
+use crate::sim::{Simulator, Solver};
 use crate::terrain::{Course, Iso8608, LeftRight};
 use crate::vehicle::Vehicle;
+
+pub use super::{RideLimitError, SEAT_CHANNEL};
 
 /// Road length of every evaluation, m.
 pub const DEFAULT_LENGTH_M: f64 = 1000.0;
@@ -66,9 +68,6 @@ pub const DEFAULT_RUN_IN_M: f64 = 2.0;
 
 /// Seed of the default road (the embedded `iso-d` course's).
 pub const DEFAULT_SEED: u64 = 8608;
-
-/// The channel evaluated.
-pub const SEAT_CHANNEL: &str = "accel_seat";
 
 /// The default random road of the ride-limit curve; its `gd_n0_m3` is
 /// replaced by each level's (see the module docs).
@@ -84,35 +83,6 @@ pub fn default_road() -> Iso8608 {
         spacing_m: 0.05,
         taper_m: 5.0,
     }
-}
-
-/// Errors of the ride-limit analyses.
-#[derive(Debug, Error, Clone, PartialEq)]
-pub enum RideLimitError {
-    /// A setting is out of range.
-    #[error("{name} = {value}: {reason}")]
-    BadSetting {
-        /// Setting name.
-        name: &'static str,
-        /// Its value (NaN when not a number, e.g. a class letter).
-        value: f64,
-        /// Why it is rejected.
-        reason: String,
-    },
-    /// The simulation settings are invalid for the model.
-    #[error(transparent)]
-    Sim(#[from] SimError),
-    /// The search for one level failed.
-    #[error("{what}: {source}")]
-    Search {
-        /// The level or obstacle searched.
-        what: String,
-        /// Cause.
-        source: SearchError,
-    },
-    /// The simulation did not record a channel the analysis needs.
-    #[error("the simulation has no channel `{0}`")]
-    MissingChannel(&'static str),
 }
 
 /// Settings of the absorbed-power ride limit.
@@ -152,55 +122,6 @@ impl Default for RideLimitSettings {
 /// Longest road accepted, m (a guard against unit slips).
 pub const MAX_LENGTH_M: f64 = 100_000.0;
 
-/// `value` must be positive and finite, else [`RideLimitError::BadSetting`].
-pub(crate) fn positive(name: &'static str, value: f64, unit: &str) -> Result<(), RideLimitError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(RideLimitError::BadSetting {
-            name,
-            value,
-            reason: format!("must be a positive number of {unit}"),
-        })
-    }
-}
-
-/// `value` must be zero or positive and finite, else [`RideLimitError::BadSetting`].
-pub(crate) fn non_negative(
-    name: &'static str,
-    value: f64,
-    unit: &str,
-) -> Result<(), RideLimitError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(RideLimitError::BadSetting {
-            name,
-            value,
-            reason: format!("must be zero or a positive number of {unit}"),
-        })
-    }
-}
-
-/// `value` must not exceed `max` (a guard against unit slips), else
-/// [`RideLimitError::BadSetting`].
-pub(crate) fn at_most(
-    name: &'static str,
-    value: f64,
-    max: f64,
-    unit: &str,
-) -> Result<(), RideLimitError> {
-    if value <= max {
-        Ok(())
-    } else {
-        Err(RideLimitError::BadSetting {
-            name,
-            value,
-            reason: format!("above the largest accepted, {max} {unit}"),
-        })
-    }
-}
-
 impl RideLimitSettings {
     /// Check the settings before any run.
     ///
@@ -214,71 +135,27 @@ impl RideLimitSettings {
         positive("dt_s", self.dt_s, "seconds")?;
         at_most("length_m", self.length_m, MAX_LENGTH_M, "m")?;
         non_negative("run_in_m", self.run_in_m, "metres")?;
+        self.filter()?;
+        Ok(())
+    }
+
+    /// The absorbed-power filter at the sample rate `1/dt`, designed once
+    /// for every run.
+    ///
+    /// # Errors
+    /// [`RideLimitError::BadSetting`] when the filter cannot take the step.
+    fn filter(&self) -> Result<AbsorbedPowerFilter, RideLimitError> {
         AbsorbedPowerFilter::new(1.0 / self.dt_s).map_err(|e| RideLimitError::BadSetting {
             name: "dt_s",
             value: self.dt_s,
             reason: e.to_string(),
-        })?;
-        Ok(())
+        })
     }
 
     /// The road driven for `level`.
     pub fn course(&self, level: &RoughnessLevel) -> Course {
         level.course(&self.road, self.length_m, self.run_in_m)
     }
-}
-
-/// The seat acceleration of one run and the samples of its metrics window.
-pub(crate) struct SeatRecord {
-    /// Seat acceleration, m/s², from t = 0.
-    pub accel_mps2: Vec<f64>,
-    /// Samples from the front wheel reaching the course to the end of the run.
-    pub window: Range<usize>,
-}
-
-/// A simulator of `vehicle` at output step `dt_s` with `solver` that
-/// records only the seat acceleration: prepared once (static equilibrium,
-/// force model, discretisation) for every run of a search.
-///
-/// # Errors
-/// [`RideLimitError::Sim`] when the step or solver settings are refused or
-/// the vehicle has no static equilibrium.
-pub(crate) fn seat_simulator<'v>(
-    vehicle: &'v Vehicle,
-    model: &Model,
-    dt_s: f64,
-    solver: Solver,
-) -> Result<Simulator<'v>, RideLimitError> {
-    Ok(Simulator::new(
-        vehicle,
-        model,
-        dt_s,
-        solver,
-        Some(&[SEAT_CHANNEL]),
-    )?)
-}
-
-/// Run `sim` over `course` at `speed_mps` for `duration_s`; the seat
-/// acceleration and the samples from the front wheel reaching the course.
-pub(crate) fn seat_record(
-    sim: &Simulator<'_>,
-    vehicle: &Vehicle,
-    course: &Course,
-    speed_mps: f64,
-    duration_s: f64,
-) -> Result<SeatRecord, RideLimitError> {
-    let road = RoadInput::new(vehicle, course, speed_mps);
-    let response = sim.run(&road, speed_mps, duration_s, &mut |_| {})?;
-    let (i0, i1) = Window::default_for(&response).indices(&response.time_s);
-    let seat = response
-        .channels
-        .into_iter()
-        .find(|c| c.name == SEAT_CHANNEL)
-        .ok_or(RideLimitError::MissingChannel(SEAT_CHANNEL))?;
-    Ok(SeatRecord {
-        accel_mps2: seat.data,
-        window: i0..i1,
-    })
 }
 
 /// Absorbed power at the seat, W, driving `course` at `speed_mps` (m/s):
@@ -297,13 +174,16 @@ pub fn absorbed_power_w(
     speed_mps: f64,
     settings: &RideLimitSettings,
 ) -> Result<f64, RideLimitError> {
+    let filter = settings.filter()?;
     let sim = seat_simulator(vehicle, model, settings.dt_s, settings.solver)?;
-    absorbed_power_on(&sim, vehicle, course, speed_mps, settings)
+    absorbed_power_on(&sim, &filter, vehicle, course, speed_mps, settings)
 }
 
-/// [`absorbed_power_w`] with a prepared [`seat_simulator`].
+/// [`absorbed_power_w`] with a prepared [`seat_simulator`] and a designed
+/// absorbed-power filter at its sample rate.
 fn absorbed_power_on(
     sim: &Simulator<'_>,
+    filter: &AbsorbedPowerFilter,
     vehicle: &Vehicle,
     course: &Course,
     speed_mps: f64,
@@ -312,13 +192,13 @@ fn absorbed_power_on(
     positive("speed_mps", speed_mps, "m/s")?;
     let duration_s = (course.run_in_m + course.length_m) / speed_mps;
     let rec = seat_record(sim, vehicle, course, speed_mps, duration_s)?;
-    absorbed_power::from_signal(&rec.accel_mps2, 1.0 / settings.dt_s, rec.window).map_err(|e| {
-        RideLimitError::BadSetting {
+    filter
+        .mean_square(&rec.accel_mps2, rec.window)
+        .map_err(|e| RideLimitError::BadSetting {
             name: "dt_s",
             value: settings.dt_s,
             reason: e.to_string(),
-        }
-    })
+        })
 }
 
 /// The ride limit of one roughness level.
@@ -347,6 +227,8 @@ struct PowerModel<'a> {
     settings: &'a RideLimitSettings,
     /// Prepared once, shared by every run.
     sim: Simulator<'a>,
+    /// Designed once, copied from rest by every run.
+    filter: AbsorbedPowerFilter,
     /// Linear solver: the unit road and `P₁` by speed (bits of `v`); a
     /// thread asking for a speed another is simulating waits for it.
     unit: Option<(Course, PowerCache)>,
@@ -379,6 +261,7 @@ impl<'a> PowerModel<'a> {
             vehicle,
             settings,
             sim: seat_simulator(vehicle, model, settings.dt_s, settings.solver)?,
+            filter: settings.filter()?,
             unit,
         })
     }
@@ -394,7 +277,14 @@ impl<'a> PowerModel<'a> {
         on_simulation: &(dyn Fn() + Sync),
     ) -> Result<f64, RideLimitError> {
         let Some((unit_course, cache)) = &self.unit else {
-            let p = absorbed_power_on(&self.sim, self.vehicle, course, speed_mps, self.settings);
+            let p = absorbed_power_on(
+                &self.sim,
+                &self.filter,
+                self.vehicle,
+                course,
+                speed_mps,
+                self.settings,
+            );
             on_simulation();
             return p;
         };
@@ -407,6 +297,7 @@ impl<'a> PowerModel<'a> {
             .get_or_init(|| {
                 let p = absorbed_power_on(
                     &self.sim,
+                    &self.filter,
                     self.vehicle,
                     unit_course,
                     speed_mps,

@@ -4,7 +4,7 @@
 
 use serde::Serialize;
 
-use crate::comfort::{self, ComfortMetrics, Weighting};
+use crate::comfort::{self, ComfortMetrics, Designs, Weighting};
 
 use super::StudyError;
 use super::paper_study::Study;
@@ -36,13 +36,18 @@ pub struct ComfortEvaluation {
 
 /// ISO 2631-1 metrics (Wk) and absorbed power (W) of one channel of a run
 /// over its analysis window; both filters run from the start of the run so
-/// their transients are skipped.
+/// their transients are skipped. The Wk filter is designed once per sample
+/// rate in `designs`.
 ///
 /// # Errors
 /// [`StudyError::MissingChannel`]; [`StudyError::Comfort`] when an
 /// evaluation refuses the signal (window shorter than 1 s, sample rate
 /// below the absorbed-power filter's).
-pub fn evaluate(run: &Run, channel: &str) -> Result<(ComfortMetrics, f64), StudyError> {
+pub fn evaluate(
+    run: &Run,
+    channel: &str,
+    designs: &mut Designs,
+) -> Result<(ComfortMetrics, f64), StudyError> {
     let c = run
         .response
         .channel(channel)
@@ -50,7 +55,8 @@ pub fn evaluate(run: &Run, channel: &str) -> Result<(ComfortMetrics, f64), Study
     let t = &run.response.time_s;
     let fs_hz = 1.0 / (t[1] - t[0]);
     let (i0, i1) = run.indices();
-    let m = comfort::metrics::evaluate(&c.data, fs_hz, Weighting::Wk, i0..i1)?;
+    let wk = designs.filter(Weighting::Wk, fs_hz)?;
+    let m = comfort::metrics::evaluate(&c.data, wk, i0..i1)?;
     let p = comfort::absorbed_power::from_signal(&c.data, fs_hz, i0..i1)?;
     Ok((m, p))
 }
@@ -62,12 +68,13 @@ pub fn evaluate(run: &Run, channel: &str) -> Result<(ComfortMetrics, f64), Study
 /// As [`evaluate`].
 pub fn seat_comfort(s: &Study) -> Result<Vec<ComfortEvaluation>, StudyError> {
     let mut out = Vec::new();
+    let mut designs = Designs::new();
     for key in TrackKey::ALL {
         let track = s.track(key);
         for kind in RUNS {
             let run = track.run(kind);
             for channel in CHANNELS {
-                let (metrics, absorbed_power_w) = evaluate(run, channel)?;
+                let (metrics, absorbed_power_w) = evaluate(run, channel, &mut designs)?;
                 out.push(ComfortEvaluation {
                     track: key,
                     course: track.course.name.clone(),
