@@ -260,7 +260,7 @@ fn force_kernel(c: &mut Criterion) {
     let vehicle = Vehicle::bmp2();
     let model = Model::from_vehicle(&vehicle);
     let statics = statics::solve(&vehicle, &model).expect("equilibrium");
-    let fm = ForceModel::new(&vehicle, &model, &statics);
+    let fm = ForceModel::new(&model, &statics);
     let n = model.n_dofs();
     let m = model.n_stations();
     let mut states = Vec::with_capacity(FORCE_STATES);

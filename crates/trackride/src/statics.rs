@@ -6,7 +6,7 @@ use thiserror::Error;
 
 use crate::linalg::{self, LinalgError};
 use crate::modal::{self, ModalError, UndampedMode};
-use crate::model::{ElementKind, Model, dof};
+use crate::model::{Element, Model, dof};
 use crate::vehicle::{Side, Vehicle};
 
 /// Lowest natural frequency of a supported motion, Hz.
@@ -134,21 +134,19 @@ pub fn solve(vehicle: &Vehicle, model: &Model) -> Result<StaticSolution, StaticE
         .collect();
     for e in &model.elements {
         let delta = e.stretch(&q, &r);
-        let tension = e.stiffness_n_per_m * delta;
-        match e.kind {
-            ElementKind::Suspension { station } => {
-                stations[station].suspension_force_n = -tension;
-                stations[station].suspension_deflection_m = -delta;
+        match e {
+            Element::Suspension(s) => {
+                let tension = s.k_n_per_m * delta;
+                stations[s.station].suspension_force_n = -tension;
+                stations[s.station].suspension_deflection_m = -delta;
             }
-            ElementKind::Ground { station } => {
-                stations[station].pad_load_n = -tension;
-                stations[station].wheel_load_n += -tension;
-                stations[station].ground_deflection_m = -delta;
+            Element::Ground(g) => {
+                let (pad, wheel) = g.loads_n(delta);
+                stations[g.station].pad_load_n = pad;
+                stations[g.station].wheel_load_n = wheel;
+                stations[g.station].ground_deflection_m = -delta;
             }
-            ElementKind::TrackTension { station } => {
-                stations[station].wheel_load_n += -tension;
-            }
-            ElementKind::BeltSpan { .. } | ElementKind::Seat => {}
+            Element::Belt(_) | Element::Seat(_) => {}
         }
     }
     let total_weight_n = model.gravity_m_per_s2

@@ -40,7 +40,7 @@ use common::{
 };
 use trackride::dsp::Complex;
 use trackride::linalg::Matrix;
-use trackride::model::{ElementKind, dof};
+use trackride::model::{Element, dof};
 use trackride::sim::{
     self, ChannelKind, LinearDiscretization, NonlinearOptions, Response, RoadInput, RunSettings,
     SimError, Solver, SolverReport, StepStats, Tolerances,
@@ -375,13 +375,13 @@ fn probes(v: &Vehicle, m: &Model) -> Vec<Probe> {
     };
     // Total element force −(N₀ + k δ + c δ̇), δ = coupling·q + b r.
     let compression = |p: &mut Probe, e: &trackride::model::Element| {
-        for &(j, aj) in &e.coupling {
-            p.a[j] -= e.stiffness_n_per_m * aj;
-            p.b[j] -= e.damping_n_s_per_m * aj;
+        for &(j, aj) in e.couplings().as_slice() {
+            p.a[j.index()] -= e.stiffness_n_per_m() * aj;
+            p.b[j.index()] -= e.damping_n_s_per_m() * aj;
         }
-        if let Some((s, b)) = e.road {
+        if let Some((s, b)) = e.road() {
             p.road
-                .push((s, -e.stiffness_n_per_m * b, -e.damping_n_s_per_m * b));
+                .push((s, -e.stiffness_n_per_m() * b, -e.damping_n_s_per_m() * b));
         }
     };
 
@@ -431,18 +431,15 @@ fn probes(v: &Vehicle, m: &Model) -> Vec<Probe> {
         let mut ground = Probe::zero(format!("contact_force_{}", s.name), n);
         ground.offset = st.stations[i].wheel_load_n;
         for e in &m.elements {
-            match e.kind {
-                ElementKind::Suspension { station } if station == i => {
-                    for &(j, aj) in &e.coupling {
-                        defl.a[j] -= aj;
+            match e {
+                Element::Suspension(su) if su.station == i => {
+                    for &(j, aj) in su.couplings.as_slice() {
+                        defl.a[j.index()] -= aj;
                     }
                     compression(&mut force, e);
                 }
-                ElementKind::Ground { station } | ElementKind::TrackTension { station }
-                    if station == i =>
-                {
-                    compression(&mut ground, e);
-                }
+                // The ground contact: pad and parallel track tension.
+                Element::Ground(g) if g.station == i => compression(&mut ground, e),
                 _ => {}
             }
         }

@@ -44,9 +44,9 @@ pub fn run(v: &Vehicle, json: bool) -> Result<()> {
     for e in &m.elements {
         outln!(
             "  {:<28} k = {:>12.1} N/m  c = {:>9.2} N·s/m",
-            e.label,
-            e.stiffness_n_per_m,
-            e.damping_n_s_per_m
+            e.label(),
+            e.stiffness_n_per_m(),
+            e.damping_n_s_per_m()
         );
     }
     Ok(())

@@ -4,8 +4,10 @@
 
 mod assemble;
 pub mod dof;
+pub mod elements;
 
-pub use assemble::{Element, ElementKind};
+pub use dof::Dof;
+pub use elements::Element;
 
 use crate::linalg::Matrix;
 use crate::vehicle::Vehicle;
@@ -42,8 +44,8 @@ pub struct Model {
 impl Model {
     /// Assemble M, C, K, K_r, C_r element by element (MODEL.md §2).
     ///
-    /// Every element contributes through its relative coordinate
-    /// `δ = Σ a_j q_j + b r_s`: `K += k a aᵀ`, `C += c a aᵀ`,
+    /// Every element ([`elements`]) contributes through its relative
+    /// coordinate `δ = Σ a_j q_j + b r_s`: `K += k a aᵀ`, `C += c a aᵀ`,
     /// `K_r[:, s] -= k b a`, `C_r[:, s] -= c b a`. No error cases: a validated
     /// [`Vehicle`] always assembles.
     pub fn from_vehicle(vehicle: &Vehicle) -> Self {

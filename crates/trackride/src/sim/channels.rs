@@ -210,22 +210,24 @@ impl Block {
         let (d, dd) = (&mut d[..len], &mut dd[..len]);
         for &ei in elements {
             let e = &fm.elements[ei];
+            let law = &fm.packed[ei].law;
             d.fill(0.0);
             dd.fill(0.0);
-            let cpl = fm.coupling(e);
+            let cpl = e.couplings().as_slice();
             for &(j, a) in cpl {
-                axpy(a, Self::var(&self.q, j, len), d);
-                axpy(a, Self::var(&self.qd, j, len), dd);
+                axpy(a, Self::var(&self.q, j.index(), len), d);
+                axpy(a, Self::var(&self.qd, j.index(), len), dd);
             }
-            if let Some((s, b)) = e.road {
+            if let Some((s, b)) = e.road() {
                 axpy(b, Self::var(&self.r, s, len), d);
                 axpy(b, Self::var(&self.rd, s, len), dd);
             }
             let t = &mut self.tension[ei * BLOCK..ei * BLOCK + len];
             for ((t, &x), &xd) in t.iter_mut().zip(d.iter()).zip(dd.iter()) {
-                *t = e.k * x + e.c * xd;
+                *t = law.k * x + law.c * xd;
             }
             for &(j, a) in cpl {
+                let j = j.index();
                 let t = &self.tension[ei * BLOCK..ei * BLOCK + len];
                 axpy(-a, t, &mut self.qdd[j * BLOCK..j * BLOCK + len]);
             }
@@ -517,7 +519,7 @@ impl Recorder {
     pub fn needed_elements(&self, fm: &ForceModel) -> Vec<usize> {
         let n = fm.n_dofs();
         let mut accel_dof = vec![false; n];
-        let mut needed = vec![false; fm.elements.len()];
+        let mut needed = vec![false; fm.n_elements()];
         for src in &self.sources {
             match *src {
                 Source::HullPointAccel { .. } => {
@@ -541,7 +543,11 @@ impl Recorder {
             }
         }
         for (i, e) in fm.elements.iter().enumerate() {
-            if fm.coupling(e).iter().any(|&(j, _)| accel_dof[j]) {
+            if e.couplings()
+                .as_slice()
+                .iter()
+                .any(|&(j, _)| accel_dof[j.index()])
+            {
                 needed[i] = true;
             }
         }
@@ -560,7 +566,7 @@ impl Recorder {
         let (q, qd, qdd, r, tension) = (&block.q, &block.qd, &block.qdd, &block.r, &block.tension);
         // Total force of element e, compression (pushing up) positive.
         let total = |e: usize| {
-            let n0 = fm.elements[e].n0;
+            let n0 = fm.packed[e].n0;
             Block::var(tension, e, len).iter().map(move |t| -(n0 + t))
         };
         for (ch, src) in self.channels.iter_mut().zip(&self.sources) {
@@ -590,8 +596,8 @@ impl Recorder {
                     data.resize(start + len, 0.0);
                     let out = &mut data[start..];
                     let e = &fm.elements[fm.suspension_of[i]];
-                    for &(j, a) in fm.coupling(e) {
-                        axpy(-a, Block::var(q, j, len), out);
+                    for &(j, a) in e.couplings().as_slice() {
+                        axpy(-a, Block::var(q, j.index(), len), out);
                     }
                 }
                 Source::SuspForce(i) => data.extend(total(fm.suspension_of[i])),
@@ -607,7 +613,7 @@ impl Recorder {
                     let out = &mut data[start..];
                     for &e in &fm.suspension_of {
                         let n0 = if matches!(src, Source::HullForceTotal) {
-                            fm.elements[e].n0
+                            fm.packed[e].n0
                         } else {
                             0.0
                         };

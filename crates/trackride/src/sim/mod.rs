@@ -478,7 +478,7 @@ impl<'v> Simulator<'v> {
             reason: format!("no channel called {bad:?}"),
         })?;
         let statics = statics::solve(vehicle, model)?;
-        let fm = ForceModel::new(vehicle, model, &statics);
+        let fm = ForceModel::new(model, &statics);
         let disc = match solver {
             Solver::Linear => Some(LinearDiscretization::new(model, dt_s)?),
             Solver::Nonlinear { .. } => None,
@@ -637,7 +637,7 @@ fn run_on(
         ),
     };
     let mut rec = rec.expect("channel names checked in Simulator::new");
-    let mut block = Block::new(n, m, fm.elements.len());
+    let mut block = Block::new(n, m, fm.n_elements());
     let report_every = (n_samples / 100).max(1);
 
     let solver = match (&sim.disc, settings.solver) {

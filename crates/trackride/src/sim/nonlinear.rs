@@ -139,7 +139,7 @@ impl<'a> System<'a> {
             opts,
             r: vec![0.0; m],
             rd: vec![0.0; m],
-            tension: vec![0.0; fm.elements.len()],
+            tension: vec![0.0; fm.n_elements()],
             evals: 0,
         }
     }
@@ -464,9 +464,10 @@ pub(crate) fn integrate(
         if nsw > 0 && !landing {
             sys.switching(t + h, &y_new, &mut g_new);
             if changed(&g_old, &g_new) {
-                // Bracket [lo, hi] of the first sign change, narrowed by the
-                // Illinois variant of regula falsi on the function that
-                // crosses first (bisection when it stalls).
+                // Bracket [lo, hi] of the first sign change, narrowed by
+                // regula falsi on the function that crosses first, and by
+                // bisection once the upper end was kept twice in a row (the
+                // one-sided stall of regula falsi).
                 let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
                 g_lo.copy_from_slice(&g_old);
                 g_hi.copy_from_slice(&g_new);
@@ -486,13 +487,6 @@ pub(crate) fn integrate(
                         lo = mid;
                         g_lo.copy_from_slice(&g_mid);
                         kept_hi += 1;
-                        if kept_hi >= 2 {
-                            // Illinois: halve the retained end's values so
-                            // the next estimate moves towards it.
-                            for v in &mut g_hi {
-                                *v *= 0.5;
-                            }
-                        }
                     }
                 }
                 if hi < 1.0 - 1e-6 {

@@ -20,6 +20,7 @@ use serde::Serialize;
 use std::path::Path;
 
 pub use crate::input::{InputError, Quantity};
+pub use crate::model::elements::SpringLaw;
 
 /// The embedded default vehicle: the paper's ICV BMP-II (Tables 1–3).
 pub const BMP2_TOML: &str = include_str!("../../../../vehicles/bmp2.toml");
@@ -143,6 +144,9 @@ pub struct Spring {
     /// Torsion-bar geometry: the source of the rate when `origin` is
     /// `Geometry`, a comparison-only record (`geometry_check`) otherwise.
     pub geometry: Option<TorsionBar>,
+    /// The spring characteristic: linear, or a nonlinear unit whose tangent
+    /// rate at the static position is `wheel_rate_n_per_m`.
+    pub law: SpringLaw,
 }
 
 /// Damper geometry (paper Table 1, Eq. 3).

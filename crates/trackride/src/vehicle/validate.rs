@@ -16,8 +16,8 @@ use super::raw::{
 };
 use super::{
     CheckedVehicle, Damper, DamperGeometry, Ground, Hull, LinearDamping, Quantity, RateOrigin,
-    Seat, Sensor, Side, Spring, Station, TorsionBar, TrackTension, Travel, Vehicle, VehicleError,
-    VehicleWarning,
+    Seat, Sensor, Side, Spring, SpringLaw, Station, TorsionBar, TrackTension, Travel, Vehicle,
+    VehicleError, VehicleWarning,
 };
 
 /// Maximum |x| of any point, m.
@@ -658,6 +658,7 @@ impl Validator<'_> {
                     wheel_rate_n_per_m: self.stiffness(&format!("{path}.wheel_rate_n_per_m"), k)?,
                     origin: RateOrigin::Stated,
                     geometry,
+                    law: SpringLaw::Linear,
                 })
             }
             (None, Some(tb)) => {
@@ -681,6 +682,7 @@ impl Validator<'_> {
                     wheel_rate_n_per_m: Quantity { value: k, source: Some("Eq. 2 from torsion_bar geometry".into()) },
                     origin: RateOrigin::Geometry,
                     geometry: Some(bar),
+                    law: SpringLaw::Linear,
                 })
             }
         }

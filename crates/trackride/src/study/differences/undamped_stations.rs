@@ -6,7 +6,7 @@ use std::f64::consts::TAU;
 use serde::Serialize;
 
 use crate::modal::{self, DampedMode};
-use crate::model::{ElementKind, Model, dof};
+use crate::model::{Element, Model, dof};
 
 use super::super::StudyError;
 use super::super::paper_study::Study;
@@ -38,11 +38,11 @@ pub struct UndampedStations {
 pub fn remove_ground_damping(m: &mut Model) {
     let elements = m.elements.clone();
     for e in &elements {
-        if let ElementKind::Ground { .. } = e.kind {
-            let c = e.damping_n_s_per_m;
-            for &(i, a) in &e.coupling {
-                for &(j, b) in &e.coupling {
-                    m.C[(i, j)] -= c * a * b;
+        if let Element::Ground(g) = e {
+            let c = g.pad_c_n_s_per_m;
+            for &(i, a) in g.couplings.as_slice() {
+                for &(j, b) in g.couplings.as_slice() {
+                    m.C[(i.index(), j.index())] -= c * a * b;
                 }
             }
         }

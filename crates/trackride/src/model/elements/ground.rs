@@ -1,0 +1,104 @@
+//! The ground contact of a station: the track pad and, with the `parallel`
+//! track-tension model, the equivalent track-tension spring beside it, merged
+//! into one element between wheel i and the road under it (MODEL.md §2).
+//!
+//! Relative coordinate `δ = z_i − r_i` (δ < 0: compressed). Linear model:
+//! `N = (k_pad + k_tt) δ + c_pad δ̇`. Nonlinear: the contact cannot pull, so
+//! wherever the total tension `N₀ + N` would be positive the wheel lifts off
+//! and `N = −N₀`.
+
+use super::{Couplings, Dof, ForceLaw, Law};
+
+/// A ground contact.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GroundContact {
+    /// 0-based station index.
+    pub station: usize,
+    /// Station name.
+    pub station_name: String,
+    /// `ground L1`.
+    pub label: String,
+    /// `z_i`.
+    pub couplings: Couplings,
+    /// Track-pad stiffness, N/m.
+    pub pad_k_n_per_m: f64,
+    /// Track-pad damping, N·s/m.
+    pub pad_c_n_s_per_m: f64,
+    /// Parallel track-tension stiffness, N/m (`None` without it).
+    pub track_tension_k_n_per_m: Option<f64>,
+}
+
+impl GroundContact {
+    /// The contact under wheel `station` (named `name`).
+    pub fn new(
+        station: usize,
+        name: &str,
+        pad_k_n_per_m: f64,
+        pad_c_n_s_per_m: f64,
+        track_tension_k_n_per_m: Option<f64>,
+    ) -> Self {
+        Self {
+            station,
+            station_name: name.to_string(),
+            label: format!("ground {name}"),
+            couplings: Couplings::new(&[(Dof::wheel(station), 1.0)]),
+            pad_k_n_per_m,
+            pad_c_n_s_per_m,
+            track_tension_k_n_per_m,
+        }
+    }
+
+    /// Road term `(station, b = −1)`.
+    pub fn road(&self) -> (usize, f64) {
+        (self.station, -1.0)
+    }
+
+    /// Pad, then track tension (`(k, c)` each).
+    pub(super) fn parts(&self) -> ((f64, f64), Option<(f64, f64)>) {
+        (
+            (self.pad_k_n_per_m, self.pad_c_n_s_per_m),
+            self.track_tension_k_n_per_m.map(|k| (k, 0.0)),
+        )
+    }
+
+    /// Pad load and total wheel load at stretch `delta` (m), N, pushing up
+    /// positive: `(−k_pad δ, −k_pad δ − k_tt δ)`.
+    pub fn loads_n(&self, delta: f64) -> (f64, f64) {
+        let pad = -(self.pad_k_n_per_m * delta);
+        // Summed from +0.0, part after part.
+        let mut wheel = 0.0 + pad;
+        if let Some(k) = self.track_tension_k_n_per_m {
+            wheel += -(k * delta);
+        }
+        (pad, wheel)
+    }
+
+    /// Unilateral linear contact of stiffness `k_pad + k_tt` and damping `c_pad`.
+    pub fn force_law(&self) -> ForceLaw {
+        let k = match self.track_tension_k_n_per_m {
+            Some(k_tt) => self.pad_k_n_per_m + k_tt,
+            None => self.pad_k_n_per_m,
+        };
+        let c = match self.track_tension_k_n_per_m {
+            Some(_) => self.pad_c_n_s_per_m + 0.0,
+            None => self.pad_c_n_s_per_m,
+        };
+        ForceLaw {
+            unilateral: true,
+            ..ForceLaw::linear(k, c)
+        }
+    }
+
+    /// `ground contact stiffness (pad and track tension) of station L1`, ….
+    pub fn describe(&self, law: Law) -> String {
+        let st = &self.station_name;
+        match law {
+            Law::Spring => {
+                format!("ground contact stiffness (pad and track tension) of station {st}")
+            }
+            Law::Damper => format!("ground contact damping of station {st}"),
+            Law::LiftOff => format!("ground contact of station {st}"),
+            _ => format!("{} of station {st}", law.word()),
+        }
+    }
+}
