@@ -14,8 +14,8 @@ use thiserror::Error;
 use crate::complex::Complex;
 use crate::linalg::{self, LinalgError, Matrix};
 use crate::model::Model;
-use crate::model::dof::{self, HULL_BOUNCE, HULL_PITCH, HULL_ROLL, SEAT_BOUNCE};
-use crate::sim::{ChannelKind, Response};
+use crate::model::outputs::{self, ChannelKind, Output, Term};
+use crate::sim::Response;
 use crate::vehicle::{Side, Vehicle};
 
 /// Errors of the transmissibility analyses.
@@ -48,7 +48,10 @@ pub enum TransmissibilityError {
     },
 }
 
-/// A linear output: `y = a_q·q + a_v·q̇ + a_a·q̈ + b_r·r`.
+/// A linear output in the frequency domain:
+/// `y = a_q·q + a_v·q̇ + a_a·q̈ + b_r·r + b_rd·ṙ`, the dynamic part of an
+/// [`Output`] with every element force replaced by its linear law
+/// `N = k (a·q + b r) + c (a·q̇ + b ṙ)` and the output's display scale applied.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LinearOutput {
     /// Channel name (as in the time simulation).
@@ -63,24 +66,61 @@ pub struct LinearOutput {
     pub a_a: Vec<f64>,
     /// Road displacement coefficients per station.
     pub b_r: Vec<f64>,
+    /// Road velocity coefficients per station.
+    pub b_rd: Vec<f64>,
 }
 
 impl LinearOutput {
-    fn zero(name: &str, kind: ChannelKind, n: usize, m: usize) -> Self {
-        Self {
-            name: name.into(),
-            kind,
+    /// The frequency-domain form of `output` for `model`, `None` when it is
+    /// not linear (an indicator). Static parts (constants, static tensions)
+    /// do not enter a frequency response.
+    pub fn from_output(model: &Model, output: &Output) -> Option<Self> {
+        if !output.is_linear() {
+            return None;
+        }
+        let (n, m) = (model.n_dofs(), model.n_stations());
+        let mut o = Self {
+            name: output.name.clone(),
+            kind: output.kind,
             a_q: vec![0.0; n],
             a_v: vec![0.0; n],
             a_a: vec![0.0; n],
             b_r: vec![0.0; m],
+            b_rd: vec![0.0; m],
+        };
+        let scale = output.kind.display_scale();
+        for t in &output.terms {
+            match *t {
+                Term::Q(j, a) => o.a_q[j.index()] += a * scale,
+                Term::Qd(j, a) => o.a_v[j.index()] += a * scale,
+                Term::Qdd(j, a) => o.a_a[j.index()] += a * scale,
+                Term::Road(s, b) => o.b_r[s] += b * scale,
+                Term::Force {
+                    element, weight, ..
+                } => {
+                    let e = &model.elements[element];
+                    for (k, c) in e.linear_parts() {
+                        let (wk, wc) = (weight * scale * k, weight * scale * c);
+                        for &(j, a) in e.couplings().as_slice() {
+                            o.a_q[j.index()] += wk * a;
+                            o.a_v[j.index()] += wc * a;
+                        }
+                        if let Some((s, b)) = e.road() {
+                            o.b_r[s] += wk * b;
+                            o.b_rd[s] += wc * b;
+                        }
+                    }
+                }
+            }
         }
+        Some(o)
     }
 
     /// The output of the time-simulation channel `name`, where it is linear:
-    /// accelerations, rates (deg/s), displacements, suspension deflections,
-    /// dynamic suspension and contact forces (spring part plus damper part
-    /// of the linear model) and `hull_force_dyn`.
+    /// accelerations, rates (deg/s), displacements, road heights,
+    /// suspension deflections, suspension and contact forces and the hull
+    /// force sums (their dynamic parts, spring part plus damper part of the
+    /// linear model).
     ///
     /// # Errors
     /// [`TransmissibilityError::UnknownOutput`] listing the valid names.
@@ -89,136 +129,23 @@ impl LinearOutput {
         model: &Model,
         name: &str,
     ) -> Result<Self, TransmissibilityError> {
-        let n = model.n_dofs();
-        let m = model.n_stations();
-        let hull_point = |o: &mut Vec<f64>, x: f64, y: f64, w: f64| {
-            o[HULL_BOUNCE] += w;
-            o[HULL_PITCH] += w * x;
-            o[HULL_ROLL] += w * y;
-        };
-        let station = |s: &str| vehicle.stations.iter().position(|st| st.name == s);
-        let acc = ChannelKind::Acceleration;
-        let mut out = match name {
-            "accel_hull_cg" => {
-                let mut o = Self::zero(name, acc, n, m);
-                o.a_a[HULL_BOUNCE] = 1.0;
-                o
-            }
-            "accel_seat" => {
-                let mut o = Self::zero(name, acc, n, m);
-                o.a_a[SEAT_BOUNCE] = 1.0;
-                o
-            }
-            "accel_seat_floor" => {
-                let mut o = Self::zero(name, acc, n, m);
-                hull_point(
-                    &mut o.a_a,
-                    vehicle.seat.x_m.value,
-                    vehicle.seat.y_m.value,
-                    1.0,
-                );
-                o
-            }
-            "pitch_rate" | "roll_rate" => {
-                let mut o = Self::zero(name, ChannelKind::AngularRate, n, m);
-                o.a_v[if name == "pitch_rate" {
-                    HULL_PITCH
-                } else {
-                    HULL_ROLL
-                }] = 1f64.to_degrees();
-                o
-            }
-            "disp_hull_cg" => {
-                let mut o = Self::zero(name, ChannelKind::Displacement, n, m);
-                o.a_q[HULL_BOUNCE] = 1.0;
-                o
-            }
-            "disp_seat" => {
-                let mut o = Self::zero(name, ChannelKind::Displacement, n, m);
-                o.a_q[SEAT_BOUNCE] = 1.0;
-                o
-            }
-            "hull_force_dyn" => {
-                let mut o = Self::zero(name, ChannelKind::Force, n, m);
-                for (i, s) in vehicle.stations.iter().enumerate() {
-                    add_suspension_force(&mut o, vehicle, i, s.x_m.value, s.y_m.value);
-                }
-                o
-            }
-            _ => {
-                let mut found = None;
-                if let Some(st) = name.strip_prefix("accel_hull_").and_then(station) {
-                    let mut o = Self::zero(name, acc, n, m);
-                    let s = &vehicle.stations[st];
-                    hull_point(&mut o.a_a, s.x_m.value, s.y_m.value, 1.0);
-                    found = Some(o);
-                } else if let Some(st) = name.strip_prefix("accel_wheel_").and_then(station) {
-                    let mut o = Self::zero(name, acc, n, m);
-                    o.a_a[dof::wheel(st)] = 1.0;
-                    found = Some(o);
-                } else if let Some(sn) = name.strip_prefix("accel_sensor_") {
-                    if let Some(s) = vehicle.sensors.iter().find(|s| s.name == sn) {
-                        let mut o = Self::zero(name, acc, n, m);
-                        hull_point(&mut o.a_a, s.x_m.value, s.y_m.value, 1.0);
-                        found = Some(o);
-                    }
-                } else if let Some(st) = name.strip_prefix("susp_defl_").and_then(station) {
-                    // Compression = z − u.
-                    let mut o = Self::zero(name, ChannelKind::Displacement, n, m);
-                    let s = &vehicle.stations[st];
-                    hull_point(&mut o.a_q, s.x_m.value, s.y_m.value, -1.0);
-                    o.a_q[dof::wheel(st)] = 1.0;
-                    found = Some(o);
-                } else if let Some(st) = name.strip_prefix("susp_force_").and_then(station) {
-                    let mut o = Self::zero(name, ChannelKind::Force, n, m);
-                    let s = &vehicle.stations[st];
-                    add_suspension_force(&mut o, vehicle, st, s.x_m.value, s.y_m.value);
-                    found = Some(o);
-                } else if let Some(st) = name.strip_prefix("road_").and_then(station) {
-                    let mut o = Self::zero(name, ChannelKind::Displacement, n, m);
-                    o.b_r[st] = 1.0;
-                    found = Some(o);
-                }
-                found.ok_or_else(|| TransmissibilityError::UnknownOutput {
-                    name: name.into(),
-                    available: Self::names(vehicle).join(", "),
-                })?
-            }
-        };
-        out.name = name.to_string();
-        Ok(out)
+        outputs::all(vehicle, model)
+            .iter()
+            .find(|o| o.name == name)
+            .and_then(|o| Self::from_output(model, o))
+            .ok_or_else(|| TransmissibilityError::UnknownOutput {
+                name: name.into(),
+                available: Self::names(vehicle).join(", "),
+            })
     }
 
-    /// Every name accepted by [`LinearOutput::by_name`].
+    /// Every name accepted by [`LinearOutput::by_name`], in channel order.
     pub fn names(vehicle: &Vehicle) -> Vec<String> {
-        let mut v: Vec<String> = [
-            "accel_hull_cg",
-            "accel_seat",
-            "accel_seat_floor",
-            "pitch_rate",
-            "roll_rate",
-            "disp_hull_cg",
-            "disp_seat",
-            "hull_force_dyn",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-        for s in &vehicle.stations {
-            for p in [
-                "accel_hull_",
-                "accel_wheel_",
-                "susp_defl_",
-                "susp_force_",
-                "road_",
-            ] {
-                v.push(format!("{p}{}", s.name));
-            }
-        }
-        for s in &vehicle.sensors {
-            v.push(format!("accel_sensor_{}", s.name));
-        }
-        v
+        outputs::all(vehicle, &Model::from_vehicle(vehicle))
+            .into_iter()
+            .filter(Output::is_linear)
+            .map(|o| o.name)
+            .collect()
     }
 
     /// Complex response `Y` for DOF amplitudes `Q` and road amplitudes `R` at ω.
@@ -233,25 +160,15 @@ impl LinearOutput {
         }
         for s in 0..r.len() {
             y += r[s].scale(self.b_r[s]);
+            if self.b_rd[s] != 0.0 {
+                y += r[s]
+                    * Complex {
+                        re: 0.0,
+                        im: omega * self.b_rd[s],
+                    };
+            }
         }
         y
-    }
-}
-
-/// Dynamic suspension force (compression positive) of station `st` into the
-/// hull: `−(k δ + c δ̇)`, δ = u − z, using the linear model's k and c.
-fn add_suspension_force(o: &mut LinearOutput, vehicle: &Vehicle, st: usize, x: f64, y: f64) {
-    let s = &vehicle.stations[st];
-    let k = s.spring.wheel_rate_n_per_m.value;
-    let c = s
-        .damper
-        .as_ref()
-        .map_or(0.0, |d| vehicle.linear_damping.pick(d));
-    for (coef, w) in [(&mut o.a_q, k), (&mut o.a_v, c)] {
-        coef[HULL_BOUNCE] -= w;
-        coef[HULL_PITCH] -= w * x;
-        coef[HULL_ROLL] -= w * y;
-        coef[dof::wheel(st)] += w;
     }
 }
 

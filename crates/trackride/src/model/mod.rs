@@ -5,9 +5,11 @@
 mod assemble;
 pub mod dof;
 pub mod elements;
+pub mod outputs;
 
 pub use dof::Dof;
 pub use elements::Element;
+pub use outputs::{ChannelKind, Output, Term};
 
 use crate::linalg::Matrix;
 use crate::vehicle::Vehicle;

@@ -1,37 +1,10 @@
 //! Output channels (names and units) recorded from the simulated state.
 
 use super::forces::ForceModel;
-use crate::model::dof::{self, HULL_BOUNCE, HULL_PITCH, HULL_ROLL, SEAT_BOUNCE};
-use crate::vehicle::Vehicle;
+use crate::model::outputs::{Output, Term};
 use serde::Serialize;
 
-/// Physical kind of a channel (selects units and metrics at the edges).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-pub enum ChannelKind {
-    /// Vertical acceleration, m/s².
-    Acceleration,
-    /// Angular rate, deg/s.
-    AngularRate,
-    /// Displacement, m.
-    Displacement,
-    /// Force, N.
-    Force,
-    /// A 0/1 state.
-    State,
-}
-
-impl ChannelKind {
-    /// Unit string.
-    pub fn unit(self) -> &'static str {
-        match self {
-            ChannelKind::Acceleration => "m/s^2",
-            ChannelKind::AngularRate => "deg/s",
-            ChannelKind::Displacement => "m",
-            ChannelKind::Force => "N",
-            ChannelKind::State => "-",
-        }
-    }
-}
+pub use crate::model::outputs::ChannelKind;
 
 /// One recorded signal.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -51,35 +24,6 @@ impl Channel {
     pub fn unit(&self) -> &'static str {
         self.kind.unit()
     }
-}
-
-/// What one channel is computed from.
-#[derive(Clone, Copy, Debug)]
-enum Source {
-    /// Vertical acceleration of the hull point `(x, y)`: `q̈_Z + x q̈_θ + y q̈_φ`.
-    HullPointAccel { x: f64, y: f64 },
-    /// Acceleration of a DOF.
-    DofAccel(usize),
-    /// Rate of a DOF, converted to deg/s.
-    DofRateDeg(usize),
-    /// Displacement of a DOF.
-    DofDisp(usize),
-    /// Vertical displacement of the hull point `(x, y)`: `Z + x θ + y φ`.
-    HullPointDisp { x: f64, y: f64 },
-    /// Dynamic suspension compression of a station: −δ.
-    SuspDeflection(usize),
-    /// Total suspension force (static + dynamic), compression positive.
-    SuspForce(usize),
-    /// Total ground contact force, pushing up positive.
-    ContactForce(usize),
-    /// 1 when the contact force is not positive (lifted, or would lift in the linear model).
-    LiftOff(usize),
-    /// Road height under a station.
-    Road(usize),
-    /// Sum of total suspension forces into the hull.
-    HullForceTotal,
-    /// Dynamic part of the sum.
-    HullForceDynamic,
 }
 
 /// Samples kept per block: the loops over a block run along time, so they
@@ -276,199 +220,28 @@ fn axpy(a: f64, x: &[f64], y: &mut [f64]) {
     }
 }
 
-/// Every channel the simulation can record for `vehicle`, in output order:
-/// `(name, description, kind)`.
-pub fn available(vehicle: &Vehicle) -> Vec<(String, String, ChannelKind)> {
-    plan(vehicle)
-        .into_iter()
-        .map(|(n, d, k, _)| (n, d, k))
-        .collect()
-}
-
 /// Builds the channel list and fills it block by block.
 ///
-/// Each channel's values for a block come from one loop along time over the
-/// block's primitives, appended with one `extend`.
+/// Each channel's values for a block come from one loop along time per term
+/// of its [`Output`] over the block's primitives.
 pub(crate) struct Recorder {
-    /// Each recorded channel's source, in channel order.
-    sources: Vec<Source>,
+    /// Each recorded channel's definition, in channel order.
+    outputs: Vec<Output>,
     pub channels: Vec<Channel>,
 }
 
-type Planned = (String, String, ChannelKind, Source);
-
-/// Every channel with its source, in output order.
-fn plan(vehicle: &Vehicle) -> Vec<Planned> {
-    {
-        let mut list: Vec<Planned> = Vec::new();
-        let acc = ChannelKind::Acceleration;
-        list.push((
-            "accel_hull_cg".into(),
-            "vertical acceleration of the hull CG".into(),
-            acc,
-            Source::DofAccel(HULL_BOUNCE),
-        ));
-        for s in &vehicle.stations {
-            list.push((
-                format!("accel_hull_{}", s.name),
-                format!(
-                    "vertical acceleration of the hull at station {} (arm pivot)",
-                    s.name
-                ),
-                acc,
-                Source::HullPointAccel {
-                    x: s.x_m.value,
-                    y: s.y_m.value,
-                },
-            ));
-        }
-        for s in &vehicle.sensors {
-            list.push((
-                format!("accel_sensor_{}", s.name),
-                format!("vertical acceleration of the hull at sensor {}", s.name),
-                acc,
-                Source::HullPointAccel {
-                    x: s.x_m.value,
-                    y: s.y_m.value,
-                },
-            ));
-        }
-        list.push((
-            "accel_seat".into(),
-            "vertical acceleration of the driver seat".into(),
-            acc,
-            Source::DofAccel(SEAT_BOUNCE),
-        ));
-        list.push((
-            "accel_seat_floor".into(),
-            "vertical acceleration of the hull floor under the seat".into(),
-            acc,
-            Source::HullPointAccel {
-                x: vehicle.seat.x_m.value,
-                y: vehicle.seat.y_m.value,
-            },
-        ));
-        for (i, s) in vehicle.stations.iter().enumerate() {
-            list.push((
-                format!("accel_wheel_{}", s.name),
-                format!("vertical acceleration of road wheel {}", s.name),
-                acc,
-                Source::DofAccel(dof::wheel(i)),
-            ));
-        }
-        list.push((
-            "pitch_rate".into(),
-            "hull pitch rate (nose up positive)".into(),
-            ChannelKind::AngularRate,
-            Source::DofRateDeg(HULL_PITCH),
-        ));
-        list.push((
-            "roll_rate".into(),
-            "hull roll rate (left up positive)".into(),
-            ChannelKind::AngularRate,
-            Source::DofRateDeg(HULL_ROLL),
-        ));
-        list.push((
-            "disp_hull_cg".into(),
-            "hull CG vertical displacement from static".into(),
-            ChannelKind::Displacement,
-            Source::DofDisp(HULL_BOUNCE),
-        ));
-        list.push((
-            "disp_seat".into(),
-            "seat vertical displacement from static".into(),
-            ChannelKind::Displacement,
-            Source::DofDisp(SEAT_BOUNCE),
-        ));
-        list.push((
-            "disp_seat_floor".into(),
-            "hull floor under the seat, vertical displacement from static".into(),
-            ChannelKind::Displacement,
-            Source::HullPointDisp {
-                x: vehicle.seat.x_m.value,
-                y: vehicle.seat.y_m.value,
-            },
-        ));
-        for (i, s) in vehicle.stations.iter().enumerate() {
-            list.push((
-                format!("road_{}", s.name),
-                format!("road height under station {}", s.name),
-                ChannelKind::Displacement,
-                Source::Road(i),
-            ));
-        }
-        for (i, s) in vehicle.stations.iter().enumerate() {
-            list.push((
-                format!("susp_defl_{}", s.name),
-                format!(
-                    "suspension deflection at {} from static, compression positive",
-                    s.name
-                ),
-                ChannelKind::Displacement,
-                Source::SuspDeflection(i),
-            ));
-        }
-        for (i, s) in vehicle.stations.iter().enumerate() {
-            list.push((
-                format!("susp_force_{}", s.name),
-                format!(
-                    "suspension force at {} including static preload, compression positive",
-                    s.name
-                ),
-                ChannelKind::Force,
-                Source::SuspForce(i),
-            ));
-        }
-        for (i, s) in vehicle.stations.iter().enumerate() {
-            list.push((
-                format!("contact_force_{}", s.name),
-                format!(
-                    "ground contact force under {} including static load",
-                    s.name
-                ),
-                ChannelKind::Force,
-                Source::ContactForce(i),
-            ));
-        }
-        list.push((
-            "hull_force_total".into(),
-            "sum of suspension forces into the hull, including static".into(),
-            ChannelKind::Force,
-            Source::HullForceTotal,
-        ));
-        list.push((
-            "hull_force_dyn".into(),
-            "sum of suspension forces into the hull, dynamic part".into(),
-            ChannelKind::Force,
-            Source::HullForceDynamic,
-        ));
-        for (i, s) in vehicle.stations.iter().enumerate() {
-            list.push((
-                format!("lift_off_{}", s.name),
-                format!(
-                    "1 when wheel {} has no ground contact (linear model: would lift)",
-                    s.name
-                ),
-                ChannelKind::State,
-                Source::LiftOff(i),
-            ));
-        }
-        list
-    }
-}
-
 impl Recorder {
-    /// The channels named in `select` (all when `None`), in output order,
-    /// each with room for `n_samples`.
+    /// The channels of `outputs` named in `select` (all when `None`), in
+    /// output order, each with room for `n_samples`.
     ///
     /// # Errors
-    /// The first name in `select` that is not a channel of `vehicle`.
+    /// The first name in `select` that is not one of `outputs`.
     pub fn new(
-        vehicle: &Vehicle,
+        outputs: &[Output],
         n_samples: usize,
         select: Option<&[&str]>,
     ) -> Result<Self, String> {
-        Self::with_buffers(vehicle, n_samples, select, Vec::new())
+        Self::with_buffers(outputs, n_samples, select, Vec::new())
     }
 
     /// As [`Recorder::new`], taking the channels' sample vectors from
@@ -477,24 +250,26 @@ impl Recorder {
     /// # Errors
     /// As [`Recorder::new`].
     pub fn with_buffers(
-        vehicle: &Vehicle,
+        outputs: &[Output],
         n_samples: usize,
         select: Option<&[&str]>,
         mut buffers: Vec<Vec<f64>>,
     ) -> Result<Self, String> {
-        let list = plan(vehicle);
         if let Some(names) = select {
-            if let Some(bad) = names.iter().find(|n| !list.iter().any(|c| c.0 == **n)) {
+            if let Some(bad) = names
+                .iter()
+                .find(|n| !outputs.iter().any(|o| o.name == **n))
+            {
                 return Err((*bad).to_string());
             }
         }
-        let mut sources = Vec::new();
+        let mut kept = Vec::new();
         let mut channels = Vec::new();
-        for (name, description, kind, src) in list {
-            if select.is_some_and(|names| !names.contains(&name.as_str())) {
+        for o in outputs {
+            if select.is_some_and(|names| !names.contains(&o.name.as_str())) {
                 continue;
             }
-            sources.push(src);
+            kept.push(o.clone());
             let data = match buffers.pop() {
                 Some(mut v) => {
                     v.clear();
@@ -504,13 +279,16 @@ impl Recorder {
                 None => Vec::with_capacity(n_samples),
             };
             channels.push(Channel {
-                name,
-                description,
-                kind,
+                name: o.name.clone(),
+                description: o.description.clone(),
+                kind: o.kind,
                 data,
             });
         }
-        Ok(Self { sources, channels })
+        Ok(Self {
+            outputs: kept,
+            channels,
+        })
     }
 
     /// The elements whose tensions the recorded channels need: every element
@@ -520,26 +298,13 @@ impl Recorder {
         let n = fm.n_dofs();
         let mut accel_dof = vec![false; n];
         let mut needed = vec![false; fm.n_elements()];
-        for src in &self.sources {
-            match *src {
-                Source::HullPointAccel { .. } => {
-                    for d in [HULL_BOUNCE, HULL_PITCH, HULL_ROLL] {
-                        accel_dof[d] = true;
-                    }
+        for o in &self.outputs {
+            for t in &o.terms {
+                match *t {
+                    Term::Qdd(d, _) => accel_dof[d.index()] = true,
+                    Term::Force { element, .. } => needed[element] = true,
+                    Term::Q(..) | Term::Qd(..) | Term::Road(..) => {}
                 }
-                Source::DofAccel(d) => accel_dof[d] = true,
-                Source::SuspForce(i) => needed[fm.suspension_of[i]] = true,
-                Source::ContactForce(i) | Source::LiftOff(i) => needed[fm.contact_of[i]] = true,
-                Source::HullForceTotal | Source::HullForceDynamic => {
-                    for &e in &fm.suspension_of {
-                        needed[e] = true;
-                    }
-                }
-                Source::DofRateDeg(_)
-                | Source::DofDisp(_)
-                | Source::HullPointDisp { .. }
-                | Source::SuspDeflection(_)
-                | Source::Road(_) => {}
             }
         }
         for (i, e) in fm.elements.iter().enumerate() {
@@ -559,71 +324,71 @@ impl Recorder {
         flush_dispatch(self, fm, block);
     }
 
-    /// [`Recorder::flush`]'s body.
+    /// [`Recorder::flush`]'s body: every output's sum along time, term
+    /// after term, then its display scale and indicator.
     #[inline(always)]
     fn flush_body(&mut self, fm: &ForceModel, block: &mut Block) {
         let len = block.len;
-        let (q, qd, qdd, r, tension) = (&block.q, &block.qd, &block.qdd, &block.r, &block.tension);
-        // Total force of element e, compression (pushing up) positive.
-        let total = |e: usize| {
-            let n0 = fm.packed[e].n0;
-            Block::var(tension, e, len).iter().map(move |t| -(n0 + t))
-        };
-        for (ch, src) in self.channels.iter_mut().zip(&self.sources) {
-            let data = &mut ch.data;
-            match *src {
-                Source::HullPointAccel { x, y } => data.extend(
-                    Block::var(qdd, HULL_BOUNCE, len)
-                        .iter()
-                        .zip(Block::var(qdd, HULL_PITCH, len))
-                        .zip(Block::var(qdd, HULL_ROLL, len))
-                        .map(|((z, th), ph)| z + x * th + y * ph),
-                ),
-                Source::DofAccel(d) => data.extend_from_slice(Block::var(qdd, d, len)),
-                Source::DofRateDeg(d) => {
-                    data.extend(Block::var(qd, d, len).iter().map(|v| v.to_degrees()))
-                }
-                Source::DofDisp(d) => data.extend_from_slice(Block::var(q, d, len)),
-                Source::HullPointDisp { x, y } => data.extend(
-                    Block::var(q, HULL_BOUNCE, len)
-                        .iter()
-                        .zip(Block::var(q, HULL_PITCH, len))
-                        .zip(Block::var(q, HULL_ROLL, len))
-                        .map(|((z, th), ph)| z + x * th + y * ph),
-                ),
-                Source::SuspDeflection(i) => {
-                    let start = data.len();
-                    data.resize(start + len, 0.0);
-                    let out = &mut data[start..];
-                    let e = &fm.elements[fm.suspension_of[i]];
-                    for &(j, a) in e.couplings().as_slice() {
-                        axpy(-a, Block::var(q, j.index(), len), out);
+        for (ch, o) in self.channels.iter_mut().zip(&self.outputs) {
+            let start = ch.data.len();
+            ch.data.resize(start + len, o.constant.unwrap_or(0.0));
+            let out = &mut ch.data[start..];
+            for (k, t) in o.terms.iter().enumerate() {
+                let first = k == 0 && o.constant.is_none();
+                match *t {
+                    Term::Q(j, a) => term(first, a, Block::var(&block.q, j.index(), len), out),
+                    Term::Qd(j, a) => term(first, a, Block::var(&block.qd, j.index(), len), out),
+                    Term::Qdd(j, a) => {
+                        term(first, a, Block::var(&block.qdd, j.index(), len), out);
                     }
-                }
-                Source::SuspForce(i) => data.extend(total(fm.suspension_of[i])),
-                Source::ContactForce(i) => data.extend(total(fm.contact_of[i])),
-                Source::LiftOff(i) => {
-                    data.extend(total(fm.contact_of[i]).map(|f| f64::from(u8::from(f <= 0.0))));
-                }
-                Source::Road(i) => data.extend_from_slice(Block::var(r, i, len)),
-                Source::HullForceTotal | Source::HullForceDynamic => {
-                    let start = data.len();
-                    // Summed from −0.0, the additive identity, as `Iterator::sum` does.
-                    data.resize(start + len, -0.0);
-                    let out = &mut data[start..];
-                    for &e in &fm.suspension_of {
-                        let n0 = if matches!(src, Source::HullForceTotal) {
-                            fm.packed[e].n0
+                    Term::Road(s, b) => term(first, b, Block::var(&block.r, s, len), out),
+                    Term::Force {
+                        element,
+                        weight,
+                        with_static,
+                    } => {
+                        let n0 = if with_static {
+                            fm.packed[element].n0
                         } else {
                             0.0
                         };
-                        for (o, t) in out.iter_mut().zip(Block::var(tension, e, len)) {
-                            *o += -(n0 + t);
+                        let t = Block::var(&block.tension, element, len);
+                        if first {
+                            for (o, &t) in out.iter_mut().zip(t) {
+                                *o = weight * (n0 + t);
+                            }
+                        } else {
+                            for (o, &t) in out.iter_mut().zip(t) {
+                                *o += weight * (n0 + t);
+                            }
                         }
                     }
                 }
             }
+            let scale = o.kind.display_scale();
+            if scale != 1.0 {
+                for v in out.iter_mut() {
+                    *v *= scale;
+                }
+            }
+            if o.indicator {
+                for v in out.iter_mut() {
+                    *v = f64::from(u8::from(*v <= 0.0));
+                }
+            }
         }
         block.len = 0;
+    }
+}
+
+/// `out = a x` (`first`) or `out += a x`, along time.
+#[inline(always)]
+fn term(first: bool, a: f64, x: &[f64], out: &mut [f64]) {
+    if first {
+        for (o, &v) in out.iter_mut().zip(x) {
+            *o = a * v;
+        }
+    } else {
+        axpy(a, x, out);
     }
 }

@@ -107,8 +107,6 @@ pub struct ForceModel {
     pub(crate) inv_mass_eff: Vec<f64>,
     /// Index into `elements` of the suspension of each station.
     pub(crate) suspension_of: Vec<usize>,
-    /// Index into `elements` of the ground contact of each station.
-    pub(crate) contact_of: Vec<usize>,
     /// Number of switching functions before each element (for event location).
     pub(crate) switch_offsets: Vec<usize>,
     pub(crate) n_switch: usize,
@@ -124,7 +122,6 @@ impl ForceModel {
     pub fn new(model: &Model, statics: &StaticSolution) -> Self {
         let n_st = model.n_stations();
         let mut suspension_of = vec![usize::MAX; n_st];
-        let mut contact_of = vec![usize::MAX; n_st];
         let inv_mass: Vec<f64> = model.mass_diag.iter().map(|m| 1.0 / m).collect();
         let mut packed = Vec::with_capacity(model.elements.len());
         let mut inv_mass_eff = Vec::with_capacity(model.elements.len());
@@ -133,8 +130,7 @@ impl ForceModel {
         for (i, e) in model.elements.iter().enumerate() {
             match e {
                 Element::Suspension(s) => suspension_of[s.station] = i,
-                Element::Ground(g) => contact_of[g.station] = i,
-                Element::Seat(_) | Element::Belt(_) => {}
+                Element::Ground(_) | Element::Seat(_) | Element::Belt(_) => {}
             }
             let (j, a) = e.couplings().padded();
             let (s, b) = e.road().unwrap_or((0, 0.0));
@@ -165,7 +161,6 @@ impl ForceModel {
             inv_mass,
             inv_mass_eff,
             suspension_of,
-            contact_of,
             switch_offsets,
             n_switch,
             curved,
@@ -411,8 +406,13 @@ mod tests {
             fm.describe(fm.suspension_of[2], Law::BumpStop),
             "bump stop of station L3"
         );
+        let contact_r1 = fm
+            .elements
+            .iter()
+            .position(|e| matches!(e, Element::Ground(g) if g.station == 6))
+            .unwrap();
         assert_eq!(
-            fm.describe(fm.contact_of[6], Law::LiftOff),
+            fm.describe(contact_r1, Law::LiftOff),
             "ground contact of station R1"
         );
     }

@@ -20,6 +20,7 @@ use thiserror::Error;
 use crate::linalg::LinalgError;
 use crate::modal::{self, ModalError};
 use crate::model::Model;
+use crate::model::outputs::{self, Output};
 use crate::statics::{self, StaticError};
 use crate::terrain::Course;
 use crate::vehicle::Vehicle;
@@ -432,11 +433,14 @@ pub fn simulate_on(
 /// only for the time marching.
 #[derive(Debug)]
 pub struct Simulator<'v> {
-    vehicle: &'v Vehicle,
+    /// The vehicle stays borrowed while it is prepared for it.
+    vehicle: std::marker::PhantomData<&'v Vehicle>,
     dt_s: f64,
     solver: Solver,
     fm: ForceModel,
     disc: Option<LinearDiscretization>,
+    /// Every output of the vehicle ([`crate::model::outputs::all`]).
+    outputs: Vec<Output>,
     select: Option<Vec<String>>,
 }
 
@@ -471,8 +475,9 @@ impl<'v> Simulator<'v> {
         solver: Solver,
         channels: Option<&[&str]>,
     ) -> Result<Self, SimError> {
+        let outputs = outputs::all(vehicle, model);
         // Validate the names now rather than at the first run.
-        Recorder::new(vehicle, 0, channels).map_err(|bad| SimError::BadSetting {
+        Recorder::new(&outputs, 0, channels).map_err(|bad| SimError::BadSetting {
             name: "channels",
             value: f64::NAN,
             reason: format!("no channel called {bad:?}"),
@@ -484,11 +489,12 @@ impl<'v> Simulator<'v> {
             Solver::Nonlinear { .. } => None,
         };
         Ok(Self {
-            vehicle,
+            vehicle: std::marker::PhantomData,
             dt_s,
             solver,
             fm,
             disc,
+            outputs,
             select: channels.map(|c| c.iter().map(|s| s.to_string()).collect()),
         })
     }
@@ -589,7 +595,10 @@ impl<'v> Simulator<'v> {
 /// The names, descriptions and kinds of every channel a run of `vehicle`
 /// can record, in output order.
 pub fn available_channels(vehicle: &Vehicle) -> Vec<(String, String, ChannelKind)> {
-    channels::available(vehicle)
+    outputs::all(vehicle, &Model::from_vehicle(vehicle))
+        .into_iter()
+        .map(|o| (o.name, o.description, o.kind))
+        .collect()
 }
 
 /// The time march of [`Simulator::run`], settings checked.
@@ -627,12 +636,12 @@ fn run_on(
                 .map(|c| c.data)
                 .collect();
             (
-                Recorder::with_buffers(sim.vehicle, n_samples, names.as_deref(), buffers),
+                Recorder::with_buffers(&sim.outputs, n_samples, names.as_deref(), buffers),
                 time_s,
             )
         }
         None => (
-            Recorder::new(sim.vehicle, n_samples, names.as_deref()),
+            Recorder::new(&sim.outputs, n_samples, names.as_deref()),
             Vec::with_capacity(n_samples),
         ),
     };

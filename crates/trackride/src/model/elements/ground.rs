@@ -8,6 +8,7 @@
 //! and `N = −N₀`.
 
 use super::{Couplings, Dof, ForceLaw, Law};
+use crate::model::outputs::{ChannelKind, Output, Term};
 
 /// A ground contact.
 #[derive(Clone, Debug, PartialEq)]
@@ -99,6 +100,37 @@ impl GroundContact {
             Law::Damper => format!("ground contact damping of station {st}"),
             Law::LiftOff => format!("ground contact of station {st}"),
             _ => format!("{} of station {st}", law.word()),
+        }
+    }
+
+    /// `contact_force_L1`: total contact force `−(N₀ + N)` of model element
+    /// `element` (this contact), pushing up positive, N.
+    pub fn force_output(&self, element: usize) -> Output {
+        let st = &self.station_name;
+        Output::new(
+            format!("contact_force_{st}"),
+            format!("ground contact force under {st} including static load"),
+            ChannelKind::Force,
+            vec![Term::Force {
+                element,
+                weight: -1.0,
+                with_static: true,
+            }],
+        )
+    }
+
+    /// `lift_off_L1`: 1 where the contact force is not positive (lifted, or
+    /// in the linear model would lift).
+    pub fn lift_off_output(&self, element: usize) -> Output {
+        let st = &self.station_name;
+        Output {
+            name: format!("lift_off_{st}"),
+            description: format!(
+                "1 when wheel {st} has no ground contact (linear model: would lift)"
+            ),
+            kind: ChannelKind::State,
+            indicator: true,
+            ..self.force_output(element)
         }
     }
 }

@@ -10,6 +10,7 @@
 //! [`SpringLaw`].
 
 use super::{Couplings, Dof, ForceLaw, Law, SpringCurve, SpringLaw, hull_point};
+use crate::model::outputs::{ChannelKind, Output, Term};
 
 /// Travel limits of a suspension unit, from the static position.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -115,5 +116,39 @@ impl Suspension {
             Law::Spring => format!("suspension spring of station {st}"),
             _ => format!("{} of station {st}", law.word()),
         }
+    }
+
+    /// `susp_defl_L1`: dynamic compression `−δ` from static, m (summed from 0).
+    pub fn deflection_output(&self) -> Output {
+        let st = &self.station_name;
+        let terms = self
+            .couplings
+            .as_slice()
+            .iter()
+            .map(|&(j, a)| Term::Q(j, -a))
+            .collect();
+        Output::new(
+            format!("susp_defl_{st}"),
+            format!("suspension deflection at {st} from static, compression positive"),
+            ChannelKind::Displacement,
+            terms,
+        )
+        .starting_at(0.0)
+    }
+
+    /// `susp_force_L1`: total force `−(N₀ + N)` of model element `element`
+    /// (this unit), compression positive, N.
+    pub fn force_output(&self, element: usize) -> Output {
+        let st = &self.station_name;
+        Output::new(
+            format!("susp_force_{st}"),
+            format!("suspension force at {st} including static preload, compression positive"),
+            ChannelKind::Force,
+            vec![Term::Force {
+                element,
+                weight: -1.0,
+                with_static: true,
+            }],
+        )
     }
 }
