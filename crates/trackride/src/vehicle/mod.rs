@@ -403,6 +403,20 @@ impl Vehicle {
         self.stations.iter().filter(move |s| s.side == side)
     }
 
+    /// The same vehicle with no track-pad damping at any station (the
+    /// ground contacts keep their stiffness): a variant to assemble anew,
+    /// e.g. to see what the assumed pad damping does to the wheel modes.
+    pub fn without_ground_damping(&self) -> Self {
+        let mut v = self.clone();
+        for s in &mut v.stations {
+            s.ground.damping_n_s_per_m = Quantity {
+                value: 0.0,
+                source: Some("variant: no ground damping".into()),
+            };
+        }
+        v
+    }
+
     /// Total mass: hull, seat and every road wheel, kg.
     pub fn total_mass_kg(&self) -> f64 {
         self.hull.mass_kg.value

@@ -37,7 +37,7 @@ pub use pitch_rates::{
 pub use seat::{SeatAssumed, SeatAtExcitation};
 pub use static_loads::{LoadLayout, StaticLoads};
 pub use strain::{StrainVsEq10, strain_station};
-pub use undamped_stations::{UndampedStations, remove_ground_damping};
+pub use undamped_stations::UndampedStations;
 pub use wheel_rate::WheelRate;
 
 /// Every difference from the paper, in the report's order.

@@ -6,7 +6,7 @@ use std::f64::consts::TAU;
 use serde::Serialize;
 
 use crate::modal::{self, DampedMode};
-use crate::model::{Element, Model, dof};
+use crate::model::{Model, dof};
 
 use super::super::StudyError;
 use super::super::paper_study::Study;
@@ -33,22 +33,6 @@ pub struct UndampedStations {
     pub decay_without_pad_s: f64,
 }
 
-/// Take the track-pad damping out of C (the elements' damping on the
-/// ground springs).
-pub fn remove_ground_damping(m: &mut Model) {
-    let elements = m.elements.clone();
-    for e in &elements {
-        if let Element::Ground(g) = e {
-            let c = g.pad_c_n_s_per_m;
-            for &(i, a) in g.couplings.as_slice() {
-                for &(j, b) in g.couplings.as_slice() {
-                    m.C[(i.index(), j.index())] -= c * a * b;
-                }
-            }
-        }
-    }
-}
-
 impl UndampedStations {
     /// `None` when every station has a damper.
     ///
@@ -65,8 +49,9 @@ impl UndampedStations {
         if stations.is_empty() {
             return Ok(None);
         }
-        let mut no_pad = s.model.clone();
-        remove_ground_damping(&mut no_pad);
+        // The same vehicle without pad damping, assembled anew (M, C, K,
+        // K_r, C_r and the elements consistent with each other).
+        let no_pad = Model::from_vehicle(&v.without_ground_damping());
         let with = modal::damped(&s.model)?;
         let without = modal::damped(&no_pad)?;
         let is_undamped_wheel = |m: &DampedMode| {
@@ -99,5 +84,40 @@ impl UndampedStations {
             frequency_without_pad_hz: f_without,
             decay_without_pad_s: 1.0 / (z_without * TAU * f_without),
         }))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::model::{Element, Model};
+    use crate::vehicle::Vehicle;
+
+    /// The reassembled variant has the damping matrix the old in-place edit
+    /// of C gave (`C −= c_pad a aᵀ` per contact), and, unlike that edit, no
+    /// pad damping left in C_r.
+    #[test]
+    fn the_variant_without_pad_damping_matches_the_old_edit_of_c() {
+        let v = Vehicle::bmp2();
+        let m = Model::from_vehicle(&v);
+        let mut edited = m.C.clone();
+        for e in &m.elements {
+            if let Element::Ground(g) = e {
+                for &(i, a) in g.couplings.as_slice() {
+                    for &(j, b) in g.couplings.as_slice() {
+                        edited[(i.index(), j.index())] -= g.pad_c_n_s_per_m * a * b;
+                    }
+                }
+            }
+        }
+        let no_pad = Model::from_vehicle(&v.without_ground_damping());
+        for i in 0..m.n_dofs() {
+            for j in 0..m.n_dofs() {
+                assert_eq!(no_pad.C[(i, j)], edited[(i, j)], "C[{i}, {j}]");
+                assert_eq!(no_pad.K[(i, j)], m.K[(i, j)]);
+            }
+            for s in 0..m.n_stations() {
+                assert_eq!(no_pad.C_r[(i, s)], 0.0);
+            }
+        }
     }
 }
