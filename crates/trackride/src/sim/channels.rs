@@ -184,14 +184,10 @@ impl Block {
     }
 }
 
+super::targets::multiversioned! {
 /// [`Block::complete_linear`] compiled for several instruction sets and
 /// dispatched at run time: its loops along time vectorise to the widest
 /// registers the machine has.
-#[multiversion::multiversion(targets(
-    "x86_64+avx512f+avx2+fma",
-    "x86_64+avx2+fma",
-    "aarch64+neon"
-))]
 fn complete_linear_dispatch(
     block: &mut Block,
     fm: &ForceModel,
@@ -200,16 +196,14 @@ fn complete_linear_dispatch(
 ) {
     block.complete_linear_body(fm, minv_cr, elements);
 }
+}
 
+super::targets::multiversioned! {
 /// [`Recorder::flush`] compiled per instruction set (see
 /// [`complete_linear_dispatch`]).
-#[multiversion::multiversion(targets(
-    "x86_64+avx512f+avx2+fma",
-    "x86_64+avx2+fma",
-    "aarch64+neon"
-))]
 fn flush_dispatch(rec: &mut Recorder, fm: &ForceModel, block: &mut Block) {
     rec.flush_body(fm, block);
+}
 }
 
 /// `y += a x`.
@@ -390,5 +384,72 @@ fn term(first: bool, a: f64, x: &[f64], out: &mut [f64]) {
         }
     } else {
         axpy(a, x, out);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Model;
+    use crate::sim::LinearDiscretization;
+    use crate::statics;
+    use crate::vehicle::Vehicle;
+
+    /// `complete_linear` along time gives, sample by sample, what the plain
+    /// formulas give: `q̇ = p + M⁻¹ C_r r`, `N = k δ + c δ̇` per element and
+    /// `q̈ = −M⁻¹ Σ a N`.
+    #[test]
+    fn complete_linear_matches_the_plain_reference() {
+        let v = Vehicle::bmp2();
+        let m = Model::from_vehicle(&v);
+        let st = statics::solve(&v, &m).unwrap();
+        let fm = ForceModel::new(&m, &st);
+        let disc = LinearDiscretization::new(&m, 1e-3).unwrap();
+        let (n, ns) = (m.n_dofs(), m.n_stations());
+        let mut block = Block::new(n, ns, fm.n_elements());
+        let samples: Vec<[Vec<f64>; 4]> = (0..BLOCK - 3)
+            .map(|k| {
+                let t = k as f64 * 0.01;
+                [
+                    (0..n).map(|j| 0.03 * (t + j as f64).sin()).collect(),
+                    (0..n).map(|j| 0.4 * (1.7 * t + j as f64).cos()).collect(),
+                    (0..ns).map(|i| 0.05 * (2.0 * t + i as f64).sin()).collect(),
+                    (0..ns).map(|i| 0.1 * (2.0 * t + i as f64).cos()).collect(),
+                ]
+            })
+            .collect();
+        for [q, p, r, rd] in &samples {
+            block.push(q, p, None, r, rd, None);
+        }
+        let all: Vec<usize> = (0..fm.n_elements()).collect();
+        block.complete_linear(&fm, disc.minv_cr(), &all);
+        for (k, [q, p, r, rd]) in samples.iter().enumerate() {
+            let mut qd = p.clone();
+            for i in 0..n {
+                for s in 0..ns {
+                    qd[i] += m.C_r[(i, s)] / m.mass_diag[i] * r[s];
+                }
+            }
+            let mut force = vec![0.0; n];
+            for (e_i, e) in m.elements.iter().enumerate() {
+                let (d, dd) = (e.stretch(q, r), e.stretch(&qd, rd));
+                let want = e.stiffness_n_per_m() * d + e.damping_n_s_per_m() * dd;
+                let got = block.tension[e_i * BLOCK + k];
+                assert!(
+                    (got - want).abs() <= 1e-9 * (1.0 + want.abs()),
+                    "{}",
+                    e.label()
+                );
+                for &(j, a) in e.couplings().as_slice() {
+                    force[j.index()] -= a * want;
+                }
+            }
+            for j in 0..n {
+                assert!((block.qd[j * BLOCK + k] - qd[j]).abs() <= 1e-12 * (1.0 + qd[j].abs()));
+                let want = force[j] / m.mass_diag[j];
+                let got = block.qdd[j * BLOCK + k];
+                assert!((got - want).abs() <= 1e-9 * (1.0 + want.abs()), "q̈[{j}]");
+            }
+        }
     }
 }

@@ -71,13 +71,9 @@ impl Packed {
     }
 }
 
+super::targets::multiversioned! {
 /// [`ForceModel::eval`] compiled for several instruction sets, dispatched at
 /// run time.
-#[multiversion::multiversion(targets(
-    "x86_64+avx512f+avx2+fma",
-    "x86_64+avx2+fma",
-    "aarch64+neon"
-))]
 fn eval_dispatch(
     fm: &ForceModel,
     opts: NonlinearOptions,
@@ -90,6 +86,7 @@ fn eval_dispatch(
     } else {
         fm.eval_body::<false>(opts, s, tension, qdd);
     }
+}
 }
 
 /// The vehicle's elements ready for the time simulation.
@@ -429,5 +426,119 @@ mod tests {
         assert_eq!(fastest_rate(100.0, 0.0, 1.0), 10.0);
         let r = fastest_rate(1.0, 10.0, 1.0);
         assert!((r * r - 10.0 * r + 1.0).abs() < 1e-12, "{r}");
+    }
+
+    /// A made-up state of a few centimetres and tenths of a metre per second
+    /// (dampers change direction, contacts lift, stops engage).
+    fn state(k: usize, n: usize, m: usize) -> [Vec<f64>; 4] {
+        let phase = k as f64 * 0.37;
+        let q = (0..n).map(|j| 0.2 * (phase + j as f64).sin()).collect();
+        let qd = (0..n)
+            .map(|j| 0.5 * (phase + 1.3 * j as f64).cos())
+            .collect();
+        let r = (0..m)
+            .map(|i| 0.08 * (phase + 0.7 * i as f64).sin().max(0.0))
+            .collect();
+        let rd = (0..m)
+            .map(|i| 0.6 * (phase + 0.7 * i as f64).cos())
+            .collect();
+        [q, qd, r, rd]
+    }
+
+    /// The element laws written out plainly from the model's elements, one
+    /// element type at a time: the reference for the packed loop.
+    fn reference_tension(
+        e: &Element,
+        opts: NonlinearOptions,
+        n0: f64,
+        [q, qd, r, rd]: &[Vec<f64>; 4],
+    ) -> f64 {
+        let d = e.stretch(q, r);
+        let dd = e.stretch(qd, rd);
+        match e {
+            Element::Suspension(s) => {
+                let c = match (opts.asymmetric_damping, dd < 0.0) {
+                    (false, _) => s.c_linear_n_s_per_m,
+                    (true, true) => s.c_compression_n_s_per_m,
+                    (true, false) => s.c_rebound_n_s_per_m,
+                };
+                let mut n = s.k_n_per_m * d + c * dd;
+                if let (true, Some(st)) = (opts.bump_stops, s.stops) {
+                    let compression = -d;
+                    if compression > st.bump_m {
+                        n -= st.stiffness_n_per_m * (compression - st.bump_m);
+                    } else if d > st.rebound_m {
+                        n += st.stiffness_n_per_m * (d - st.rebound_m);
+                    }
+                }
+                n
+            }
+            Element::Ground(g) => {
+                let k = g.pad_k_n_per_m + g.track_tension_k_n_per_m.unwrap_or(0.0);
+                let n = k * d + g.pad_c_n_s_per_m * dd;
+                if opts.lift_off && n0 + n > 0.0 {
+                    -n0
+                } else {
+                    n
+                }
+            }
+            Element::Seat(s) => s.k_n_per_m * d + s.c_n_s_per_m * dd,
+            Element::Belt(b) => b.tension_n / b.length_m * d,
+        }
+    }
+
+    /// The packed force evaluation gives the tensions and accelerations of
+    /// the plain one (to rounding), for every combination of nonlinearities.
+    #[test]
+    fn packed_force_evaluation_matches_the_plain_reference() {
+        let v = Vehicle::bmp2();
+        let m = Model::from_vehicle(&v);
+        let st = statics::solve(&v, &m).unwrap();
+        let fm = ForceModel::new(&m, &st);
+        let (n, ns) = (m.n_dofs(), m.n_stations());
+        let mut tension = vec![0.0; fm.n_elements()];
+        let mut qdd = vec![0.0; n];
+        let mut lifted = 0;
+        for bits in 0..8u8 {
+            let opts = NonlinearOptions {
+                asymmetric_damping: bits & 1 != 0,
+                lift_off: bits & 2 != 0,
+                bump_stops: bits & 4 != 0,
+            };
+            for k in 0..40 {
+                let x = state(k, n, ns);
+                let s = Kinematics {
+                    q: &x[0],
+                    qd: &x[1],
+                    r: &x[2],
+                    rd: &x[3],
+                };
+                fm.eval(opts, s, &mut tension, &mut qdd);
+                let mut force = vec![0.0; n];
+                for (i, e) in m.elements.iter().enumerate() {
+                    let n0 = e.static_tension_n(&st.q);
+                    let want = reference_tension(e, opts, n0, &x);
+                    lifted += usize::from(want == -n0 && matches!(e, Element::Ground(_)));
+                    let tol = 1e-12 * (1.0 + want.abs() + n0.abs());
+                    assert!(
+                        (tension[i] - want).abs() <= tol,
+                        "{} {opts:?}: {} vs {want}",
+                        e.label(),
+                        tension[i]
+                    );
+                    for &(j, a) in e.couplings().as_slice() {
+                        force[j.index()] -= a * want;
+                    }
+                }
+                for j in 0..n {
+                    let want = force[j] / m.mass_diag[j];
+                    assert!(
+                        (qdd[j] - want).abs() <= 1e-11 * (1.0 + want.abs()),
+                        "q̈[{j}]"
+                    );
+                }
+            }
+        }
+        assert!(lifted > 0, "the states lift some wheel");
     }
 }

@@ -179,6 +179,7 @@ impl LinearDiscretization {
     }
 }
 
+super::targets::multiversioned! {
 /// `y = A v` for a column-major A with `y.len()` rows and `v.len()` columns.
 ///
 /// Rows in panels of [`PANEL`] held in registers across every column, so
@@ -188,11 +189,6 @@ impl LinearDiscretization {
 /// at a time. `mul_add` rounds once, so the result is the same on every
 /// machine. Compiled for several instruction sets and dispatched at run
 /// time (multiversion).
-#[multiversion::multiversion(targets(
-    "x86_64+avx512f+avx2+fma",
-    "x86_64+avx2+fma",
-    "aarch64+neon"
-))]
 fn gemv_col_major(a: &[f64], v: &[f64], y: &mut [f64]) {
     let ns = y.len();
     let mut row = 0;
@@ -226,6 +222,7 @@ fn gemv_col_major(a: &[f64], v: &[f64], y: &mut [f64]) {
         y[r] = acc;
     }
 }
+}
 
 /// Rows of one register panel of [`gemv_col_major`]: the whole state of a
 /// six-wheel-a-side vehicle (2n = 32).
@@ -234,6 +231,7 @@ const PANEL: usize = 32;
 /// Steps per register tile of [`road_terms_kernel`].
 const TILE_STEPS: usize = 4;
 
+super::targets::multiversioned! {
 /// `out_j = G₀ r_j + G₁ r_{j+1}` for the steps j of `out` (ns entries
 /// each), `g = [G₀ | G₁]` column-major with ns rows and 2m columns, `roads`
 /// the m-entry road vectors one after the other. Tiles of [`PANEL`] rows
@@ -242,11 +240,6 @@ const TILE_STEPS: usize = 4;
 /// the product runs at the multiply-add rate rather than the cache's. The
 /// sum over columns is in column order with fused multiply-adds, the same
 /// on every machine.
-#[multiversion::multiversion(targets(
-    "x86_64+avx512f+avx2+fma",
-    "x86_64+avx2+fma",
-    "aarch64+neon"
-))]
 fn road_terms_kernel(g: &[f64], ns: usize, m: usize, roads: &[f64], out: &mut [f64]) {
     let count = out.len() / ns;
     // The tile's road weights column after column of g, TILE_STEPS (or 1)
@@ -274,6 +267,7 @@ fn road_terms_kernel(g: &[f64], ns: usize, m: usize, roads: &[f64], out: &mut [f
         }
         j += t_len;
     }
+}
 }
 
 /// Steps `j0 .. j0 + T` of [`road_terms_kernel`], every row.
@@ -339,6 +333,66 @@ pub(crate) fn flush_tiny(x: &mut [f64]) {
     for v in x {
         if v.abs() < TINY_STATE {
             *v = 0.0;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A column-major `rows × cols` matrix of made-up entries.
+    fn matrix(rows: usize, cols: usize) -> Vec<f64> {
+        (0..rows * cols)
+            .map(|i| ((i * 7919) % 1000) as f64 / 500.0 - 1.0)
+            .collect()
+    }
+
+    /// The register-panel product equals the plain sum `y_i = Σ_j A_ij v_j`
+    /// for sizes with whole panels, blocks of eight and single rows.
+    #[test]
+    fn gemv_panels_match_the_plain_product() {
+        for rows in [1, 7, 8, 13, 32, 33, 45, 64, 70] {
+            let cols = rows + 5;
+            let a = matrix(rows, cols);
+            let v: Vec<f64> = (0..cols).map(|j| (j as f64 * 0.3).sin()).collect();
+            let mut y = vec![f64::NAN; rows];
+            gemv_col_major(&a, &v, &mut y);
+            for i in 0..rows {
+                let want: f64 = (0..cols).map(|j| a[j * rows + i] * v[j]).sum();
+                assert!(
+                    (y[i] - want).abs() <= 1e-13 * cols as f64,
+                    "{rows}: row {i}"
+                );
+            }
+        }
+    }
+
+    /// The tiled road-term product equals `u_j = G₀ r_j + G₁ r_{j+1}` summed
+    /// plainly, for step counts with whole tiles and a remainder.
+    #[test]
+    fn road_terms_match_the_plain_product() {
+        for (ns, m, count) in [(16, 3, 1), (34, 12, 9), (70, 5, 4), (9, 2, 7)] {
+            let g = matrix(ns, 2 * m);
+            let roads: Vec<f64> = (0..(count + 1) * m)
+                .map(|i| (i as f64 * 0.7).cos())
+                .collect();
+            let mut out = vec![f64::NAN; count * ns];
+            road_terms_kernel(&g, ns, m, &roads, &mut out);
+            for j in 0..count {
+                for i in 0..ns {
+                    let mut want = 0.0;
+                    for s in 0..m {
+                        want += g[s * ns + i] * roads[j * m + s];
+                        want += g[(m + s) * ns + i] * roads[(j + 1) * m + s];
+                    }
+                    let got = out[j * ns + i];
+                    assert!(
+                        (got - want).abs() <= 1e-13 * m as f64,
+                        "{ns} {m} {count}: {j} {i}"
+                    );
+                }
+            }
         }
     }
 }

@@ -7,6 +7,7 @@ pub mod forces;
 pub mod linear;
 pub mod nonlinear;
 pub mod road;
+mod targets;
 
 pub use channels::{Channel, ChannelKind};
 pub use forces::{ForceModel, Kinematics, NonlinearOptions};
