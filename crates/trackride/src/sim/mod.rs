@@ -439,7 +439,7 @@ pub struct Simulator<'v> {
     dt_s: f64,
     solver: Solver,
     fm: ForceModel,
-    disc: Option<LinearDiscretization>,
+    march: March,
     /// Every output of the vehicle ([`crate::model::outputs::all`]).
     outputs: Vec<Output>,
     select: Option<Vec<String>>,
@@ -485,16 +485,22 @@ impl<'v> Simulator<'v> {
         })?;
         let statics = statics::solve(vehicle, model)?;
         let fm = ForceModel::new(model, &statics);
-        let disc = match solver {
-            Solver::Linear => Some(LinearDiscretization::new(model, dt_s)?),
-            Solver::Nonlinear { .. } => None,
+        let march = match solver {
+            Solver::Linear => March::Linear(LinearDiscretization::new(model, dt_s)?),
+            Solver::Nonlinear {
+                options,
+                tolerances,
+            } => March::Nonlinear {
+                options,
+                tolerances,
+            },
         };
         Ok(Self {
             vehicle: std::marker::PhantomData,
             dt_s,
             solver,
             fm,
-            disc,
+            march,
             outputs,
             select: channels.map(|c| c.iter().map(|s| s.to_string()).collect()),
         })
@@ -602,6 +608,52 @@ pub fn available_channels(vehicle: &Vehicle) -> Vec<(String, String, ChannelKind
         .collect()
 }
 
+/// How a prepared simulator marches in time.
+#[derive(Debug)]
+enum March {
+    /// The exact discretisation of the linear model.
+    Linear(LinearDiscretization),
+    /// The adaptive solver with these nonlinearities and tolerances.
+    Nonlinear {
+        options: NonlinearOptions,
+        tolerances: Tolerances,
+    },
+}
+
+/// What a time march writes into: the block of primitives, the recorder
+/// and the time grid, with the progress callback.
+struct Sink<'a, 'p> {
+    block: Block,
+    rec: Recorder,
+    time_s: Vec<f64>,
+    n_samples: usize,
+    report_every: usize,
+    progress: &'a mut (dyn FnMut(f64) + 'p),
+}
+
+impl Sink<'_, '_> {
+    /// Sample `k` (at `t`) was pushed into the block: record the time,
+    /// complete and flush a full block (or the last one) in the linear model,
+    /// report progress.
+    fn pushed_linear(
+        &mut self,
+        k: usize,
+        t: f64,
+        fm: &ForceModel,
+        disc: &LinearDiscretization,
+        elements: &[usize],
+    ) {
+        self.time_s.push(t);
+        if self.block.is_full() || k + 1 == self.n_samples {
+            self.block.complete_linear(fm, disc.minv_cr(), elements);
+            self.rec.flush(fm, &mut self.block);
+        }
+        if k % self.report_every == 0 {
+            (self.progress)(k as f64 / self.n_samples as f64);
+        }
+    }
+}
+
 /// The time march of [`Simulator::run`], settings checked.
 fn run_on(
     sim: &Simulator<'_>,
@@ -610,24 +662,59 @@ fn run_on(
     recycle: Option<&mut Response>,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Response, SimError> {
-    let course = road.course();
     let fm = &sim.fm;
     let n_samples = (settings.duration_s / settings.dt_s).round() as usize + 1;
     let dt = settings.dt_s;
-    if let Solver::Nonlinear {
+    if let March::Nonlinear {
         options,
         tolerances,
-    } = settings.solver
+    } = sim.march
     {
         check_stiffness(fm, options, tolerances, (n_samples - 1) as f64 * dt)?;
     }
-    let n = fm.n_dofs();
-    let m = road.n_stations();
+    let (rec, time_s) = recorder(sim, n_samples, recycle);
+    let mut sink = Sink {
+        block: Block::new(fm.n_dofs(), road.n_stations(), fm.n_elements()),
+        rec,
+        time_s,
+        n_samples,
+        report_every: (n_samples / 100).max(1),
+        progress,
+    };
+    let solver = match &sim.march {
+        March::Linear(disc) => {
+            if disc.batched() {
+                march_linear_batched(fm, disc, road, dt, &mut sink);
+            } else {
+                march_linear(fm, disc, road, dt, &mut sink);
+            }
+            SolverReport::Linear { dt_s: dt }
+        }
+        &March::Nonlinear {
+            options,
+            tolerances,
+        } => SolverReport::Nonlinear {
+            options,
+            tolerances,
+            stats: march_nonlinear(fm, options, tolerances, road, dt, &mut sink)?,
+        },
+    };
+    (sink.progress)(1.0);
+    finish(road, sink, solver)
+}
+
+/// The recorder of a run and its empty time grid, reusing the buffers of
+/// `recycle` when given.
+fn recorder(
+    sim: &Simulator<'_>,
+    n_samples: usize,
+    recycle: Option<&mut Response>,
+) -> (Recorder, Vec<f64>) {
     let names: Option<Vec<&str>> = sim
         .select
         .as_ref()
         .map(|v| v.iter().map(String::as_str).collect());
-    let (rec, mut time_s) = match recycle {
+    let (rec, time_s) = match recycle {
         Some(old) => {
             let mut time_s = std::mem::take(&mut old.time_s);
             time_s.clear();
@@ -646,142 +733,162 @@ fn run_on(
             Vec::with_capacity(n_samples),
         ),
     };
-    let mut rec = rec.expect("channel names checked in Simulator::new");
-    let mut block = Block::new(n, m, fm.n_elements());
-    let report_every = (n_samples / 100).max(1);
+    (
+        rec.expect("channel names checked in Simulator::new"),
+        time_s,
+    )
+}
 
-    let solver = match (&sim.disc, settings.solver) {
-        (Some(disc), _) => {
-            let elements = rec.needed_elements(fm);
-            let mut x = vec![0.0; 2 * n];
-            let mut x_next = vec![0.0; 2 * n];
-            let mut work = vec![0.0; 2 * n + 2 * m];
-            let (mut r0, mut rd0) = (vec![0.0; m], vec![0.0; m]);
-            let (mut r1, mut rd1) = (vec![0.0; m], vec![0.0; m]);
-            let mut cursor = road.cursor();
-            if disc.batched() {
-                // A large state: chunks of BLOCK samples, the chunk's road
-                // first (slot j + 1 holds sample k0 + j, slot 0 the sample
-                // before the chunk), its road terms in one product, then the
-                // steps.
-                let ns = 2 * n;
-                let mut roads = vec![0.0; (BLOCK + 1) * m];
-                let mut rds = vec![0.0; (BLOCK + 1) * m];
-                let mut u = vec![0.0; BLOCK * ns];
-                let mut k0 = 0;
-                while k0 < n_samples {
-                    let len = BLOCK.min(n_samples - k0);
-                    for j in 0..len {
-                        let t = (k0 + j) as f64 * dt;
-                        let slot = (j + 1) * m..(j + 2) * m;
-                        cursor.eval(t, &mut roads[slot.clone()], &mut rds[slot]);
-                    }
-                    if k0 == 0 {
-                        // No step into sample 0: slot 0 is never used.
-                        roads.copy_within(m..2 * m, 0);
-                    }
-                    disc.road_terms(&roads, len, &mut u);
-                    for j in 0..len {
-                        let k = k0 + j;
-                        let t = k as f64 * dt;
-                        if k > 0 {
-                            disc.step_with(&x, &u[j * ns..(j + 1) * ns], &mut x_next);
-                            std::mem::swap(&mut x, &mut x_next);
-                        }
-                        let slot = (j + 1) * m..(j + 2) * m;
-                        block.push(
-                            &x[..n],
-                            &x[n..],
-                            None,
-                            &roads[slot.clone()],
-                            &rds[slot],
-                            None,
-                        );
-                        time_s.push(t);
-                        if block.is_full() || k + 1 == n_samples {
-                            block.complete_linear(fm, disc.minv_cr(), &elements);
-                            rec.flush(fm, &mut block);
-                        }
-                        if k % report_every == 0 {
-                            progress(k as f64 / n_samples as f64);
-                        }
-                    }
-                    roads.copy_within(len * m..(len + 1) * m, 0);
-                    rds.copy_within(len * m..(len + 1) * m, 0);
-                    k0 += len;
-                }
-            } else {
-                cursor.eval(0.0, &mut r0, &mut rd0);
-                for k in 0..n_samples {
-                    let t = k as f64 * dt;
-                    if k > 0 {
-                        cursor.eval(t, &mut r1, &mut rd1);
-                        disc.step(&x, &r0, &r1, &mut work, &mut x_next);
-                        std::mem::swap(&mut x, &mut x_next);
-                        std::mem::swap(&mut r0, &mut r1);
-                        std::mem::swap(&mut rd0, &mut rd1);
-                    }
-                    // q and p now; q̇, forces and q̈ along time per block.
-                    block.push(&x[..n], &x[n..], None, &r0, &rd0, None);
-                    time_s.push(t);
-                    if block.is_full() || k + 1 == n_samples {
-                        block.complete_linear(fm, disc.minv_cr(), &elements);
-                        rec.flush(fm, &mut block);
-                    }
-                    if k % report_every == 0 {
-                        progress(k as f64 / n_samples as f64);
-                    }
-                }
-            }
-            SolverReport::Linear { dt_s: dt }
+/// The linear march, one step at a time: `x_{k+1} = Φ x_k + (Γ₁ − Γ₂) r_k + Γ₂ r_{k+1}`.
+fn march_linear(
+    fm: &ForceModel,
+    disc: &LinearDiscretization,
+    road: &RoadInput<'_>,
+    dt: f64,
+    sink: &mut Sink<'_, '_>,
+) {
+    let (n, m) = (fm.n_dofs(), road.n_stations());
+    let elements = sink.rec.needed_elements(fm);
+    let mut x = vec![0.0; 2 * n];
+    let mut x_next = vec![0.0; 2 * n];
+    let mut work = vec![0.0; 2 * n + 2 * m];
+    let (mut r0, mut rd0) = (vec![0.0; m], vec![0.0; m]);
+    let (mut r1, mut rd1) = (vec![0.0; m], vec![0.0; m]);
+    let mut cursor = road.cursor();
+    cursor.eval(0.0, &mut r0, &mut rd0);
+    for k in 0..sink.n_samples {
+        let t = k as f64 * dt;
+        if k > 0 {
+            cursor.eval(t, &mut r1, &mut rd1);
+            disc.step(&x, &r0, &r1, &mut work, &mut x_next);
+            std::mem::swap(&mut x, &mut x_next);
+            std::mem::swap(&mut r0, &mut r1);
+            std::mem::swap(&mut rd0, &mut rd1);
         }
-        (
-            None,
-            Solver::Nonlinear {
-                options,
-                tolerances,
-            },
-        ) => {
-            let mut sys = nonlinear::System::new(fm, road, options);
-            let mut dy = vec![0.0; 2 * n];
-            let mut count = 0usize;
-            let t_end = (n_samples - 1) as f64 * dt;
-            let breaks = road.slope_break_times_s(t_end);
-            let result = nonlinear::integrate(
-                &mut sys,
-                tolerances,
-                t_end,
-                dt,
-                n_samples,
-                &breaks,
-                |sys, t, y| {
-                    sys.rhs(t, y, &mut dy);
-                    let (q, qd) = y.split_at(n);
-                    block.push(q, qd, Some(&dy[n..]), &sys.r, &sys.rd, Some(&sys.tension));
-                    if block.is_full() {
-                        rec.flush(sys.fm, &mut block);
-                    }
-                    time_s.push(t);
-                    if count % report_every == 0 {
-                        progress(count as f64 / n_samples as f64);
-                    }
-                    count += 1;
-                },
+        // q and p now; q̇, forces and q̈ along time per block.
+        sink.block.push(&x[..n], &x[n..], None, &r0, &rd0, None);
+        sink.pushed_linear(k, t, fm, disc, &elements);
+    }
+}
+
+/// The linear march for a large state: chunks of [`BLOCK`] samples, the
+/// chunk's road first (slot j + 1 holds sample k0 + j, slot 0 the sample
+/// before the chunk), its road terms in one product, then the steps.
+fn march_linear_batched(
+    fm: &ForceModel,
+    disc: &LinearDiscretization,
+    road: &RoadInput<'_>,
+    dt: f64,
+    sink: &mut Sink<'_, '_>,
+) {
+    let (n, m) = (fm.n_dofs(), road.n_stations());
+    let ns = 2 * n;
+    let elements = sink.rec.needed_elements(fm);
+    let mut x = vec![0.0; ns];
+    let mut x_next = vec![0.0; ns];
+    let mut cursor = road.cursor();
+    let mut roads = vec![0.0; (BLOCK + 1) * m];
+    let mut rds = vec![0.0; (BLOCK + 1) * m];
+    let mut u = vec![0.0; BLOCK * ns];
+    let mut k0 = 0;
+    while k0 < sink.n_samples {
+        let len = BLOCK.min(sink.n_samples - k0);
+        for j in 0..len {
+            let t = (k0 + j) as f64 * dt;
+            let slot = (j + 1) * m..(j + 2) * m;
+            cursor.eval(t, &mut roads[slot.clone()], &mut rds[slot]);
+        }
+        if k0 == 0 {
+            // No step into sample 0: slot 0 is never used.
+            roads.copy_within(m..2 * m, 0);
+        }
+        disc.road_terms(&roads, len, &mut u);
+        for j in 0..len {
+            let k = k0 + j;
+            if k > 0 {
+                disc.step_with(&x, &u[j * ns..(j + 1) * ns], &mut x_next);
+                std::mem::swap(&mut x, &mut x_next);
+            }
+            let slot = (j + 1) * m..(j + 2) * m;
+            sink.block.push(
+                &x[..n],
+                &x[n..],
+                None,
+                &roads[slot.clone()],
+                &rds[slot],
+                None,
             );
-            let stats = result.map_err(|stall| {
-                stall_error(fm, options, &stall, t_end, time_s.len(), n_samples)
-            })?;
-            rec.flush(fm, &mut block);
-            SolverReport::Nonlinear {
-                options,
-                tolerances,
-                stats,
-            }
+            sink.pushed_linear(k, k as f64 * dt, fm, disc, &elements);
         }
-        (None, Solver::Linear) => unreachable!("a linear simulator holds its discretisation"),
-    };
-    progress(1.0);
+        roads.copy_within(len * m..(len + 1) * m, 0);
+        rds.copy_within(len * m..(len + 1) * m, 0);
+        k0 += len;
+    }
+}
 
+/// The nonlinear march: the adaptive solver, each output sample recorded
+/// with its accelerations and tensions.
+///
+/// # Errors
+/// As [`stall_error`] when the solver stops early.
+fn march_nonlinear(
+    fm: &ForceModel,
+    options: NonlinearOptions,
+    tolerances: Tolerances,
+    road: &RoadInput<'_>,
+    dt: f64,
+    sink: &mut Sink<'_, '_>,
+) -> Result<StepStats, SimError> {
+    let n = fm.n_dofs();
+    let n_samples = sink.n_samples;
+    let mut sys = nonlinear::System::new(fm, road, options);
+    let mut dy = vec![0.0; 2 * n];
+    let mut count = 0usize;
+    let t_end = (n_samples - 1) as f64 * dt;
+    let breaks = road.slope_break_times_s(t_end);
+    let result = nonlinear::integrate(
+        &mut sys,
+        tolerances,
+        t_end,
+        dt,
+        n_samples,
+        &breaks,
+        |sys, t, y| {
+            sys.rhs(t, y, &mut dy);
+            let (q, qd) = y.split_at(n);
+            sink.block
+                .push(q, qd, Some(&dy[n..]), &sys.r, &sys.rd, Some(&sys.tension));
+            if sink.block.is_full() {
+                sink.rec.flush(sys.fm, &mut sink.block);
+            }
+            sink.time_s.push(t);
+            if count % sink.report_every == 0 {
+                (sink.progress)(count as f64 / n_samples as f64);
+            }
+            count += 1;
+        },
+    );
+    let stats = result
+        .map_err(|stall| stall_error(fm, options, &stall, t_end, sink.time_s.len(), n_samples))?;
+    sink.rec.flush(fm, &mut sink.block);
+    Ok(stats)
+}
+
+/// The response of a finished march, with the warnings about the course.
+///
+/// # Errors
+/// [`SimError::Incomplete`] when fewer samples than wanted were made.
+fn finish(
+    road: &RoadInput<'_>,
+    sink: Sink<'_, '_>,
+    solver: SolverReport,
+) -> Result<Response, SimError> {
+    let Sink {
+        rec,
+        time_s,
+        n_samples,
+        ..
+    } = sink;
     let mut warnings = Vec::new();
     let entry = road.course_entry_time_s();
     let exit = road.course_exit_time_s();
@@ -789,7 +896,7 @@ fn run_on(
     if t_end > exit {
         warnings.push(format!(
             "the run leaves the course: the rear wheel passes the course end ({:.1} m) at t = {exit:.2} s, before the end of the run at {t_end:.2} s; flat ground after it",
-            course.length_m
+            road.course().length_m
         ));
     }
     if t_end <= entry {

@@ -243,6 +243,231 @@ impl Dense {
     }
 }
 
+/// The progress monitor of [`integrate`]: steps and time at the start of
+/// the window, sign changes of each switching function in it, windows in a
+/// row over budget.
+struct Monitor {
+    budget: usize,
+    win_steps: usize,
+    win_t: f64,
+    win_switches: Vec<usize>,
+    over_budget: u32,
+}
+
+impl Monitor {
+    fn new(budget: usize, n_switch: usize) -> Self {
+        Self {
+            budget,
+            win_steps: 0,
+            win_t: 0.0,
+            win_switches: vec![0; n_switch],
+            over_budget: 0,
+        }
+    }
+
+    /// Before a step at `t` after `steps` steps: why the run must stop, if
+    /// it must (the budget is spent, or at the pace of the last two windows
+    /// it would be); starts a new window every [`PROGRESS_WINDOW`] steps.
+    fn check(&mut self, steps: usize, t: f64, t_end: f64) -> Option<StallKind> {
+        if steps >= self.budget {
+            return Some(StallKind::Budget {
+                projected_steps: steps as f64,
+                budget: self.budget,
+            });
+        }
+        if steps - self.win_steps >= PROGRESS_WINDOW {
+            let pace = (steps - self.win_steps) as f64 / (t - self.win_t);
+            let projected_steps = steps as f64 + (t_end - t) * pace;
+            // Not finite (infinite) when the window made no progress at all.
+            let within = projected_steps.is_finite() && projected_steps <= self.budget as f64;
+            self.over_budget = if within { 0 } else { self.over_budget + 1 };
+            if self.over_budget >= 2 {
+                return Some(StallKind::Budget {
+                    projected_steps,
+                    budget: self.budget,
+                });
+            }
+            (self.win_steps, self.win_t) = (steps, t);
+            self.win_switches.fill(0);
+        }
+        None
+    }
+
+    /// Count the switching functions whose sign differs between `g_old` and `g_new`.
+    fn count_switches(&mut self, g_old: &[f64], g_new: &[f64]) {
+        for ((c, a), b) in self.win_switches.iter_mut().zip(g_old).zip(g_new) {
+            *c += usize::from((*a > 0.0) != (*b > 0.0));
+        }
+    }
+
+    /// The [`Stall`] of a run stopped at `(t, y)` after `steps` steps.
+    fn stall(
+        &self,
+        sys: &mut System,
+        kind: StallKind,
+        t: f64,
+        y: &[f64],
+        steps: usize,
+    ) -> Box<Stall> {
+        sys.road.eval(t, &mut sys.r, &mut sys.rd);
+        let steps = steps - self.win_steps;
+        let span = t - self.win_t;
+        let chattering = self
+            .win_switches
+            .iter()
+            .enumerate()
+            .max_by_key(|&(_, &c)| c)
+            .filter(|&(_, &c)| c > 0 && 10 * c >= steps)
+            .map(|(i, &c)| (i, c, span));
+        Box::new(Stall {
+            t_s: t,
+            kind,
+            mean_step_s: if steps > 0 { span / steps as f64 } else { 0.0 },
+            chattering,
+            y: y.to_vec(),
+            r: sys.r.clone(),
+            rd: sys.rd.clone(),
+        })
+    }
+}
+
+/// The stages of a Dormand–Prince step and its scratch.
+struct Stages {
+    k: [Vec<f64>; 7],
+    y_stage: Vec<f64>,
+}
+
+impl Stages {
+    /// One step of size `h` from `(t, y)` (`k[0]` = f(t, y)): `y_new` and
+    /// the error norm `‖e / (atol + rtol max(|y|, |y_new|))‖_rms`.
+    fn step(
+        &mut self,
+        sys: &mut System,
+        tol: Tolerances,
+        t: f64,
+        h: f64,
+        y: &[f64],
+        y_new: &mut [f64],
+    ) -> f64 {
+        let ns = y.len();
+        let Self { k, y_stage } = self;
+        macro_rules! stage {
+            ($dst:expr, $c:expr, $($a:expr, $ki:expr),+) => {{
+                for i in 0..ns {
+                    let mut s = 0.0;
+                    $( s += $a * k[$ki][i]; )+
+                    y_stage[i] = y[i] + h * s;
+                }
+                let mut tmp = std::mem::take(&mut k[$dst]);
+                sys.rhs(t + $c * h, y_stage, &mut tmp);
+                k[$dst] = tmp;
+            }};
+        }
+        stage!(1, C2, A21, 0);
+        stage!(2, C3, A31, 0, A32, 1);
+        stage!(3, C4, A41, 0, A42, 1, A43, 2);
+        stage!(4, C5, A51, 0, A52, 1, A53, 2, A54, 3);
+        stage!(5, 1.0, A61, 0, A62, 1, A63, 2, A64, 3, A65, 4);
+        for i in 0..ns {
+            y_new[i] = y[i]
+                + h * (A71 * k[0][i]
+                    + A73 * k[2][i]
+                    + A74 * k[3][i]
+                    + A75 * k[4][i]
+                    + A76 * k[5][i]);
+        }
+        {
+            let mut tmp = std::mem::take(&mut k[6]);
+            sys.rhs(t + h, y_new, &mut tmp);
+            k[6] = tmp;
+        }
+        let mut err2 = 0.0;
+        for i in 0..ns {
+            let e = h
+                * (E1 * k[0][i]
+                    + E3 * k[2][i]
+                    + E4 * k[3][i]
+                    + E5 * k[4][i]
+                    + E6 * k[5][i]
+                    + E7 * k[6][i]);
+            let sc = tol.atol + tol.rtol * y[i].abs().max(y_new[i].abs());
+            err2 += (e / sc) * (e / sc);
+        }
+        (err2 / ns as f64).sqrt()
+    }
+
+    /// The dense output of the accepted step `(t, y) → (t + h, y_new)`.
+    fn dense(&self, dense: &mut Dense, t: f64, h: f64, y: &[f64], y_new: &[f64]) {
+        let k = &self.k;
+        dense.t0 = t;
+        dense.h = h;
+        for i in 0..y.len() {
+            let dy = y_new[i] - y[i];
+            let bspl = h * k[0][i] - dy;
+            dense.r1[i] = y[i];
+            dense.r2[i] = dy;
+            dense.r3[i] = bspl;
+            dense.r4[i] = dy - h * k[6][i] - bspl;
+            dense.r5[i] = h
+                * (D1 * k[0][i]
+                    + D3 * k[2][i]
+                    + D4 * k[3][i]
+                    + D5 * k[4][i]
+                    + D6 * k[5][i]
+                    + D7 * k[6][i]);
+        }
+    }
+}
+
+/// Scratch of the event search: switching functions at the bracket ends
+/// and the trial point, and the state there.
+struct EventSearch {
+    g_mid: Vec<f64>,
+    g_lo: Vec<f64>,
+    g_hi: Vec<f64>,
+    y_out: Vec<f64>,
+}
+
+impl EventSearch {
+    /// The step fraction `hi` at which the first switching function to
+    /// change sign between `g_old` (at t) and `g_new` (at t + h) has
+    /// changed, the bracket narrowed to `(hi − lo) h < 1 ns` by regula falsi
+    /// on the function that crosses first, and by bisection once the upper
+    /// end was kept twice in a row (the one-sided stall of regula falsi).
+    fn first_switch(
+        &mut self,
+        sys: &mut System,
+        dense: &Dense,
+        t: f64,
+        h: f64,
+        g_old: &[f64],
+        g_new: &[f64],
+    ) -> f64 {
+        let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+        self.g_lo.copy_from_slice(g_old);
+        self.g_hi.copy_from_slice(g_new);
+        let mut kept_hi = 0u32;
+        for _ in 0..60 {
+            if (hi - lo) * h < 1e-9 {
+                break;
+            }
+            let mid = first_crossing(&self.g_lo, &self.g_hi, lo, hi, kept_hi >= 2);
+            dense.eval(mid, &mut self.y_out);
+            sys.switching(t + mid * h, &self.y_out, &mut self.g_mid);
+            if changed(g_old, &self.g_mid) {
+                hi = mid;
+                self.g_hi.copy_from_slice(&self.g_mid);
+                kept_hi = 0;
+            } else {
+                lo = mid;
+                self.g_lo.copy_from_slice(&self.g_mid);
+                kept_hi += 1;
+            }
+        }
+        hi
+    }
+}
+
 /// Integrate from rest (y = 0) over `[0, t_end]` and call `sample(t, y)` at
 /// every output time `k · dt_out`, in order.
 ///
@@ -263,13 +488,18 @@ pub(crate) fn integrate(
     let nsw = sys.fm.n_switch;
     let mut y = vec![0.0; ns];
     let mut y_new = vec![0.0; ns];
-    let mut y_stage = vec![0.0; ns];
-    let mut k: [Vec<f64>; 7] = std::array::from_fn(|_| vec![0.0; ns]);
+    let mut st = Stages {
+        k: std::array::from_fn(|_| vec![0.0; ns]),
+        y_stage: vec![0.0; ns],
+    };
     let mut g_old = vec![0.0; nsw];
     let mut g_new = vec![0.0; nsw];
-    let mut g_mid = vec![0.0; nsw];
-    let mut g_lo = vec![0.0; nsw];
-    let mut g_hi = vec![0.0; nsw];
+    let mut search = EventSearch {
+        g_mid: vec![0.0; nsw],
+        g_lo: vec![0.0; nsw],
+        g_hi: vec![0.0; nsw],
+        y_out: vec![0.0; ns],
+    };
     let mut dense = Dense::new(ns);
     let mut y_out = vec![0.0; ns];
     let mut stats = StepStats {
@@ -278,7 +508,7 @@ pub(crate) fn integrate(
     };
 
     let mut t = 0.0;
-    sys.rhs(t, &y, &mut k[0]);
+    sys.rhs(t, &y, &mut st.k[0]);
     sys.switching(t, &y, &mut g_old);
     sample(sys, 0.0, &y);
     let mut next_out = 1;
@@ -286,79 +516,12 @@ pub(crate) fn integrate(
     let mut landing = false;
     let mut last_rejected = false;
     let mut next_bp = 0;
-    // Progress monitor: steps and time at the start of the window, sign
-    // changes of each switching function in it, windows in a row over budget.
-    let budget = step_budget(t_end, tol.h_max_s);
-    let (mut win_steps, mut win_t) = (0usize, 0.0_f64);
-    let mut win_switches = vec![0usize; nsw];
-    let mut over_budget = 0u32;
-    let stall = |sys: &mut System,
-                 kind,
-                 t: f64,
-                 win: (usize, f64),
-                 switches: &[usize],
-                 y: &[f64],
-                 steps_now: usize| {
-        sys.road.eval(t, &mut sys.r, &mut sys.rd);
-        let steps = steps_now - win.0;
-        let span = t - win.1;
-        let chattering = switches
-            .iter()
-            .enumerate()
-            .max_by_key(|&(_, &c)| c)
-            .filter(|&(_, &c)| c > 0 && 10 * c >= steps)
-            .map(|(i, &c)| (i, c, span));
-        Box::new(Stall {
-            t_s: t,
-            kind,
-            mean_step_s: if steps > 0 { span / steps as f64 } else { 0.0 },
-            chattering,
-            y: y.to_vec(),
-            r: sys.r.clone(),
-            rd: sys.rd.clone(),
-        })
-    };
+    let mut monitor = Monitor::new(step_budget(t_end, tol.h_max_s), nsw);
 
     while t < t_end && next_out < n_samples {
         let steps = stats.accepted + stats.rejected;
-        if steps >= budget {
-            let kind = StallKind::Budget {
-                projected_steps: steps as f64,
-                budget,
-            };
-            return Err(stall(
-                sys,
-                kind,
-                t,
-                (win_steps, win_t),
-                &win_switches,
-                &y,
-                steps,
-            ));
-        }
-        if steps - win_steps >= PROGRESS_WINDOW {
-            let pace = (steps - win_steps) as f64 / (t - win_t);
-            let projected_steps = steps as f64 + (t_end - t) * pace;
-            // Not finite (infinite) when the window made no progress at all.
-            let within = projected_steps.is_finite() && projected_steps <= budget as f64;
-            over_budget = if within { 0 } else { over_budget + 1 };
-            if over_budget >= 2 {
-                let kind = StallKind::Budget {
-                    projected_steps,
-                    budget,
-                };
-                return Err(stall(
-                    sys,
-                    kind,
-                    t,
-                    (win_steps, win_t),
-                    &win_switches,
-                    &y,
-                    steps,
-                ));
-            }
-            (win_steps, win_t) = (steps, t);
-            win_switches.fill(0);
+        if let Some(kind) = monitor.check(steps, t, t_end) {
+            return Err(monitor.stall(sys, kind, t, &y, steps));
         }
         h = h.min(tol.h_max_s).min(t_end - t);
         // End the step on the next road slope break rather than across it
@@ -376,60 +539,9 @@ pub(crate) fn integrate(
         // test): relative to the current time, not the run's end, so that a
         // longer run does not give up where a shorter one succeeds.
         if h <= t_resolution {
-            return Err(stall(
-                sys,
-                StallKind::StepCollapse,
-                t,
-                (win_steps, win_t),
-                &win_switches,
-                &y,
-                steps,
-            ));
+            return Err(monitor.stall(sys, StallKind::StepCollapse, t, &y, steps));
         }
-        // Stages.
-        macro_rules! stage {
-            ($dst:expr, $c:expr, $($a:expr, $ki:expr),+) => {{
-                for i in 0..ns {
-                    let mut s = 0.0;
-                    $( s += $a * k[$ki][i]; )+
-                    y_stage[i] = y[i] + h * s;
-                }
-                let mut tmp = std::mem::take(&mut k[$dst]);
-                sys.rhs(t + $c * h, &y_stage, &mut tmp);
-                k[$dst] = tmp;
-            }};
-        }
-        stage!(1, C2, A21, 0);
-        stage!(2, C3, A31, 0, A32, 1);
-        stage!(3, C4, A41, 0, A42, 1, A43, 2);
-        stage!(4, C5, A51, 0, A52, 1, A53, 2, A54, 3);
-        stage!(5, 1.0, A61, 0, A62, 1, A63, 2, A64, 3, A65, 4);
-        for i in 0..ns {
-            y_new[i] = y[i]
-                + h * (A71 * k[0][i]
-                    + A73 * k[2][i]
-                    + A74 * k[3][i]
-                    + A75 * k[4][i]
-                    + A76 * k[5][i]);
-        }
-        {
-            let mut tmp = std::mem::take(&mut k[6]);
-            sys.rhs(t + h, &y_new, &mut tmp);
-            k[6] = tmp;
-        }
-        let mut err2 = 0.0;
-        for i in 0..ns {
-            let e = h
-                * (E1 * k[0][i]
-                    + E3 * k[2][i]
-                    + E4 * k[3][i]
-                    + E5 * k[4][i]
-                    + E6 * k[5][i]
-                    + E7 * k[6][i]);
-            let sc = tol.atol + tol.rtol * y[i].abs().max(y_new[i].abs());
-            err2 += (e / sc) * (e / sc);
-        }
-        let err = (err2 / ns as f64).sqrt();
+        let err = st.step(sys, tol, t, h, &y, &mut y_new);
         if !err.is_finite() || err > 1.0 {
             stats.rejected += 1;
             let fac = if err.is_finite() {
@@ -442,53 +554,12 @@ pub(crate) fn integrate(
             landing = false;
             continue;
         }
-        // Dense output of this step.
-        dense.t0 = t;
-        dense.h = h;
-        for i in 0..ns {
-            let dy = y_new[i] - y[i];
-            let bspl = h * k[0][i] - dy;
-            dense.r1[i] = y[i];
-            dense.r2[i] = dy;
-            dense.r3[i] = bspl;
-            dense.r4[i] = dy - h * k[6][i] - bspl;
-            dense.r5[i] = h
-                * (D1 * k[0][i]
-                    + D3 * k[2][i]
-                    + D4 * k[3][i]
-                    + D5 * k[4][i]
-                    + D6 * k[5][i]
-                    + D7 * k[6][i]);
-        }
+        st.dense(&mut dense, t, h, &y, &y_new);
         // Force-law switches inside the step: land on the first one.
         if nsw > 0 && !landing {
             sys.switching(t + h, &y_new, &mut g_new);
             if changed(&g_old, &g_new) {
-                // Bracket [lo, hi] of the first sign change, narrowed by
-                // regula falsi on the function that crosses first, and by
-                // bisection once the upper end was kept twice in a row (the
-                // one-sided stall of regula falsi).
-                let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
-                g_lo.copy_from_slice(&g_old);
-                g_hi.copy_from_slice(&g_new);
-                let mut kept_hi = 0u32;
-                for _ in 0..60 {
-                    if (hi - lo) * h < 1e-9 {
-                        break;
-                    }
-                    let mid = first_crossing(&g_lo, &g_hi, lo, hi, kept_hi >= 2);
-                    dense.eval(mid, &mut y_out);
-                    sys.switching(t + mid * h, &y_out, &mut g_mid);
-                    if changed(&g_old, &g_mid) {
-                        hi = mid;
-                        g_hi.copy_from_slice(&g_mid);
-                        kept_hi = 0;
-                    } else {
-                        lo = mid;
-                        g_lo.copy_from_slice(&g_mid);
-                        kept_hi += 1;
-                    }
-                }
+                let hi = search.first_switch(sys, &dense, t, h, &g_old, &g_new);
                 if hi < 1.0 - 1e-6 {
                     stats.events += 1;
                     h *= hi;
@@ -520,10 +591,10 @@ pub(crate) fn integrate(
             // The road slope jumps here: the last stage saw the left limit, so
             // restart from the right limit instead of reusing it (no FSAL).
             next_bp += 1;
-            sys.rhs(t + 1e-9, &y, &mut k[0]);
+            sys.rhs(t + 1e-9, &y, &mut st.k[0]);
             stats.breaks += 1;
         } else {
-            k.swap(0, 6);
+            st.k.swap(0, 6);
         }
         if nsw > 0 {
             if landing {
@@ -531,9 +602,7 @@ pub(crate) fn integrate(
             }
             // Otherwise computed at this very point (t + h, y_new) before
             // accepting.
-            for ((c, a), b) in win_switches.iter_mut().zip(&g_old).zip(&g_new) {
-                *c += usize::from((*a > 0.0) != (*b > 0.0));
-            }
+            monitor.count_switches(&g_old, &g_new);
             std::mem::swap(&mut g_old, &mut g_new);
         }
         let mut fac = if err > 0.0 { 0.9 * err.powf(-0.2) } else { 5.0 };

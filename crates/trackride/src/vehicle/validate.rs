@@ -11,7 +11,7 @@ use crate::input::FileCtx;
 
 use super::physical::{self, Severity, Subject};
 use super::raw::{
-    Num, RawDamper, RawDamperGeometry, RawGround, RawLinearDamping, RawSide, RawSpring,
+    Num, RawDamper, RawDamperGeometry, RawGround, RawLinearDamping, RawSide, RawSpring, RawStation,
     RawSuspension, RawTorsionBar, RawTrackTensionModel, RawTravel, RawVehicle,
 };
 use super::{
@@ -142,6 +142,9 @@ fn locate(vehicle: &Vehicle, raw: &RawVehicle, subject: &Subject) -> (String, Ra
     }
 }
 
+/// Validated suspension types by name: spring, damper, travel.
+type SuspensionTypes = std::collections::BTreeMap<String, (Spring, Option<Damper>, Option<Travel>)>;
+
 /// Validation with a [`FileCtx`] for messages; derefs to it for the checks.
 struct Validator<'a> {
     ctx: FileCtx<'a>,
@@ -178,6 +181,30 @@ impl Validator<'_> {
             Some(RawLinearDamping::Mean) => LinearDamping::Mean,
         };
 
+        let hull = self.hull(raw)?;
+        let seat = self.seat(raw, &hull)?;
+        let default_ground = self.ground("ground", raw.ground.get_ref())?;
+        let track_tension = self.track_tension(raw)?;
+
+        let stations = self.stations(raw, &default_ground)?;
+        self.belt_hubs(raw, &track_tension, &stations)?;
+        let sensors = self.sensors(raw)?;
+
+        Ok(Vehicle {
+            name,
+            description: raw.description.clone(),
+            gravity_m_per_s2,
+            linear_damping,
+            hull,
+            seat,
+            stations,
+            track_tension,
+            sensors,
+        })
+    }
+
+    /// The hull: mass and inertias, with plausible radii of gyration.
+    fn hull(&self, raw: &RawVehicle) -> Result<Hull, VehicleError> {
         let h = raw.hull.get_ref();
         let hull = Hull {
             mass_kg: self.within("hull.mass_kg", &h.mass_kg, 10.0, 1e6, "kg")?,
@@ -218,7 +245,11 @@ impl Validator<'_> {
                 ));
             }
         }
+        Ok(hull)
+    }
 
+    /// The seat: lighter than the hull, its uncoupled frequency plausible.
+    fn seat(&self, raw: &RawVehicle, hull: &Hull) -> Result<Seat, VehicleError> {
         let s = raw.seat.get_ref();
         let seat = Seat {
             mass_kg: self.within("seat.mass_kg", &s.mass_kg, 0.1, 2000.0, "kg")?,
@@ -250,10 +281,16 @@ impl Validator<'_> {
                 format!("seat frequency sqrt(k/m)/2π = {f_seat:.3} Hz is outside 0.1 to 100 Hz (check the units)"),
             ));
         }
+        Ok(seat)
+    }
 
-        let default_ground = self.ground("ground", raw.ground.get_ref())?;
-        let track_tension = self.track_tension(raw)?;
-
+    /// The suspension types and the stations, validated, ordered (left
+    /// front→rear, then right) and named.
+    fn stations(
+        &self,
+        raw: &RawVehicle,
+        default_ground: &Ground,
+    ) -> Result<Vec<Station>, VehicleError> {
         // Suspension types.
         let mut types = std::collections::BTreeMap::new();
         for (tname, t) in raw.suspensions.get_ref() {
@@ -272,85 +309,7 @@ impl Validator<'_> {
         }
         let mut stations = Vec::with_capacity(raw_stations.len());
         for (i, st) in raw_stations.iter().enumerate() {
-            let path = format!("stations[{i}]");
-            let r = st.get_ref();
-            let side = match r.side.get_ref() {
-                RawSide::Left => Side::Left,
-                RawSide::Right => Side::Right,
-            };
-            let x_m = self.within(
-                &format!("{path}.x_m"),
-                &r.x_m,
-                -MAX_ABS_X_M,
-                MAX_ABS_X_M,
-                "m",
-            )?;
-            let y_m = self.within(
-                &format!("{path}.y_m"),
-                &r.y_m,
-                -MAX_ABS_Y_M,
-                MAX_ABS_Y_M,
-                "m",
-            )?;
-            let y_ok = match side {
-                Side::Left => y_m.value >= MIN_ABS_STATION_Y_M,
-                Side::Right => y_m.value <= -MIN_ABS_STATION_Y_M,
-            };
-            if !y_ok {
-                let want = match side {
-                    Side::Left => format!("y ≥ {MIN_ABS_STATION_Y_M} m (left is +y)"),
-                    Side::Right => format!("y ≤ -{MIN_ABS_STATION_Y_M} m (right is -y)"),
-                };
-                return Err(self.err(
-                    &format!("{path}.y_m"),
-                    r.y_m.span(),
-                    format!(
-                        "a {} station needs {want}, got {} m",
-                        side.as_str(),
-                        y_m.value
-                    ),
-                ));
-            }
-            let wheel_mass_kg = self.within(
-                &format!("{path}.wheel_mass_kg"),
-                &r.wheel_mass_kg,
-                1.0,
-                20_000.0,
-                "kg",
-            )?;
-            let tname = r.suspension.get_ref();
-            let Some(susp) = types.get(tname) else {
-                let known: Vec<&str> = types.keys().map(String::as_str).collect();
-                return Err(self.err(
-                    &format!("{path}.suspension"),
-                    r.suspension.span(),
-                    format!(
-                        "no suspension type `{tname}` in [suspensions]; defined: {}",
-                        list_or_none(&known)
-                    ),
-                ));
-            };
-            let ground = match &r.ground {
-                Some(g) => self.ground(&format!("{path}.ground"), g.get_ref())?,
-                None => default_ground.clone(),
-            };
-            stations.push((
-                r.x_m.span(),
-                Station {
-                    name: String::new(),
-                    number: 0,
-                    side,
-                    file_index: i,
-                    x_m,
-                    y_m,
-                    wheel_mass_kg,
-                    suspension_type: tname.clone(),
-                    spring: susp.0.clone(),
-                    damper: susp.1.clone(),
-                    travel: susp.2.clone(),
-                    ground,
-                },
-            ));
+            stations.push(self.station(i, st, &types, default_ground)?);
         }
         for side in [Side::Left, Side::Right] {
             if !stations.iter().any(|(_, s)| s.side == side) {
@@ -403,19 +362,117 @@ impl Validator<'_> {
                 }
             };
         }
+        Ok(stations)
+    }
 
+    /// Station `i` of the file, with the span of its `x_m`.
+    fn station(
+        &self,
+        i: usize,
+        st: &Spanned<RawStation>,
+        types: &SuspensionTypes,
+        default_ground: &Ground,
+    ) -> Result<(Range<usize>, Station), VehicleError> {
+        let path = format!("stations[{i}]");
+        let r = st.get_ref();
+        let side = match r.side.get_ref() {
+            RawSide::Left => Side::Left,
+            RawSide::Right => Side::Right,
+        };
+        let x_m = self.within(
+            &format!("{path}.x_m"),
+            &r.x_m,
+            -MAX_ABS_X_M,
+            MAX_ABS_X_M,
+            "m",
+        )?;
+        let y_m = self.within(
+            &format!("{path}.y_m"),
+            &r.y_m,
+            -MAX_ABS_Y_M,
+            MAX_ABS_Y_M,
+            "m",
+        )?;
+        let y_ok = match side {
+            Side::Left => y_m.value >= MIN_ABS_STATION_Y_M,
+            Side::Right => y_m.value <= -MIN_ABS_STATION_Y_M,
+        };
+        if !y_ok {
+            let want = match side {
+                Side::Left => format!("y ≥ {MIN_ABS_STATION_Y_M} m (left is +y)"),
+                Side::Right => format!("y ≤ -{MIN_ABS_STATION_Y_M} m (right is -y)"),
+            };
+            return Err(self.err(
+                &format!("{path}.y_m"),
+                r.y_m.span(),
+                format!(
+                    "a {} station needs {want}, got {} m",
+                    side.as_str(),
+                    y_m.value
+                ),
+            ));
+        }
+        let wheel_mass_kg = self.within(
+            &format!("{path}.wheel_mass_kg"),
+            &r.wheel_mass_kg,
+            1.0,
+            20_000.0,
+            "kg",
+        )?;
+        let tname = r.suspension.get_ref();
+        let Some(susp) = types.get(tname) else {
+            let known: Vec<&str> = types.keys().map(String::as_str).collect();
+            return Err(self.err(
+                &format!("{path}.suspension"),
+                r.suspension.span(),
+                format!(
+                    "no suspension type `{tname}` in [suspensions]; defined: {}",
+                    list_or_none(&known)
+                ),
+            ));
+        };
+        let ground = match &r.ground {
+            Some(g) => self.ground(&format!("{path}.ground"), g.get_ref())?,
+            None => default_ground.clone(),
+        };
+        Ok((
+            r.x_m.span(),
+            Station {
+                name: String::new(),
+                number: 0,
+                side,
+                file_index: i,
+                x_m,
+                y_m,
+                wheel_mass_kg,
+                suspension_type: tname.clone(),
+                spring: susp.0.clone(),
+                damper: susp.1.clone(),
+                travel: susp.2.clone(),
+                ground,
+            },
+        ))
+    }
+
+    /// Every station between the belt's sprocket and idler hubs.
+    fn belt_hubs(
+        &self,
+        raw: &RawVehicle,
+        track_tension: &TrackTension,
+        stations: &[Station],
+    ) -> Result<(), VehicleError> {
         if let TrackTension::Belt {
             sprocket_x_m,
             idler_x_m,
             ..
-        } = &track_tension
+        } = track_tension
         {
             let (front, rear) = if sprocket_x_m.value >= idler_x_m.value {
                 (sprocket_x_m.value, idler_x_m.value)
             } else {
                 (idler_x_m.value, sprocket_x_m.value)
             };
-            for s in &stations {
+            for s in stations {
                 if s.x_m.value >= front - SAME_POINT_M || s.x_m.value <= rear + SAME_POINT_M {
                     let tt = raw.track_tension.as_ref().expect("belt came from the file");
                     return Err(self.err(
@@ -429,7 +486,11 @@ impl Validator<'_> {
                 }
             }
         }
+        Ok(())
+    }
 
+    /// The extra hull points, named uniquely.
+    fn sensors(&self, raw: &RawVehicle) -> Result<Vec<Sensor>, VehicleError> {
         let mut sensors = Vec::with_capacity(raw.sensors.len());
         for (i, sn) in raw.sensors.iter().enumerate() {
             let path = format!("sensors[{i}]");
@@ -471,18 +532,7 @@ impl Validator<'_> {
                 )?,
             });
         }
-
-        Ok(Vehicle {
-            name,
-            description: raw.description.clone(),
-            gravity_m_per_s2,
-            linear_damping,
-            hull,
-            seat,
-            stations,
-            track_tension,
-            sensors,
-        })
+        Ok(sensors)
     }
 
     fn ground(&self, path: &str, g: &RawGround) -> Result<Ground, VehicleError> {
