@@ -56,6 +56,7 @@ pub fn run(v: &Vehicle, json: bool) -> Result<()> {
         ]);
     }
     out!("{}", t.render());
+    characteristics(v);
 
     outln!(
         "\nDampers: suspension ratio N = a sin α / (R cos θ), wheel rate c = c_c N² (Eq. 3); the linear model uses the {} rate",
@@ -132,6 +133,44 @@ pub fn run(v: &Vehicle, json: bool) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The parameters of nonlinear spring characteristics, as their element
+/// files list them (nothing for linear springs).
+fn characteristics(v: &Vehicle) {
+    let mut t = Table::new(
+        &["station", "type", "parameter", "value", "unit", "source"],
+        &[
+            Align::Left,
+            Align::Left,
+            Align::Left,
+            Align::Right,
+            Align::Left,
+            Align::Left,
+        ],
+    );
+    let mut any = false;
+    for s in &v.stations {
+        for p in s.spring.law.parameters() {
+            any = true;
+            t.row(vec![
+                s.name.clone(),
+                s.suspension_type.clone(),
+                p.name,
+                if p.value.abs() >= 100.0 {
+                    grouped(p.value, 0)
+                } else {
+                    format!("{}", (p.value * 1e9).round() / 1e9)
+                },
+                p.unit.into(),
+                p.source.unwrap_or_else(|| "—".into()),
+            ]);
+        }
+    }
+    if any {
+        outln!("\nNonlinear spring characteristics (the linear model uses the tangent rate as k):");
+        out!("{}", t.render());
+    }
 }
 
 /// (k_θ, k) from the torsion-bar geometry, if the file has it.
@@ -237,6 +276,24 @@ fn damper_geometry_json(g: &DamperGeometry) -> Value {
     })
 }
 
+/// A nonlinear spring characteristic's parameters by name (null for a linear spring).
+fn characteristic_json(s: &Spring) -> Value {
+    let params = s.law.parameters();
+    if params.is_empty() {
+        return Value::Null;
+    }
+    params
+        .into_iter()
+        .map(|p| {
+            (
+                p.name,
+                json!({"value": p.value, "unit": p.unit, "source": p.source}),
+            )
+        })
+        .collect::<serde_json::Map<_, _>>()
+        .into()
+}
+
 fn to_json(v: &Vehicle) -> Value {
     let stations: Vec<Value> = v
         .stations
@@ -252,6 +309,7 @@ fn to_json(v: &Vehicle) -> Value {
                     "origin": s.spring.origin.as_str(),
                     "source": s.spring.wheel_rate_n_per_m.source,
                     "geometry": s.spring.geometry.as_ref().map(torsion_json),
+                    "characteristic": characteristic_json(&s.spring),
                 },
                 "damper": s.damper.as_ref().map(|d| json!({
                     "compression_used_n_s_per_m": d.compression_n_s_per_m.value,

@@ -91,6 +91,14 @@ impl Vehicle {
                 &s.spring.wheel_rate_n_per_m,
                 "N/m",
             );
+            // A nonlinear spring's own parameters, as its file lists them.
+            for sp in s.spring.law.parameters() {
+                let q = Quantity {
+                    value: sp.value,
+                    source: sp.source,
+                };
+                push(format!("{p}.spring.{}", sp.name), &q, sp.unit);
+            }
             if let Some(d) = &s.damper {
                 push(
                     format!("{p}.damper.compression_n_s_per_m"),

@@ -130,8 +130,31 @@ pub fn assess(vehicle: &Vehicle) -> Result<Vec<Finding>, ModalError> {
     out.extend(sag(vehicle, &sol));
     attitude(&sol, &mut out);
     out.extend(bump_travel(vehicle, &sol));
+    out.extend(spring_characteristics(vehicle, &sol));
     out.sort_by_key(|f| f.severity != Severity::Error);
     Ok(out)
+}
+
+/// What each station's spring characteristic says about the static load
+/// it carries ([`SpringLaw::static_load_warning`](crate::model::elements::SpringLaw::static_load_warning), e.g. a hydropneumatic
+/// unit charged for another load), once per suspension type.
+fn spring_characteristics(vehicle: &Vehicle, sol: &StaticSolution) -> Vec<Finding> {
+    let mut out = Vec::new();
+    let mut seen: Vec<&str> = Vec::new();
+    for (i, s) in vehicle.stations.iter().enumerate() {
+        if seen.contains(&s.suspension_type.as_str()) {
+            continue;
+        }
+        let load = sol.stations[i].suspension_force_n;
+        if let Some(message) = s.spring.law.static_load_warning(load) {
+            seen.push(&s.suspension_type);
+            out.push(Finding::warning(
+                Subject::Spring(i),
+                format!("station {}: {message}", s.name),
+            ));
+        }
+    }
+    out
 }
 
 /// The unsupported motions, with a hint on the layout.
