@@ -20,6 +20,7 @@ use serde::Serialize;
 use std::path::Path;
 
 pub use crate::input::{InputError, Quantity};
+pub use crate::model::elements::SpringLaw;
 
 /// The embedded default vehicle: the paper's ICV BMP-II (Tables 1–3).
 pub const BMP2_TOML: &str = include_str!("../../../../vehicles/bmp2.toml");
@@ -143,6 +144,9 @@ pub struct Spring {
     /// Torsion-bar geometry: the source of the rate when `origin` is
     /// `Geometry`, a comparison-only record (`geometry_check`) otherwise.
     pub geometry: Option<TorsionBar>,
+    /// The spring characteristic: linear, or a nonlinear unit whose tangent
+    /// rate at the static position is `wheel_rate_n_per_m`.
+    pub law: SpringLaw,
 }
 
 /// Damper geometry (paper Table 1, Eq. 3).
@@ -397,6 +401,20 @@ impl Vehicle {
     /// Stations on one side, front to rear.
     pub fn side_stations(&self, side: Side) -> impl Iterator<Item = &Station> {
         self.stations.iter().filter(move |s| s.side == side)
+    }
+
+    /// The same vehicle with no track-pad damping at any station (the
+    /// ground contacts keep their stiffness): a variant to assemble anew,
+    /// e.g. to see what the assumed pad damping does to the wheel modes.
+    pub fn without_ground_damping(&self) -> Self {
+        let mut v = self.clone();
+        for s in &mut v.stations {
+            s.ground.damping_n_s_per_m = Quantity {
+                value: 0.0,
+                source: Some("variant: no ground damping".into()),
+            };
+        }
+        v
     }
 
     /// Total mass: hull, seat and every road wheel, kg.
