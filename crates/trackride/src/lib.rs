@@ -11,7 +11,6 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod comfort;
-pub mod complex;
 pub mod dsp;
 pub mod input;
 pub mod linalg;

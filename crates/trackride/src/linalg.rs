@@ -6,6 +6,7 @@
 
 use faer::linalg::solvers::Solve;
 use faer::{Mat, Side};
+use num_complex::Complex64;
 use thiserror::Error;
 
 /// A dense, row-major matrix of `f64`.
@@ -160,8 +161,6 @@ impl std::ops::IndexMut<(usize, usize)> for Matrix {
     }
 }
 
-pub use crate::complex::Complex;
-
 /// Failures of the decompositions.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum LinalgError {
@@ -255,9 +254,9 @@ pub fn gen_sym_eig_diag_mass(k: &Matrix, mass_diag: &[f64]) -> Result<GenSymEig,
 #[derive(Clone, Debug)]
 pub struct Eig {
     /// Eigenvalues (unordered, conjugate pairs both present).
-    pub values: Vec<Complex>,
+    pub values: Vec<Complex64>,
     /// Right eigenvectors, `vectors[k]` belongs to `values[k]`.
-    pub vectors: Vec<Vec<Complex>>,
+    pub vectors: Vec<Vec<Complex64>>,
 }
 
 /// Eigen-decomposition `A v = λ v` of a general real matrix.
@@ -279,13 +278,13 @@ pub fn eig(a: &Matrix) -> Result<Eig, LinalgError> {
     let mut values = Vec::with_capacity(n);
     let mut vectors = Vec::with_capacity(n);
     for k in 0..n {
-        values.push(Complex {
+        values.push(Complex64 {
             re: s[k].re,
             im: s[k].im,
         });
         vectors.push(
             (0..n)
-                .map(|i| Complex {
+                .map(|i| Complex64 {
                     re: u[(i, k)].re,
                     im: u[(i, k)].im,
                 })
@@ -304,8 +303,8 @@ pub fn eig(a: &Matrix) -> Result<Eig, LinalgError> {
 pub fn solve_complex(
     a_re: &Matrix,
     a_im: &Matrix,
-    b: &[Complex],
-) -> Result<Vec<Complex>, LinalgError> {
+    b: &[Complex64],
+) -> Result<Vec<Complex64>, LinalgError> {
     if b.len() != a_re.rows() {
         return Err(LinalgError::Dimension(
             "solve_complex needs square A and len(b) = n",
@@ -347,7 +346,7 @@ impl ComplexLu {
     /// # Errors
     /// [`LinalgError::Dimension`] unless `len(b) = n`; [`LinalgError::Singular`]
     /// when the solution is not finite.
-    pub fn solve(&self, b: &[Complex]) -> Result<Vec<Complex>, LinalgError> {
+    pub fn solve(&self, b: &[Complex64]) -> Result<Vec<Complex64>, LinalgError> {
         let n = self.n;
         if b.len() != n {
             return Err(LinalgError::Dimension(
@@ -356,8 +355,8 @@ impl ComplexLu {
         }
         let rhs = Mat::<faer::c64>::from_fn(n, 1, |i, _| faer::c64::new(b[i].re, b[i].im));
         let x = self.lu.solve(&rhs);
-        let out: Vec<Complex> = (0..n)
-            .map(|i| Complex {
+        let out: Vec<Complex64> = (0..n)
+            .map(|i| Complex64 {
                 re: x[(i, 0)].re,
                 im: x[(i, 0)].im,
             })

@@ -4,9 +4,10 @@
 use serde::Serialize;
 use std::f64::consts::TAU;
 
+use num_complex::Complex64;
 use thiserror::Error;
 
-use crate::linalg::{self, Complex, LinalgError, Matrix};
+use crate::linalg::{self, LinalgError, Matrix};
 use crate::model::{Model, dof};
 
 /// Errors of the modal analysis.
@@ -54,7 +55,7 @@ pub struct UndampedMode {
 #[derive(Clone, Debug, Serialize)]
 pub struct DampedMode {
     /// Eigenvalue λ of the first-order system (Im ≥ 0 member of a pair), 1/s.
-    pub eigenvalue: Complex,
+    pub eigenvalue: Complex64,
     /// Damped frequency |Im λ| / 2π, Hz (0 for a non-oscillatory mode).
     pub frequency_hz: f64,
     /// Undamped natural frequency |λ| / 2π, Hz.
@@ -142,13 +143,13 @@ pub fn damped(model: &Model) -> Result<Vec<DampedMode>, ModalError> {
     let n = model.n_dofs();
     let a = state_matrix(model);
     let e = linalg::eig(&a)?;
-    let scale = e.values.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let scale = e.values.iter().fold(0.0_f64, |m, v| m.max(v.norm()));
     let a_scale = a.max_abs().max(scale);
     let mut modes = Vec::with_capacity(n);
     // Accepted displacement shapes (λ, q), to spot a repeated vector in a
     // cluster of equal eigenvalues; the undamped modes that seed recomputed
     // shapes, computed when first needed, and which of them are used.
-    let mut accepted: Vec<(Complex, Vec<Complex>)> = Vec::new();
+    let mut accepted: Vec<(Complex64, Vec<Complex64>)> = Vec::new();
     let mut seeds: Option<(Vec<UndampedMode>, Vec<bool>)> = None;
     for (lam, vec) in e.values.iter().zip(&e.vectors) {
         let oscillatory = lam.im.abs() > 1e-9 * scale.max(1.0);
@@ -175,7 +176,7 @@ pub fn damped(model: &Model) -> Result<Vec<DampedMode>, ModalError> {
             };
             // The unused undamped mode nearest in frequency starts it.
             let seed = (0..und.len()).filter(|&k| !used[k]).min_by(|&p, &q| {
-                let d = |k: usize| (und[k].omega_rad_per_s - lam.abs()).abs();
+                let d = |k: usize| (und[k].omega_rad_per_s - lam.norm()).abs();
                 d(p).total_cmp(&d(q))
             });
             let start = seed.map(|k| {
@@ -186,7 +187,7 @@ pub fn damped(model: &Model) -> Result<Vec<DampedMode>, ModalError> {
             &recomputed
         };
         accepted.push((*lam, vec[..n].to_vec()));
-        let mag = lam.abs();
+        let mag = lam.norm();
         let damping_ratio = if mag == 0.0 {
             0.0
         } else {
@@ -198,7 +199,7 @@ pub fn damped(model: &Model) -> Result<Vec<DampedMode>, ModalError> {
         let (dominant_dof, _, energy_shares) = dominant(shares);
         let (name, energy_share) = mode_name(&energy_shares, dominant_dof, &model.station_names);
         modes.push(DampedMode {
-            eigenvalue: Complex {
+            eigenvalue: Complex64 {
                 re: lam.re,
                 im: if oscillatory { lam.im } else { 0.0 },
             },
@@ -221,7 +222,7 @@ pub fn damped(model: &Model) -> Result<Vec<DampedMode>, ModalError> {
 }
 
 /// `‖A v − λ v‖∞ / ‖v‖∞` (infinity for a vector that is not finite or zero).
-fn state_residual(a: &Matrix, lam: Complex, v: &[Complex]) -> f64 {
+fn state_residual(a: &Matrix, lam: Complex64, v: &[Complex64]) -> f64 {
     let big = v
         .iter()
         .fold(0.0_f64, |m, c| m.max(c.re.abs()).max(c.im.abs()));
@@ -230,12 +231,12 @@ fn state_residual(a: &Matrix, lam: Complex, v: &[Complex]) -> f64 {
     }
     let mut worst = 0.0_f64;
     for (i, vi) in v.iter().enumerate() {
-        let mut av = Complex { re: 0.0, im: 0.0 };
+        let mut av = Complex64 { re: 0.0, im: 0.0 };
         for (&aij, vj) in a.row(i).iter().zip(v) {
             av += vj.scale(aij / big);
         }
         let r = av - lam * vi.scale(1.0 / big);
-        worst = worst.max(r.abs());
+        worst = worst.max(r.norm());
     }
     if worst.is_finite() {
         worst
@@ -249,12 +250,12 @@ fn state_residual(a: &Matrix, lam: Complex, v: &[Complex]) -> f64 {
 /// of |λ|), in the mass inner product.
 fn repeats(
     model: &Model,
-    accepted: &[(Complex, Vec<Complex>)],
-    lam: Complex,
-    q: &[Complex],
+    accepted: &[(Complex64, Vec<Complex64>)],
+    lam: Complex64,
+    q: &[Complex64],
 ) -> bool {
-    let dot = |a: &[Complex], b: &[Complex]| {
-        let mut s = Complex { re: 0.0, im: 0.0 };
+    let dot = |a: &[Complex64], b: &[Complex64]| {
+        let mut s = Complex64 { re: 0.0, im: 0.0 };
         for ((x, y), &m) in a.iter().zip(b).zip(&model.mass_diag) {
             s += x.conj() * y.scale(m);
         }
@@ -262,8 +263,8 @@ fn repeats(
     };
     let qq = dot(q, q).re;
     accepted.iter().any(|(l, p)| {
-        (*l - lam).abs() <= 1e-6 * lam.abs().max(1e-12) && {
-            let pq = dot(p, q).abs();
+        (*l - lam).norm() <= 1e-6 * lam.norm().max(1e-12) && {
+            let pq = dot(p, q).norm();
             let pp = dot(p, p).re;
             pq * pq >= (1.0 - 1e-3) * pp * qq
         }
@@ -282,13 +283,13 @@ fn repeats(
 /// [`ModalError::Linalg`] when no finite shape results.
 fn shape_by_inverse_iteration(
     model: &Model,
-    lam: Complex,
+    lam: Complex64,
     start: Option<&[f64]>,
-) -> Result<Vec<Complex>, ModalError> {
+) -> Result<Vec<Complex64>, ModalError> {
     let n = model.n_dofs();
-    let shift = Complex {
+    let shift = Complex64 {
         re: lam.re * (1.0 + 1e-9),
-        im: lam.im * (1.0 + 1e-9) + 1e-9 * lam.abs().max(1.0),
+        im: lam.im * (1.0 + 1e-9) + 1e-9 * lam.norm().max(1.0),
     };
     let s2 = shift * shift;
     let mut a_re = Matrix::zeros(n, n);
@@ -301,8 +302,8 @@ fn shape_by_inverse_iteration(
     }
     let lu = linalg::ComplexLu::new(&a_re, &a_im)?;
     let mut state = 0x9E37_79B9_7F4A_7C15_u64;
-    let mut q: Vec<Complex> = (0..n)
-        .map(|j| Complex {
+    let mut q: Vec<Complex64> = (0..n)
+        .map(|j| Complex64 {
             re: match start {
                 Some(s) => s[j],
                 None => {

@@ -8,10 +8,10 @@
 
 use std::f64::consts::TAU;
 
+use num_complex::Complex64 as Complex;
 use rayon::prelude::*;
 use thiserror::Error;
 
-use crate::complex::Complex;
 use crate::linalg::{self, LinalgError, Matrix};
 use crate::model::Model;
 use crate::model::dof::{self, HULL_BOUNCE, HULL_PITCH, HULL_ROLL, SEAT_BOUNCE};
@@ -309,7 +309,7 @@ pub struct FrfPoint {
 impl FrfPoint {
     /// |H|.
     pub fn magnitude(&self) -> f64 {
-        self.h.abs()
+        self.h.norm()
     }
 
     /// Phase, deg.

@@ -137,7 +137,7 @@ fn table_misses(params: &WeightingParams, table: &[(f64, &str)]) -> Vec<String> 
     let mut misses = Vec::new();
     for &(f, text) in table {
         let (value, unit) = printed(text);
-        let computed = 1000.0 * params.response(f).abs();
+        let computed = 1000.0 * params.response(f).norm();
         if (computed - value).abs() > unit {
             misses.push(format!("{f} Hz: {computed:.4} vs {text}"));
         }

@@ -13,9 +13,10 @@
 use std::collections::BTreeSet;
 use std::f64::consts::{PI, SQRT_2, TAU};
 
+use num_complex::Complex64;
 use trackride::dsp::{
-    Complex, Detrend, DspError, WelchConfig, Window, amplitude_spectrum, coherence, cross_spectra,
-    csd, detrend_linear, detrend_mean, h1, psd, stats,
+    Detrend, DspError, WelchConfig, Window, amplitude_spectrum, coherence, cross_spectra, csd,
+    detrend_linear, detrend_mean, h1, psd, stats,
 };
 
 // ---------------------------------------------------------------------------
@@ -77,16 +78,16 @@ fn fir(h: &[f64], x: &[f64]) -> (Vec<f64>, Vec<f64>) {
 }
 
 /// `H(f) = Σ_m h_m e^{−2πi f m / f_s}`.
-fn fir_response(h: &[f64], f_hz: f64, fs_hz: f64) -> Complex {
-    let mut acc = Complex::ZERO;
+fn fir_response(h: &[f64], f_hz: f64, fs_hz: f64) -> Complex64 {
+    let mut acc = Complex64::ZERO;
     for (m, &hm) in h.iter().enumerate() {
-        acc += Complex::from_polar(hm, -TAU * f_hz * m as f64 / fs_hz);
+        acc += Complex64::from_polar(hm, -TAU * f_hz * m as f64 / fs_hz);
     }
     acc
 }
 
 /// Angle of `a / b` in `(−π, π]`: a phase difference free of wrapping.
-fn phase_difference(a: Complex, b: Complex) -> f64 {
+fn phase_difference(a: Complex64, b: Complex64) -> f64 {
     (a * b.conj()).arg()
 }
 
@@ -95,14 +96,14 @@ fn phase_difference(a: Complex, b: Complex) -> f64 {
 // ---------------------------------------------------------------------------
 
 /// The DFT by its definition, `X_k = Σ_i x_i e^{−2πi·ik/n}`, `k = 0 … ⌊n/2⌋`: O(n²).
-fn direct_dft(x: &[f64]) -> Vec<Complex> {
+fn direct_dft(x: &[f64]) -> Vec<Complex64> {
     let n = x.len();
     let mut out = Vec::with_capacity(n / 2 + 1);
     for k in 0..=n / 2 {
-        let mut acc = Complex::ZERO;
+        let mut acc = Complex64::ZERO;
         for (i, &xi) in x.iter().enumerate() {
             // i·k mod n keeps the angle in [0, 2π), so cos/sin stay exact to round-off.
-            acc += Complex::from_polar(xi, -TAU * ((i * k) % n) as f64 / n as f64);
+            acc += Complex64::from_polar(xi, -TAU * ((i * k) % n) as f64 / n as f64);
         }
         out.push(acc);
     }
@@ -154,11 +155,11 @@ fn reference_welch(
     l: usize,
     step: usize,
     detrend: Detrend,
-) -> Vec<Complex> {
+) -> Vec<Complex64> {
     let w = hann(l);
     let sum_w2: f64 = w.iter().map(|v| v * v).sum();
     let k_segments = (x.len() - l) / step + 1;
-    let mut s = vec![Complex::ZERO; l / 2 + 1];
+    let mut s = vec![Complex64::ZERO; l / 2 + 1];
     for seg in 0..k_segments {
         let start = seg * step;
         let mut dx = x[start..start + l].to_vec();
@@ -234,7 +235,7 @@ fn amplitude_spectrum_equals_the_direct_dft() {
             for k in 0..reference.len() {
                 let unpaired = k == 0 || (n % 2 == 0 && k == n / 2);
                 let c = if unpaired { 1.0 } else { 2.0 };
-                let expected = c * reference[k].abs() / sum_w;
+                let expected = c * reference[k].norm() / sum_w;
                 assert!(
                     (s.amplitude[k] - expected).abs() < 1e-10,
                     "n = {n}, {window:?}, bin {k}: {} vs {expected}",
@@ -303,7 +304,7 @@ fn welch_equals_the_slow_definition() {
             let p = psd(&x, fs_hz, &config).unwrap();
             let c = csd(&x, &y, fs_hz, &config).unwrap();
             let peak_xx = p.density.iter().cloned().fold(0.0, f64::max);
-            let peak_xy = c.density.iter().map(|z| z.abs()).fold(0.0, f64::max);
+            let peak_xy = c.density.iter().map(|z| z.norm()).fold(0.0, f64::max);
             for k in 0..sxx.len() {
                 assert!(
                     (p.density[k] - sxx[k].re).abs() < 1e-10 * peak_xx,
@@ -312,7 +313,7 @@ fn welch_equals_the_slow_definition() {
                     sxx[k].re
                 );
                 assert!(
-                    (c.density[k] - sxy[k]).abs() < 1e-10 * peak_xy,
+                    (c.density[k] - sxy[k]).norm() < 1e-10 * peak_xy,
                     "{detrend:?} L = {l} α = {overlap} bin {k}: {:?} vs {:?}",
                     c.density[k],
                     sxy[k]
@@ -542,17 +543,17 @@ fn h1_recovers_a_fir_response() {
         assert!((frf.freq_hz[k] - f_hz).abs() < 1e-9);
         let exact = fir_response(&taps, f_hz, fs_hz);
         assert!(
-            (gain[k] / exact.abs() - 1.0).abs() < 0.01,
+            (gain[k] / exact.norm() - 1.0).abs() < 0.01,
             "{f_hz} Hz: gain {} vs {}",
             gain[k],
-            exact.abs()
+            exact.norm()
         );
-        let dphi = phase_difference(Complex::from_polar(1.0, phase[k]), exact);
+        let dphi = phase_difference(Complex64::from_polar(1.0, phase[k]), exact);
         assert!(dphi.abs() < 0.01, "{f_hz} Hz: phase error {dphi} rad");
     }
     for k in 0..frf.h.len() {
         let exact = fir_response(&taps, frf.freq_hz[k], fs_hz);
-        assert!((frf.h[k] - exact).abs() < 0.01 * exact.abs(), "bin {k}");
+        assert!((frf.h[k] - exact).norm() < 0.01 * exact.norm(), "bin {k}");
     }
 }
 
@@ -577,8 +578,8 @@ fn h1_of_a_pure_delay() {
             let f = frf.freq_hz[k];
             let expected = -TAU * f * delay as f64 / fs_hz;
             let err = phase_difference(
-                Complex::from_polar(1.0, phase[k]),
-                Complex::from_polar(1.0, expected),
+                Complex64::from_polar(1.0, phase[k]),
+                Complex64::from_polar(1.0, expected),
             );
             assert!(err.abs() < 0.02, "k = {delay}, {f} Hz: phase error {err}");
             assert!(
@@ -589,8 +590,8 @@ fn h1_of_a_pure_delay() {
         }
         // A few named frequencies: 64 Hz is −π/4 per sample of delay.
         let k64 = (64.0 / frf.resolution_hz) as usize;
-        let expected = Complex::from_polar(1.0, -PI / 4.0 * delay as f64);
-        assert!((frf.h[k64] - expected).abs() < 0.02);
+        let expected = Complex64::from_polar(1.0, -PI / 4.0 * delay as f64);
+        assert!((frf.h[k64] - expected).norm() < 0.02);
     }
 }
 
@@ -617,7 +618,7 @@ fn cross_spectra_agree_with_the_single_estimates() {
         assert_eq!(cs.sxy[k], c.density[k]);
         let gamma2 = cs.sxy[k].norm_sqr() / (cs.sxx[k] * cs.syy[k]);
         assert!((g.coherence[k] - gamma2).abs() < 1e-14);
-        assert!((h.h[k] - cs.sxy[k] / cs.sxx[k]).abs() < 1e-14 * h.h[k].abs());
+        assert!((h.h[k] - cs.sxy[k] / cs.sxx[k]).norm() < 1e-14 * h.h[k].norm());
         // Cauchy–Schwarz: |S_xy|² ≤ S_xx S_yy.
         assert!(g.coherence[k] <= 1.0);
     }
@@ -832,4 +833,42 @@ fn every_error_variant_is_produced() {
     for e in &errors {
         assert!(!e.to_string().is_empty());
     }
+}
+
+// The engine's complex type is `num_complex::Complex64`; these are the field
+// rules and the polar form the spectra and frequency responses rely on (moved
+// here with the engine's own `complex.rs`, which this type replaced).
+
+#[test]
+fn complex_arithmetic_follows_the_field_rules() {
+    let a = Complex64::new(1.0, 2.0);
+    let b = Complex64::new(-3.0, 0.5);
+    assert_eq!(a + b, Complex64::new(-2.0, 2.5));
+    assert_eq!(a - b, Complex64::new(4.0, 1.5));
+    // (1 + 2i)(−3 + 0.5i) = −3 + 0.5i − 6i + i² = −4 − 5.5i
+    assert_eq!(a * b, Complex64::new(-4.0, -5.5));
+    assert_eq!(a.conj() * a, Complex64::new(5.0, 0.0));
+    assert_eq!(a.norm_sqr(), 5.0);
+    assert_eq!(a / 2.0, Complex64::new(0.5, 1.0));
+    // (1 + 2i)/(−3 + 0.5i) · (−3 + 0.5i) = 1 + 2i
+    let q = a / b;
+    let back = q * b;
+    assert!((back.re - 1.0).abs() < 1e-15 && (back.im - 2.0).abs() < 1e-15);
+    assert_eq!(
+        Complex64::new(0.0, 2.0) / Complex64::new(0.0, 1.0),
+        Complex64::new(2.0, 0.0)
+    );
+    assert_eq!(a.scale(-1.0), Complex64::new(-1.0, -2.0));
+    let mut c = a;
+    c += b;
+    assert_eq!(c, a + b);
+}
+
+#[test]
+fn complex_polar_form_round_trips() {
+    let z = Complex64::from_polar(2.0, std::f64::consts::FRAC_PI_2);
+    assert!(z.re.abs() < 1e-15 && (z.im - 2.0).abs() < 1e-15);
+    assert!((z.norm() - 2.0).abs() < 1e-15);
+    assert!((z.arg() - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+    assert!((Complex64::new(-1.0, 0.0).arg() - PI).abs() < 1e-15);
 }

@@ -68,7 +68,7 @@ fn steady_state_of_the_time_simulation_matches_the_frequency_response() {
                 .map(|s| s.x_m.value)
                 .fold(f64::MIN, f64::max));
         let road_phase = omega * s0 / speed;
-        let want_amp = h.abs() * 0.01;
+        let want_amp = h.norm() * 0.01;
         let want_phase = h.arg() + road_phase;
         let dphi =
             (phase - want_phase + std::f64::consts::PI).rem_euclid(TAU) - std::f64::consts::PI;
@@ -105,7 +105,7 @@ fn road_response_is_the_delayed_sum_of_station_responses() {
                 re += hi.re * w.re - hi.im * w.im;
                 im += hi.re * w.im + hi.im * w.re;
             }
-            let scale = total.abs().max(1e-12);
+            let scale = total.norm().max(1e-12);
             assert!(
                 (total.re - re).abs() < 1e-10 * scale && (total.im - im).abs() < 1e-10 * scale,
                 "f = {f}"
@@ -135,17 +135,17 @@ fn anti_phase_tracks_excite_roll_far_more_than_in_phase_tracks() {
     };
     let r_anti = frequency_response(&v, &m, &roll, None, anti, &f).unwrap()[0]
         .h
-        .abs();
+        .norm();
     let r_in = frequency_response(&v, &m, &roll, None, inph, &f).unwrap()[0]
         .h
-        .abs();
+        .norm();
     assert!(r_anti > 4.0 * r_in, "roll anti {r_anti} vs in-phase {r_in}");
     let b_anti = frequency_response(&v, &m, &bounce, None, anti, &f).unwrap()[0]
         .h
-        .abs();
+        .norm();
     let b_in = frequency_response(&v, &m, &bounce, None, inph, &f).unwrap()[0]
         .h
-        .abs();
+        .norm();
     assert!(
         b_in > 5.0 * b_anti,
         "bounce in-phase {b_in} vs anti {b_anti}"

@@ -207,7 +207,7 @@ fn check_undamped(m: &Model) -> Vec<modal::UndampedMode> {
 /// only when the undamped analysis also finds a zero-frequency mode.
 fn check_damped_stable(m: &Model) {
     let modes = modal::damped(m).expect("damped modes");
-    let lam_max = max_abs(modes.iter().map(|d| d.eigenvalue.abs()));
+    let lam_max = max_abs(modes.iter().map(|d| d.eigenvalue.norm()));
     let count: usize = modes
         .iter()
         .map(|d| if d.oscillatory { 2 } else { 1 })
@@ -226,7 +226,7 @@ fn check_damped_stable(m: &Model) {
     let r0 = 10.0 * (EPS * mk_max).sqrt();
     let mechanism = modal::undamped(m).unwrap()[0].frequency_hz == 0.0;
     for d in &modes {
-        if d.eigenvalue.abs() <= r0 {
+        if d.eigenvalue.norm() <= r0 {
             assert!(
                 mechanism,
                 "{}: eigenvalue {:?} at the origin but K is regular",

@@ -38,7 +38,7 @@ use common::{
     TIGHT, bmp2_edited, course, data, faded_sine, max_abs, relative_error, run,
     worst_relative_error,
 };
-use trackride::dsp::Complex;
+use num_complex::Complex64;
 use trackride::linalg::Matrix;
 use trackride::model::{ElementKind, dof};
 use trackride::sim::{
@@ -674,18 +674,18 @@ fn single_dof_model(m: f64, k: f64, c: f64) -> Model {
 
 /// Least-squares `x_k ≈ A sin ω t_k + B cos ω t_k`: the phasor `A + iB`
 /// (`x = Im((A + iB) e^{iωt})`) and the RMS residual.
-fn fit_phasor(t: &[f64], x: &[f64], omega: f64) -> (Complex, f64) {
+fn fit_phasor(t: &[f64], x: &[f64], omega: f64) -> (Complex64, f64) {
     let (a, b) = common::sine_fit(t, x, omega);
     let mut res = 0.0;
     for (ti, xi) in t.iter().zip(x) {
         let (s, c) = (omega * ti).sin_cos();
         res += (xi - a * s - b * c).powi(2);
     }
-    (Complex::new(a, b), (res / t.len() as f64).sqrt())
+    (Complex64::new(a, b), (res / t.len() as f64).sqrt())
 }
 
 /// `a / b`.
-fn cdiv(a: Complex, b: Complex) -> Complex {
+fn cdiv(a: Complex64, b: Complex64) -> Complex64 {
     (a * b.conj()).scale(1.0 / b.norm_sqr())
 }
 
@@ -760,21 +760,21 @@ fn single_dof_base_excitation_matches_the_closed_form() {
         assert_eq!(others, 0.0, "the decoupled DOFs must stay at rest");
 
         let h = cdiv(
-            Complex::new(k, c * omega),
-            Complex::new(k - m * omega * omega, c * omega),
+            Complex64::new(k, c * omega),
+            Complex64::new(k - m * omega * omega, c * omega),
         );
         let closed_mag = (k * k + (c * omega).powi(2)).sqrt()
             / ((k - m * omega * omega).powi(2) + (c * omega).powi(2)).sqrt();
-        assert!((h.abs() - closed_mag).abs() <= 1e-14 * closed_mag);
-        let i_omega = Complex::new(0.0, omega);
+        assert!((h.norm() - closed_mag).abs() <= 1e-14 * closed_mag);
+        let i_omega = Complex64::new(0.0, omega);
         let eps = (omega * dt).powi(2) / 12.0;
-        let eps_v = eps * (1.0 + c / (m * omega * h.abs()));
+        let eps_v = eps * (1.0 + c / (m * omega * h.norm()));
         let eps_a = (k * eps + c * omega * eps_v) / (m * omega * omega);
         // First-order FOH predictions of the sampled phasors.
         let z_foh = h.scale(1.0 - eps);
-        let v_foh = (i_omega * h).scale(1.0 - eps) + Complex::new(eps * c / m, 0.0);
+        let v_foh = (i_omega * h).scale(1.0 - eps) + Complex64::new(eps * c / m, 0.0);
         let a_foh =
-            (Complex::new(k, 0.0) - z_foh.scale(k) + (i_omega - v_foh).scale(c)).scale(1.0 / m);
+            (Complex64::new(k, 0.0) - z_foh.scale(k) + (i_omega - v_foh).scale(c)).scale(1.0 / m);
         for (label, series, closed, foh, gain_tol, phase_tol) in [
             ("displacement", &zs, h, z_foh, eps, 1e-9),
             ("velocity", &zds, i_omega * h, v_foh, eps_v, eps_v),
@@ -789,12 +789,12 @@ fn single_dof_base_excitation_matches_the_closed_form() {
         ] {
             let (z, res) = fit_phasor(&ts, series, omega);
             let z = z.scale(1.0 / y_amp);
-            let gain = z.abs() / closed.abs() - 1.0;
+            let gain = z.norm() / closed.norm() - 1.0;
             let phase = wrap(z.arg() - closed.arg());
-            let off_foh = (z - foh).abs() / closed.abs();
+            let off_foh = (z - foh).norm() / closed.norm();
             eprintln!(
                 "ω = {omega:6.3} rad/s {label:<12}: gain error {gain:9.2e} (≤ {gain_tol:.2e}), phase error {phase:9.2e} rad (≤ {phase_tol:.2e}), off FOH prediction {off_foh:.1e}, fit residual {:.1e}",
-                res / (y_amp * closed.abs())
+                res / (y_amp * closed.norm())
             );
             assert!(
                 gain.abs() <= gain_tol + 1e-9,
@@ -809,7 +809,7 @@ fn single_dof_base_excitation_matches_the_closed_form() {
                 "{label} at ω = {omega}: {off_foh:e} off the FOH prediction"
             );
             assert!(
-                res <= 1e-8 * y_amp * closed.abs(),
+                res <= 1e-8 * y_amp * closed.norm(),
                 "{label}: not a steady sine"
             );
         }

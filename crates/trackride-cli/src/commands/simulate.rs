@@ -172,7 +172,7 @@ fn cross_csv(r: &Response, window: Window, a: &str, b: &str) -> Result<(String, 
                 "{},{},{},{}\n",
                 cs.freq_hz[k],
                 coh[k],
-                h[k].abs(),
+                h[k].norm(),
                 h[k].arg().to_degrees()
             )
             .as_bytes(),

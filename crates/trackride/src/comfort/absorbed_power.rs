@@ -43,8 +43,9 @@
 
 use std::ops::Range;
 
+use num_complex::Complex64;
+
 use super::error::{ComfortError, check_finite, check_psd, check_sample_rate, check_signal_window};
-use crate::complex::Complex;
 use crate::dsp::biquad::{AnalogSection, Biquad};
 use crate::dsp::{self, WelchConfig};
 
@@ -76,7 +77,7 @@ pub fn sections() -> [AnalogSection; 2] {
 }
 
 /// `H_p(i2πf)` for input in m/s², √W per m/s².
-pub fn transfer(f_hz: f64) -> Complex {
+pub fn transfer(f_hz: f64) -> Complex64 {
     let [a, b] = sections();
     a.response(f_hz) * b.response(f_hz)
 }
@@ -218,7 +219,7 @@ impl AbsorbedPowerFilter {
     }
 
     /// The digital frequency response, √W per m/s².
-    pub fn response(&self, f_hz: f64) -> Complex {
+    pub fn response(&self, f_hz: f64) -> Complex64 {
         self.sections[0].response(f_hz, self.fs_hz) * self.sections[1].response(f_hz, self.fs_hz)
     }
 }
@@ -248,10 +249,10 @@ mod tests {
     /// in factored form: numerator `29T (z² − 1)((22T + 1)z + (22T − 1))`,
     /// denominator `((63T + 2)z + (63T − 2))((375T² + 24T + 2)z² +
     /// (750T² − 4)z + (375T² − 24T + 2))`, at `z = e^{i2πfT}`.
-    fn published(f_hz: f64, t: f64) -> Complex {
-        let z = Complex::from_polar(1.0, TAU * f_hz * t);
-        let one = Complex::new(1.0, 0.0);
-        let c = |v: f64| Complex::new(v, 0.0);
+    fn published(f_hz: f64, t: f64) -> Complex64 {
+        let z = Complex64::from_polar(1.0, TAU * f_hz * t);
+        let one = Complex64::new(1.0, 0.0);
+        let c = |v: f64| Complex64::new(v, 0.0);
         let num = c(29.0 * t) * (z * z - one) * (c(22.0 * t + 1.0) * z + c(22.0 * t - 1.0));
         let den = (c(63.0 * t + 2.0) * z + c(63.0 * t - 2.0))
             * (c(375.0 * t * t + 24.0 * t + 2.0) * z * z
@@ -267,7 +268,7 @@ mod tests {
             let mine = AbsorbedPowerFilter::plain(fs);
             for f in [0.3, 1.0, 4.4, 10.0, 31.5, 80.0] {
                 let theirs = published(f, 1.0 / fs).scale(FT_PER_M);
-                let err = (mine.response(f) - theirs).abs() / theirs.abs();
+                let err = (mine.response(f) - theirs).norm() / theirs.norm();
                 assert!(err < 1e-9, "fs = {fs}, f = {f}: {err}");
             }
         }
@@ -311,7 +312,7 @@ mod tests {
         let h = AbsorbedPowerFilter::new(fs).unwrap();
         for i in 0..200 {
             let f = 0.1 * (300.0f64).powf(i as f64 / 199.0);
-            let r = h.response(f).abs() / transfer(f).abs();
+            let r = h.response(f).norm() / transfer(f).norm();
             assert!((r - 1.0).abs() < 0.005, "f = {f}: {r}");
         }
     }

@@ -54,12 +54,12 @@
 //! [`WeightingFilter::max_phase_error_deg`] report the figures for the
 //! filter at hand.
 
+use num_complex::Complex64;
 use serde::Serialize;
 
 use std::f64::consts::{FRAC_1_SQRT_2, TAU};
 
 use super::error::{ComfortError, check_finite, check_psd, check_sample_rate};
-use crate::complex::Complex;
 use crate::dsp::biquad::{AnalogSection, Biquad, bilinear_constant, prewarp_for_constant};
 
 /// One of the ISO 2631-1 principal frequency weightings.
@@ -153,10 +153,10 @@ impl WeightingParams {
     }
 
     /// `W(i2πf)`, the product of the four factors.
-    pub fn response(&self, f_hz: f64) -> Complex {
-        let mut w = Complex::new(1.0, 0.0);
+    pub fn response(&self, f_hz: f64) -> Complex64 {
+        let mut w = Complex64::new(1.0, 0.0);
         for s in &self.sections() {
-            w = w * s.response(f_hz);
+            w *= s.response(f_hz);
         }
         w
     }
@@ -261,13 +261,13 @@ impl Weighting {
     }
 
     /// The exact analogue response `W(i2πf)` (dimensionless).
-    pub fn response(self, f_hz: f64) -> Complex {
+    pub fn response(self, f_hz: f64) -> Complex64 {
         self.params().response(f_hz)
     }
 
     /// `|W(f)|`, the weighting factor.
     pub fn magnitude(self, f_hz: f64) -> f64 {
-        self.response(f_hz).abs()
+        self.response(f_hz).norm()
     }
 }
 
@@ -464,10 +464,10 @@ impl WeightingFilter {
     }
 
     /// The digital frequency response `H_d(e^{i2πf/f_s})`.
-    pub fn response(&self, f_hz: f64) -> Complex {
-        let mut h = Complex::new(1.0, 0.0);
+    pub fn response(&self, f_hz: f64) -> Complex64 {
+        let mut h = Complex64::new(1.0, 0.0);
         for s in &self.sections {
-            h = h * s.response(f_hz, self.fs_hz);
+            h *= s.response(f_hz, self.fs_hz);
         }
         h
     }
@@ -603,7 +603,7 @@ impl Accuracy {
 struct Objective {
     fs_hz: f64,
     freq_hz: Vec<f64>,
-    analog: Vec<Complex>,
+    analog: Vec<Complex64>,
 }
 
 impl Objective {
@@ -615,9 +615,9 @@ impl Objective {
         }
         let mut w_f = Vec::with_capacity(OBJECTIVE_POINTS);
         for &f in &freq_hz {
-            let mut w = Complex::new(1.0, 0.0);
+            let mut w = Complex64::new(1.0, 0.0);
             for s in analog {
-                w = w * s.response(f);
+                w *= s.response(f);
             }
             w_f.push(w);
         }
@@ -652,12 +652,12 @@ impl Objective {
             phase_rad: 0.0,
         };
         for (i, &f) in self.freq_hz.iter().enumerate() {
-            let mut h = Complex::new(1.0, 0.0);
+            let mut h = Complex64::new(1.0, 0.0);
             for d in &digital {
-                h = h * d.response(f, self.fs_hz);
+                h *= d.response(f, self.fs_hz);
             }
             let ratio = h / self.analog[i];
-            acc.magnitude = acc.magnitude.max((ratio.abs() - 1.0).abs());
+            acc.magnitude = acc.magnitude.max((ratio.norm() - 1.0).abs());
             acc.phase_rad = acc.phase_rad.max(ratio.arg().abs());
         }
         acc
@@ -789,24 +789,24 @@ mod tests {
     fn factors_have_the_analogue_limits() {
         let wk = Weighting::Wk.params().sections();
         // High-pass: 0 at DC, 1 far above f1; low-pass the other way round.
-        assert!(wk[HIGH_PASS].response(1e-4).abs() < 1e-6);
-        assert!(close(wk[HIGH_PASS].response(1e3).abs(), 1.0, 1e-6));
-        assert!(close(wk[LOW_PASS].response(1e-3).abs(), 1.0, 1e-9));
+        assert!(wk[HIGH_PASS].response(1e-4).norm() < 1e-6);
+        assert!(close(wk[HIGH_PASS].response(1e3).norm(), 1.0, 1e-6));
+        assert!(close(wk[LOW_PASS].response(1e-3).norm(), 1.0, 1e-9));
         // Butterworth: 3 dB down at the corners.
         assert!(close(
-            wk[HIGH_PASS].response(0.4).abs(),
+            wk[HIGH_PASS].response(0.4).norm(),
             FRAC_1_SQRT_2,
             1e-12
         ));
         assert!(close(
-            wk[LOW_PASS].response(100.0).abs(),
+            wk[LOW_PASS].response(100.0).norm(),
             FRAC_1_SQRT_2,
             1e-12
         ));
         // Upward step: (f5/f6)² at DC, 1 at high frequency.
         let step_dc = (2.37f64 / 3.35).powi(2);
-        assert!(close(wk[UPWARD_STEP].response(1e-4).abs(), step_dc, 1e-6));
-        assert!(close(wk[UPWARD_STEP].response(1e4).abs(), 1.0, 1e-6));
+        assert!(close(wk[UPWARD_STEP].response(1e-4).norm(), step_dc, 1e-6));
+        assert!(close(wk[UPWARD_STEP].response(1e4).norm(), 1.0, 1e-6));
         // Wd has no step.
         assert_eq!(
             Weighting::Wd.params().sections()[UPWARD_STEP],
@@ -847,7 +847,7 @@ mod tests {
                 for i in 0..n {
                     let fr = lo * (hi / lo).powf(i as f64 / (n - 1) as f64);
                     let ratio = f.response(fr) / weighting.response(fr);
-                    worst_mag = worst_mag.max((ratio.abs() - 1.0).abs());
+                    worst_mag = worst_mag.max((ratio.norm() - 1.0).abs());
                     worst_phase = worst_phase.max(ratio.arg().abs().to_degrees());
                 }
                 let tol = if fs >= 1000.0 { 0.006 } else { 0.011 };
@@ -880,7 +880,7 @@ mod tests {
                 WeightingFilter::with_prewarp(weighting, 1000.0, Prewarp::Corners).unwrap();
             let minimax = WeightingFilter::new(weighting, 1000.0).unwrap();
             let err =
-                |f: &WeightingFilter| f.response(80.0).abs() / weighting.magnitude(80.0) - 1.0;
+                |f: &WeightingFilter| f.response(80.0).norm() / weighting.magnitude(80.0) - 1.0;
             assert!(
                 err(&corners) < -0.012,
                 "{}: {}",

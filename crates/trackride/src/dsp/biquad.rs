@@ -26,7 +26,7 @@
 
 use std::f64::consts::TAU;
 
-use crate::complex::Complex;
+use num_complex::Complex64;
 
 /// `H(s) = (n₂ s² + n₁ s + n₀) / (d₂ s² + d₁ s + d₀)`, s in rad/s.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -45,11 +45,11 @@ impl AnalogSection {
     };
 
     /// `H(s)` at `s = i 2π f`.
-    pub fn response(&self, f_hz: f64) -> Complex {
+    pub fn response(&self, f_hz: f64) -> Complex64 {
         let w = TAU * f_hz;
         // n(iω) = n₀ − n₂ω² + i n₁ω
-        let n = Complex::new(self.num[2] - self.num[0] * w * w, self.num[1] * w);
-        let d = Complex::new(self.den[2] - self.den[0] * w * w, self.den[1] * w);
+        let n = Complex64::new(self.num[2] - self.num[0] * w * w, self.num[1] * w);
+        let d = Complex64::new(self.den[2] - self.den[0] * w * w, self.den[1] * w);
         n / d
     }
 
@@ -164,11 +164,11 @@ impl Biquad {
     }
 
     /// `H(e^{iωT})` at `f_hz` for sample rate `fs_hz`.
-    pub fn response(&self, f_hz: f64, fs_hz: f64) -> Complex {
-        let z1 = Complex::from_polar(1.0, -TAU * f_hz / fs_hz); // z⁻¹
+    pub fn response(&self, f_hz: f64, fs_hz: f64) -> Complex64 {
+        let z1 = Complex64::from_polar(1.0, -TAU * f_hz / fs_hz); // z⁻¹
         let z2 = z1 * z1;
-        let num = Complex::new(self.b[0], 0.0) + z1.scale(self.b[1]) + z2.scale(self.b[2]);
-        let den = Complex::new(1.0, 0.0) + z1.scale(self.a[0]) + z2.scale(self.a[1]);
+        let num = Complex64::new(self.b[0], 0.0) + z1.scale(self.b[1]) + z2.scale(self.b[2]);
+        let den = Complex64::new(1.0, 0.0) + z1.scale(self.a[0]) + z2.scale(self.a[1]);
         num / den
     }
 
@@ -194,13 +194,13 @@ mod tests {
     #[test]
     fn analog_butterworth_is_3_db_down_at_its_corner() {
         let h = lowpass(10.0, FRAC_1_SQRT_2);
-        assert!((h.response(10.0).abs() - FRAC_1_SQRT_2).abs() < 1e-14);
-        assert!((h.response(0.0).abs() - 1.0).abs() < 1e-15);
+        assert!((h.response(10.0).norm() - FRAC_1_SQRT_2).abs() < 1e-14);
+        assert!((h.response(0.0).norm() - 1.0).abs() < 1e-15);
         // −40 dB/decade: |H(100 f0)| ≈ 1e-4.
-        assert!((h.response(1000.0).abs() / 1e-4 - 1.0).abs() < 1e-3);
+        assert!((h.response(1000.0).norm() / 1e-4 - 1.0).abs() < 1e-3);
         assert_eq!(
             AnalogSection::IDENTITY.response(3.0),
-            Complex::new(1.0, 0.0)
+            Complex64::new(1.0, 0.0)
         );
     }
 
@@ -214,16 +214,16 @@ mod tests {
             let c = bilinear_constant(fs, Some(fp));
             for f in [1.0, 37.0, fp, 420.0] {
                 let omega_hz = c / TAU * (PI * f / fs).tan();
-                let err = (d.response(f, fs) - h.response(omega_hz)).abs();
+                let err = (d.response(f, fs) - h.response(omega_hz)).norm();
                 assert!(err < 1e-12, "fp = {fp}, f = {f}: {err}");
             }
-            let at_fp = (d.response(fp, fs) - h.response(fp)).abs();
+            let at_fp = (d.response(fp, fs) - h.response(fp)).norm();
             assert!(at_fp < 1e-12, "fp = {fp}: {at_fp}");
             assert!(d.is_stable());
         }
         // Without pre-warping the corner moves down (the axis is compressed).
         let plain = h.bilinear(fs, None);
-        assert!(plain.response(100.0, fs).abs() < h.response(100.0).abs() - 0.01);
+        assert!(plain.response(100.0, fs).norm() < h.response(100.0).norm() - 0.01);
     }
 
     #[test]
@@ -245,7 +245,7 @@ mod tests {
         let d = h.bilinear(fs, Some(20.0));
         // z = 1 ↔ s = 0; z = −1 ↔ s = ∞.
         assert!((d.b.iter().sum::<f64>() / (1.0 + d.a[0] + d.a[1]) - 1.0).abs() < 1e-12);
-        assert!(d.response(fs / 2.0, fs).abs() < 1e-12);
+        assert!(d.response(fs / 2.0, fs).norm() < 1e-12);
     }
 
     #[test]
@@ -263,7 +263,7 @@ mod tests {
             let t = i as f64 / fs;
             let y = d.process((TAU * f * t).sin());
             if i > 2000 {
-                let expected = h.abs() * (TAU * f * t + h.arg()).sin();
+                let expected = h.norm() * (TAU * f * t + h.arg()).sin();
                 max_err = max_err.max((y - expected).abs());
             }
             last = y;
@@ -285,7 +285,7 @@ mod tests {
         let fp = 63.0 / TAU;
         let d = h.bilinear(fs, Some(fp));
         assert_eq!((d.b[2], d.a[1]), (0.0, 0.0));
-        assert!((d.response(fp, fs) - h.response(fp)).abs() < 1e-12);
+        assert!((d.response(fp, fs) - h.response(fp)).norm() < 1e-12);
         assert!(d.is_stable());
         let one = AnalogSection::IDENTITY.bilinear(fs, None);
         assert_eq!((one.b, one.a), ([1.0, 0.0, 0.0], [0.0, 0.0]));

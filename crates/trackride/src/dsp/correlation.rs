@@ -13,9 +13,9 @@
 //!
 //! The normalised value `ρ[k] = r_xy[k] / √(Σx² Σy²)` lies in `[−1, 1]`.
 
-use super::complex::Complex;
 use super::error::{DspError, check_finite, check_len};
 use super::fft::{RealDft, RealInverseDft};
+use num_complex::Complex64;
 
 /// `r_xy[k]` over a range of lags.
 #[derive(Clone, Debug, PartialEq)]
@@ -109,8 +109,8 @@ pub fn cross_correlation(
     }
     let n_fft = (x.len() + y.len() - 1).next_power_of_two();
     let mut fwd = RealDft::new(n_fft);
-    let mut bx = vec![Complex::ZERO; fwd.n_bins()];
-    let mut by = vec![Complex::ZERO; fwd.n_bins()];
+    let mut bx = vec![Complex64::ZERO; fwd.n_bins()];
+    let mut by = vec![Complex64::ZERO; fwd.n_bins()];
     let mut buf = vec![0.0; n_fft];
     buf[..x.len()].copy_from_slice(x);
     fwd.forward(&mut buf, &mut bx);
@@ -118,7 +118,7 @@ pub fn cross_correlation(
     buf[..y.len()].copy_from_slice(y);
     fwd.forward(&mut buf, &mut by);
     for k in 0..bx.len() {
-        bx[k] = bx[k] * by[k].conj();
+        bx[k] *= by[k].conj();
     }
     let mut r = vec![0.0; n_fft];
     RealInverseDft::new(n_fft).inverse(&bx, &mut r);

@@ -7,10 +7,8 @@
 
 use std::sync::Arc;
 
-use realfft::num_complex::Complex64;
+use num_complex::Complex64;
 use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
-
-use super::complex::Complex;
 
 /// A planned forward real DFT of fixed length with its own scratch buffers,
 /// so repeated transforms allocate nothing.
@@ -46,14 +44,12 @@ impl RealDft {
     /// # Panics
     /// If `input.len() ≠ n` or `bins.len() ≠ ⌊n/2⌋ + 1`: the callers own both
     /// buffers and size them from the plan, so a mismatch is a programming error.
-    pub(crate) fn forward(&mut self, input: &mut [f64], bins: &mut [Complex]) {
+    pub(crate) fn forward(&mut self, input: &mut [f64], bins: &mut [Complex64]) {
         assert_eq!(bins.len(), self.output.len(), "bin buffer length");
         self.fft
             .process_with_scratch(input, &mut self.output, &mut self.scratch)
             .expect("input length is the planned length");
-        for k in 0..bins.len() {
-            bins[k] = Complex::new(self.output[k].re, self.output[k].im);
-        }
+        bins.copy_from_slice(&self.output);
     }
 }
 
@@ -88,7 +84,7 @@ impl RealInverseDft {
     /// # Panics
     /// If `bins.len() ≠ ⌊n/2⌋ + 1` or `out.len() ≠ n` (programming errors,
     /// as for [`RealDft::forward`]).
-    pub(crate) fn inverse(&mut self, bins: &[Complex], out: &mut [f64]) {
+    pub(crate) fn inverse(&mut self, bins: &[Complex64], out: &mut [f64]) {
         assert_eq!(bins.len(), self.input.len(), "bin buffer length");
         let n = out.len();
         for k in 0..bins.len() {
@@ -124,15 +120,15 @@ mod tests {
     use std::f64::consts::TAU;
 
     /// The definition, O(n²).
-    fn direct_dft(x: &[f64]) -> Vec<Complex> {
+    fn direct_dft(x: &[f64]) -> Vec<Complex64> {
         let n = x.len();
         let mut out = Vec::with_capacity(n / 2 + 1);
         for k in 0..=n / 2 {
-            let mut acc = Complex::ZERO;
+            let mut acc = Complex64::ZERO;
             for (i, &xi) in x.iter().enumerate() {
                 // Reduce i·k mod n first so the angle stays small and exact.
                 let angle = -TAU * ((i * k) % n) as f64 / n as f64;
-                acc += Complex::from_polar(xi, angle);
+                acc += Complex64::from_polar(xi, angle);
             }
             out.push(acc);
         }
@@ -147,13 +143,13 @@ mod tests {
                 .collect();
             let mut input = x.clone();
             let mut plan = RealDft::new(n);
-            let mut bins = vec![Complex::ZERO; plan.n_bins()];
+            let mut bins = vec![Complex64::ZERO; plan.n_bins()];
             plan.forward(&mut input, &mut bins);
             let reference = direct_dft(&x);
             assert_eq!(bins.len(), n / 2 + 1);
             for (k, (a, b)) in bins.iter().zip(&reference).enumerate() {
                 assert!(
-                    (*a - *b).abs() < 1e-10,
+                    (*a - *b).norm() < 1e-10,
                     "n = {n}, bin {k}: fft {a:?}, dft {b:?}"
                 );
             }
@@ -163,7 +159,7 @@ mod tests {
     #[test]
     fn plan_is_reusable() {
         let mut plan = RealDft::new(16);
-        let mut bins = vec![Complex::ZERO; plan.n_bins()];
+        let mut bins = vec![Complex64::ZERO; plan.n_bins()];
         let mut ones = vec![1.0; 16];
         plan.forward(&mut ones, &mut bins);
         assert!((bins[0].re - 16.0).abs() < 1e-12);
@@ -171,7 +167,7 @@ mod tests {
         impulse[0] = 1.0;
         plan.forward(&mut impulse, &mut bins);
         for b in &bins {
-            assert!((*b - Complex::new(1.0, 0.0)).abs() < 1e-14);
+            assert!((*b - Complex64::new(1.0, 0.0)).norm() < 1e-14);
         }
     }
 
@@ -182,7 +178,7 @@ mod tests {
                 .map(|i| (i as f64 * 0.7).sin() + 0.1 * i as f64)
                 .collect();
             let mut fwd = RealDft::new(n);
-            let mut bins = vec![Complex::ZERO; fwd.n_bins()];
+            let mut bins = vec![Complex64::ZERO; fwd.n_bins()];
             fwd.forward(&mut x.clone(), &mut bins);
             let mut back = vec![0.0; n];
             RealInverseDft::new(n).inverse(&bins, &mut back);

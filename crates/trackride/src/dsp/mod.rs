@@ -13,10 +13,10 @@
 //!
 //! The FFT is `realfft`/`rustfft`, used in the `fft` module only (crate-private;
 //! the random road generator of [`crate::terrain`] uses its inverse too); the
-//! API's complex numbers are the plain [`Complex`] struct.
+//! API's complex numbers are `num_complex::Complex64`, the ecosystem's type
+//! (the same type the FFT crate uses, so no conversion is needed).
 
 pub mod biquad;
-pub use crate::complex;
 pub mod correlation;
 mod error;
 pub(crate) mod fft;
@@ -27,7 +27,6 @@ pub mod stats;
 pub mod welch;
 pub mod window;
 
-pub use complex::Complex;
 pub use correlation::{CorrelationPeak, CrossCorrelation, cross_correlation};
 pub use error::DspError;
 pub use filter::BandPass;

@@ -14,10 +14,10 @@
 //! (a sampled Nyquist cosine shows `A|cos φ|`, its phase being unobservable).
 //! Amplitudes are in the signal's units (peak, not RMS).
 
-use super::complex::Complex;
 use super::error::{DspError, check_finite, check_sample_rate};
 use super::fft::{RealDft, bin_frequencies, is_unpaired};
 use super::window::{Window, WindowCoefficients};
+use num_complex::Complex64;
 use serde::Serialize;
 
 /// The smallest signal an amplitude spectrum is taken of.
@@ -41,7 +41,7 @@ pub struct SpectrumPlan {
     freq_hz: Vec<f64>,
     resolution_hz: f64,
     windowed: Vec<f64>,
-    bins: Vec<Complex>,
+    bins: Vec<Complex64>,
 }
 
 impl SpectrumPlan {
@@ -67,7 +67,7 @@ impl SpectrumPlan {
             freq_hz: bin_frequencies(n, fs_hz),
             resolution_hz: fs_hz / n as f64,
             windowed: vec![0.0; n],
-            bins: vec![Complex::ZERO; n_bins],
+            bins: vec![Complex64::ZERO; n_bins],
         })
     }
 
@@ -125,7 +125,7 @@ impl SpectrumPlan {
         let inv_sum = 1.0 / self.window.sum();
         for k in 0..self.bins.len() {
             let fold = if is_unpaired(k, n) { 1.0 } else { 2.0 };
-            amplitude[k] = fold * self.bins[k].abs() * inv_sum;
+            amplitude[k] = fold * self.bins[k].norm() * inv_sum;
         }
         Ok(())
     }

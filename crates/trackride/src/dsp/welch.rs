@@ -24,14 +24,13 @@
 //! `−2π f k / f_s`. The ordinary coherence is
 //! `γ²_xy = |S_xy|² / (S_xx S_yy)`, in `[0, 1]`.
 //!
-//! Complex values are [`Complex`], the module's own plain struct, so the FFT
-//! crate's type does not appear in this API.
+//! Complex values are `num_complex::Complex64`.
 
-use super::complex::Complex;
 use super::error::{DspError, check_finite, check_sample_rate};
 use super::fft::{RealDft, bin_frequencies, is_unpaired};
 use super::stats::Detrend;
 use super::window::{Window, WindowCoefficients};
+use num_complex::Complex64;
 use serde::Serialize;
 
 /// The default segment length is never below this (and the signal must be at least this long).
@@ -174,7 +173,7 @@ pub struct Csd {
     /// Bin frequencies, Hz.
     pub freq_hz: Vec<f64>,
     /// `S_xy(f_k)`, (x units)(y units) / Hz.
-    pub density: Vec<Complex>,
+    pub density: Vec<Complex64>,
     /// Number of averaged segments `K`.
     pub n_segments: usize,
     /// Segment length `L`, samples.
@@ -193,7 +192,7 @@ pub struct CrossSpectra {
     /// `S_yy(f_k)`, (y units)² / Hz.
     pub syy: Vec<f64>,
     /// `S_xy(f_k) = E[X* Y]` scaled as the PSD, (x units)(y units) / Hz.
-    pub sxy: Vec<Complex>,
+    pub sxy: Vec<Complex64>,
     /// Number of averaged segments `K`.
     pub n_segments: usize,
     /// Segment length `L`, samples.
@@ -220,13 +219,13 @@ impl CrossSpectra {
 
     /// H1 frequency-response estimate `H_1 = S_xy / S_xx`, (y units)/(x units);
     /// NaN where `S_xx = 0` (undefined: no input power in that bin).
-    pub fn h1(&self) -> Vec<Complex> {
+    pub fn h1(&self) -> Vec<Complex64> {
         let mut h = Vec::with_capacity(self.sxy.len());
         for k in 0..self.sxy.len() {
             h.push(if self.sxx[k] > 0.0 {
                 self.sxy[k] / self.sxx[k]
             } else {
-                Complex::new(f64::NAN, f64::NAN)
+                Complex64::new(f64::NAN, f64::NAN)
             });
         }
         h
@@ -255,7 +254,7 @@ pub struct Frf {
     /// Bin frequencies, Hz.
     pub freq_hz: Vec<f64>,
     /// `H(f_k)`, (y units)/(x units) (NaN where the input has no power).
-    pub h: Vec<Complex>,
+    pub h: Vec<Complex64>,
     /// Number of averaged segments `K`.
     pub n_segments: usize,
     /// Segment length `L`, samples.
@@ -269,7 +268,7 @@ impl Frf {
     pub fn magnitude(&self) -> Vec<f64> {
         let mut m = Vec::with_capacity(self.h.len());
         for z in &self.h {
-            m.push(z.abs());
+            m.push(z.norm());
         }
         m
     }
@@ -307,7 +306,7 @@ impl SegmentTransform {
     }
 
     /// `bins ← DFT(w · detrend(segment))`.
-    fn transform(&mut self, segment: &[f64], bins: &mut [Complex]) {
+    fn transform(&mut self, segment: &[f64], bins: &mut [Complex64]) {
         self.buffer.copy_from_slice(segment);
         self.detrend.apply_unchecked(&mut self.buffer);
         self.window.apply_in_place(&mut self.buffer);
@@ -364,7 +363,7 @@ pub fn psd(x: &[f64], fs_hz: f64, config: &WelchConfig) -> Result<Psd, DspError>
     let seg = validate_one(x, fs_hz, config)?;
     let mut transform = SegmentTransform::new(seg.segment_len, config.detrend)?;
     let n_bins = transform.n_bins();
-    let mut bins = vec![Complex::ZERO; n_bins];
+    let mut bins = vec![Complex64::ZERO; n_bins];
     let mut density = vec![0.0; n_bins];
     for s in 0..seg.n_segments {
         let start = s * seg.step;
@@ -403,11 +402,11 @@ pub fn cross_spectra(
     let seg = validate_pair(x, y, fs_hz, config)?;
     let mut transform = SegmentTransform::new(seg.segment_len, config.detrend)?;
     let n_bins = transform.n_bins();
-    let mut bx = vec![Complex::ZERO; n_bins];
-    let mut by = vec![Complex::ZERO; n_bins];
+    let mut bx = vec![Complex64::ZERO; n_bins];
+    let mut by = vec![Complex64::ZERO; n_bins];
     let mut sxx = vec![0.0; n_bins];
     let mut syy = vec![0.0; n_bins];
-    let mut sxy = vec![Complex::ZERO; n_bins];
+    let mut sxy = vec![Complex64::ZERO; n_bins];
     for s in 0..seg.n_segments {
         let start = s * seg.step;
         let end = start + seg.segment_len;
@@ -656,7 +655,7 @@ mod tests {
         let a = csd(&x, &y, 1.0, &config).unwrap();
         let b = csd(&y, &x, 1.0, &config).unwrap();
         for k in 0..a.density.len() {
-            assert!((a.density[k] - b.density[k].conj()).abs() < 1e-15);
+            assert!((a.density[k] - b.density[k].conj()).norm() < 1e-15);
         }
     }
 
@@ -683,7 +682,7 @@ mod tests {
         let c = csd(x, y, 8.0, &WelchConfig::default()).unwrap();
         for k in [8usize, 32, 64, 100] {
             let expected = -TAU * c.freq_hz[k] / 8.0;
-            let err = (c.density[k] * Complex::from_polar(1.0, -expected)).arg();
+            let err = (c.density[k] * Complex64::from_polar(1.0, -expected)).arg();
             assert!(err.abs() < 0.05, "bin {k}: phase error {err}");
         }
     }

@@ -374,7 +374,7 @@ fn h1_at(
 ) -> Result<(f64, f64), MeasuredError> {
     let cs = dsp::cross_spectra(x, y, fs_hz, &welch_config()).map_err(dsp_err(what.to_string()))?;
     let k = ((f_hz / cs.resolution_hz).round() as usize).min(cs.freq_hz.len() - 1);
-    Ok((cs.h1()[k].abs(), cs.coherence()[k]))
+    Ok((cs.h1()[k].norm(), cs.coherence()[k]))
 }
 
 /// Simulate the test of `set` and compare every record with it.

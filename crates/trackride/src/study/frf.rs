@@ -3,9 +3,9 @@
 //! in phase) and with every station on one undelayed input (the sum of the
 //! single-station responses).
 
+use num_complex::Complex64 as Complex;
 use serde::Serialize;
 
-use crate::complex::Complex;
 use crate::transmissibility::{self, FrfInput, LinearOutput, TransmissibilityError};
 use crate::{Model, Vehicle};
 
@@ -141,12 +141,12 @@ pub fn frequency_responses(
         undelayed.push(sum);
     }
     let w2 = |f: f64| (std::f64::consts::TAU * f).powi(2);
-    let ratio = |a: Complex, b: Complex| a.abs() / b.abs();
+    let ratio = |a: Complex, b: Complex| a.norm() / b.norm();
     let curve = |k: usize, h: &[Vec<Complex>]| -> Vec<(f64, f64)> {
         freqs
             .iter()
             .zip(&h[k])
-            .map(|(&f, z)| (f, z.abs() / w2(f)))
+            .map(|(&f, z)| (f, z.norm() / w2(f)))
             .collect()
     };
     let quotient = |a: usize, b: usize, h: &[Vec<Complex>]| -> Vec<(f64, f64)> {

@@ -2,12 +2,12 @@
 //! `G_d(n) = G_d(n₀) (n / n₀)^(−w)`, n₀ = 0.1 cycle/m, generated as a sum of
 //! harmonics with seeded random phases by inverse FFT.
 
+use num_complex::Complex64;
 use serde::Serialize;
 use std::f64::consts::TAU;
 
 use super::profile::Tabulated;
 use super::rng::SplitMix64;
-use crate::complex::Complex;
 use crate::dsp::fft::RealInverseDft;
 
 /// Reference spatial frequency n₀ of ISO 8608, cycle/m.
@@ -103,8 +103,8 @@ impl Iso8608 {
             }
         }
         // Phases: left, then right's independent part, drawn per bin in order.
-        let mut spec_l = vec![Complex::ZERO; n_bins];
-        let mut spec_r = vec![Complex::ZERO; n_bins];
+        let mut spec_l = vec![Complex64::ZERO; n_bins];
+        let mut spec_r = vec![Complex64::ZERO; n_bins];
         for k in 1..n / 2 {
             let phi = TAU * rng.next_f64();
             let psi = TAU * rng.next_f64();
@@ -118,9 +118,9 @@ impl Iso8608 {
                 LeftRight::Coherent { coherence_length_m } => (-nk * coherence_length_m).exp(),
             };
             let half = 0.5 * amp[k];
-            spec_l[k] = Complex::from_polar(half, phi);
-            spec_r[k] = Complex::from_polar(half * rho, phi)
-                + Complex::from_polar(half * (1.0 - rho * rho).max(0.0).sqrt(), psi);
+            spec_l[k] = Complex64::from_polar(half, phi);
+            spec_r[k] = Complex64::from_polar(half * rho, phi)
+                + Complex64::from_polar(half * (1.0 - rho * rho).max(0.0).sqrt(), psi);
         }
         // h_i = Σ_k A_k cos(2π ik/N + φ_k) = Σ over ±k of (A_k/2) e^{±i(…)}:
         // the unnormalised inverse DFT of the half-amplitude bins.
