@@ -8,10 +8,10 @@
 
 use std::f64::consts::TAU;
 
+use num_complex::Complex64 as Complex;
 use rayon::prelude::*;
 use thiserror::Error;
 
-use crate::complex::Complex;
 use crate::linalg::{self, LinalgError, Matrix};
 use crate::model::Model;
 use crate::model::outputs::{self, ChannelKind, Output, Term};
@@ -226,7 +226,7 @@ pub struct FrfPoint {
 impl FrfPoint {
     /// |H|.
     pub fn magnitude(&self) -> f64 {
-        self.h.abs()
+        self.h.norm()
     }
 
     /// Phase, deg.
