@@ -3,7 +3,7 @@
 use anyhow::Result;
 use clap::{Args, ValueEnum};
 use serde_json::json;
-use trackride::transmissibility::{self, FrfInput, LinearOutput};
+use trackride::transmissibility::{self, FrfInput, FrfPoint, LinearOutput};
 use trackride::{Model, Vehicle, units};
 
 use super::print_json;
@@ -63,6 +63,60 @@ pub fn run(v: &Vehicle, a: &FrfArgs) -> Result<()> {
     if !(speed_mps.is_finite() && speed_mps > 0.0) {
         usage_bail!("--speed-kmh must be positive, got {}", a.speed_kmh);
     }
+    let input = frf_input(v, a, speed_mps)?;
+    if a.fmin >= a.fmax {
+        usage_bail!("--fmin {} must be below --fmax {}", a.fmin, a.fmax);
+    }
+    let mut freqs = transmissibility::log_frequencies(a.fmin, a.fmax, a.points)?;
+    let f_exc = speed_mps / a.wavelength_m;
+    if f_exc > a.fmin && f_exc < a.fmax && a.input == "road" {
+        freqs.push(f_exc);
+        freqs.sort_by(f64::total_cmp);
+    }
+    let pts =
+        transmissibility::frequency_response(v, &model, &out, reference.as_ref(), input, &freqs)?;
+    // A ratio to a reference that does not respond to this input (a road
+    // channel of another station, a channel the input cannot move) is 0/0.
+    if let (Some(f), Some(p)) = (&a.from, pts.iter().find(|p| !p.magnitude().is_finite())) {
+        usage_bail!(
+            "--from {f}: does not respond to --input {} (zero response at {:.3} Hz), so --to {} / --from {f} is undefined; choose a reference that the input moves",
+            a.input,
+            p.frequency_hz,
+            a.to
+        );
+    }
+    let response = Computed {
+        unit: match &reference {
+            Some(_) => "ratio".to_string(),
+            None => format!("{}/m", out.kind.unit()),
+        },
+        is_acc: reference.is_none() && out.kind == trackride::sim::ChannelKind::Acceleration,
+        f_exc,
+        pts,
+    };
+    if a.json {
+        print_frf_json(v, a, &response)
+    } else {
+        print_frf_table(v, a, &response);
+        Ok(())
+    }
+}
+
+/// A computed frequency response with what its printing needs.
+struct Computed {
+    /// Unit of |H|: output unit per m of road, or "ratio".
+    unit: String,
+    /// Whether the output is an acceleration per road displacement (so
+    /// |H|/ω² is the acceleration transmissibility).
+    is_acc: bool,
+    /// The road's excitation frequency v/λ, Hz.
+    f_exc: f64,
+    /// The points, ascending in frequency.
+    pts: Vec<FrfPoint>,
+}
+
+/// `--input`: the road under every station (with `--tracks`), or one station.
+fn frf_input(v: &Vehicle, a: &FrfArgs, speed_mps: f64) -> Result<FrfInput> {
     let input = if a.input == "road" {
         FrfInput::Road {
             speed_mps,
@@ -85,58 +139,53 @@ pub fn run(v: &Vehicle, a: &FrfArgs) -> Result<()> {
             }
         }
     };
-    if a.fmin >= a.fmax {
-        usage_bail!("--fmin {} must be below --fmax {}", a.fmin, a.fmax);
-    }
-    let mut freqs = transmissibility::log_frequencies(a.fmin, a.fmax, a.points)?;
-    let f_exc = speed_mps / a.wavelength_m;
-    if f_exc > a.fmin && f_exc < a.fmax && a.input == "road" {
-        freqs.push(f_exc);
-        freqs.sort_by(f64::total_cmp);
-    }
-    let pts =
-        transmissibility::frequency_response(v, &model, &out, reference.as_ref(), input, &freqs)?;
-    // A ratio to a reference that does not respond to this input (a road
-    // channel of another station, a channel the input cannot move) is 0/0.
-    if let (Some(f), Some(p)) = (&a.from, pts.iter().find(|p| !p.magnitude().is_finite())) {
-        usage_bail!(
-            "--from {f}: does not respond to --input {} (zero response at {:.3} Hz), so --to {} / --from {f} is undefined; choose a reference that the input moves",
-            a.input,
-            p.frequency_hz,
-            a.to
-        );
-    }
-    let unit = match &reference {
-        Some(_) => "ratio".to_string(),
-        None => format!("{}/m", out.kind.unit()),
-    };
+    Ok(input)
+}
+
+/// `--json`: every point.
+fn print_frf_json(v: &Vehicle, a: &FrfArgs, r: &Computed) -> Result<()> {
+    let Computed {
+        unit,
+        is_acc,
+        f_exc,
+        pts,
+    } = r;
+    let (is_acc, f_exc) = (*is_acc, *f_exc);
+    print_json(&json!({
+        "vehicle": v.name,
+        "to": a.to,
+        "from": a.from,
+        "input": a.input,
+        "tracks": format!("{:?}", a.tracks),
+        "speed_kmh": a.speed_kmh,
+        "unit": unit,
+        "excitation_frequency_hz": f_exc,
+        "points": pts.iter().map(|p| {
+            let w = std::f64::consts::TAU * p.frequency_hz;
+            json!({
+                "frequency_hz": p.frequency_hz,
+                "magnitude": p.magnitude(),
+                "phase_deg": p.phase_deg(),
+                "acceleration_transmissibility": if is_acc { Some(p.magnitude() / (w * w)) } else { None },
+            })
+        }).collect::<Vec<_>>(),
+    }))
+}
+
+/// The table: about 25 rows, the excitation frequency marked, then the peak.
+fn print_frf_table(v: &Vehicle, a: &FrfArgs, r: &Computed) {
+    let Computed {
+        unit,
+        is_acc,
+        f_exc,
+        pts,
+    } = r;
+    let (is_acc, f_exc) = (*is_acc, *f_exc);
     let peak = pts.iter().fold(
         pts[0],
         |b, p| if p.magnitude() > b.magnitude() { *p } else { b },
     );
     let at_exc = pts.iter().find(|p| (p.frequency_hz - f_exc).abs() < 1e-12);
-    let is_acc = reference.is_none() && out.kind == trackride::sim::ChannelKind::Acceleration;
-    if a.json {
-        return print_json(&json!({
-            "vehicle": v.name,
-            "to": a.to,
-            "from": a.from,
-            "input": a.input,
-            "tracks": format!("{:?}", a.tracks),
-            "speed_kmh": a.speed_kmh,
-            "unit": unit,
-            "excitation_frequency_hz": f_exc,
-            "points": pts.iter().map(|p| {
-                let w = std::f64::consts::TAU * p.frequency_hz;
-                json!({
-                    "frequency_hz": p.frequency_hz,
-                    "magnitude": p.magnitude(),
-                    "phase_deg": p.phase_deg(),
-                    "acceleration_transmissibility": if is_acc { Some(p.magnitude() / (w * w)) } else { None },
-                })
-            }).collect::<Vec<_>>(),
-        }));
-    }
     let what = match &a.from {
         Some(f) => format!("{} / {}", a.to, f),
         None => a.to.clone(),
@@ -199,5 +248,4 @@ pub fn run(v: &Vehicle, a: &FrfArgs) -> Result<()> {
             e.phase_deg()
         );
     }
-    Ok(())
 }

@@ -2,6 +2,7 @@
 
 use anyhow::Result;
 use serde_json::json;
+use trackride::modal::{DampedMode, UndampedMode};
 use trackride::{Model, Vehicle, modal};
 
 use super::{pct, print_json};
@@ -17,55 +18,87 @@ pub fn run(v: &Vehicle, json: bool) -> Result<()> {
             .map(|m| (m.label, m.paper_hz, m.undamped))
             .collect();
     if json {
-        let undamped: Vec<_> = und
-            .iter()
-            .map(|m| {
-                json!({
-                    "frequency_hz": m.frequency_hz,
-                    "name": m.name,
-                    "energy_share": m.energy_share,
-                    "shape": m.shape,
-                    "energy_shares": m.energy_shares,
-                })
-            })
-            .collect();
-        let damped: Vec<_> = dam
-            .iter()
-            .map(|m| {
-                json!({
-                    "frequency_hz": m.frequency_hz,
-                    "natural_frequency_hz": m.natural_frequency_hz,
-                    "damping_ratio": m.damping_ratio,
-                    "oscillatory": m.oscillatory,
-                    "eigenvalue": [m.eigenvalue.re, m.eigenvalue.im],
-                    "name": m.name,
-                    "energy_share": m.energy_share,
-                })
-            })
-            .collect();
-        let table4: Vec<_> = matches
-            .iter()
-            .map(|(label, paper_hz, idx)| {
-                json!({
-                    "paper_mode": label,
-                    "paper_frequency_hz": paper_hz,
-                    "computed_mode": idx.map(|i| und[i].name.clone()),
-                    "computed_frequency_hz": idx.map(|i| und[i].frequency_hz),
-                })
-            })
-            .collect();
-        return print_json(&json!({
-            "vehicle": v.name,
-            "dofs": model.dof_ids,
-            "undamped": undamped,
-            "damped": damped,
-            "paper_table4": table4,
-            "warnings": trackride::study::vehicle_warnings(v)?,
-        }));
+        return modes_json(v, &model, &und, &dam, &matches);
     }
-
     outln!("Modes of {} ({} DOF)\n", v.name, model.n_dofs());
     outln!("Undamped: K φ = ω² M φ; named by the DOF with the largest kinetic-energy share");
+    out!("{}", undamped_table(&model, &und).render());
+    outln!(
+        "\nDamped: eigenvalues of the first-order system (linear damping: {} rates)",
+        v.linear_damping.as_str()
+    );
+    out!("{}", damped_table(&dam).render());
+    outln!(
+        "\nPaper Table 4 beside the matching computed undamped mode (largest share of the named DOF)"
+    );
+    out!("{}", table4_table(&matches, &und).render());
+    outln!(
+        "\nnote: Table 4's wheel-hop frequencies (13.9–16.9 Hz) cannot come from Tables 2–3: with those masses and \
+         rates the wheels hop at 3–7 Hz. See README \"Differences from the paper\"."
+    );
+    Ok(())
+}
+
+/// Table 4 rows: paper label, paper frequency (Hz), matching undamped mode.
+type Table4Rows<'a> = [(&'a str, f64, Option<usize>)];
+
+/// `--json`: the modes and the Table 4 match as one JSON document.
+fn modes_json(
+    v: &Vehicle,
+    model: &Model,
+    und: &[UndampedMode],
+    dam: &[DampedMode],
+    matches: &Table4Rows,
+) -> Result<()> {
+    let undamped: Vec<_> = und
+        .iter()
+        .map(|m| {
+            json!({
+                "frequency_hz": m.frequency_hz,
+                "name": m.name,
+                "energy_share": m.energy_share,
+                "shape": m.shape,
+                "energy_shares": m.energy_shares,
+            })
+        })
+        .collect();
+    let damped: Vec<_> = dam
+        .iter()
+        .map(|m| {
+            json!({
+                "frequency_hz": m.frequency_hz,
+                "natural_frequency_hz": m.natural_frequency_hz,
+                "damping_ratio": m.damping_ratio,
+                "oscillatory": m.oscillatory,
+                "eigenvalue": [m.eigenvalue.re, m.eigenvalue.im],
+                "name": m.name,
+                "energy_share": m.energy_share,
+            })
+        })
+        .collect();
+    let table4: Vec<_> = matches
+        .iter()
+        .map(|(label, paper_hz, idx)| {
+            json!({
+                "paper_mode": label,
+                "paper_frequency_hz": paper_hz,
+                "computed_mode": idx.map(|i| und[i].name.clone()),
+                "computed_frequency_hz": idx.map(|i| und[i].frequency_hz),
+            })
+        })
+        .collect();
+    print_json(&json!({
+        "vehicle": v.name,
+        "dofs": model.dof_ids,
+        "undamped": undamped,
+        "damped": damped,
+        "paper_table4": table4,
+        "warnings": trackride::study::vehicle_warnings(v)?,
+    }))
+}
+
+/// The undamped modes with their energy shares.
+fn undamped_table(model: &Model, und: &[UndampedMode]) -> Table {
     let mut t = Table::new(
         &["#", "frequency Hz", "mode", "energy share", "next largest"],
         &[
@@ -82,15 +115,14 @@ pub fn run(v: &Vehicle, json: bool) -> Result<()> {
             format!("{:.3}", m.frequency_hz),
             m.name.clone(),
             format!("{:.1} %", 100.0 * m.energy_share),
-            second(&model, &m.energy_shares, m.dominant_dof),
+            second(model, &m.energy_shares, m.dominant_dof),
         ]);
     }
-    out!("{}", t.render());
+    t
+}
 
-    outln!(
-        "\nDamped: eigenvalues of the first-order system (linear damping: {} rates)",
-        v.linear_damping.as_str()
-    );
+/// The damped modes: damped and undamped frequency, damping ratio.
+fn damped_table(dam: &[DampedMode]) -> Table {
     let mut t = Table::new(
         &[
             "#",
@@ -127,11 +159,11 @@ pub fn run(v: &Vehicle, json: bool) -> Result<()> {
             format!("{:.1} %", 100.0 * m.energy_share),
         ]);
     }
-    out!("{}", t.render());
+    t
+}
 
-    outln!(
-        "\nPaper Table 4 beside the matching computed undamped mode (largest share of the named DOF)"
-    );
+/// Paper Table 4 beside the matching undamped modes.
+fn table4_table(matches: &Table4Rows, und: &[UndampedMode]) -> Table {
     let mut t = Table::new(
         &[
             "paper mode",
@@ -148,7 +180,7 @@ pub fn run(v: &Vehicle, json: bool) -> Result<()> {
             Align::Right,
         ],
     );
-    for (label, paper_hz, idx) in &matches {
+    for (label, paper_hz, idx) in matches {
         t.row(vec![
             label.to_string(),
             format!("{paper_hz:.2}"),
@@ -157,12 +189,7 @@ pub fn run(v: &Vehicle, json: bool) -> Result<()> {
             idx.map_or("—".into(), |i| pct(und[i].frequency_hz, *paper_hz)),
         ]);
     }
-    out!("{}", t.render());
-    outln!(
-        "\nnote: Table 4's wheel-hop frequencies (13.9–16.9 Hz) cannot come from Tables 2–3: with those masses and \
-         rates the wheels hop at 3–7 Hz. See README \"Differences from the paper\"."
-    );
-    Ok(())
+    t
 }
 
 /// The second-largest energy share, as "name share".

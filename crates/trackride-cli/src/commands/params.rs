@@ -3,7 +3,7 @@
 use anyhow::Result;
 use serde_json::{Value, json};
 use trackride::paper;
-use trackride::vehicle::{Damper, DamperGeometry, Spring, TorsionBar, Vehicle};
+use trackride::vehicle::{Damper, DamperGeometry, Spring, Station, TorsionBar, Vehicle};
 
 use super::{grouped, pct, print_json};
 use crate::table::{Align, Table};
@@ -19,6 +19,24 @@ pub fn run(v: &Vehicle, json: bool) -> Result<()> {
     outln!(
         "Springs: torsion bar k_θ = G π d⁴ / (32 l) (Eq. 1), wheel rate k = k_θ / (R cos ϕ)² (Eq. 2)"
     );
+    out!("{}", spring_table(v).render());
+    outln!(
+        "\nDampers: suspension ratio N = a sin α / (R cos θ), wheel rate c = c_c N² (Eq. 3); the linear model uses the {} rate",
+        v.linear_damping.as_str()
+    );
+    out!("{}", damper_table(v).render());
+    let notes = notes(v);
+    if !notes.is_empty() {
+        outln!("\nNotes:");
+        for n in notes {
+            outln!("- {n}");
+        }
+    }
+    Ok(())
+}
+
+/// Per station: the wheel rate from the torsion-bar geometry beside the one used.
+fn spring_table(v: &Vehicle) -> Table {
     let mut t = Table::new(
         &[
             "station",
@@ -55,12 +73,11 @@ pub fn run(v: &Vehicle, json: bool) -> Result<()> {
             s.spring.wheel_rate_n_per_m.source_or_unstated().into(),
         ]);
     }
-    out!("{}", t.render());
+    t
+}
 
-    outln!(
-        "\nDampers: suspension ratio N = a sin α / (R cos θ), wheel rate c = c_c N² (Eq. 3); the linear model uses the {} rate",
-        v.linear_damping.as_str()
-    );
+/// Per station: the damper wheel rates from geometry (Eq. 3) beside the ones used.
+fn damper_table(v: &Vehicle) -> Table {
     let mut t = Table::new(
         &[
             "station",
@@ -88,50 +105,44 @@ pub fn run(v: &Vehicle, json: bool) -> Result<()> {
         ],
     );
     for s in &v.stations {
-        match &s.damper {
-            None => t.row(vec![
-                s.name.clone(),
-                s.suspension_type.clone(),
-                "—".into(),
-                "—".into(),
-                "—".into(),
-                "—".into(),
-                "none".into(),
-                "none".into(),
-                "0".into(),
-                "no damper at this station".into(),
-            ]),
-            Some(d) => {
-                let g = d.geometry.as_ref();
-                t.row(vec![
-                    s.name.clone(),
-                    s.suspension_type.clone(),
-                    g.map_or("—".into(), |g| format!("{:.4}", g.suspension_ratio())),
-                    g.and_then(|g| g.stated_suspension_ratio.as_ref())
-                        .map_or("—".into(), |n| format!("{}", n.value)),
-                    g.map_or("—".into(), |g| {
-                        grouped(g.compression_wheel_rate_n_s_per_m(), 2)
-                    }),
-                    g.and_then(stated_ratio_rate)
-                        .map_or("—".into(), |c| grouped(c, 2)),
-                    grouped(d.compression_n_s_per_m.value, 2),
-                    grouped(d.rebound_n_s_per_m.value, 2),
-                    grouped(v.linear_damping.pick(d), 2),
-                    d.compression_n_s_per_m.source_or_unstated().into(),
-                ]);
-            }
-        }
+        t.row(damper_row(v, s));
     }
-    out!("{}", t.render());
+    t
+}
 
-    let notes = notes(v);
-    if !notes.is_empty() {
-        outln!("\nNotes:");
-        for n in notes {
-            outln!("- {n}");
-        }
-    }
-    Ok(())
+/// One station's row of the damper table.
+fn damper_row(v: &Vehicle, s: &Station) -> Vec<String> {
+    let Some(d) = &s.damper else {
+        return vec![
+            s.name.clone(),
+            s.suspension_type.clone(),
+            "—".into(),
+            "—".into(),
+            "—".into(),
+            "—".into(),
+            "none".into(),
+            "none".into(),
+            "0".into(),
+            "no damper at this station".into(),
+        ];
+    };
+    let g = d.geometry.as_ref();
+    vec![
+        s.name.clone(),
+        s.suspension_type.clone(),
+        g.map_or("—".into(), |g| format!("{:.4}", g.suspension_ratio())),
+        g.and_then(|g| g.stated_suspension_ratio.as_ref())
+            .map_or("—".into(), |n| format!("{}", n.value)),
+        g.map_or("—".into(), |g| {
+            grouped(g.compression_wheel_rate_n_s_per_m(), 2)
+        }),
+        g.and_then(stated_ratio_rate)
+            .map_or("—".into(), |c| grouped(c, 2)),
+        grouped(d.compression_n_s_per_m.value, 2),
+        grouped(d.rebound_n_s_per_m.value, 2),
+        grouped(v.linear_damping.pick(d), 2),
+        d.compression_n_s_per_m.source_or_unstated().into(),
+    ]
 }
 
 /// (k_θ, k) from the torsion-bar geometry, if the file has it.

@@ -75,7 +75,18 @@ fn decimals(unit: &str) -> usize {
 /// (Tables 11–12) when both ends were measured, road loads when a force or
 /// strain channel was.
 pub fn tables(c: &Comparison) -> Vec<TableData> {
-    let mut out = Vec::new();
+    let mut out = vec![channel_table(c)];
+    if !c.transmissibility.is_empty() {
+        out.push(transmissibility_table(c));
+    }
+    if !c.loads.is_empty() {
+        out.push(road_load_table(c));
+    }
+    out
+}
+
+/// Measured vs simulated per channel (Tables 7–10).
+fn channel_table(c: &Comparison) -> TableData {
     let mut rows = Vec::new();
     for ch in &c.channels {
         let d = decimals(ch.unit);
@@ -97,7 +108,7 @@ pub fn tables(c: &Comparison) -> Vec<TableData> {
             Val::Num(ch.simulated_dominant_hz, 3),
         ]);
     }
-    out.push(TableData {
+    TableData {
         id: "experiment_channels",
         caption: "Measured vs simulated per channel (layout of Tables 7–10; ratio and error are simulated relative to measured)".into(),
         header: [
@@ -120,95 +131,98 @@ pub fn tables(c: &Comparison) -> Vec<TableData> {
         .map(String::from)
         .to_vec(),
         rows,
-    });
-    if !c.transmissibility.is_empty() {
-        let rows = c
-            .transmissibility
-            .iter()
-            .map(|t| {
-                vec![
-                    Val::Text(t.label.clone()),
-                    Val::Text(format!("{} → {}", t.input, t.output)),
-                    Val::Num(t.measured_pp_ratio, 3),
-                    Val::Num(t.simulated_pp_ratio, 3),
-                    Val::Pct(error_pct(t.simulated_pp_ratio, t.measured_pp_ratio)),
-                    Val::Num(t.frequency_hz, 3),
-                    Val::Num(t.measured_h1, 3),
-                    Val::Num(t.measured_coherence, 3),
-                    Val::Num(t.simulated_h1, 3),
-                    Val::Num(t.simulated_coherence, 3),
-                    t.model_frf
-                        .map_or(Val::Text("—".into()), |h| Val::Num(h, 3)),
-                ]
-            })
-            .collect();
-        out.push(TableData {
-            id: "experiment_transmissibility",
-            caption: "Transmissibility from measured pairs beside the model's (Tables 11–12: peak-to-peak ratio; H1 = S_xy/S_xx and coherence at the measured input's dominant frequency; the linear model's |H_out/H_in| there from the state space, sinusoidal road, tracks in phase)".into(),
-            header: [
-                "path",
-                "channels",
-                "p-p ratio meas",
-                "p-p ratio sim",
-                "error",
-                "at Hz",
-                "|H1| meas",
-                "coherence meas",
-                "|H1| sim",
-                "coherence sim",
-                "|H| model FRF",
-            ]
-            .map(String::from)
-            .to_vec(),
-            rows,
-        });
     }
-    if !c.loads.is_empty() {
-        let rows = c
-            .loads
-            .iter()
-            .map(|l| {
-                vec![
-                    Val::Text(l.name.clone()),
-                    Val::Text(l.location.clone()),
-                    Val::Text(
-                        if l.from_strain {
-                            "strain × calibration"
-                        } else {
-                            "force"
-                        }
-                        .into(),
-                    ),
-                    l.measured_max_ue
-                        .map_or(Val::Text("—".into()), |u| Val::Num(u, 2)),
-                    Val::Num(l.measured_max_n, 0),
-                    Val::Num(l.simulated_max_n, 0),
-                    Val::Pct(error_pct(l.simulated_max_n, l.measured_max_n)),
-                    Val::Num(l.measured_pp_n, 0),
-                    Val::Num(l.simulated_pp_n, 0),
-                ]
-            })
-            .collect();
-        out.push(TableData {
-            id: "experiment_road_loads",
-            caption: "Road loads: measured (strain via the calibration) beside the simulated suspension force, static load included, unfiltered".into(),
-            header: [
-                "channel",
-                "location",
-                "measured as",
-                "max strain µm/m",
-                "max load meas N",
-                "max force sim N",
-                "error",
-                "p-p meas N",
-                "p-p sim N",
+}
+
+/// Transmissibility from measured pairs beside the model's (Tables 11–12).
+fn transmissibility_table(c: &Comparison) -> TableData {
+    let rows = c
+        .transmissibility
+        .iter()
+        .map(|t| {
+            vec![
+                Val::Text(t.label.clone()),
+                Val::Text(format!("{} → {}", t.input, t.output)),
+                Val::Num(t.measured_pp_ratio, 3),
+                Val::Num(t.simulated_pp_ratio, 3),
+                Val::Pct(error_pct(t.simulated_pp_ratio, t.measured_pp_ratio)),
+                Val::Num(t.frequency_hz, 3),
+                Val::Num(t.measured_h1, 3),
+                Val::Num(t.measured_coherence, 3),
+                Val::Num(t.simulated_h1, 3),
+                Val::Num(t.simulated_coherence, 3),
+                t.model_frf
+                    .map_or(Val::Text("—".into()), |h| Val::Num(h, 3)),
             ]
-            .map(String::from)
-            .to_vec(),
-            rows,
-        });
+        })
+        .collect();
+    TableData {
+        id: "experiment_transmissibility",
+        caption: "Transmissibility from measured pairs beside the model's (Tables 11–12: peak-to-peak ratio; H1 = S_xy/S_xx and coherence at the measured input's dominant frequency; the linear model's |H_out/H_in| there from the state space, sinusoidal road, tracks in phase)".into(),
+        header: [
+            "path",
+            "channels",
+            "p-p ratio meas",
+            "p-p ratio sim",
+            "error",
+            "at Hz",
+            "|H1| meas",
+            "coherence meas",
+            "|H1| sim",
+            "coherence sim",
+            "|H| model FRF",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows,
     }
-    out
+}
+
+/// Road loads: measured (strain via the calibration) beside the simulated force.
+fn road_load_table(c: &Comparison) -> TableData {
+    let rows = c
+        .loads
+        .iter()
+        .map(|l| {
+            vec![
+                Val::Text(l.name.clone()),
+                Val::Text(l.location.clone()),
+                Val::Text(
+                    if l.from_strain {
+                        "strain × calibration"
+                    } else {
+                        "force"
+                    }
+                    .into(),
+                ),
+                l.measured_max_ue
+                    .map_or(Val::Text("—".into()), |u| Val::Num(u, 2)),
+                Val::Num(l.measured_max_n, 0),
+                Val::Num(l.simulated_max_n, 0),
+                Val::Pct(error_pct(l.simulated_max_n, l.measured_max_n)),
+                Val::Num(l.measured_pp_n, 0),
+                Val::Num(l.simulated_pp_n, 0),
+            ]
+        })
+        .collect();
+    TableData {
+        id: "experiment_road_loads",
+        caption: "Road loads: measured (strain via the calibration) beside the simulated suspension force, static load included, unfiltered".into(),
+        header: [
+            "channel",
+            "location",
+            "measured as",
+            "max strain µm/m",
+            "max load meas N",
+            "max force sim N",
+            "error",
+            "p-p meas N",
+            "p-p sim N",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows,
+    }
 }
 
 /// How the record was aligned, in words.

@@ -451,144 +451,160 @@ pub fn is_roll_mode(m: &UndampedMode) -> bool {
 /// # Errors
 /// When plotters fails to draw.
 pub fn mode_shape(v: &Vehicle, k: usize, m: &UndampedMode) -> Result<String> {
-    let phi = &m.shape;
-    let zh = phi[dof::HULL_BOUNCE];
-    let th = phi[dof::HULL_PITCH];
-    let ph = phi[dof::HULL_ROLL];
-    let zs = phi[dof::SEAT_BOUNCE];
     let title = format!("Mode {} · {} · {:.3} Hz", k + 1, m.name, m.frequency_hz);
     let id = format!("plot-mode-{}", k + 1);
+    let svg = if is_roll_mode(m) {
+        rear_view_mode(v, &m.shape, &title)?
+    } else {
+        side_view_mode(v, &m.shape, &title)?
+    };
+    Ok(tag_svg(svg, &id, &title))
+}
+
+/// A roll mode from the rear: the hull's roll about its bounce, the mean
+/// wheel displacement of each side, the seat; untagged SVG.
+fn rear_view_mode(v: &Vehicle, phi: &[f64], title: &str) -> Result<String> {
+    let zh = phi[dof::HULL_BOUNCE];
+    let ph = phi[dof::HULL_ROLL];
+    let zs = phi[dof::SEAT_BOUNCE];
     let mut svg = String::new();
-    if is_roll_mode(m) {
-        // Rear view: horizontal coordinate h = −y (the vehicle's left on the left).
-        let w = hull_half_width(v);
-        let u = |y: f64| zh + y * ph;
-        let mean_wheel = |side: Side| {
-            let (mut sum, mut n) = (0.0, 0);
-            for (i, s) in v.stations.iter().enumerate() {
-                if s.side == side {
-                    sum += phi[dof::wheel(i)];
-                    n += 1;
-                }
+    // Rear view: horizontal coordinate h = −y (the vehicle's left on the left).
+    let w = hull_half_width(v);
+    let u = |y: f64| zh + y * ph;
+    let mean_wheel = |side: Side| {
+        let (mut sum, mut n) = (0.0, 0);
+        for (i, s) in v.stations.iter().enumerate() {
+            if s.side == side {
+                sum += phi[dof::wheel(i)];
+                n += 1;
             }
-            if n > 0 { sum / n as f64 } else { 0.0 }
-        };
-        let zl = mean_wheel(Side::Left);
-        let zr = mean_wheel(Side::Right);
-        let b = v
-            .stations
-            .iter()
-            .fold(0.0f64, |a, s| a.max(s.y_m.value.abs()));
-        let peak = [u(w), u(-w), zl, zr, zs]
-            .iter()
-            .fold(0.0f64, |a, x| a.max(x.abs()));
-        let s = if peak > 0.0 { 0.35 / peak } else { 0.0 };
-        let h_range = (-w - 0.5, w + 0.5);
-        let z_range = (-0.3, HULL_TOP + 0.6);
-        let size = equal_aspect_size(h_range.1 - h_range.0, z_range.1 - z_range.0, 56.0, false);
-        {
-            let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-            root.fill(&WHITE).map_err(pe)?;
-            let mut c = chart_on(&root, &title, 15, h_range, z_range, None)?;
-            c.draw_series(std::iter::once(PathElement::new(
-                vec![(h_range.0, 0.0), (h_range.1, 0.0)],
-                palette::GHOST.stroke_width(2),
-            )))
-            .map_err(pe)?;
-            let corners = [
-                (w, HULL_BOTTOM),
-                (-w, HULL_BOTTOM),
-                (-w, HULL_TOP),
-                (w, HULL_TOP),
-                (w, HULL_BOTTOM),
-            ];
-            let ghost: Vec<(f64, f64)> = corners.iter().map(|&(y, z)| (-y, z)).collect();
-            let moved: Vec<(f64, f64)> = corners.iter().map(|&(y, z)| (-y, z + s * u(y))).collect();
-            dashed(&mut c, ghost, palette::GHOST, 2)?;
-            polygon(&mut c, moved, palette::HULL, palette::INK)?;
-            for (y, zw, col) in [(b, zl, palette::LEFT), (-b, zr, palette::RIGHT)] {
-                dashed(&mut c, circle(-y, WHEEL_R, WHEEL_R), palette::GHOST, 1)?;
+        }
+        if n > 0 { sum / n as f64 } else { 0.0 }
+    };
+    let zl = mean_wheel(Side::Left);
+    let zr = mean_wheel(Side::Right);
+    let b = v
+        .stations
+        .iter()
+        .fold(0.0f64, |a, s| a.max(s.y_m.value.abs()));
+    let peak = [u(w), u(-w), zl, zr, zs]
+        .iter()
+        .fold(0.0f64, |a, x| a.max(x.abs()));
+    let s = if peak > 0.0 { 0.35 / peak } else { 0.0 };
+    let h_range = (-w - 0.5, w + 0.5);
+    let z_range = (-0.3, HULL_TOP + 0.6);
+    let size = equal_aspect_size(h_range.1 - h_range.0, z_range.1 - z_range.0, 56.0, false);
+    {
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        root.fill(&WHITE).map_err(pe)?;
+        let mut c = chart_on(&root, title, 15, h_range, z_range, None)?;
+        c.draw_series(std::iter::once(PathElement::new(
+            vec![(h_range.0, 0.0), (h_range.1, 0.0)],
+            palette::GHOST.stroke_width(2),
+        )))
+        .map_err(pe)?;
+        let corners = [
+            (w, HULL_BOTTOM),
+            (-w, HULL_BOTTOM),
+            (-w, HULL_TOP),
+            (w, HULL_TOP),
+            (w, HULL_BOTTOM),
+        ];
+        let ghost: Vec<(f64, f64)> = corners.iter().map(|&(y, z)| (-y, z)).collect();
+        let moved: Vec<(f64, f64)> = corners.iter().map(|&(y, z)| (-y, z + s * u(y))).collect();
+        dashed(&mut c, ghost, palette::GHOST, 2)?;
+        polygon(&mut c, moved, palette::HULL, palette::INK)?;
+        for (y, zw, col) in [(b, zl, palette::LEFT), (-b, zr, palette::RIGHT)] {
+            dashed(&mut c, circle(-y, WHEEL_R, WHEEL_R), palette::GHOST, 1)?;
+            polygon(
+                &mut c,
+                circle(-y, WHEEL_R + s * zw, WHEEL_R),
+                RGBColor(0xe8, 0xea, 0xf6),
+                col,
+            )?;
+        }
+        cg_mark(&mut c, (0.0, CG_Z + s * zh), 0.08)?;
+        let sy = v.seat.y_m.value;
+        seat_mark(&mut c, (-sy, SEAT_Z + s * zs), 0.08)?;
+        label(
+            &mut c,
+            "left",
+            (-w, HULL_TOP + 0.45),
+            &text_style(13, palette::LEFT, HPos::Left, VPos::Center),
+        )?;
+        label(
+            &mut c,
+            "right",
+            (w, HULL_TOP + 0.45),
+            &text_style(13, palette::RIGHT, HPos::Right, VPos::Center),
+        )?;
+        label(
+            &mut c,
+            "rear view",
+            (0.0, HULL_TOP + 0.45),
+            &text_style(13, palette::INK, HPos::Center, VPos::Center),
+        )?;
+        root.present().map_err(pe)?;
+    }
+    Ok(svg)
+}
+
+/// A bounce/pitch/wheel mode from the left side: the hull's bounce and pitch,
+/// every wheel (right ones dashed), the seat; untagged SVG.
+fn side_view_mode(v: &Vehicle, phi: &[f64], title: &str) -> Result<String> {
+    let zh = phi[dof::HULL_BOUNCE];
+    let th = phi[dof::HULL_PITCH];
+    let zs = phi[dof::SEAT_BOUNCE];
+    let mut svg = String::new();
+    let (xr, xf) = hull_x(v);
+    let u = |x: f64| zh + x * th;
+    let mut peak = [u(xr), u(xf), zs]
+        .iter()
+        .fold(0.0f64, |a, x| a.max(x.abs()));
+    for i in 0..v.stations.len() {
+        peak = peak.max(phi[dof::wheel(i)].abs());
+    }
+    let s = if peak > 0.0 { 0.35 / peak } else { 0.0 };
+    let x_range = (xr - 0.3, xf + 0.3);
+    let z_range = (-0.3, HULL_TOP + 0.6);
+    let size = equal_aspect_size(x_range.1 - x_range.0, z_range.1 - z_range.0, 56.0, false);
+    {
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        root.fill(&WHITE).map_err(pe)?;
+        let mut c = chart_on(&root, title, 15, x_range, z_range, None)?;
+        c.draw_series(std::iter::once(PathElement::new(
+            vec![(x_range.0, 0.0), (x_range.1, 0.0)],
+            palette::GHOST.stroke_width(2),
+        )))
+        .map_err(pe)?;
+        let outline = hull_side(v);
+        dashed(&mut c, outline.clone(), palette::GHOST, 2)?;
+        let moved: Vec<(f64, f64)> = outline.iter().map(|&(x, z)| (x, z + s * u(x))).collect();
+        polygon(&mut c, moved, palette::HULL, palette::INK)?;
+        for (i, st) in v.stations.iter().enumerate() {
+            let x = st.x_m.value;
+            let zw = WHEEL_R + s * phi[dof::wheel(i)];
+            dashed(&mut c, circle(x, WHEEL_R, WHEEL_R), palette::GHOST, 1)?;
+            if st.side == Side::Left {
                 polygon(
                     &mut c,
-                    circle(-y, WHEEL_R + s * zw, WHEEL_R),
+                    circle(x, zw, WHEEL_R),
                     RGBColor(0xe8, 0xea, 0xf6),
-                    col,
+                    palette::LEFT,
                 )?;
+            } else {
+                dashed(&mut c, circle(x, zw, WHEEL_R), palette::RIGHT, 2)?;
             }
-            cg_mark(&mut c, (0.0, CG_Z + s * zh), 0.08)?;
-            let sy = v.seat.y_m.value;
-            seat_mark(&mut c, (-sy, SEAT_Z + s * zs), 0.08)?;
-            label(
-                &mut c,
-                "left",
-                (-w, HULL_TOP + 0.45),
-                &text_style(13, palette::LEFT, HPos::Left, VPos::Center),
-            )?;
-            label(
-                &mut c,
-                "right",
-                (w, HULL_TOP + 0.45),
-                &text_style(13, palette::RIGHT, HPos::Right, VPos::Center),
-            )?;
-            label(
-                &mut c,
-                "rear view",
-                (0.0, HULL_TOP + 0.45),
-                &text_style(13, palette::INK, HPos::Center, VPos::Center),
-            )?;
-            root.present().map_err(pe)?;
         }
-    } else {
-        let (xr, xf) = hull_x(v);
-        let u = |x: f64| zh + x * th;
-        let mut peak = [u(xr), u(xf), zs]
-            .iter()
-            .fold(0.0f64, |a, x| a.max(x.abs()));
-        for i in 0..v.stations.len() {
-            peak = peak.max(phi[dof::wheel(i)].abs());
-        }
-        let s = if peak > 0.0 { 0.35 / peak } else { 0.0 };
-        let x_range = (xr - 0.3, xf + 0.3);
-        let z_range = (-0.3, HULL_TOP + 0.6);
-        let size = equal_aspect_size(x_range.1 - x_range.0, z_range.1 - z_range.0, 56.0, false);
-        {
-            let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-            root.fill(&WHITE).map_err(pe)?;
-            let mut c = chart_on(&root, &title, 15, x_range, z_range, None)?;
-            c.draw_series(std::iter::once(PathElement::new(
-                vec![(x_range.0, 0.0), (x_range.1, 0.0)],
-                palette::GHOST.stroke_width(2),
-            )))
-            .map_err(pe)?;
-            let outline = hull_side(v);
-            dashed(&mut c, outline.clone(), palette::GHOST, 2)?;
-            let moved: Vec<(f64, f64)> = outline.iter().map(|&(x, z)| (x, z + s * u(x))).collect();
-            polygon(&mut c, moved, palette::HULL, palette::INK)?;
-            for (i, st) in v.stations.iter().enumerate() {
-                let x = st.x_m.value;
-                let zw = WHEEL_R + s * phi[dof::wheel(i)];
-                dashed(&mut c, circle(x, WHEEL_R, WHEEL_R), palette::GHOST, 1)?;
-                if st.side == Side::Left {
-                    polygon(
-                        &mut c,
-                        circle(x, zw, WHEEL_R),
-                        RGBColor(0xe8, 0xea, 0xf6),
-                        palette::LEFT,
-                    )?;
-                } else {
-                    dashed(&mut c, circle(x, zw, WHEEL_R), palette::RIGHT, 2)?;
-                }
-            }
-            cg_mark(&mut c, (0.0, CG_Z + s * zh), 0.08)?;
-            seat_mark(&mut c, (v.seat.x_m.value, SEAT_Z + s * zs), 0.08)?;
-            label(
-                &mut c,
-                "front →   left wheels solid, right dashed",
-                ((x_range.0 + x_range.1) / 2.0, HULL_TOP + 0.45),
-                &text_style(13, palette::INK, HPos::Center, VPos::Center),
-            )?;
-            root.present().map_err(pe)?;
-        }
+        cg_mark(&mut c, (0.0, CG_Z + s * zh), 0.08)?;
+        seat_mark(&mut c, (v.seat.x_m.value, SEAT_Z + s * zs), 0.08)?;
+        label(
+            &mut c,
+            "front →   left wheels solid, right dashed",
+            ((x_range.0 + x_range.1) / 2.0, HULL_TOP + 0.45),
+            &text_style(13, palette::INK, HPos::Center, VPos::Center),
+        )?;
+        root.present().map_err(pe)?;
     }
-    Ok(tag_svg(svg, &id, &title))
+    Ok(svg)
 }

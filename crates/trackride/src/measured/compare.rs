@@ -394,6 +394,73 @@ pub fn compare(set: &MeasurementSet) -> Result<Comparison, MeasuredError> {
     let dt = set.dt_s;
     let fs_hz = 1.0 / dt;
     let duration_s = set.simulated_duration_s();
+    let response = simulate(set, duration_s)?;
+    let filter = match set.conditioning.band_pass_hz {
+        Some((lo, hi)) => Some(BandPass::butterworth(lo, hi, fs_hz).map_err(dsp_err("band-pass"))?),
+        None => None,
+    };
+    let remove_mean = set.conditioning.remove_mean;
+    let (grid, sim_cond) = conditioned(set, &response, filter.as_ref())?;
+
+    let mut warnings = set.vehicle_warnings.clone();
+    warnings.extend(response.warnings.iter().cloned());
+    let lag = find_lag(set, &grid, &sim_cond, duration_s)?;
+    if let Some(w) = &lag.suspect {
+        warnings.push(w.clone());
+    }
+    let (aligned, j0, j1) = align(set, &grid, &response, &lag)?;
+    let window = Window {
+        start_s: response.time_s[j0],
+        end_s: response.time_s[j1 - 1],
+    };
+    let time_s = response.time_s[j0..j1].to_vec();
+
+    let mut channels = Vec::with_capacity(set.records.len());
+    let mut loads = Vec::new();
+    for (k, r) in set.records.iter().enumerate() {
+        let cmp = ChannelInputs {
+            measured: &aligned[k],
+            measured_whole: &grid[k].1,
+            simulated: &sim_cond[k],
+            range: j0..j1,
+        };
+        let (channel, load) = compare_channel(set, r, &cmp, &response, &window, &mut warnings)?;
+        channels.push(channel);
+        loads.extend(load);
+    }
+
+    let transmissibility = paths(set, &channels, fs_hz)?;
+    rate_warnings(set, fs_hz, &mut warnings);
+    Ok(Comparison {
+        response,
+        fs_hz,
+        lag,
+        window,
+        time_s,
+        band_pass_hz: set.conditioning.band_pass_hz,
+        remove_mean,
+        channels,
+        transmissibility,
+        loads,
+        resampled_nonuniform: set
+            .records
+            .iter()
+            .filter(|r| r.nonuniform)
+            .map(|r| r.name.clone())
+            .collect(),
+        warnings,
+    })
+}
+
+/// Runs the simulation of the test, recording only the channels the records
+/// are compared with.
+///
+/// # Errors
+/// [`MeasuredError::Sim`] when the simulation fails; [`MeasuredError::Input`]
+/// naming `conditions.speed_kmh` when the run ends before the vehicle
+/// reaches the course.
+fn simulate(set: &MeasurementSet, duration_s: f64) -> Result<Response, MeasuredError> {
+    let dt = set.dt_s;
     let model = Model::from_vehicle(&set.vehicle);
     let speed_mps = kmh_to_mps(set.speed_kmh);
     let mut wanted: Vec<&str> = Vec::new();
@@ -405,7 +472,6 @@ pub fn compare(set: &MeasurementSet) -> Result<Comparison, MeasuredError> {
     let simulator = Simulator::new(&set.vehicle, &model, dt, set.solver, Some(&wanted))?;
     let road = RoadInput::new(&set.vehicle, &set.course, speed_mps);
     let response = simulator.run(&road, speed_mps, duration_s, &mut |_| {})?;
-    let n_sim = response.time_s.len();
     let t_end = response.time_s.last().copied().unwrap_or(0.0);
     if response.course_entry_time_s >= t_end {
         return Err(MeasuredError::Input(set.speed_field.error(format!(
@@ -420,13 +486,25 @@ pub fn compare(set: &MeasurementSet) -> Result<Comparison, MeasuredError> {
             }
         ))));
     }
-    let filter = match set.conditioning.band_pass_hz {
-        Some((lo, hi)) => Some(BandPass::butterworth(lo, hi, fs_hz).map_err(dsp_err("band-pass"))?),
-        None => None,
-    };
-    let remove_mean = set.conditioning.remove_mean;
+    Ok(response)
+}
 
-    // Conditioned signals: measured on its own clock, simulated.
+/// Each record on the common grid (raw and conditioned) and its conditioned
+/// simulated channel.
+type Conditioned = (Vec<(Vec<f64>, Vec<f64>)>, Vec<Vec<f64>>);
+
+/// Conditioned signals: measured on its own clock, simulated.
+///
+/// # Errors
+/// [`MeasuredError::Alignment`] when the simulation lacks a record's
+/// channel; [`MeasuredError::Dsp`] when conditioning fails.
+fn conditioned(
+    set: &MeasurementSet,
+    response: &Response,
+    filter: Option<&BandPass>,
+) -> Result<Conditioned, MeasuredError> {
+    let dt = set.dt_s;
+    let remove_mean = set.conditioning.remove_mean;
     let mut grid = Vec::with_capacity(set.records.len());
     let mut sim_cond = Vec::with_capacity(set.records.len());
     for r in &set.records {
@@ -434,7 +512,7 @@ pub fn compare(set: &MeasurementSet) -> Result<Comparison, MeasuredError> {
         let uc = condition(
             &u,
             remove_mean,
-            filter.as_ref(),
+            filter,
             &format!("conditioning channel `{}`", r.name),
         )?;
         let s = response.channel(&r.location).ok_or_else(|| {
@@ -443,16 +521,30 @@ pub fn compare(set: &MeasurementSet) -> Result<Comparison, MeasuredError> {
         let sc = condition(
             &s.data,
             remove_mean,
-            filter.as_ref(),
+            filter,
             &format!("conditioning simulated `{}`", r.location),
         )?;
         grid.push((u, uc));
         sim_cond.push(sc);
     }
 
-    let mut warnings = set.vehicle_warnings.clone();
-    warnings.extend(response.warnings.iter().cloned());
-    let lag = match &set.alignment {
+    Ok((grid, sim_cond))
+}
+
+/// The lag of `set.alignment`: the stated offset, or the cross-correlation
+/// of the named record with its simulated channel.
+///
+/// # Errors
+/// [`MeasuredError::Alignment`] when the channel is missing or no lag searched
+/// leaves an overlap.
+fn find_lag(
+    set: &MeasurementSet,
+    grid: &[(Vec<f64>, Vec<f64>)],
+    sim_cond: &[Vec<f64>],
+    duration_s: f64,
+) -> Result<Lag, MeasuredError> {
+    let dt = set.dt_s;
+    Ok(match &set.alignment {
         Alignment::Offset { lag_s } => Lag {
             lag_s: *lag_s,
             lag_samples: lag_s / dt,
@@ -472,7 +564,7 @@ pub fn compare(set: &MeasurementSet) -> Result<Comparison, MeasuredError> {
                 .ok_or_else(|| {
                     MeasuredError::Alignment(format!("no channel `{channel}` to correlate"))
                 })?;
-            let lag = correlate(
+            correlate(
                 &set.records[i],
                 &grid[i].1,
                 &sim_cond[i],
@@ -480,19 +572,33 @@ pub fn compare(set: &MeasurementSet) -> Result<Comparison, MeasuredError> {
                 *max_lag_s,
                 *subsample,
                 duration_s,
-            )?;
-            if let Some(w) = &lag.suspect {
-                warnings.push(w.clone());
-            }
-            lag
+            )?
         }
-    };
+    })
+}
 
-    // Aligned records on the simulation grid and their common window.
-    let default_window = Window::default_for(&response);
+/// Each record shifted by the lag onto the simulation grid (conditioned,
+/// raw), and the sample range `j0..j1` where all of them overlap the
+/// simulation's metrics window.
+type Aligned = Vec<(Vec<Option<f64>>, Vec<Option<f64>>)>;
+
+/// Aligned records on the simulation grid and their common window.
+///
+/// # Errors
+/// [`MeasuredError::Alignment`] when the common window holds fewer than
+/// [`MIN_SAMPLES`] samples.
+fn align(
+    set: &MeasurementSet,
+    grid: &[(Vec<f64>, Vec<f64>)],
+    response: &Response,
+    lag: &Lag,
+) -> Result<(Aligned, usize, usize), MeasuredError> {
+    let dt = set.dt_s;
+    let n_sim = response.time_s.len();
+    let default_window = Window::default_for(response);
     let (mut j0, mut j1) = default_window.indices(&response.time_s);
     let mut aligned = Vec::with_capacity(set.records.len());
-    for (r, (u, uc)) in set.records.iter().zip(&grid) {
+    for (r, (u, uc)) in set.records.iter().zip(grid) {
         let t0 = r.time_s[0];
         let a = shifted(uc, t0, dt, lag.lag_s, n_sim)?;
         let raw = shifted(u, t0, dt, lag.lag_s, n_sim)?;
@@ -511,114 +617,140 @@ pub fn compare(set: &MeasurementSet) -> Result<Comparison, MeasuredError> {
             j1.saturating_sub(j0)
         )));
     }
-    let window = Window {
-        start_s: response.time_s[j0],
-        end_s: response.time_s[j1 - 1],
-    };
-    let time_s = response.time_s[j0..j1].to_vec();
+    Ok((aligned, j0, j1))
+}
 
-    let mut channels = Vec::with_capacity(set.records.len());
-    let mut loads = Vec::new();
-    for (k, r) in set.records.iter().enumerate() {
-        let m: Vec<f64> = aligned[k].0[j0..j1]
+/// One record's signals for [`compare_channel`].
+struct ChannelInputs<'a> {
+    /// The aligned record (conditioned, raw) on the simulation grid.
+    measured: &'a (Vec<Option<f64>>, Vec<Option<f64>>),
+    /// The conditioned record on its own clock, whole.
+    measured_whole: &'a [f64],
+    /// The conditioned simulated channel, whole run.
+    simulated: &'a [f64],
+    /// The common comparison window, samples of the simulation grid.
+    range: std::ops::Range<usize>,
+}
+
+/// One record against its simulated channel over the comparison window:
+/// statistics, gain, correlation, spectra, and the road load for a force
+/// channel; warnings for a flat signal.
+///
+/// # Errors
+/// [`MeasuredError::Dsp`] for a signal too short for its statistics or spectrum.
+fn compare_channel(
+    set: &MeasurementSet,
+    r: &Record,
+    inputs: &ChannelInputs<'_>,
+    response: &Response,
+    window: &Window,
+    warnings: &mut Vec<String>,
+) -> Result<(ChannelComparison, Option<LoadComparison>), MeasuredError> {
+    let fs_hz = 1.0 / set.dt_s;
+    let (j0, j1) = (inputs.range.start, inputs.range.end);
+    let m: Vec<f64> = inputs.measured.0[j0..j1]
+        .iter()
+        .map(|v| v.unwrap_or(0.0))
+        .collect();
+    let s = inputs.simulated[j0..j1].to_vec();
+    let what = format!("channel `{}`", r.name);
+    let ms = dsp::stats(&m).map_err(dsp_err(what.clone()))?;
+    let ss = dsp::stats(&s).map_err(dsp_err(what.clone()))?;
+    let whole_m = dsp::stats(inputs.measured_whole).map_err(dsp_err(what.clone()))?;
+    let whole_s = dsp::stats(inputs.simulated).map_err(dsp_err(what.clone()))?;
+    let measured_flat = ms.peak_to_peak <= FLAT_FRACTION * whole_m.peak_to_peak;
+    let simulated_flat = ss.peak_to_peak <= FLAT_FRACTION * whole_s.peak_to_peak;
+    for (flat, which, undefined) in [
+        (
+            measured_flat,
+            "measured record",
+            "the ratios and errors to it, the correlation and its dominant frequency",
+        ),
+        (
+            simulated_flat,
+            "simulated channel",
+            "the gain, the correlation and its dominant frequency",
+        ),
+    ] {
+        if flat {
+            warnings.push(format!(
+                "channel `{}`: the {which} ({}) is flat over the comparison window {:.3}–{:.3} s: {undefined} are undefined (shown as —)",
+                r.name, r.location, window.start_s, window.end_s
+            ));
+        }
+    }
+    let (mut sms, mut sss) = (0.0, 0.0);
+    for i in 0..m.len() {
+        sms += m[i] * s[i];
+        sss += s[i] * s[i];
+    }
+    let gain = ratio(sms, sss, simulated_flat);
+    let mp = dsp::psd(&m, fs_hz, &welch_config()).map_err(dsp_err(what.clone()))?;
+    let sp = dsp::psd(&s, fs_hz, &welch_config()).map_err(dsp_err(what.clone()))?;
+    let mut load = None;
+    if r.kind == ChannelKind::Force {
+        let raw_m: Vec<f64> = inputs.measured.1[j0..j1]
             .iter()
             .map(|v| v.unwrap_or(0.0))
             .collect();
-        let s = sim_cond[k][j0..j1].to_vec();
-        let what = format!("channel `{}`", r.name);
-        let ms = dsp::stats(&m).map_err(dsp_err(what.clone()))?;
-        let ss = dsp::stats(&s).map_err(dsp_err(what.clone()))?;
-        let whole_m = dsp::stats(&grid[k].1).map_err(dsp_err(what.clone()))?;
-        let whole_s = dsp::stats(&sim_cond[k]).map_err(dsp_err(what.clone()))?;
-        let measured_flat = ms.peak_to_peak <= FLAT_FRACTION * whole_m.peak_to_peak;
-        let simulated_flat = ss.peak_to_peak <= FLAT_FRACTION * whole_s.peak_to_peak;
-        for (flat, which, undefined) in [
-            (
-                measured_flat,
-                "measured record",
-                "the ratios and errors to it, the correlation and its dominant frequency",
-            ),
-            (
-                simulated_flat,
-                "simulated channel",
-                "the gain, the correlation and its dominant frequency",
-            ),
-        ] {
-            if flat {
-                warnings.push(format!(
-                    "channel `{}`: the {which} ({}) is flat over the comparison window {:.3}–{:.3} s: {undefined} are undefined (shown as —)",
-                    r.name, r.location, window.start_s, window.end_s
-                ));
-            }
-        }
-        let (mut sms, mut sss) = (0.0, 0.0);
-        for i in 0..m.len() {
-            sms += m[i] * s[i];
-            sss += s[i] * s[i];
-        }
-        let gain = ratio(sms, sss, simulated_flat);
-        let mp = dsp::psd(&m, fs_hz, &welch_config()).map_err(dsp_err(what.clone()))?;
-        let sp = dsp::psd(&s, fs_hz, &welch_config()).map_err(dsp_err(what.clone()))?;
-        if r.kind == ChannelKind::Force {
-            let raw_m: Vec<f64> = aligned[k].1[j0..j1]
-                .iter()
-                .map(|v| v.unwrap_or(0.0))
-                .collect();
-            let sim_raw = &response
-                .channel(&r.location)
-                .map_or(&[][..], |c| &c.data[j0..j1]);
-            let rm = dsp::stats(&raw_m).map_err(dsp_err(what.clone()))?;
-            let rs = dsp::stats(sim_raw).map_err(dsp_err(what.clone()))?;
-            let from_strain = r.unit == super::unit::Unit::Microstrain;
-            loads.push(LoadComparison {
-                name: r.name.clone(),
-                location: r.location.clone(),
-                from_strain,
-                measured_max_n: rm.max,
-                simulated_max_n: rs.max,
-                measured_pp_n: rm.peak_to_peak,
-                simulated_pp_n: rs.peak_to_peak,
-                measured_max_ue: set
-                    .strain_calibration
-                    .filter(|_| from_strain)
-                    .map(|c| rm.max / c.n_per_ue()),
-            });
-        }
-        let either_flat = measured_flat || simulated_flat;
-        channels.push(ChannelComparison {
+        let sim_raw = &response
+            .channel(&r.location)
+            .map_or(&[][..], |c| &c.data[j0..j1]);
+        let rm = dsp::stats(&raw_m).map_err(dsp_err(what.clone()))?;
+        let rs = dsp::stats(sim_raw).map_err(dsp_err(what.clone()))?;
+        let from_strain = r.unit == super::unit::Unit::Microstrain;
+        load = Some(LoadComparison {
             name: r.name.clone(),
             location: r.location.clone(),
-            kind: r.kind,
-            unit: r.kind.unit(),
-            file_unit: r.unit.name(),
-            correlation: if either_flat {
-                f64::NAN
-            } else {
-                pearson(&m, &s)
-            },
-            measured_dominant_hz: if measured_flat {
-                f64::NAN
-            } else {
-                dominant_hz(&mp)
-            },
-            simulated_dominant_hz: if simulated_flat {
-                f64::NAN
-            } else {
-                dominant_hz(&sp)
-            },
-            measured_psd: mp,
-            simulated_psd: sp,
-            measured: m,
-            simulated: s,
-            measured_stats: ms,
-            simulated_stats: ss,
-            gain,
-            measured_flat,
-            simulated_flat,
+            from_strain,
+            measured_max_n: rm.max,
+            simulated_max_n: rs.max,
+            measured_pp_n: rm.peak_to_peak,
+            simulated_pp_n: rs.peak_to_peak,
+            measured_max_ue: set
+                .strain_calibration
+                .filter(|_| from_strain)
+                .map(|c| rm.max / c.n_per_ue()),
         });
     }
+    let either_flat = measured_flat || simulated_flat;
+    let channel = ChannelComparison {
+        name: r.name.clone(),
+        location: r.location.clone(),
+        kind: r.kind,
+        unit: r.kind.unit(),
+        file_unit: r.unit.name(),
+        correlation: if either_flat {
+            f64::NAN
+        } else {
+            pearson(&m, &s)
+        },
+        measured_dominant_hz: if measured_flat {
+            f64::NAN
+        } else {
+            dominant_hz(&mp)
+        },
+        simulated_dominant_hz: if simulated_flat {
+            f64::NAN
+        } else {
+            dominant_hz(&sp)
+        },
+        measured_psd: mp,
+        simulated_psd: sp,
+        measured: m,
+        simulated: s,
+        measured_stats: ms,
+        simulated_stats: ss,
+        gain,
+        measured_flat,
+        simulated_flat,
+    };
+    Ok((channel, load))
+}
 
-    let transmissibility = paths(set, &channels, fs_hz)?;
+/// Warnings for records sampled faster than the common rate, or below twice
+/// the band-pass's high corner.
+fn rate_warnings(set: &MeasurementSet, fs_hz: f64, warnings: &mut Vec<String>) {
     for r in &set.records {
         if r.fs_hz > fs_hz * 1.01 {
             warnings.push(format!(
@@ -640,25 +772,6 @@ pub fn compare(set: &MeasurementSet) -> Result<Comparison, MeasuredError> {
             }
         }
     }
-    Ok(Comparison {
-        response,
-        fs_hz,
-        lag,
-        window,
-        time_s,
-        band_pass_hz: set.conditioning.band_pass_hz,
-        remove_mean,
-        channels,
-        transmissibility,
-        loads,
-        resampled_nonuniform: set
-            .records
-            .iter()
-            .filter(|r| r.nonuniform)
-            .map(|r| r.name.clone())
-            .collect(),
-        warnings,
-    })
 }
 
 /// The lag by cross-correlation of the conditioned record `uc` (on

@@ -15,7 +15,7 @@ use crate::model::Model;
 use crate::sim::{self, ChannelKind, NonlinearOptions, RunSettings, SimError, Solver, Tolerances};
 use crate::terrain::Course;
 use crate::units::kmh_to_mps;
-use crate::vehicle::{BMP2_FILE_NAME, BMP2_TOML, Vehicle};
+use crate::vehicle::{BMP2_FILE_NAME, BMP2_TOML, CheckedVehicle, Vehicle};
 
 use super::record::{self, ReadSpec, Record, Timing, num};
 use super::unit::{Unit, quantity_name};
@@ -379,8 +379,100 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
     let raw: RawManifest = ctx.parse_toml()?;
     let c = &raw.conditions;
 
+    let (checked, vehicle_label, vehicle_text) = tested_vehicle(&ctx, dir, c)?;
+    let vehicle = checked.vehicle;
+    let vehicle_warnings = checked.warnings.iter().map(ToString::to_string).collect();
+    let course = tested_course(&ctx, dir, c)?;
+    let speed_kmh = ctx
+        .positive("conditions.speed_kmh", &c.speed_kmh, 200.0, "km/h")?
+        .value;
+    let strain_calibration = c
+        .strain_calibration
+        .as_ref()
+        .map(|s| parse_calibration(&ctx, s))
+        .transpose()?;
+    let sim = simulation_settings(&ctx, &file, raw.simulation.as_ref())?;
+    let conditioning = conditioning(&ctx, raw.conditioning.as_ref(), 1.0 / sim.dt_s)?;
+
+    let mut records: Vec<Record> = Vec::with_capacity(raw.channels.len());
+    // Where each record's times come from, to name it when they are wrong.
+    let mut time_fields: Vec<FieldRef> = Vec::with_capacity(raw.channels.len());
+    if raw.channels.is_empty() {
+        return Err(ctx.err(
+            "channels",
+            0..0,
+            "at least one [[channels]] entry is needed",
+        ));
+    }
+    for (i, ch) in raw.channels.iter().enumerate() {
+        let p = |f: &str| format!("channels[{i}].{f}");
+        let name = ch.name.get_ref();
+        if records.iter().any(|r| &r.name == name) {
+            return Err(ctx.err(
+                &p("name"),
+                ch.name.span(),
+                format!("channel name `{name}` is used twice"),
+            ));
+        }
+        let (kind, unit) = channel_kind_and_unit(&ctx, i, ch, &vehicle, strain_calibration)?;
+        let timing = channel_timing(&ctx, i, ch)?;
+        let spec = ReadSpec {
+            name,
+            location: ch.location.get_ref(),
+            kind,
+            unit,
+            column: ch.column.get_ref(),
+            timing: &timing,
+            calibration: strain_calibration,
+            allow_nonuniform: conditioning.resample_nonuniform,
+        };
+        let (rec, time_field) = read_channel(&ctx, &file, dir, i, ch, &spec)?;
+        records.push(rec);
+        time_fields.push(time_field);
+    }
+    let (alignment, lag_field) =
+        alignment(&ctx, &file, raw.alignment.as_ref(), &records, sim.dt_s)?;
+
+    let speed_field = FieldRef::at(&ctx, &file, "conditions.speed_kmh", c.speed_kmh.span());
+    let set = MeasurementSet {
+        manifest_file: file.clone(),
+        description: raw.description.unwrap_or_default(),
+        synthetic: raw.synthetic,
+        vehicle,
+        vehicle_label,
+        vehicle_text,
+        vehicle_warnings,
+        course,
+        speed_kmh,
+        strain_calibration,
+        dt_s: sim.dt_s,
+        duration_s: sim.duration_s,
+        solver: sim.solver,
+        alignment,
+        conditioning,
+        records,
+        lag_field,
+        speed_field,
+    };
+    check_run(
+        &set,
+        &time_fields,
+        sim.duration_field.as_ref(),
+        sim.dt_field.as_ref(),
+    )?;
+    Ok(set)
+}
+
+/// `conditions.vehicle`: the embedded BMP-II or a file relative to the
+/// manifest, with the physical checks every command applies; also its label
+/// and text.
+fn tested_vehicle(
+    ctx: &FileCtx<'_>,
+    dir: &Path,
+    c: &RawConditions,
+) -> Result<(CheckedVehicle, String, String), InputError> {
     // The physical checks of every command apply to the tested vehicle too.
-    let (checked, vehicle_label, vehicle_text) = match c.vehicle.get_ref().as_str() {
+    Ok(match c.vehicle.get_ref().as_str() {
         "bmp2" => (
             Vehicle::from_toml_str_checked(BMP2_TOML, BMP2_FILE_NAME)?,
             BMP2_FILE_NAME.to_string(),
@@ -398,10 +490,12 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
             let label = vp.display().to_string();
             (Vehicle::from_toml_str_checked(&vt, &label)?, label, vt)
         }
-    };
-    let vehicle = checked.vehicle;
-    let vehicle_warnings = checked.warnings.iter().map(ToString::to_string).collect();
-    let course = match Course::builtin(c.course.get_ref()) {
+    })
+}
+
+/// `conditions.course`: an embedded course or a file relative to the manifest.
+fn tested_course(ctx: &FileCtx<'_>, dir: &Path, c: &RawConditions) -> Result<Course, InputError> {
+    Ok(match Course::builtin(c.course.get_ref()) {
         Some(course) => course,
         None => {
             let cp = dir.join(c.course.get_ref());
@@ -417,21 +511,31 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
             }
             Course::from_file(&cp)?
         }
-    };
-    let speed_kmh = ctx
-        .positive("conditions.speed_kmh", &c.speed_kmh, 200.0, "km/h")?
-        .value;
-    let strain_calibration = c
-        .strain_calibration
-        .as_ref()
-        .map(|s| parse_calibration(&ctx, s))
-        .transpose()?;
+    })
+}
 
+/// The `[simulation]` table read: step, duration, solver, and where step
+/// and duration are written.
+struct SimulationSettings {
+    dt_s: f64,
+    duration_s: Option<f64>,
+    dt_field: Option<FieldRef>,
+    duration_field: Option<FieldRef>,
+    solver: Solver,
+}
+
+/// `[simulation]`: `dt_s` (default [`DEFAULT_DT_S`]), `duration_s` (at most
+/// [`MAX_DURATION_S`]), `solver`.
+fn simulation_settings(
+    ctx: &FileCtx<'_>,
+    file: &str,
+    raw: Option<&RawSimulation>,
+) -> Result<SimulationSettings, InputError> {
     let (mut dt_s, mut duration_s) = (DEFAULT_DT_S, None);
     let mut dt_field = None;
     let mut duration_field = None;
     let mut solver = Solver::Linear;
-    if let Some(s) = &raw.simulation {
+    if let Some(s) = raw {
         if s.solver == RawSolver::Nonlinear {
             solver = Solver::Nonlinear {
                 options: NonlinearOptions::ALL,
@@ -440,19 +544,33 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
         }
         if let Some(d) = &s.dt_s {
             dt_s = ctx.positive("simulation.dt_s", d, 0.1, "s")?.value;
-            dt_field = Some(FieldRef::at(&ctx, &file, "simulation.dt_s", d.span()));
+            dt_field = Some(FieldRef::at(ctx, file, "simulation.dt_s", d.span()));
         }
         if let Some(d) = &s.duration_s {
             duration_s = Some(
                 ctx.positive("simulation.duration_s", d, MAX_DURATION_S, "s")?
                     .value,
             );
-            duration_field = Some(FieldRef::at(&ctx, &file, "simulation.duration_s", d.span()));
+            duration_field = Some(FieldRef::at(ctx, file, "simulation.duration_s", d.span()));
         }
     }
-    let fs_hz = 1.0 / dt_s;
+    Ok(SimulationSettings {
+        dt_s,
+        duration_s,
+        dt_field,
+        duration_field,
+        solver,
+    })
+}
 
-    let conditioning = match &raw.conditioning {
+/// `[conditioning]`: mean removal (default on), the band-pass corners
+/// (below 0.45 × the simulation rate `fs_hz`), resampling of non-uniform records.
+fn conditioning(
+    ctx: &FileCtx<'_>,
+    raw: Option<&RawConditioning>,
+    fs_hz: f64,
+) -> Result<Conditioning, InputError> {
+    Ok(match raw {
         None => Conditioning {
             remove_mean: true,
             band_pass_hz: None,
@@ -480,166 +598,172 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
                 resample_nonuniform: rc.resample_nonuniform,
             }
         }
-    };
+    })
+}
 
-    let mut records: Vec<Record> = Vec::with_capacity(raw.channels.len());
-    // Where each record's times come from, to name it when they are wrong.
-    let mut time_fields: Vec<FieldRef> = Vec::with_capacity(raw.channels.len());
-    if raw.channels.is_empty() {
+/// The quantity of a channel's `location` and its `unit`, which must agree
+/// (and a strain channel needs the calibration).
+fn channel_kind_and_unit(
+    ctx: &FileCtx<'_>,
+    i: usize,
+    ch: &RawChannel,
+    vehicle: &Vehicle,
+    strain_calibration: Option<StrainCalibration>,
+) -> Result<(ChannelKind, Unit), InputError> {
+    let p = |f: &str| format!("channels[{i}].{f}");
+    let location = ch.location.get_ref();
+    let Some(kind) = model_channel_kind(vehicle, location) else {
         return Err(ctx.err(
-            "channels",
-            0..0,
-            "at least one [[channels]] entry is needed",
+            &p("location"),
+            ch.location.span(),
+            format!(
+                "`{location}` is not a channel of the simulation of {}; use e.g. accel_hull_cg, accel_hull_{}, accel_seat, pitch_rate, roll_rate, susp_force_{}",
+                vehicle.name,
+                vehicle.stations.first().map_or("L1", |s| s.name.as_str()),
+                vehicle.stations.first().map_or("L1", |s| s.name.as_str()),
+            ),
+        ));
+    };
+    let Some(unit) = Unit::parse(ch.unit.get_ref()) else {
+        return Err(ctx.err(
+            &p("unit"),
+            ch.unit.span(),
+            format!(
+                "unknown unit `{}`; accepted: {}",
+                ch.unit.get_ref(),
+                super::unit::SPELLINGS.map(|(s, _)| s).join(", ")
+            ),
+        ));
+    };
+    if unit.kind() != kind || kind == ChannelKind::State {
+        return Err(ctx.err(
+            &p("unit"),
+            ch.unit.span(),
+            format!(
+                "unit `{}` is {}, but location `{location}` is {} (accepted: {})",
+                unit.name(),
+                quantity_name(unit.kind()),
+                quantity_name(kind),
+                Unit::spellings_for(kind).join(", ")
+            ),
         ));
     }
-    for (i, ch) in raw.channels.iter().enumerate() {
-        let p = |f: &str| format!("channels[{i}].{f}");
-        let name = ch.name.get_ref();
-        if records.iter().any(|r| &r.name == name) {
+    if unit == Unit::Microstrain && strain_calibration.is_none() {
+        return Err(ctx.err(
+            &p("unit"),
+            ch.unit.span(),
+            "a strain channel needs conditions.strain_calibration = \"LOAD_N@STRAIN_UE\"",
+        ));
+    }
+    Ok((kind, unit))
+}
+
+/// A channel's clock: its time column, or `sample_rate_hz` with an optional
+/// `start_time_s`.
+fn channel_timing(ctx: &FileCtx<'_>, i: usize, ch: &RawChannel) -> Result<Timing, InputError> {
+    let p = |f: &str| format!("channels[{i}].{f}");
+    Ok(match (&ch.time_column, &ch.sample_rate_hz) {
+        (Some(tc), None) => {
+            if ch.start_time_s.is_some() {
+                return Err(ctx.err(
+                    &p("start_time_s"),
+                    ch.start_time_s.as_ref().map_or(0..0, |s| s.span()),
+                    "start_time_s goes with sample_rate_hz; the time column gives the times",
+                ));
+            }
+            Timing::Column(tc.get_ref().clone())
+        }
+        (None, Some(fs)) => Timing::Rate {
+            fs_hz: ctx.positive(&p("sample_rate_hz"), fs, 1e6, "Hz")?.value,
+            start_s: match &ch.start_time_s {
+                Some(s) => {
+                    ctx.within(&p("start_time_s"), s, -MAX_TIME_S, MAX_TIME_S, "s")?
+                        .value
+                }
+                None => 0.0,
+            },
+        },
+        (Some(tc), Some(_)) => {
+            return Err(ctx.err(
+                &p("time_column"),
+                tc.span(),
+                "give time_column or sample_rate_hz, not both",
+            ));
+        }
+        (None, None) => {
             return Err(ctx.err(
                 &p("name"),
                 ch.name.span(),
-                format!("channel name `{name}` is used twice"),
+                "needs time_column (a column of the file, s) or sample_rate_hz",
             ));
         }
-        let location = ch.location.get_ref();
-        let Some(kind) = model_channel_kind(&vehicle, location) else {
-            return Err(ctx.err(
-                &p("location"),
-                ch.location.span(),
-                format!(
-                    "`{location}` is not a channel of the simulation of {}; use e.g. accel_hull_cg, accel_hull_{}, accel_seat, pitch_rate, roll_rate, susp_force_{}",
-                    vehicle.name,
-                    vehicle.stations.first().map_or("L1", |s| s.name.as_str()),
-                    vehicle.stations.first().map_or("L1", |s| s.name.as_str()),
-                ),
-            ));
-        };
-        let Some(unit) = Unit::parse(ch.unit.get_ref()) else {
-            return Err(ctx.err(
-                &p("unit"),
-                ch.unit.span(),
-                format!(
-                    "unknown unit `{}`; accepted: {}",
-                    ch.unit.get_ref(),
-                    super::unit::SPELLINGS.map(|(s, _)| s).join(", ")
-                ),
-            ));
-        };
-        if unit.kind() != kind || kind == ChannelKind::State {
-            return Err(ctx.err(
-                &p("unit"),
-                ch.unit.span(),
-                format!(
-                    "unit `{}` is {}, but location `{location}` is {} (accepted: {})",
-                    unit.name(),
-                    quantity_name(unit.kind()),
-                    quantity_name(kind),
-                    Unit::spellings_for(kind).join(", ")
-                ),
-            ));
-        }
-        if unit == Unit::Microstrain && strain_calibration.is_none() {
-            return Err(ctx.err(
-                &p("unit"),
-                ch.unit.span(),
-                "a strain channel needs conditions.strain_calibration = \"LOAD_N@STRAIN_UE\"",
-            ));
-        }
-        let timing = match (&ch.time_column, &ch.sample_rate_hz) {
-            (Some(tc), None) => {
-                if ch.start_time_s.is_some() {
-                    return Err(ctx.err(
-                        &p("start_time_s"),
-                        ch.start_time_s.as_ref().map_or(0..0, |s| s.span()),
-                        "start_time_s goes with sample_rate_hz; the time column gives the times",
-                    ));
-                }
-                Timing::Column(tc.get_ref().clone())
-            }
-            (None, Some(fs)) => Timing::Rate {
-                fs_hz: ctx.positive(&p("sample_rate_hz"), fs, 1e6, "Hz")?.value,
-                start_s: match &ch.start_time_s {
-                    Some(s) => {
-                        ctx.within(&p("start_time_s"), s, -MAX_TIME_S, MAX_TIME_S, "s")?
-                            .value
-                    }
-                    None => 0.0,
-                },
-            },
-            (Some(tc), Some(_)) => {
-                return Err(ctx.err(
-                    &p("time_column"),
-                    tc.span(),
-                    "give time_column or sample_rate_hz, not both",
-                ));
-            }
-            (None, None) => {
-                return Err(ctx.err(
-                    &p("name"),
-                    ch.name.span(),
-                    "needs time_column (a column of the file, s) or sample_rate_hz",
-                ));
-            }
-        };
-        let csv_path = dir.join(ch.file.get_ref());
-        let csv_label = csv_path.display().to_string();
-        let csv_text = read_text(&csv_path, FileKind::Csv)
-            .map_err(|e| ctx.err(&p("file"), ch.file.span(), e.to_string()))?;
-        let rec = record::read(
-            &csv_text,
-            &csv_label,
-            &ReadSpec {
-                name,
-                location,
-                kind,
-                unit,
-                column: ch.column.get_ref(),
-                timing: &timing,
-                calibration: strain_calibration,
-                allow_nonuniform: conditioning.resample_nonuniform,
-            },
-        )?;
-        let time_field = match (&timing, &ch.sample_rate_hz) {
-            (Timing::Rate { fs_hz, start_s }, Some(fs)) => {
-                let span_s = (rec.values.len() - 1) as f64 / fs_hz;
-                if span_s > MAX_DURATION_S {
-                    return Err(ctx.err(
-                        &p("sample_rate_hz"),
-                        fs.span(),
-                        format!(
-                            "{} samples at {} Hz span {} s, longer than the {MAX_DURATION_S} s a comparison may simulate: is the rate in Hz?",
-                            rec.values.len(),
-                            num(*fs_hz),
-                            num(span_s)
-                        ),
-                    ));
-                }
-                match &ch.start_time_s {
-                    Some(st) if start_s.abs() > span_s => {
-                        FieldRef::at(&ctx, &file, &p("start_time_s"), st.span())
-                    }
-                    _ => FieldRef::at(&ctx, &file, &p("sample_rate_hz"), fs.span()),
-                }
-            }
-            _ => FieldRef {
-                file: rec.file.clone(),
-                path: format!(
-                    "column `{}`",
-                    ch.time_column
-                        .as_ref()
-                        .map_or("time", |t| t.get_ref().as_str())
-                ),
-                line: rec.last_line,
-                column: 1,
-            },
-        };
-        records.push(rec);
-        time_fields.push(time_field);
-    }
+    })
+}
 
-    let mut lag_field = FieldRef::unset(&file, "alignment.max_lag_s");
-    let alignment = match &raw.alignment {
+/// Reads a channel's CSV file and finds where its times come from (to name
+/// it when they are wrong): the rate (or start time) field, or the time column.
+fn read_channel(
+    ctx: &FileCtx<'_>,
+    file: &str,
+    dir: &Path,
+    i: usize,
+    ch: &RawChannel,
+    spec: &ReadSpec<'_>,
+) -> Result<(Record, FieldRef), InputError> {
+    let p = |f: &str| format!("channels[{i}].{f}");
+    let csv_path = dir.join(ch.file.get_ref());
+    let csv_label = csv_path.display().to_string();
+    let csv_text = read_text(&csv_path, FileKind::Csv)
+        .map_err(|e| ctx.err(&p("file"), ch.file.span(), e.to_string()))?;
+    let rec = record::read(&csv_text, &csv_label, spec)?;
+    let time_field = match (spec.timing, &ch.sample_rate_hz) {
+        (Timing::Rate { fs_hz, start_s }, Some(fs)) => {
+            let span_s = (rec.values.len() - 1) as f64 / fs_hz;
+            if span_s > MAX_DURATION_S {
+                return Err(ctx.err(
+                    &p("sample_rate_hz"),
+                    fs.span(),
+                    format!(
+                        "{} samples at {} Hz span {} s, longer than the {MAX_DURATION_S} s a comparison may simulate: is the rate in Hz?",
+                        rec.values.len(),
+                        num(*fs_hz),
+                        num(span_s)
+                    ),
+                ));
+            }
+            match &ch.start_time_s {
+                Some(st) if start_s.abs() > span_s => {
+                    FieldRef::at(ctx, file, &p("start_time_s"), st.span())
+                }
+                _ => FieldRef::at(ctx, file, &p("sample_rate_hz"), fs.span()),
+            }
+        }
+        _ => FieldRef {
+            file: rec.file.clone(),
+            path: format!(
+                "column `{}`",
+                ch.time_column
+                    .as_ref()
+                    .map_or("time", |t| t.get_ref().as_str())
+            ),
+            line: rec.last_line,
+            column: 1,
+        },
+    };
+    Ok((rec, time_field))
+}
+
+/// `[alignment]` (default: cross-correlation on the first channel, lag bound
+/// [`DEFAULT_MAX_LAG_S`]) and the field that sets the lag.
+fn alignment(
+    ctx: &FileCtx<'_>,
+    file: &str,
+    raw: Option<&RawAlignment>,
+    records: &[Record],
+    dt_s: f64,
+) -> Result<(Alignment, FieldRef), InputError> {
+    let mut lag_field = FieldRef::unset(file, "alignment.max_lag_s");
+    let alignment = match raw {
         None => Alignment::CrossCorrelation {
             channel: records[0].name.clone(),
             max_lag_s: DEFAULT_MAX_LAG_S,
@@ -674,11 +798,11 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
                                 ),
                             ));
                         }
-                        lag_field = FieldRef::at(&ctx, &file, "alignment.max_lag_s", m.span());
+                        lag_field = FieldRef::at(ctx, file, "alignment.max_lag_s", m.span());
                         v
                     }
                     None => {
-                        lag_field = FieldRef::at(&ctx, &file, "alignment.method", a.method.span());
+                        lag_field = FieldRef::at(ctx, file, "alignment.method", a.method.span());
                         DEFAULT_MAX_LAG_S
                     }
                 };
@@ -696,7 +820,7 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
                         "method = \"offset\" needs offset_s",
                     ));
                 };
-                lag_field = FieldRef::at(&ctx, &file, "alignment.offset_s", o.span());
+                lag_field = FieldRef::at(ctx, file, "alignment.offset_s", o.span());
                 Alignment::Offset {
                     lag_s: ctx
                         .within("alignment.offset_s", o, -MAX_TIME_S, MAX_TIME_S, "s")?
@@ -704,40 +828,13 @@ pub fn load(dir: &Path) -> Result<MeasurementSet, InputError> {
                 }
             }
             RawMethod::None => {
-                lag_field = FieldRef::at(&ctx, &file, "alignment.method", a.method.span());
+                lag_field = FieldRef::at(ctx, file, "alignment.method", a.method.span());
                 Alignment::Offset { lag_s: 0.0 }
             }
         },
     };
 
-    let speed_field = FieldRef::at(&ctx, &file, "conditions.speed_kmh", c.speed_kmh.span());
-    let set = MeasurementSet {
-        manifest_file: file.clone(),
-        description: raw.description.unwrap_or_default(),
-        synthetic: raw.synthetic,
-        vehicle,
-        vehicle_label,
-        vehicle_text,
-        vehicle_warnings,
-        course,
-        speed_kmh,
-        strain_calibration,
-        dt_s,
-        duration_s,
-        solver,
-        alignment,
-        conditioning,
-        records,
-        lag_field,
-        speed_field,
-    };
-    check_run(
-        &set,
-        &time_fields,
-        duration_field.as_ref(),
-        dt_field.as_ref(),
-    )?;
-    Ok(set)
+    Ok((alignment, lag_field))
 }
 
 /// The run the comparison needs: the records must be able to reach the

@@ -19,7 +19,7 @@ use std::fmt::Write as _;
 use crate::dsp;
 use crate::loads::StrainCalibration;
 use crate::model::Model;
-use crate::sim::{self, RunSettings, Solver};
+use crate::sim::{self, Response, RunSettings, Solver};
 use crate::terrain::Course;
 use crate::terrain::rng::SplitMix64;
 use crate::units::kmh_to_mps;
@@ -177,6 +177,28 @@ pub fn make(
     let cal = StrainCalibration::new(spec.calibration.0, spec.calibration.1)
         .map_err(|e| MeasuredError::Alignment(e.to_string()))?;
     let n = (spec.duration_s * spec.fs_hz).round() as usize + 1;
+    let files = sample_channels(spec, &response, &cal, t_first, n)?;
+    let mut out: SyntheticFiles = vec![("manifest.toml".into(), manifest(vehicle_ref, spec))];
+    for (file, cols) in files {
+        out.push((file.to_string(), csv(spec, file, &cols, n)));
+    }
+    Ok(out)
+}
+
+/// Every channel of `spec` sampled from `response` at `spec.fs_hz` from
+/// `t_first` (`n` samples), with its gain and noise, in its file unit;
+/// grouped by file.
+///
+/// # Errors
+/// [`MeasuredError::Alignment`] for a channel the simulation lacks or a
+/// record outside the run.
+fn sample_channels<'a>(
+    spec: &'a SyntheticSpec,
+    response: &Response,
+    cal: &StrainCalibration,
+    t_first: f64,
+    n: usize,
+) -> Result<Vec<FileColumns<'a>>, MeasuredError> {
     let mut rng = SplitMix64::new(spec.seed);
     let mut files: Vec<FileColumns<'_>> = Vec::new();
     for c in &spec.channels {
@@ -200,7 +222,11 @@ pub fn make(
             None => files.push((c.file, vec![(c.name, values)])),
         }
     }
-    let mut out: SyntheticFiles = Vec::new();
+    Ok(files)
+}
+
+/// The manifest of the set.
+fn manifest(vehicle_ref: &str, spec: &SyntheticSpec) -> String {
     let mut manifest = String::new();
     let _ = writeln!(
         manifest,
@@ -258,31 +284,33 @@ pub fn make(
             let _ = writeln!(manifest, "sample_rate_hz = {:?}\n", spec.fs_hz);
         }
     }
-    out.push(("manifest.toml".into(), manifest));
-    for (file, cols) in files {
-        let timed = spec.timed_files.contains(&file);
-        let mut csv = String::new();
-        let _ = writeln!(
-            csv,
-            "# SYNTHETIC data made by trackride (see README.md); not a measurement"
-        );
-        let mut header: Vec<&str> = Vec::new();
-        if timed {
-            header.push("time_s");
-        }
-        header.extend(cols.iter().map(|(n, _)| *n));
-        let _ = writeln!(csv, "{}", header.join(","));
-        for k in 0..n {
-            let mut row: Vec<String> = Vec::with_capacity(header.len());
-            if timed {
-                row.push(format!("{:.3}", k as f64 / spec.fs_hz));
-            }
-            for (_, v) in &cols {
-                row.push(format!("{:.6}", v[k]));
-            }
-            let _ = writeln!(csv, "{}", row.join(","));
-        }
-        out.push((file.to_string(), csv));
+    manifest
+}
+
+/// One CSV file: the SYNTHETIC comment, a header, `n` rows (with a time
+/// column when the file is in `spec.timed_files`).
+fn csv(spec: &SyntheticSpec, file: &str, cols: &[(&str, Vec<f64>)], n: usize) -> String {
+    let timed = spec.timed_files.contains(&file);
+    let mut csv = String::new();
+    let _ = writeln!(
+        csv,
+        "# SYNTHETIC data made by trackride (see README.md); not a measurement"
+    );
+    let mut header: Vec<&str> = Vec::new();
+    if timed {
+        header.push("time_s");
     }
-    Ok(out)
+    header.extend(cols.iter().map(|(n, _)| *n));
+    let _ = writeln!(csv, "{}", header.join(","));
+    for k in 0..n {
+        let mut row: Vec<String> = Vec::with_capacity(header.len());
+        if timed {
+            row.push(format!("{:.3}", k as f64 / spec.fs_hz));
+        }
+        for (_, v) in cols {
+            row.push(format!("{:.6}", v[k]));
+        }
+        let _ = writeln!(csv, "{}", row.join(","));
+    }
+    csv
 }

@@ -158,165 +158,18 @@ pub(super) fn parse(text: &str, file: &str, dir: Option<&Path>) -> Result<Course
         Some(n) => ctx.within("run_in_m", n, 0.0, 1e4, "m")?.value,
         None => 20.0,
     };
-    let length = |required: bool| -> Result<Option<f64>, InputError> {
-        match &raw.length_m {
-            Some(n) => Ok(Some(
-                ctx.within("length_m", n, MIN_LENGTH_M, MAX_LENGTH_M, "m")?
-                    .value,
-            )),
-            None if required => Err(ctx.err(
-                "length_m",
-                raw.name.span(),
-                "missing field `length_m` (required for this course type)",
-            )),
-            None => Ok(None),
-        }
-    };
-
     let (kind, surface, length_m) = if let Some(s) = &raw.sine {
-        let r = s.get_ref();
-        let wavelength_m = ctx
-            .within("sine.wavelength_m", &r.wavelength_m, 0.05, 1e4, "m")?
-            .value;
-        let amplitude_m = ctx
-            .within("sine.amplitude_m", &r.amplitude_m, 0.0, 5.0, "m")?
-            .value;
-        let slope = std::f64::consts::TAU * amplitude_m / wavelength_m;
-        if slope > MAX_SLOPE {
-            return Err(ctx.err(
-                "sine.amplitude_m",
-                r.amplitude_m.span(),
-                format!(
-                    "the sine's steepest slope 2π A / λ = {slope:.3} is steeper than {MAX_SLOPE} (79°): \
-                     lower the amplitude or lengthen the wavelength"
-                ),
-            ));
-        }
-        let right_phase_rad = match &r.right_phase_deg {
-            Some(p) => {
-                ctx.angle_deg("sine.right_phase_deg", p, -360.0, 360.0)?
-                    .value
-            }
-            None => 0.0,
-        };
-        let nominal = length(true)?.expect("required");
-        let waves = (nominal / wavelength_m).floor();
-        if waves < 1.0 {
-            return Err(ctx.err(
-                "length_m",
-                raw.length_m.as_ref().expect("given").span(),
-                "shorter than one wavelength",
-            ));
-        }
-        let length_m = waves * wavelength_m;
-        let fade_m = match &r.fade_m {
-            Some(f) => {
-                ctx.within("sine.fade_m", f, 0.0, 0.5 * length_m, "m")?
-                    .value
-            }
-            None => 0.0,
-        };
-        let sine = Sine {
-            wavelength_m,
-            amplitude_m,
-            right_phase_rad,
-            fade_m,
-            length_m,
-        };
-        (CourseKind::Sine, Surface::Sine(sine), length_m)
+        sine_surface(&ctx, &raw, s)?
     } else if let Some(list) = &raw.bumps {
-        let mut out = Vec::with_capacity(list.get_ref().len());
-        for (i, b) in list.get_ref().iter().enumerate() {
-            out.push(bump(&ctx, &format!("bumps[{i}]"), b.get_ref())?);
-        }
-        if out.is_empty() {
-            return Err(ctx.err("bumps", list.span(), "no bump listed"));
-        }
-        let end = out
-            .iter()
-            .map(|b| b.position_m + b.length_m)
-            .fold(0.0, f64::max);
-        let length_m = length(false)?.unwrap_or(end);
-        if end > length_m {
-            return Err(ctx.err(
-                "length_m",
-                raw.length_m.as_ref().expect("given").span(),
-                format!("a bump ends at {end} m, beyond the course length"),
-            ));
-        }
-        (
-            CourseKind::Bumps,
-            Surface::Bumps(BumpList::new(out)),
-            length_m,
-        )
+        bumps_surface(&ctx, &raw, list)?
     } else if let Some(rb) = &raw.random_bumps {
-        let gen_ = random_bumps(&ctx, rb)?;
-        let list = gen_.generate();
-        let end = list
-            .iter()
-            .map(|b| b.position_m + b.length_m)
-            .fold(0.0, f64::max);
-        let length_m = length(true)?.expect("required");
-        if end > length_m {
-            return Err(ctx.err(
-                "random_bumps.count",
-                rb.get_ref().count.span(),
-                format!("the {} bumps end at {end:.1} m, beyond length_m = {length_m} m: lower the count or the spacing", list.len()),
-            ));
-        }
-        (
-            CourseKind::RandomBumps(gen_),
-            Surface::Bumps(BumpList::new(list)),
-            length_m,
-        )
+        random_bumps_surface(&ctx, &raw, rb)?
     } else if let Some(iso) = &raw.iso8608 {
-        let spec = iso_spec(&ctx, iso)?;
-        let length_m = length(true)?.expect("required");
-        // Bounded work: the profile is generated on a grid before any run.
-        let points = length_m / spec.spacing_m;
-        if points > MAX_ISO8608_POINTS {
-            return Err(ctx.err(
-                "length_m",
-                raw.length_m.as_ref().expect("given").span(),
-                format!(
-                    "{length_m} m at iso8608.spacing_m = {} m is {points:.0} grid points, above the limit of {MAX_ISO8608_POINTS}: shorten the course or coarsen the spacing",
-                    spec.spacing_m
-                ),
-            ));
-        }
-        let t = spec.generate(length_m);
-        let l = t.length_m();
-        (CourseKind::Iso8608(spec), Surface::Tabulated(t), l)
+        iso_surface(&ctx, &raw, iso)?
     } else {
         let p = raw.profile.as_ref().expect("checked above");
-        let rel = p.get_ref().file.get_ref();
-        let path = match dir {
-            Some(d) => d.join(rel),
-            None => Path::new(rel).to_path_buf(),
-        };
-        let t = Tabulated::from_csv_file(&path).map_err(|e| match e {
-            InputError::Io { message, .. } => ctx.err(
-                "profile.file",
-                p.get_ref().file.span(),
-                format!("cannot read {}: {message}", path.display()),
-            ),
-            other => other,
-        })?;
-        if length(false)?.is_some() {
-            return Err(ctx.err(
-                "length_m",
-                raw.length_m.as_ref().expect("given").span(),
-                "a measured profile sets its own length; remove length_m",
-            ));
-        }
-        let l = t.length_m();
-        (
-            CourseKind::Measured(path.display().to_string()),
-            Surface::Tabulated(t),
-            l,
-        )
+        profile_surface(&ctx, &raw, p, dir)?
     };
-
     let course = Course {
         name,
         description: raw.description.clone(),
@@ -326,6 +179,208 @@ pub(super) fn parse(text: &str, file: &str, dir: Option<&Path>) -> Result<Course
         envelope_length_m: None,
         surface,
     };
+    enveloped(&ctx, &raw, course)
+}
+
+/// `length_m` within [`MIN_LENGTH_M`, `MAX_LENGTH_M`]; an error naming it
+/// when `required` and missing.
+fn length_m(ctx: &FileCtx, raw: &RawCourse, required: bool) -> Result<Option<f64>, InputError> {
+    match &raw.length_m {
+        Some(n) => Ok(Some(
+            ctx.within("length_m", n, MIN_LENGTH_M, MAX_LENGTH_M, "m")?
+                .value,
+        )),
+        None if required => Err(ctx.err(
+            "length_m",
+            raw.name.span(),
+            "missing field `length_m` (required for this course type)",
+        )),
+        None => Ok(None),
+    }
+}
+
+/// `[sine]`: whole wavelengths of `length_m`, slope at most [`MAX_SLOPE`].
+fn sine_surface(
+    ctx: &FileCtx,
+    raw: &RawCourse,
+    s: &Spanned<RawSine>,
+) -> Result<(CourseKind, Surface, f64), InputError> {
+    let r = s.get_ref();
+    let wavelength_m = ctx
+        .within("sine.wavelength_m", &r.wavelength_m, 0.05, 1e4, "m")?
+        .value;
+    let amplitude_m = ctx
+        .within("sine.amplitude_m", &r.amplitude_m, 0.0, 5.0, "m")?
+        .value;
+    let slope = std::f64::consts::TAU * amplitude_m / wavelength_m;
+    if slope > MAX_SLOPE {
+        return Err(ctx.err(
+            "sine.amplitude_m",
+            r.amplitude_m.span(),
+            format!(
+                "the sine's steepest slope 2π A / λ = {slope:.3} is steeper than {MAX_SLOPE} (79°): \
+                 lower the amplitude or lengthen the wavelength"
+            ),
+        ));
+    }
+    let right_phase_rad = match &r.right_phase_deg {
+        Some(p) => {
+            ctx.angle_deg("sine.right_phase_deg", p, -360.0, 360.0)?
+                .value
+        }
+        None => 0.0,
+    };
+    let nominal = length_m(ctx, raw, true)?.expect("required");
+    let waves = (nominal / wavelength_m).floor();
+    if waves < 1.0 {
+        return Err(ctx.err(
+            "length_m",
+            raw.length_m.as_ref().expect("given").span(),
+            "shorter than one wavelength",
+        ));
+    }
+    let length_m = waves * wavelength_m;
+    let fade_m = match &r.fade_m {
+        Some(f) => {
+            ctx.within("sine.fade_m", f, 0.0, 0.5 * length_m, "m")?
+                .value
+        }
+        None => 0.0,
+    };
+    let sine = Sine {
+        wavelength_m,
+        amplitude_m,
+        right_phase_rad,
+        fade_m,
+        length_m,
+    };
+    Ok((CourseKind::Sine, Surface::Sine(sine), length_m))
+}
+
+/// `[[bumps]]`: the listed bumps, within `length_m` when given.
+fn bumps_surface(
+    ctx: &FileCtx,
+    raw: &RawCourse,
+    list: &Spanned<Vec<Spanned<RawBump>>>,
+) -> Result<(CourseKind, Surface, f64), InputError> {
+    let mut out = Vec::with_capacity(list.get_ref().len());
+    for (i, b) in list.get_ref().iter().enumerate() {
+        out.push(bump(ctx, &format!("bumps[{i}]"), b.get_ref())?);
+    }
+    if out.is_empty() {
+        return Err(ctx.err("bumps", list.span(), "no bump listed"));
+    }
+    let end = out
+        .iter()
+        .map(|b| b.position_m + b.length_m)
+        .fold(0.0, f64::max);
+    let length_m = length_m(ctx, raw, false)?.unwrap_or(end);
+    if end > length_m {
+        return Err(ctx.err(
+            "length_m",
+            raw.length_m.as_ref().expect("given").span(),
+            format!("a bump ends at {end} m, beyond the course length"),
+        ));
+    }
+    Ok((
+        CourseKind::Bumps,
+        Surface::Bumps(BumpList::new(out)),
+        length_m,
+    ))
+}
+
+/// `[random_bumps]`: the generated bumps, within `length_m`.
+fn random_bumps_surface(
+    ctx: &FileCtx,
+    raw: &RawCourse,
+    rb: &Spanned<RawRandomBumps>,
+) -> Result<(CourseKind, Surface, f64), InputError> {
+    let gen_ = random_bumps(ctx, rb)?;
+    let list = gen_.generate();
+    let end = list
+        .iter()
+        .map(|b| b.position_m + b.length_m)
+        .fold(0.0, f64::max);
+    let length_m = length_m(ctx, raw, true)?.expect("required");
+    if end > length_m {
+        return Err(ctx.err(
+            "random_bumps.count",
+            rb.get_ref().count.span(),
+            format!("the {} bumps end at {end:.1} m, beyond length_m = {length_m} m: lower the count or the spacing", list.len()),
+        ));
+    }
+    Ok((
+        CourseKind::RandomBumps(gen_),
+        Surface::Bumps(BumpList::new(list)),
+        length_m,
+    ))
+}
+
+/// `[iso8608]`: the random road generated on its grid (at most
+/// [`MAX_ISO8608_POINTS`] points).
+fn iso_surface(
+    ctx: &FileCtx,
+    raw: &RawCourse,
+    iso: &Spanned<RawIso>,
+) -> Result<(CourseKind, Surface, f64), InputError> {
+    let spec = iso_spec(ctx, iso)?;
+    let length_m = length_m(ctx, raw, true)?.expect("required");
+    // Bounded work: the profile is generated on a grid before any run.
+    let points = length_m / spec.spacing_m;
+    if points > MAX_ISO8608_POINTS {
+        return Err(ctx.err(
+            "length_m",
+            raw.length_m.as_ref().expect("given").span(),
+            format!(
+                "{length_m} m at iso8608.spacing_m = {} m is {points:.0} grid points, above the limit of {MAX_ISO8608_POINTS}: shorten the course or coarsen the spacing",
+                spec.spacing_m
+            ),
+        ));
+    }
+    let t = spec.generate(length_m);
+    let l = t.length_m();
+    Ok((CourseKind::Iso8608(spec), Surface::Tabulated(t), l))
+}
+
+/// `[profile]`: a measured profile read from a CSV file (relative to `dir`),
+/// which sets its own length.
+fn profile_surface(
+    ctx: &FileCtx,
+    raw: &RawCourse,
+    p: &Spanned<RawProfile>,
+    dir: Option<&Path>,
+) -> Result<(CourseKind, Surface, f64), InputError> {
+    let rel = p.get_ref().file.get_ref();
+    let path = match dir {
+        Some(d) => d.join(rel),
+        None => Path::new(rel).to_path_buf(),
+    };
+    let t = Tabulated::from_csv_file(&path).map_err(|e| match e {
+        InputError::Io { message, .. } => ctx.err(
+            "profile.file",
+            p.get_ref().file.span(),
+            format!("cannot read {}: {message}", path.display()),
+        ),
+        other => other,
+    })?;
+    if length_m(ctx, raw, false)?.is_some() {
+        return Err(ctx.err(
+            "length_m",
+            raw.length_m.as_ref().expect("given").span(),
+            "a measured profile sets its own length; remove length_m",
+        ));
+    }
+    let l = t.length_m();
+    Ok((
+        CourseKind::Measured(path.display().to_string()),
+        Surface::Tabulated(t),
+        l,
+    ))
+}
+
+/// `envelope_length_m`: the course seen through a tyre/track envelope of
+/// that length (at most [`MAX_ENVELOPE_POINTS`] grid points).
+fn enveloped(ctx: &FileCtx, raw: &RawCourse, course: Course) -> Result<Course, InputError> {
     match &raw.envelope_length_m {
         Some(n) => {
             let lc = ctx
@@ -551,7 +606,44 @@ fn random_bumps(ctx: &FileCtx, rb: &Spanned<RawRandomBumps>) -> Result<RandomBum
 
 fn iso_spec(ctx: &FileCtx, iso: &Spanned<RawIso>) -> Result<Iso8608, InputError> {
     let r = iso.get_ref();
-    let gd_n0_m3 = match (&r.class, &r.gd_n0_m3) {
+    let gd_n0_m3 = iso_roughness(ctx, iso)?;
+    let waviness = match &r.waviness {
+        Some(w) => ctx.within("iso8608.waviness", w, 0.5, 4.0, "")?.value,
+        None => 2.0,
+    };
+    let (band_cycles_per_m, spacing_m) = iso_band_and_spacing(ctx, iso)?;
+    let left_right = iso_left_right(ctx, iso)?;
+    let taper_m = match &r.taper_m {
+        Some(t) => ctx.within("iso8608.taper_m", t, 0.0, 1e3, "m")?.value,
+        None => 5.0,
+    };
+    let spec = Iso8608 {
+        gd_n0_m3,
+        waviness,
+        band_cycles_per_m,
+        seed: *r.seed.get_ref(),
+        left_right,
+        spacing_m,
+        taper_m,
+    };
+    let rms_m = spec.band_variance_m2().sqrt();
+    if rms_m.is_nan() || rms_m > MAX_ISO_RMS_M {
+        return Err(ctx.err(
+            "iso8608",
+            iso.span(),
+            format!(
+                "G_d(n₀), waviness and band give an RMS height of {rms_m:.3e} m over the band, beyond {MAX_ISO_RMS_M} m: \
+                 lower gd_n0_m3 or the waviness, or raise the band's lower end"
+            ),
+        ));
+    }
+    Ok(spec)
+}
+
+/// `class` (A–H) or `gd_n0_m3`, exactly one: G_d(n₀), m³.
+fn iso_roughness(ctx: &FileCtx, iso: &Spanned<RawIso>) -> Result<f64, InputError> {
+    let r = iso.get_ref();
+    Ok(match (&r.class, &r.gd_n0_m3) {
         (Some(c), None) => {
             let s = c.get_ref();
             let mut chars = s.chars();
@@ -585,11 +677,16 @@ fn iso_spec(ctx: &FileCtx, iso: &Spanned<RawIso>) -> Result<Iso8608, InputError>
                 "missing roughness: give class = \"A\"…\"H\" or gd_n0_m3",
             ));
         }
-    };
-    let waviness = match &r.waviness {
-        Some(w) => ctx.within("iso8608.waviness", w, 0.5, 4.0, "")?.value,
-        None => 2.0,
-    };
+    })
+}
+
+/// `band_cycles_per_m` (default 0.011–2.83 cycle/m) and `spacing_m`
+/// (default 0.05 m), the band below the grid's Nyquist limit.
+fn iso_band_and_spacing(
+    ctx: &FileCtx,
+    iso: &Spanned<RawIso>,
+) -> Result<([f64; 2], f64), InputError> {
+    let r = iso.get_ref();
     let band_cycles_per_m = match &r.band_cycles_per_m {
         Some(b) => range(ctx, "iso8608.band_cycles_per_m", b, 1e-4, 100.0)?,
         None => [0.011, 2.83],
@@ -617,6 +714,12 @@ fn iso_spec(ctx: &FileCtx, iso: &Spanned<RawIso>) -> Result<Iso8608, InputError>
             format!("the band reaches {} cycle/m, beyond the grid's Nyquist limit 1/(2·spacing) = {} cycle/m", band_cycles_per_m[1], 0.5 / spacing_m),
         ));
     }
+    Ok((band_cycles_per_m, spacing_m))
+}
+
+/// `left_right` (independent, identical, or coherent with `coherence_length_m`).
+fn iso_left_right(ctx: &FileCtx, iso: &Spanned<RawIso>) -> Result<LeftRight, InputError> {
+    let r = iso.get_ref();
     let left_right = match r.left_right.as_ref().map(|s| s.get_ref().as_str()) {
         None | Some("independent") => LeftRight::Independent,
         Some("identical") => LeftRight::Identical,
@@ -660,31 +763,7 @@ fn iso_spec(ctx: &FileCtx, iso: &Spanned<RawIso>) -> Result<Iso8608, InputError>
             ));
         }
     }
-    let taper_m = match &r.taper_m {
-        Some(t) => ctx.within("iso8608.taper_m", t, 0.0, 1e3, "m")?.value,
-        None => 5.0,
-    };
-    let spec = Iso8608 {
-        gd_n0_m3,
-        waviness,
-        band_cycles_per_m,
-        seed: *r.seed.get_ref(),
-        left_right,
-        spacing_m,
-        taper_m,
-    };
-    let rms_m = spec.band_variance_m2().sqrt();
-    if rms_m.is_nan() || rms_m > MAX_ISO_RMS_M {
-        return Err(ctx.err(
-            "iso8608",
-            iso.span(),
-            format!(
-                "G_d(n₀), waviness and band give an RMS height of {rms_m:.3e} m over the band, beyond {MAX_ISO_RMS_M} m: \
-                 lower gd_n0_m3 or the waviness, or raise the band's lower end"
-            ),
-        ));
-    }
-    Ok(spec)
+    Ok(left_right)
 }
 
 #[cfg(test)]

@@ -2,7 +2,7 @@
 //! used and the paper's stated values.
 
 use trackride::paper;
-use trackride::vehicle::Station;
+use trackride::vehicle::{Station, Vehicle};
 
 use super::title;
 use crate::render::Source;
@@ -24,6 +24,12 @@ pub fn write(page: &mut Page, s: &Study) {
          Dampers: suspension ratio N = a sin α / (R cos θ) and wheel rate c = c_c N² (Eq. 3). \
          The geometry comes from the vehicle file (as the rate's source or as a comparison-only geometry_check).",
     );
+    page.table(spring_table(v));
+    page.table(damper_table(v));
+}
+
+/// Torsion-bar wheel rates from geometry (Eqs. 1–2) beside the value used and the paper's.
+fn spring_table(v: &Vehicle) -> Table {
     let mut t = Table::new(
         "derived_springs",
         "Torsion-bar wheel rates: Eq. 1–2 from geometry vs the value used vs the paper",
@@ -83,8 +89,12 @@ pub fn write(page: &mut Page, s: &Study) {
             )),
         ]);
     }
-    page.table(t);
+    t
+}
 
+/// Damper wheel rates from geometry and the stated ratio (Eq. 3) beside the
+/// values used and the paper's Table 1.
+fn damper_table(v: &Vehicle) -> Table {
     let mut t = Table::new(
         "derived_dampers",
         "Damper wheel rates: Eq. 3 from geometry and from the stated ratio vs the values used vs the paper's Table 1",
@@ -122,59 +132,63 @@ pub fn write(page: &mut Page, s: &Study) {
         Some(Source::PaperSimulated),
     ]);
     for (name, list) in suspension_types(v) {
-        let p1 = table1_row(v, &list);
-        match &list[0].damper {
-            None => t.row(vec![
-                Cell::text(&name),
-                Cell::text(names(&list)),
-                Cell::Blank,
-                Cell::Blank,
-                Cell::Blank,
-                Cell::Blank,
-                Cell::Blank,
-                Cell::Blank,
-                Cell::Blank,
-                Cell::text("no damper"),
-                Cell::text("no damper"),
-                Cell::Num(0.0, 2),
-                Cell::Blank,
-                Cell::Blank,
-            ]),
-            Some(d) => {
-                let g = d.geometry.as_ref();
-                let stated_n = g
-                    .and_then(|g| g.stated_suspension_ratio.as_ref())
-                    .map(|n| n.value);
-                t.row(vec![
-                    Cell::text(&name),
-                    Cell::text(names(&list)),
-                    Cell::opt(g.map(|g| g.coefficient_compression_n_s_per_m.value), 0),
-                    Cell::opt(g.map(|g| g.lever_length_m.value), 3),
-                    Cell::opt(g.map(|g| g.damper_arm_angle_rad.value.to_degrees()), 1),
-                    Cell::opt(g.map(|g| g.suspension_ratio()), 4),
-                    Cell::opt(stated_n, 3),
-                    Cell::opt(g.map(|g| g.compression_wheel_rate_n_s_per_m()), 2),
-                    Cell::opt(
-                        g.zip(stated_n).map(|(g, n)| {
-                            trackride::vehicle::derived::damper_wheel_rate_n_s_per_m(
-                                g.coefficient_compression_n_s_per_m.value,
-                                n,
-                            )
-                        }),
-                        2,
-                    ),
-                    Cell::Num(d.compression_n_s_per_m.value, 2),
-                    Cell::Num(d.rebound_n_s_per_m.value, 2),
-                    Cell::Num(v.linear_damping.pick(d), 2),
-                    Cell::opt(p1.map(|p| p.0), 2),
-                    Cell::opt(p1.map(|p| p.1), 2),
-                ]);
-            }
-        }
+        t.row(damper_row(v, &name, &list));
     }
     t.note(format!(
         "The linear model uses the {} rate at each station; the nonlinear model uses compression when the suspension compresses and rebound when it extends.",
         v.linear_damping.as_str()
     ));
-    page.table(t);
+    t
+}
+
+/// One suspension type's row of the damper table (blank but for "no damper"
+/// when the type has none).
+fn damper_row(v: &Vehicle, name: &str, list: &[&Station]) -> Vec<Cell> {
+    let p1 = table1_row(v, list);
+    let Some(d) = &list[0].damper else {
+        return vec![
+            Cell::text(name),
+            Cell::text(names(list)),
+            Cell::Blank,
+            Cell::Blank,
+            Cell::Blank,
+            Cell::Blank,
+            Cell::Blank,
+            Cell::Blank,
+            Cell::Blank,
+            Cell::text("no damper"),
+            Cell::text("no damper"),
+            Cell::Num(0.0, 2),
+            Cell::Blank,
+            Cell::Blank,
+        ];
+    };
+    let g = d.geometry.as_ref();
+    let stated_n = g
+        .and_then(|g| g.stated_suspension_ratio.as_ref())
+        .map(|n| n.value);
+    vec![
+        Cell::text(name),
+        Cell::text(names(list)),
+        Cell::opt(g.map(|g| g.coefficient_compression_n_s_per_m.value), 0),
+        Cell::opt(g.map(|g| g.lever_length_m.value), 3),
+        Cell::opt(g.map(|g| g.damper_arm_angle_rad.value.to_degrees()), 1),
+        Cell::opt(g.map(|g| g.suspension_ratio()), 4),
+        Cell::opt(stated_n, 3),
+        Cell::opt(g.map(|g| g.compression_wheel_rate_n_s_per_m()), 2),
+        Cell::opt(
+            g.zip(stated_n).map(|(g, n)| {
+                trackride::vehicle::derived::damper_wheel_rate_n_s_per_m(
+                    g.coefficient_compression_n_s_per_m.value,
+                    n,
+                )
+            }),
+            2,
+        ),
+        Cell::Num(d.compression_n_s_per_m.value, 2),
+        Cell::Num(d.rebound_n_s_per_m.value, 2),
+        Cell::Num(v.linear_damping.pick(d), 2),
+        Cell::opt(p1.map(|p| p.0), 2),
+        Cell::opt(p1.map(|p| p.1), 2),
+    ]
 }

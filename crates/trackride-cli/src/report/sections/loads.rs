@@ -10,22 +10,39 @@ use crate::render::Source;
 use crate::render::plots::{HLine, Series, XyPlot, decimate_minmax};
 use crate::report::html::{Cell, Figure, Page, Table};
 use trackride::study::differences::{SineEq10, strain_station};
-use trackride::study::{RunKind, Study, TrackKey};
+use trackride::study::{RunKind, Study, TrackKey, TrackStudy};
 
 pub fn write(page: &mut Page, s: &Study) -> Result<()> {
-    let v = s.vehicle;
     page.section("loads", title("loads"));
-    let SineEq10 {
-        eq10: e,
-        amplitude_m: amp,
-        wavelength_m: lambda,
-    } = SineEq10::of(s)?;
+    let eq10 = SineEq10::of(s)?;
     page.p(&format!(
         "The paper estimates the dynamic force into the hull in closed form (Eq. 10): F_T = sqrt(Σ k_i² Y² + ω² Σ c_i² Y²), ω = 2π v / λ, \
          summed over all {} stations with the linear wheel rates. As printed, its damping term carries Y instead of Y². \
          The simulation gives the force directly: the sum of the suspension forces into the hull.",
-        v.stations.len()
+        s.vehicle.stations.len()
     ));
+    page.table(eq10_table(s, &eq10));
+    page.table(hull_force_table(s, eq10.eq10.corrected_n()));
+    page.table(station_peak_table(s));
+    let cal = StrainCalibration::new(paper::STRAIN_CALIBRATION.0, paper::STRAIN_CALIBRATION.1)?;
+    page.table(strain_table(s, &cal));
+    let mut figs = Vec::new();
+    if let Some(fig) = station4_plot(s)? {
+        figs.push(fig);
+    }
+    figs.push(hull_force_plot(s, eq10.eq10.corrected_n())?);
+    page.figures(figs, 2);
+    Ok(())
+}
+
+/// Eq. 10 as printed and corrected, beside the paper's value.
+fn eq10_table(s: &Study, eq10: &SineEq10) -> Table {
+    let SineEq10 {
+        eq10: e,
+        amplitude_m: amp,
+        wavelength_m: lambda,
+    } = eq10;
+    let (amp, lambda) = (*amp, *lambda);
     let mut t = Table::new(
         "eq10",
         "Eq. 10 road-load estimate: as printed and corrected vs the paper",
@@ -91,8 +108,11 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
         Some(paper::EQ10_PRINTED_N),
         "N",
     );
-    page.table(t);
+    t
+}
 
+/// The simulated total suspension force into the hull, every run.
+fn hull_force_table(s: &Study, eq10_corrected_n: f64) -> Table {
     let mut t = Table::new(
         "hull_force",
         "Simulated total suspension force into the hull (sum over all stations, compression positive)",
@@ -126,11 +146,14 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
     }
     t.note(format!(
         "Compare the dynamic peak with Eq. 10: corrected {:.0} N, paper {:.0} N.",
-        e.corrected_n(),
+        eq10_corrected_n,
         paper::EQ10_PRINTED_N
     ));
-    page.table(t);
+    t
+}
 
+/// Peak suspension force per station, every track and solver.
+fn station_peak_table(s: &Study) -> Table {
     let mut header = vec!["station".to_string(), "static [N]".to_string()];
     let mut sources = vec![None, Some(Source::Linear)];
     for tr in &s.tracks {
@@ -159,7 +182,7 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
         &hdr,
     )
     .with_sources(&sources);
-    for st in &v.stations {
+    for st in &s.vehicle.stations {
         let ch = format!("susp_force_{}", st.name);
         let stat = s
             .track(TrackKey::Sine)
@@ -181,9 +204,11 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
         }
         t.row(row);
     }
-    page.table(t);
+    t
+}
 
-    let cal = StrainCalibration::new(paper::STRAIN_CALIBRATION.0, paper::STRAIN_CALIBRATION.1)?;
+/// The strain-gauge calibration at station 4 and the simulated peak through it.
+fn strain_table(s: &Study, cal: &StrainCalibration) -> Table {
     let (peak_ue, paper_peak_n) = paper::STRAIN_EXAMPLE;
     let st4 = strain_station(s.vehicle);
     let sine = s.track(TrackKey::Sine);
@@ -248,52 +273,46 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
         }
     }
     t.note("The paper reads the peak strain of one station (station 4) as the force \"transmitted to the hull\" and finds it close to Eq. 10, which sums all 12 stations: two different quantities.");
-    page.table(t);
+    t
+}
 
-    let mut figs = Vec::new();
-    if let Some(n4) = &st4 {
-        let ch = format!("susp_force_{n4}");
-        let mut p = XyPlot::new(
-            "plot-loads-station4",
-            &format!("Suspension force at station 4 ({n4}), {}", sine.course.name),
-            "time [s]",
-            "suspension force [kN]",
-        );
-        for kind in [RunKind::Linear, RunKind::Nonlinear] {
-            let src = Source::from(kind);
-            let r = sine.run(kind);
-            if let Some(c) = r.response.channel(&ch) {
-                let kn: Vec<f64> = c.data.iter().map(|x| x / 1e3).collect();
-                p.series.push(
-                    Series::of(src, decimate_minmax(&r.response.time_s, &kn, 1400))
-                        .width(if src == Source::Linear { 2 } else { 1 }),
-                );
-            }
-        }
-        p.hlines.push(HLine {
-            label: format!(
-                "paper experimental: {peak_ue} µm/m peak → {:.0} N",
-                paper_peak_n
-            ),
-            color: Source::PaperExperimental.color(),
-            y: paper_peak_n / 1e3,
-            dashed: true,
-        });
-        figs.push(Figure {
-            svg: p.render()?,
-            caption: "Station 4 suspension force with its static preload, beside the load the paper calibrates from its peak strain.".into(),
-        });
-    }
+/// Station 4's suspension force over time beside the paper's calibrated peak
+/// (none when the vehicle has no station 4).
+fn station4_plot(s: &Study) -> Result<Option<Figure>> {
+    let (peak_ue, paper_peak_n) = paper::STRAIN_EXAMPLE;
+    let sine = s.track(TrackKey::Sine);
+    let Some(n4) = strain_station(s.vehicle) else {
+        return Ok(None);
+    };
     let mut p = XyPlot::new(
-        "plot-loads-hull",
-        &format!("Dynamic force into the hull, {}", sine.course.name),
+        "plot-loads-station4",
+        &format!("Suspension force at station 4 ({n4}), {}", sine.course.name),
         "time [s]",
-        "dynamic hull force [kN]",
+        "suspension force [kN]",
     );
+    push_both_solvers_kn(&mut p, sine, &format!("susp_force_{n4}"));
+    p.hlines.push(HLine {
+        label: format!(
+            "paper experimental: {peak_ue} µm/m peak → {:.0} N",
+            paper_peak_n
+        ),
+        color: Source::PaperExperimental.color(),
+        y: paper_peak_n / 1e3,
+        dashed: true,
+    });
+    Ok(Some(Figure {
+        svg: p.render()?,
+        caption: "Station 4 suspension force with its static preload, beside the load the paper calibrates from its peak strain.".into(),
+    }))
+}
+
+/// Adds channel `ch` (N) of the linear and the nonlinear run of `track` to
+/// `p` in kN, min/max-decimated, the linear one drawn thicker.
+fn push_both_solvers_kn(p: &mut XyPlot, track: &TrackStudy, ch: &str) {
     for kind in [RunKind::Linear, RunKind::Nonlinear] {
         let src = Source::from(kind);
-        let r = sine.run(kind);
-        if let Some(c) = r.response.channel("hull_force_dyn") {
+        let r = track.run(kind);
+        if let Some(c) = r.response.channel(ch) {
             let kn: Vec<f64> = c.data.iter().map(|x| x / 1e3).collect();
             p.series.push(
                 Series::of(src, decimate_minmax(&r.response.time_s, &kn, 1400))
@@ -301,6 +320,18 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
             );
         }
     }
+}
+
+/// The dynamic force into the hull over time beside Eq. 10's amplitude.
+fn hull_force_plot(s: &Study, eq10_corrected_n: f64) -> Result<Figure> {
+    let sine = s.track(TrackKey::Sine);
+    let mut p = XyPlot::new(
+        "plot-loads-hull",
+        &format!("Dynamic force into the hull, {}", sine.course.name),
+        "time [s]",
+        "dynamic hull force [kN]",
+    );
+    push_both_solvers_kn(&mut p, sine, "hull_force_dyn");
     for (sign, label) in [
         (1.0, "paper Eq. 10 printed: ±26,647.52 N".to_string()),
         (-1.0, String::new()),
@@ -313,20 +344,18 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
         });
     }
     for (sign, label) in [
-        (1.0, format!("Eq. 10 corrected: ±{:.0} N", e.corrected_n())),
+        (1.0, format!("Eq. 10 corrected: ±{:.0} N", eq10_corrected_n)),
         (-1.0, String::new()),
     ] {
         p.hlines.push(HLine {
             label,
             color: Source::Linear.color(),
-            y: sign * e.corrected_n() / 1e3,
+            y: sign * eq10_corrected_n / 1e3,
             dashed: true,
         });
     }
-    figs.push(Figure {
+    Ok(Figure {
         svg: p.render()?,
         caption: "Dynamic part of the total suspension force into the hull, beside Eq. 10's amplitude (as printed by the paper and corrected).".into(),
-    });
-    page.figures(figs, 2);
-    Ok(())
+    })
 }

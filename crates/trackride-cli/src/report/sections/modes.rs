@@ -10,7 +10,8 @@ use crate::render::Source;
 use crate::render::plots::{BarChart, BarGroup};
 use crate::report::drawings;
 use crate::report::html::{Cell, Figure, Page, Table};
-use trackride::study::{Study, match_table4};
+use trackride::modal::{DampedMode, UndampedMode};
+use trackride::study::{Study, Table4Match, match_table4};
 
 /// Number of mode shapes drawn.
 const DRAWN_MODES: usize = 6;
@@ -56,6 +57,15 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
          ({} rates). Each mode is named by the DOF with the largest kinetic-energy share m_j φ_j².",
         s.vehicle.linear_damping.as_str()
     ));
+    page.tables_row(vec![undamped_table(model, und), damped_table(dam)]);
+    let matches = match_table4(model, und, dam);
+    page.table(table4_table(&matches, und, dam));
+    page.figures(vec![table4_chart(&matches, model, und)?], 1);
+    mode_shape_figures(page, s)
+}
+
+/// The undamped modes with their dominant and next-largest energy shares.
+fn undamped_table(model: &Model, und: &[UndampedMode]) -> Table {
     let mut t = Table::new(
         "modes_undamped",
         "Undamped modes",
@@ -77,8 +87,11 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
             Cell::text(second(model, &m.energy_shares, m.dominant_dof)),
         ]);
     }
-    let undamped_table = t;
+    t
+}
 
+/// The damped modes: damped and natural frequency, damping ratio.
+fn damped_table(dam: &[DampedMode]) -> Table {
     let mut t = Table::new(
         "modes_damped",
         "Damped modes (complex eigenvalues of the first-order system)",
@@ -117,9 +130,11 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
             Cell::text(format!("{:.1} %", 100.0 * m.energy_share)),
         ]);
     }
-    page.tables_row(vec![undamped_table, t]);
+    t
+}
 
-    let matches = match_table4(model, und, dam);
+/// The paper's Table 4 beside the matching modes.
+fn table4_table(matches: &[Table4Match], und: &[UndampedMode], dam: &[DampedMode]) -> Table {
     let mut t = Table::new(
         "modes_table4",
         "Paper Table 4 beside the matching trackride modes (largest energy share of the named DOF)",
@@ -144,7 +159,7 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
         Some(Source::Linear),
         None,
     ]);
-    for r in &matches {
+    for r in matches {
         let u = r.undamped.map(|i| &und[i]);
         let d = r.damped.map(|i| &dam[i]);
         t.row(vec![
@@ -159,8 +174,11 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
         ]);
     }
     t.note("Road wheels of equal mass and rate hop at nearly the same frequency, so their modes mix; each is matched by its largest share.");
-    page.table(t);
+    t
+}
 
+/// Bar chart of the undamped natural frequencies beside Table 4.
+fn table4_chart(matches: &[Table4Match], model: &Model, und: &[UndampedMode]) -> Result<Figure> {
     let chart = BarChart {
         id: "plot-modes-table4".into(),
         title: "Natural frequencies: trackride vs the paper's Table 4".into(),
@@ -187,16 +205,17 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
         ],
         size: (1270, 400),
     };
-    page.figures(
-        vec![Figure {
-            svg: chart.render()?,
-            caption: "Undamped natural frequencies beside Table 4. The hull modes are in the right range but in another order \
-                      (the paper's roll is its lowest mode); the paper's wheel-hop frequencies are 2–4 times the model's."
-                .into(),
-        }],
-        1,
-    );
+    Ok(Figure {
+        svg: chart.render()?,
+        caption: "Undamped natural frequencies beside Table 4. The hull modes are in the right range but in another order \
+                  (the paper's roll is its lowest mode); the paper's wheel-hop frequencies are 2–4 times the model's."
+            .into(),
+    })
+}
 
+/// Drawings of the first [`DRAWN_MODES`] undamped mode shapes.
+fn mode_shape_figures(page: &mut Page, s: &Study) -> Result<()> {
+    let und = &s.undamped;
     page.p(&format!(
         "The first {} mode shapes, displacements exaggerated (the largest drawn displacement is 0.35 m). \
          Roll modes are drawn from the rear, the others from the left side; dashed grey is the static position.",

@@ -13,13 +13,20 @@ use trackride::study::{Study, table6};
 
 pub fn write(page: &mut Page, s: &Study) -> Result<()> {
     let v = s.vehicle;
-    let sol = &s.statics;
     page.section("static", title("static"));
     page.p(&format!(
         "Equilibrium under gravity (K q = −m g, g = {} m/s²) and the load under each road wheel (track pad plus the parallel track-tension spring), \
          beside the paper's weighbridge loads (Table 6, one side, stations 1–6). Each side's k-th station is compared with the paper's station k.",
         v.gravity_m_per_s2.value
     ));
+    page.tables_row(vec![loads_table(s), totals_table(s)]);
+    page.figures(vec![loads_chart(s)?], 1);
+    Ok(())
+}
+
+/// Static wheel load, suspension force and deflections per station beside Table 6.
+fn loads_table(s: &Study) -> Table {
+    let (v, sol) = (s.vehicle, &s.statics);
     let mut t = Table::new(
         "static_loads",
         "Static wheel loads vs the paper's Table 6",
@@ -57,8 +64,12 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
             Cell::Num(1e3 * st.ground_deflection_m, 1),
         ]);
     }
-    let loads_table = t;
+    t
+}
 
+/// Weight, sum of wheel loads, per side and the paper's one-side total.
+fn totals_table(s: &Study) -> Table {
+    let sol = &s.statics;
     let side_sum = |side: Side| -> f64 {
         sol.stations
             .iter()
@@ -104,8 +115,12 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
             grouped(0.5 * sol.total_weight_n, 0)
         )),
     ]);
-    page.tables_row(vec![loads_table, t]);
+    t
+}
 
+/// Bar chart of the static wheel loads per station, both sides and Table 6.
+fn loads_chart(s: &Study) -> Result<Figure> {
+    let (v, sol) = (s.vehicle, &s.statics);
     let n = v
         .side_stations(Side::Left)
         .count()
@@ -146,14 +161,10 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
         ],
         size: (1270, 400),
     };
-    page.figures(
-        vec![Figure {
-            svg: chart.render()?,
-            caption: "Static wheel loads. With equal wheel rates the linear model spreads the weight by station position; \
-                      the weighbridge readings (paper experimental) rise to station 3 and fall to 1,815 N at station 6."
-                .into(),
-        }],
-        1,
-    );
-    Ok(())
+    Ok(Figure {
+        svg: chart.render()?,
+        caption: "Static wheel loads. With equal wheel rates the linear model spreads the weight by station position; \
+                  the weighbridge readings (paper experimental) rise to station 3 and fall to 1,815 N at station 6."
+            .into(),
+    })
 }

@@ -207,12 +207,8 @@ fn profile(c: &trackride::terrain::Course) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
 }
 
 fn acceleration_tables(page: &mut Page, s: &Study, t: &TrackStudy) -> Result<()> {
-    let v = s.vehicle;
     let (num, rows) = t.key.acceleration_table();
     let id = t.key.id();
-    let lin = t.run(RunKind::Linear);
-    let nl = t.run(RunKind::Nonlinear);
-    let und = t.run(RunKind::Undelayed);
     page.subsection(
         &format!("{id}-accelerations"),
         &format!("Vertical accelerations: Table {num} layout"),
@@ -222,6 +218,35 @@ fn acceleration_tables(page: &mut Page, s: &Study, t: &TrackStudy) -> Result<()>
          \"Wheel station k\" is the hull at the arm pivot of the k-th left station, where the paper's accelerometers sat.",
         t.key.paper_name()
     ));
+    let channels: Vec<Option<String>> = rows
+        .iter()
+        .map(|r| location_channel(s.vehicle, r.location))
+        .collect();
+    page.table(acceleration_table_si(t, num, rows, &channels));
+    page.table(acceleration_table_g(t, num, rows, &channels));
+    page.figures(vec![acceleration_chart(t, num, rows, &channels)?], 1);
+    Ok(())
+}
+
+/// Peak-to-peak (`rms = false`) or RMS of the channel of one table row in
+/// `run`, m/s² (none when the vehicle has no such location).
+fn row_value(run: &Run, channel: &Option<String>, rms: bool) -> Option<f64> {
+    channel
+        .as_deref()
+        .and_then(|c| if rms { run.rms(c) } else { run.pp(c) })
+}
+
+/// Table 7/9 as printed beside trackride's three runs in m/s².
+fn acceleration_table_si(
+    t: &TrackStudy,
+    num: u8,
+    rows: &[paper::AccelerationRow],
+    channels: &[Option<String>],
+) -> Table {
+    let id = t.key.id();
+    let lin = t.run(RunKind::Linear);
+    let nl = t.run(RunKind::Nonlinear);
+    let und = t.run(RunKind::Undelayed);
     let src = [
         None,
         None,
@@ -258,6 +283,42 @@ fn acceleration_tables(page: &mut Page, s: &Study, t: &TrackStudy) -> Result<()>
         ],
     )
     .with_sources(&src);
+    for (r, ch) in rows.iter().zip(channels) {
+        let get = |run: &Run, rms: bool| row_value(run, ch, rms);
+        tm.row(vec![
+            Cell::text(r.label),
+            Cell::text(ch.clone().unwrap_or_else(|| "—".into())),
+            Cell::Num(r.experimental_pp, 2),
+            Cell::Num(r.experimental_rms, 2),
+            Cell::Num(r.simulated_pp, 2),
+            Cell::Num(r.simulated_rms, 2),
+            Cell::opt(get(lin, false), 3),
+            Cell::opt(get(lin, true), 3),
+            Cell::opt(get(nl, false), 3),
+            Cell::opt(get(nl, true), 3),
+            Cell::opt(get(und, false), 3),
+            Cell::opt(get(und, true), 3),
+        ]);
+    }
+    if t.key == TrackKey::Apg {
+        tm.note(
+            "The paper prints \"wheel station 3\" twice in Table 9; the fourth row is station 4.",
+        );
+    }
+    tm.note("Paper values are the published numbers; trackride's are over the metrics window of 60 s runs.");
+    tm
+}
+
+/// Table 7/9 in g, and which reading of the paper's unit trackride matches.
+fn acceleration_table_g(
+    t: &TrackStudy,
+    num: u8,
+    rows: &[paper::AccelerationRow],
+    channels: &[Option<String>],
+) -> Table {
+    let id = t.key.id();
+    let lin = t.run(RunKind::Linear);
+    let nl = t.run(RunKind::Nonlinear);
     let mut tg = Table::new(
         &format!("table{num}_{id}_accelerations_g"),
         format!(
@@ -287,28 +348,8 @@ fn acceleration_tables(page: &mut Page, s: &Study, t: &TrackStudy) -> Result<()>
         None,
     ]);
     let g = STANDARD_GRAVITY_M_PER_S2;
-    let mut cats = Vec::new();
-    let mut bars: [Vec<Option<f64>>; 4] = Default::default();
-    for r in rows {
-        let ch = location_channel(v, r.location);
-        let get = |run: &Run, rms: bool| {
-            ch.as_deref()
-                .and_then(|c| if rms { run.rms(c) } else { run.pp(c) })
-        };
-        tm.row(vec![
-            Cell::text(r.label),
-            Cell::text(ch.clone().unwrap_or_else(|| "—".into())),
-            Cell::Num(r.experimental_pp, 2),
-            Cell::Num(r.experimental_rms, 2),
-            Cell::Num(r.simulated_pp, 2),
-            Cell::Num(r.simulated_rms, 2),
-            Cell::opt(get(lin, false), 3),
-            Cell::opt(get(lin, true), 3),
-            Cell::opt(get(nl, false), 3),
-            Cell::opt(get(nl, true), 3),
-            Cell::opt(get(und, false), 3),
-            Cell::opt(get(und, true), 3),
-        ]);
+    for (r, ch) in rows.iter().zip(channels) {
+        let get = |run: &Run, rms: bool| row_value(run, ch, rms);
         let lin_pp = get(lin, false);
         tg.row(vec![
             Cell::text(r.label),
@@ -321,6 +362,23 @@ fn acceleration_tables(page: &mut Page, s: &Study, t: &TrackStudy) -> Result<()>
             Cell::opt(lin_pp.map(|x| x / r.simulated_pp), 2),
             Cell::opt(lin_pp.map(|x| x / (r.simulated_pp * g)), 3),
         ]);
+    }
+    tg
+}
+
+/// Table 7/9's peak-to-peak values as bars: paper (as printed) and trackride.
+fn acceleration_chart(
+    t: &TrackStudy,
+    num: u8,
+    rows: &[paper::AccelerationRow],
+    channels: &[Option<String>],
+) -> Result<Figure> {
+    let id = t.key.id();
+    let lin = t.run(RunKind::Linear);
+    let nl = t.run(RunKind::Nonlinear);
+    let mut cats = Vec::new();
+    let mut bars: [Vec<Option<f64>>; 4] = Default::default();
+    for (r, ch) in rows.iter().zip(channels) {
         cats.push(match r.location {
             paper::Location::WheelStation(k) => format!("WS{k}"),
             paper::Location::DriverSeat => "seat".into(),
@@ -328,17 +386,9 @@ fn acceleration_tables(page: &mut Page, s: &Study, t: &TrackStudy) -> Result<()>
         });
         bars[0].push(Some(r.experimental_pp));
         bars[1].push(Some(r.simulated_pp));
-        bars[2].push(lin_pp);
-        bars[3].push(get(nl, false));
+        bars[2].push(row_value(lin, ch, false));
+        bars[3].push(row_value(nl, ch, false));
     }
-    if t.key == TrackKey::Apg {
-        tm.note(
-            "The paper prints \"wheel station 3\" twice in Table 9; the fourth row is station 4.",
-        );
-    }
-    tm.note("Paper values are the published numbers; trackride's are over the metrics window of 60 s runs.");
-    page.table(tm);
-    page.table(tg);
     let [e, sm, l, n] = bars;
     let chart = BarChart {
         id: format!("plot-{id}-table{num}"),
@@ -357,16 +407,12 @@ fn acceleration_tables(page: &mut Page, s: &Study, t: &TrackStudy) -> Result<()>
         ],
         size: (1270, 400),
     };
-    page.figures(
-        vec![Figure {
-            svg: chart.render()?,
-            caption: format!(
-                "Table {num} as bars: the paper's numbers read as m/s² (their labels say g) beside trackride's in m/s²."
-            ),
-        }],
-        1,
-    );
-    Ok(())
+    Ok(Figure {
+        svg: chart.render()?,
+        caption: format!(
+            "Table {num} as bars: the paper's numbers read as m/s² (their labels say g) beside trackride's in m/s²."
+        ),
+    })
 }
 
 fn rate_table(page: &mut Page, t: &TrackStudy) {
@@ -436,9 +482,6 @@ fn rate_table(page: &mut Page, t: &TrackStudy) {
 
 fn time_plots(page: &mut Page, s: &Study, t: &TrackStudy) -> Result<()> {
     let id = t.key.id();
-    let lin = t.run(RunKind::Linear);
-    let nl = t.run(RunKind::Nonlinear);
-    let entry = lin.window.start_s;
     page.subsection(
         &format!("{id}-histories"),
         &format!("Time histories and spectra, {}", t.key.paper_name()),
@@ -448,154 +491,163 @@ fn time_plots(page: &mut Page, s: &Study, t: &TrackStudy) -> Result<()> {
          (each curve keeps the minimum and maximum of every 20 ms, so no peak is lost), then the Welch PSD over the metrics window \
          (Hann, 50 % overlap, linear detrend).",
     );
-    let mut figs = Vec::new();
     let locs = plot_locations(s);
-    for (ch, name) in &locs {
-        let mut p = XyPlot::new(
-            &format!("plot-{id}-time-{ch}"),
-            &format!("Acceleration, {name}"),
-            "time [s]",
-            "vertical acceleration [m/s²]",
-        );
-        for r in [lin, nl] {
-            if let Some(c) = r.response.channel(ch) {
-                p.series.push(
-                    Series::of(
-                        Source::from(r.kind),
-                        decimate_minmax(&r.response.time_s, &c.data, BUCKETS),
-                    )
-                    .width(if Source::from(r.kind) == Source::Linear {
-                        2
-                    } else {
-                        1
-                    }),
-                );
-            }
-        }
-        p.vlines.push(VLine {
-            label: "front wheel reaches the course".into(),
-            color: palette::GHOST,
-            x: entry,
-        });
-        figs.push(Figure {
-            svg: p.render()?,
-            caption: format!(
-                "{} acceleration of the {name} (channel {ch}), linear and nonlinear.",
-                t.course.name
-            ),
-        });
-    }
-    page.figures(figs, 2);
-
     let mut figs = Vec::new();
     for (ch, name) in &locs {
-        let mut p = XyPlot::new(
-            &format!("plot-{id}-psd-{ch}"),
-            &format!("PSD of acceleration, {name}"),
-            "frequency [Hz]",
-            "PSD [(m/s²)²/Hz]",
-        );
-        p.y_scale = Scale::Log;
-        p.x_range = Some((0.0, PSD_MAX_HZ));
-        let mut top = 0.0f64;
-        for r in [lin, nl] {
-            let (i0, i1) = r.indices();
-            if let Some(c) = r.response.channel(ch) {
-                let fs = 1.0 / s.steps.tracks_s;
-                let psd = dsp::psd(&c.data[i0..i1], fs, &WelchConfig::default())?;
-                let pts: Vec<(f64, f64)> = psd
-                    .freq_hz
-                    .iter()
-                    .zip(&psd.density)
-                    .filter(|(f, _)| **f > 0.0 && **f <= PSD_MAX_HZ)
-                    .map(|(f, d)| (*f, *d))
-                    .collect();
-                top = pts.iter().fold(top, |m, p| m.max(p.1));
-                p.series.push(Series::of(Source::from(r.kind), pts).width(
-                    if Source::from(r.kind) == Source::Linear {
-                        2
-                    } else {
-                        1
-                    },
-                ));
-            }
-        }
-        if top > 0.0 {
-            p.y_range = Some((top * 1e-6, top * 3.0));
-        }
-        if let Some(f) = t.excitation.map(|e| e.frequency_hz) {
-            p.vlines.push(VLine {
-                label: format!("excitation {f:.3} Hz"),
-                color: palette::MARK,
-                x: f,
-            });
-        }
-        figs.push(Figure {
-            svg: p.render()?,
-            caption: format!(
-                "Welch PSD of the {name} acceleration over the metrics window, {}.",
-                t.course.name
-            ),
-        });
+        figs.push(acceleration_history(t, ch, name)?);
     }
     page.figures(figs, 2);
-
-    let (num, rows) = t.key.rate_table();
+    let mut figs = Vec::new();
+    for (ch, name) in &locs {
+        figs.push(acceleration_psd(s, t, ch, name)?);
+    }
+    page.figures(figs, 2);
     let mut figs = Vec::new();
     for (ch, name, rot) in [
         ("pitch_rate", "pitch rate", Rotation::Pitch),
         ("roll_rate", "roll rate", Rotation::Roll),
     ] {
-        let mut p = XyPlot::new(
-            &format!("plot-{id}-{ch}"),
-            &format!("Hull {name}"),
-            "time [s]",
-            &format!("{name} [deg/s]"),
-        );
-        for r in [lin, nl] {
-            if let Some(c) = r.response.channel(ch) {
-                p.series.push(
-                    Series::of(
-                        Source::from(r.kind),
-                        decimate_minmax(&r.response.time_s, &c.data, BUCKETS),
-                    )
-                    .width(if Source::from(r.kind) == Source::Linear {
-                        2
-                    } else {
-                        1
-                    }),
-                );
-            }
-        }
-        if let Some(row) = rows.iter().find(|r| r.rotation == rot) {
-            for (src, pp) in [
-                (Source::PaperExperimental, row.experimental_pp_deg_s),
-                (Source::PaperSimulated, row.simulated_pp_deg_s),
-            ] {
-                for (sign, label) in [
-                    (
-                        1.0,
-                        format!("{}: ± half its p-p (Table {num})", src.label()),
-                    ),
-                    (-1.0, String::new()),
-                ] {
-                    p.hlines.push(HLine {
-                        label,
-                        color: src.color(),
-                        y: sign * pp / 2.0,
-                        dashed: true,
-                    });
-                }
-            }
-        }
-        figs.push(Figure {
-            svg: p.render()?,
-            caption: format!(
-                "Hull {name} on the {}, with the paper's peak-to-peak as a ± band.",
-                t.key.paper_name()
-            ),
-        });
+        figs.push(rate_history(t, ch, name, rot)?);
     }
     page.figures(figs, 2);
     Ok(())
+}
+
+/// Adds channel `ch` of the linear and the nonlinear run to `p`, the whole
+/// run min/max-decimated, the linear one drawn thicker.
+fn push_histories(p: &mut XyPlot, t: &TrackStudy, ch: &str) {
+    for r in [t.run(RunKind::Linear), t.run(RunKind::Nonlinear)] {
+        if let Some(c) = r.response.channel(ch) {
+            p.series.push(
+                Series::of(
+                    Source::from(r.kind),
+                    decimate_minmax(&r.response.time_s, &c.data, BUCKETS),
+                )
+                .width(if Source::from(r.kind) == Source::Linear {
+                    2
+                } else {
+                    1
+                }),
+            );
+        }
+    }
+}
+
+/// Acceleration time history at one plot location, linear and nonlinear.
+fn acceleration_history(t: &TrackStudy, ch: &str, name: &str) -> Result<Figure> {
+    let id = t.key.id();
+    let mut p = XyPlot::new(
+        &format!("plot-{id}-time-{ch}"),
+        &format!("Acceleration, {name}"),
+        "time [s]",
+        "vertical acceleration [m/s²]",
+    );
+    push_histories(&mut p, t, ch);
+    p.vlines.push(VLine {
+        label: "front wheel reaches the course".into(),
+        color: palette::GHOST,
+        x: t.run(RunKind::Linear).window.start_s,
+    });
+    Ok(Figure {
+        svg: p.render()?,
+        caption: format!(
+            "{} acceleration of the {name} (channel {ch}), linear and nonlinear.",
+            t.course.name
+        ),
+    })
+}
+
+/// Welch PSD of the acceleration at one plot location over the metrics window.
+fn acceleration_psd(s: &Study, t: &TrackStudy, ch: &str, name: &str) -> Result<Figure> {
+    let id = t.key.id();
+    let (lin, nl) = (t.run(RunKind::Linear), t.run(RunKind::Nonlinear));
+    let mut p = XyPlot::new(
+        &format!("plot-{id}-psd-{ch}"),
+        &format!("PSD of acceleration, {name}"),
+        "frequency [Hz]",
+        "PSD [(m/s²)²/Hz]",
+    );
+    p.y_scale = Scale::Log;
+    p.x_range = Some((0.0, PSD_MAX_HZ));
+    let mut top = 0.0f64;
+    for r in [lin, nl] {
+        let (i0, i1) = r.indices();
+        if let Some(c) = r.response.channel(ch) {
+            let fs = 1.0 / s.steps.tracks_s;
+            let psd = dsp::psd(&c.data[i0..i1], fs, &WelchConfig::default())?;
+            let pts: Vec<(f64, f64)> = psd
+                .freq_hz
+                .iter()
+                .zip(&psd.density)
+                .filter(|(f, _)| **f > 0.0 && **f <= PSD_MAX_HZ)
+                .map(|(f, d)| (*f, *d))
+                .collect();
+            top = pts.iter().fold(top, |m, p| m.max(p.1));
+            p.series.push(Series::of(Source::from(r.kind), pts).width(
+                if Source::from(r.kind) == Source::Linear {
+                    2
+                } else {
+                    1
+                },
+            ));
+        }
+    }
+    if top > 0.0 {
+        p.y_range = Some((top * 1e-6, top * 3.0));
+    }
+    if let Some(f) = t.excitation.map(|e| e.frequency_hz) {
+        p.vlines.push(VLine {
+            label: format!("excitation {f:.3} Hz"),
+            color: palette::MARK,
+            x: f,
+        });
+    }
+    Ok(Figure {
+        svg: p.render()?,
+        caption: format!(
+            "Welch PSD of the {name} acceleration over the metrics window, {}.",
+            t.course.name
+        ),
+    })
+}
+
+/// Hull pitch or roll rate over time with the paper's peak-to-peak as a ± band.
+fn rate_history(t: &TrackStudy, ch: &str, name: &str, rot: Rotation) -> Result<Figure> {
+    let id = t.key.id();
+    let (num, rows) = t.key.rate_table();
+    let mut p = XyPlot::new(
+        &format!("plot-{id}-{ch}"),
+        &format!("Hull {name}"),
+        "time [s]",
+        &format!("{name} [deg/s]"),
+    );
+    push_histories(&mut p, t, ch);
+    if let Some(row) = rows.iter().find(|r| r.rotation == rot) {
+        for (src, pp) in [
+            (Source::PaperExperimental, row.experimental_pp_deg_s),
+            (Source::PaperSimulated, row.simulated_pp_deg_s),
+        ] {
+            for (sign, label) in [
+                (
+                    1.0,
+                    format!("{}: ± half its p-p (Table {num})", src.label()),
+                ),
+                (-1.0, String::new()),
+            ] {
+                p.hlines.push(HLine {
+                    label,
+                    color: src.color(),
+                    y: sign * pp / 2.0,
+                    dashed: true,
+                });
+            }
+        }
+    }
+    Ok(Figure {
+        svg: p.render()?,
+        caption: format!(
+            "Hull {name} on the {}, with the paper's peak-to-peak as a ± band.",
+            t.key.paper_name()
+        ),
+    })
 }

@@ -87,14 +87,26 @@ fn ratio_table(
 }
 
 pub fn write(page: &mut Page, s: &Study) -> Result<()> {
-    let v = s.vehicle;
     page.section("transmissibility", title("transmissibility"));
     page.p(
         "The paper's transmissibility is a ratio of peak-to-peak accelerations: hull CG over wheel station 1 (Table 11) and driver seat over hull CG (Table 12). \
          trackride's ratios are over the metrics window of each run. The frequency responses below are the linear model's, from the state space: \
          a sinusoidal road under every station with its delay x_i/v (tracks in phase), and, dashed, the same road under every station at once.",
     );
-    let l1 = study::station_channel(v, 1);
+    page.table(table11(s));
+    page.table(table12(s));
+    page.table(frf_at_excitation_table(s));
+    let mut figs = Vec::new();
+    for c in &s.frf {
+        figs.push(frf_plot(s, c)?);
+    }
+    page.figures(figs, 2);
+    Ok(())
+}
+
+/// Table 11: wheel station 1 to hull CG.
+fn table11(s: &Study) -> Table {
+    let l1 = study::station_channel(s.vehicle, 1);
     let t11 = ratio_table(
         s,
         "table11_wheel_to_hull",
@@ -113,7 +125,11 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
         "The paper's abstract quotes a wheel-to-hull transmissibility of about {}. Its hull CG peak-to-peak differs between Tables 7, 11 and 12 for the same track (see section 9).",
         paper::WHEEL_TO_HULL_TRANSMISSIBILITY_QUOTED
     ));
-    page.table(t11);
+    t11
+}
+
+/// Table 12: hull CG to driver seat.
+fn table12(s: &Study) -> Table {
     let mut t12 = ratio_table(
         s,
         "table12_hull_to_seat",
@@ -128,9 +144,11 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
         "accel_seat",
     );
     t12.note("The seat parameters are assumed (the paper gives only its 2.25 Hz seat frequency), so the seat ratios test the assumption as much as the model.");
-    page.table(t12);
+    t12
+}
 
-    // FRF values at the excitation frequencies.
+/// The linear frequency responses at each course's excitation frequency, and their peaks.
+fn frf_at_excitation_table(s: &Study) -> Table {
     let mut header: Vec<String> = vec!["frequency response".into()];
     for t in &s.tracks {
         if let Some(f) = t.excitation.map(|e| e.frequency_hz) {
@@ -171,82 +189,85 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
         ft.row(row);
     }
     ft.note("Acceleration transmissibility from the road is |H_accel| / ω² (output acceleration per road acceleration). The APG excitation frequency is v over the mean bump spacing, a rough guide only: single bumps excite a broad band.");
-    page.table(ft);
+    ft
+}
 
-    let mut figs = Vec::new();
-    for c in &s.frf {
-        let mut p = XyPlot::new(
-            &format!("plot-{}", c.path.id()),
-            frf_title(c),
-            "frequency [Hz]",
-            frf_y_label(c),
-        );
-        p.x_scale = Scale::Log;
-        p.y_scale = Scale::Log;
-        p.x_range = Some((0.1, 30.0));
-        p.series.push(
-            Series::of(Source::Linear, c.delayed.clone())
-                .label("trackride linear, road with wheelbase delays"),
-        );
-        p.series.push(
-            Series::of(Source::Undelayed, c.undelayed.clone())
-                .label("trackride linear, undelayed input"),
-        );
-        for t in &s.tracks {
-            if let Some(f) = t.excitation.map(|e| e.frequency_hz) {
-                p.vlines.push(VLine {
-                    label: format!("{} excitation {:.3} Hz", t.course.name, f),
-                    color: if t.key == study::TrackKey::Sine {
-                        palette::MARK
-                    } else {
-                        palette::GHOST
-                    },
-                    x: f,
+/// One frequency response, delayed and undelayed, with the excitation
+/// frequencies and the paper's (and trackride's) sine peak-to-peak ratios marked.
+fn frf_plot(s: &Study, c: &FrfCurve) -> Result<Figure> {
+    let mut p = XyPlot::new(
+        &format!("plot-{}", c.path.id()),
+        frf_title(c),
+        "frequency [Hz]",
+        frf_y_label(c),
+    );
+    p.x_scale = Scale::Log;
+    p.y_scale = Scale::Log;
+    p.x_range = Some((0.1, 30.0));
+    p.series.push(
+        Series::of(Source::Linear, c.delayed.clone())
+            .label("trackride linear, road with wheelbase delays"),
+    );
+    p.series.push(
+        Series::of(Source::Undelayed, c.undelayed.clone())
+            .label("trackride linear, undelayed input"),
+    );
+    for t in &s.tracks {
+        if let Some(f) = t.excitation.map(|e| e.frequency_hz) {
+            p.vlines.push(VLine {
+                label: format!("{} excitation {:.3} Hz", t.course.name, f),
+                color: if t.key == study::TrackKey::Sine {
+                    palette::MARK
+                } else {
+                    palette::GHOST
+                },
+                x: f,
+            });
+        }
+    }
+    push_sine_ratio_markers(&mut p, s, c);
+    Ok(Figure {
+        svg: p.render()?,
+        caption: format!(
+            "{}: linear model with the wheelbase delays (solid) and with every station on one undelayed input (dashed); excitation frequencies marked.",
+            frf_title(c)
+        ),
+    })
+}
+
+/// The paper's peak-to-peak ratios on the sine, and trackride's linear one from
+/// the time domain, as markers at the sine's excitation frequency.
+fn push_sine_ratio_markers(p: &mut XyPlot, s: &Study, c: &FrfCurve) {
+    if let (Some(table), Some(sine)) = (
+        c.path.paper_table(),
+        s.tracks.iter().find(|t| t.key == study::TrackKey::Sine),
+    ) {
+        if let Some(f) = sine.excitation.map(|e| e.frequency_hz) {
+            let rows: &[TransmissibilityRow] = if table == 11 {
+                &paper::TABLE11_WHEEL_TO_HULL
+            } else {
+                &paper::TABLE12_HULL_TO_SEAT
+            };
+            for r in paper_rows(rows, sine) {
+                let src = paper_source(r.source);
+                p.markers.push(Marker {
+                    label: format!("{}, sine p-p ratio (Table {table})", src.label()),
+                    color: src.color(),
+                    at: (f, r.ratio),
+                });
+            }
+            let (input, output) = if table == 11 {
+                (study::station_channel(s.vehicle, 1), "accel_hull_cg")
+            } else {
+                (Some("accel_hull_cg".to_string()), "accel_seat")
+            };
+            if let Some(ratio) = input.and_then(|i| sine.run(RunKind::Linear).ratio(output, &i)) {
+                p.markers.push(Marker {
+                    label: "trackride linear, sine p-p ratio (time domain)".into(),
+                    color: Source::Linear.color(),
+                    at: (f, ratio.ratio),
                 });
             }
         }
-        // The paper's peak-to-peak ratios on the sine, at its excitation frequency.
-        if let (Some(table), Some(sine)) = (
-            c.path.paper_table(),
-            s.tracks.iter().find(|t| t.key == study::TrackKey::Sine),
-        ) {
-            if let Some(f) = sine.excitation.map(|e| e.frequency_hz) {
-                let rows: &[TransmissibilityRow] = if table == 11 {
-                    &paper::TABLE11_WHEEL_TO_HULL
-                } else {
-                    &paper::TABLE12_HULL_TO_SEAT
-                };
-                for r in paper_rows(rows, sine) {
-                    let src = paper_source(r.source);
-                    p.markers.push(Marker {
-                        label: format!("{}, sine p-p ratio (Table {table})", src.label()),
-                        color: src.color(),
-                        at: (f, r.ratio),
-                    });
-                }
-                let (input, output) = if table == 11 {
-                    (study::station_channel(v, 1), "accel_hull_cg")
-                } else {
-                    (Some("accel_hull_cg".to_string()), "accel_seat")
-                };
-                if let Some(ratio) = input.and_then(|i| sine.run(RunKind::Linear).ratio(output, &i))
-                {
-                    p.markers.push(Marker {
-                        label: "trackride linear, sine p-p ratio (time domain)".into(),
-                        color: Source::Linear.color(),
-                        at: (f, ratio.ratio),
-                    });
-                }
-            }
-        }
-        figs.push(Figure {
-            svg: p.render()?,
-            caption: format!(
-                "{}: linear model with the wheelbase delays (solid) and with every station on one undelayed input (dashed); excitation frequencies marked.",
-                frf_title(c)
-            ),
-        });
     }
-    page.figures(figs, 2);
-    Ok(())
 }

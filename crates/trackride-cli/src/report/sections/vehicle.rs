@@ -2,7 +2,7 @@
 //! provenance, and the station layout drawings.
 
 use anyhow::Result;
-use trackride::vehicle::{Side, TrackTension};
+use trackride::vehicle::{ParameterRow, Side, TrackTension, Vehicle};
 
 use super::title;
 use crate::render::grouped;
@@ -16,6 +16,34 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
     if let Some(d) = &v.description {
         page.p(d);
     }
+    page.table(summary_table(s));
+
+    let params = v.parameters();
+    let n_assumed = params.iter().filter(|p| p.is_assumed()).count();
+    page.p(&format!(
+        "Every parameter that enters the model ({} in all, {} marked assumed in the vehicle file), with its unit and provenance as the file states it: \
+         the vehicle-wide ones, then the stations as a matrix with the provenance of each column; the full one-per-line list (also parameters.csv) folds out below. \
+         Angles are in degrees, everything else in SI units.",
+        params.len(),
+        n_assumed
+    ));
+    page.table(vehicle_parameter_table(&params));
+    page.table(station_parameter_table(v, &params));
+    page.table(station_provenance_table(&params));
+    page.table_collapsed(
+        &format!(
+            "All {} parameters, one per line ({} assumed)",
+            params.len(),
+            n_assumed
+        ),
+        parameter_list_table(&params),
+    );
+    layout_figures(page, v)
+}
+
+/// Name, stations, DOFs, masses, seat frequency, track tension, damper value.
+fn summary_table(s: &Study) -> Table {
+    let v = s.vehicle;
     let n_left = v.side_stations(Side::Left).count();
     let n_right = v.side_stations(Side::Right).count();
     let mut t = Table::new(
@@ -81,17 +109,11 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
         Cell::text(v.linear_damping.as_str()),
         "",
     );
-    page.table(t);
+    t
+}
 
-    let params = v.parameters();
-    let n_assumed = params.iter().filter(|p| p.is_assumed()).count();
-    page.p(&format!(
-        "Every parameter that enters the model ({} in all, {} marked assumed in the vehicle file), with its unit and provenance as the file states it: \
-         the vehicle-wide ones, then the stations as a matrix with the provenance of each column; the full one-per-line list (also parameters.csv) folds out below. \
-         Angles are in degrees, everything else in SI units.",
-        params.len(),
-        n_assumed
-    ));
+/// The vehicle-wide parameters (everything outside `stations.`).
+fn vehicle_parameter_table(params: &[ParameterRow]) -> Table {
     let mut t = Table::new(
         "parameters_vehicle",
         "Vehicle-wide parameters with value, unit and provenance",
@@ -105,9 +127,11 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
             Cell::text(p.source.as_deref().unwrap_or("(not stated)")),
         ]);
     }
-    page.table(t);
+    t
+}
 
-    // Station matrix: one row per station, one column per field.
+/// Station matrix: one row per station, one column per field.
+fn station_parameter_table(v: &Vehicle, params: &[ParameterRow]) -> Table {
     let fields: Vec<(String, &'static str)> = {
         let mut f: Vec<(String, &'static str)> = Vec::new();
         for p in params.iter().filter(|p| p.path.starts_with("stations.")) {
@@ -140,8 +164,11 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
         }
         t.row(row);
     }
-    page.table(t);
+    t
+}
 
+/// Which stations share which provenance, field by field.
+fn station_provenance_table(params: &[ParameterRow]) -> Table {
     let mut groups: Vec<(String, String, Vec<String>)> = Vec::new();
     for p in params.iter().filter(|p| p.path.starts_with("stations.")) {
         let mut parts = p.path.splitn(3, '.');
@@ -168,14 +195,17 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
             Cell::text(list.join(" ")),
         ]);
     }
-    page.table(t);
+    t
+}
 
+/// Every parameter, one per line (also parameters.csv).
+fn parameter_list_table(params: &[ParameterRow]) -> Table {
     let mut t = Table::new(
         "parameters",
         "Every parameter, one per line, with value, unit and provenance",
         &["parameter", "value", "unit", "provenance", "assumed"],
     );
-    for p in &params {
+    for p in params {
         t.row(vec![
             Cell::text(&p.path),
             Cell::Sig(p.value),
@@ -184,15 +214,11 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
             Cell::text(if p.is_assumed() { "yes" } else { "no" }),
         ]);
     }
-    page.table_collapsed(
-        &format!(
-            "All {} parameters, one per line ({} assumed)",
-            params.len(),
-            n_assumed
-        ),
-        t,
-    );
+    t
+}
 
+/// The station layout: side and top views.
+fn layout_figures(page: &mut Page, v: &Vehicle) -> Result<()> {
     page.p(
         "Station layout. x and y positions are the vehicle file's (x forward of the hull CG, y to the left); \
          the hull outline, heights and wheel size are schematic, since the model has no heights. \
