@@ -17,6 +17,7 @@ use crate::terrain::Course;
 use crate::units::kmh_to_mps;
 use crate::vehicle::{BMP2_FILE_NAME, BMP2_TOML, CheckedVehicle, Vehicle};
 
+pub use super::limits::{MAX_DURATION_S, MAX_TIME_S};
 use super::record::{self, ReadSpec, Record, Timing, num};
 use super::unit::{Unit, quantity_name};
 
@@ -26,16 +27,8 @@ pub const MANIFEST_FILE: &str = "manifest.toml";
 /// Default simulation output step, s (1 kHz, as `trackride simulate`).
 pub const DEFAULT_DT_S: f64 = 1e-3;
 
-/// Largest |time| accepted for a start time or an offset, s (a day).
-pub const MAX_TIME_S: f64 = 86_400.0;
-
 /// Default largest lag searched by cross-correlation, s.
 pub const DEFAULT_MAX_LAG_S: f64 = 5.0;
-
-/// Longest simulation of a comparison, s: the bound of an explicit
-/// `simulation.duration_s`, and of the duration the records and the lag
-/// bound imply without one (the longest record's end + the lag bound + 1 s).
-pub const MAX_DURATION_S: f64 = 3600.0;
 
 /// Largest lag bound `alignment.max_lag_s`, s.
 pub const MAX_LAG_BOUND_S: f64 = 600.0;

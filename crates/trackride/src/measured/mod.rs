@@ -9,7 +9,9 @@
 //!   lag, gain error, noise and sample rate (tests and the example set).
 //! - [`unit`](mod@unit): accepted units and their conversion to the model's units.
 //! - [`record`]: one CSV channel, its time checks (monotonic, uniform,
-//!   long enough).
+//!   long enough); the time bounds it shares with the manifest live in a
+//!   private `limits` module (re-exported as `manifest::MAX_TIME_S` and
+//!   `manifest::MAX_DURATION_S`).
 //! - [`compare`](mod@compare): resampling to the simulation's rate, offset removal,
 //!   zero-phase band-pass, alignment by FFT cross-correlation or a given
 //!   offset, and the comparison tables (Tables 7–12 layout, road loads).
@@ -19,6 +21,7 @@
 //! for forces (strain through the calibration), m for displacements.
 
 pub mod compare;
+mod limits;
 pub mod manifest;
 pub mod record;
 pub mod synthetic;

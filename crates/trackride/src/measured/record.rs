@@ -5,7 +5,7 @@ use crate::input::{CsvColumn, InputError, column_error, csv_column};
 use crate::loads::StrainCalibration;
 use crate::sim::ChannelKind;
 
-use super::manifest::{MAX_DURATION_S, MAX_TIME_S};
+use super::limits::{MAX_DURATION_S, MAX_TIME_S};
 use super::unit::{MAX_ABS_STRAIN_UE, Unit, max_abs_model, quantity_name};
 
 /// Fewest samples a measured channel may have.
