@@ -17,6 +17,28 @@ pub enum LoadsError {
         /// Its value.
         value: f64,
     },
+    /// An Eq. 10 input that may be zero is negative or not finite.
+    #[error("{name} must be zero or a positive finite number, got {value}")]
+    Negative {
+        /// Input name.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// A calibration value is outside its physical range.
+    #[error("{name} = {} {unit}: outside the accepted {min:e} to {max:e} {unit}", short(*value))]
+    OutOfRange {
+        /// Input name.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// Smallest accepted.
+        min: f64,
+        /// Largest accepted.
+        max: f64,
+        /// Unit of the value.
+        unit: &'static str,
+    },
     /// A strain sample is not finite.
     #[error("strain sample {index} is not finite ({value})")]
     NonFinite {
@@ -25,7 +47,39 @@ pub enum LoadsError {
         /// Its value.
         value: f64,
     },
+    /// A strain sample is beyond the plausible strain of a gauge.
+    #[error(
+        "strain sample {index} is {} µm/m, beyond ±{MAX_ABS_STRAIN_UE:e} µm/m (10 %: steel yields near 0.2 %; check the unit)",
+        short(*value)
+    )]
+    StrainOutOfRange {
+        /// Sample index.
+        index: usize,
+        /// Its value, µm/m.
+        value: f64,
+    },
 }
+
+/// `x` as written for a message: plain, or in exponent form when very large
+/// or small (`1e308`, not 309 digits).
+fn short(x: f64) -> String {
+    if x != 0.0 && !(1e-4..1e7).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// Largest plausible |strain| of a strain record, µm/m (10 %: steel yields
+/// near 0.2 %), as a measurement set's records.
+pub const MAX_ABS_STRAIN_UE: f64 = 1e5;
+
+/// Range of a calibration load, N: 1 mN to 1e9 N (100,000 t).
+pub const CALIBRATION_LOAD_RANGE_N: (f64, f64) = (1e-3, 1e9);
+
+/// Range of a calibration strain, µm/m: 1e-3 (below any gauge's
+/// resolution) to [`MAX_ABS_STRAIN_UE`].
+pub const CALIBRATION_STRAIN_RANGE_UE: (f64, f64) = (1e-3, MAX_ABS_STRAIN_UE);
 
 /// The paper's Eq. 10 for a sinusoidal road of amplitude Y and circular
 /// frequency ω = 2π v / λ, summed over every station's spring k_i and
@@ -46,18 +100,22 @@ impl Eq10 {
     /// Inputs from a vehicle (its wheel rates and linear damper rates).
     ///
     /// # Errors
-    /// [`LoadsError::NotPositive`] for a non-positive amplitude, speed or wavelength.
+    /// [`LoadsError::Negative`] for a negative or non-finite amplitude (a
+    /// zero amplitude, a flat road, gives zero force);
+    /// [`LoadsError::NotPositive`] for a non-positive speed or wavelength.
     pub fn new(
         vehicle: &Vehicle,
         amplitude_m: f64,
         speed_mps: f64,
         wavelength_m: f64,
     ) -> Result<Self, LoadsError> {
-        for (name, value) in [
-            ("amplitude_m", amplitude_m),
-            ("speed_mps", speed_mps),
-            ("wavelength_m", wavelength_m),
-        ] {
+        if !(amplitude_m.is_finite() && amplitude_m >= 0.0) {
+            return Err(LoadsError::Negative {
+                name: "amplitude_m",
+                value: amplitude_m,
+            });
+        }
+        for (name, value) in [("speed_mps", speed_mps), ("wavelength_m", wavelength_m)] {
             if !(value.is_finite() && value > 0.0) {
                 return Err(LoadsError::NotPositive { name, value });
             }
@@ -104,14 +162,31 @@ pub struct StrainCalibration {
 }
 
 impl StrainCalibration {
-    /// A calibration through (0, 0) and (`strain_ue`, `load_n`).
+    /// A calibration through (0, 0) and (`strain_ue`, `load_n`): the
+    /// load within [`CALIBRATION_LOAD_RANGE_N`] and the strain within
+    /// [`CALIBRATION_STRAIN_RANGE_UE`], so the factor `load / strain` is
+    /// finite (1e-8 to 1e12 N per µm/m) and so is every load
+    /// [`StrainCalibration::convert`] gives.
     ///
     /// # Errors
-    /// [`LoadsError::NotPositive`] for a non-positive or non-finite value.
+    /// [`LoadsError::NotPositive`] for a non-positive or non-finite value;
+    /// [`LoadsError::OutOfRange`] for one outside its range.
     pub fn new(load_n: f64, strain_ue: f64) -> Result<Self, LoadsError> {
-        for (name, value) in [("load_n", load_n), ("strain_ue", strain_ue)] {
+        for (name, value, (min, max), unit) in [
+            ("load_n", load_n, CALIBRATION_LOAD_RANGE_N, "N"),
+            ("strain_ue", strain_ue, CALIBRATION_STRAIN_RANGE_UE, "µm/m"),
+        ] {
             if !(value.is_finite() && value > 0.0) {
                 return Err(LoadsError::NotPositive { name, value });
+            }
+            if !(min..=max).contains(&value) {
+                return Err(LoadsError::OutOfRange {
+                    name,
+                    value,
+                    min,
+                    max,
+                    unit,
+                });
             }
         }
         Ok(Self { load_n, strain_ue })
@@ -127,16 +202,21 @@ impl StrainCalibration {
         strain_ue * self.n_per_ue()
     }
 
-    /// Convert a strain record (µm/m) to load (N).
+    /// Convert a strain record (µm/m) to load (N), `F = ε · load / strain`.
     ///
     /// # Errors
-    /// [`LoadsError::NonFinite`] naming the first non-finite sample.
+    /// [`LoadsError::NonFinite`] naming the first non-finite sample;
+    /// [`LoadsError::StrainOutOfRange`] naming the first beyond
+    /// ±[`MAX_ABS_STRAIN_UE`].
     pub fn convert(&self, strain_ue: &[f64]) -> Result<Vec<f64>, LoadsError> {
         let f = self.n_per_ue();
         let mut out = Vec::with_capacity(strain_ue.len());
         for (index, &value) in strain_ue.iter().enumerate() {
             if !value.is_finite() {
                 return Err(LoadsError::NonFinite { index, value });
+            }
+            if value.abs() > MAX_ABS_STRAIN_UE {
+                return Err(LoadsError::StrainOutOfRange { index, value });
             }
             out.push(value * f);
         }
@@ -158,6 +238,34 @@ mod tests {
             Err(LoadsError::NonFinite { index: 1, .. })
         ));
         assert!(StrainCalibration::new(0.0, 1.0).is_err());
+    }
+
+    #[test]
+    fn calibration_and_strain_are_bounded() {
+        for (load, strain) in [(1e308, 1e-308), (1e10, 1.0), (1.0, 1e-4), (1.0, 2e5)] {
+            assert!(
+                matches!(
+                    StrainCalibration::new(load, strain),
+                    Err(LoadsError::OutOfRange { .. })
+                ),
+                "{load}@{strain}"
+            );
+        }
+        // The extremes accepted give a finite factor and finite loads.
+        let c = StrainCalibration::new(1e9, 1e-3).unwrap();
+        let load = c.convert(&[MAX_ABS_STRAIN_UE, -MAX_ABS_STRAIN_UE]).unwrap();
+        assert!(load.iter().all(|f| f.is_finite()), "{load:?}");
+        assert!(matches!(
+            c.convert(&[0.0, 1e300]),
+            Err(LoadsError::StrainOutOfRange { index: 1, .. })
+        ));
+    }
+
+    #[test]
+    fn eq10_of_a_flat_sine_is_zero() {
+        let e = Eq10::new(&Vehicle::bmp2(), 0.0, 4.0, 7.0).unwrap();
+        assert_eq!((e.corrected_n(), e.as_printed_n()), (0.0, 0.0));
+        assert!(Eq10::new(&Vehicle::bmp2(), -0.1, 4.0, 7.0).is_err());
     }
 
     #[test]

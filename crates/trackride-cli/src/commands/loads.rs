@@ -1,12 +1,15 @@
 //! `trackride loads`: road loads into the hull — simulated, Eq. 10, strain calibration.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use clap::Args;
 use serde_json::json;
-use trackride::loads::{Eq10, StrainCalibration};
+use trackride::dsp::SignalStats as Stats;
+use trackride::input::{CsvColumn, InputError};
+use trackride::loads::{Eq10, LoadsError, StrainCalibration};
 use trackride::metrics::{self, Window};
+use trackride::sim::Response;
 use trackride::terrain::Surface;
 use trackride::{Model, Vehicle, paper};
 
@@ -48,58 +51,131 @@ fn parse_calibration(s: &str) -> Result<StrainCalibration> {
         .map_err(|err| UsageError(format!("--calibrate {s}: {err}")).into())
 }
 
+/// A strain record converted to load.
+struct StrainRecord {
+    path: PathBuf,
+    column: CsvColumn,
+    load_n: Vec<f64>,
+}
+
+/// Read `--strain` and convert it with `cal`; a sample the conversion
+/// refuses is named by file, line and column.
+fn read_strain(path: &Path, column: Option<&str>, cal: &StrainCalibration) -> Result<StrainRecord> {
+    let text = trackride::input::read_text(path, trackride::input::FileKind::Csv)?;
+    let file = path.display().to_string();
+    let col = trackride::input::csv_column(&text, &file, column)?;
+    let load_n = cal.convert(&col.values).map_err(|e| {
+        let index = match e {
+            LoadsError::NonFinite { index, .. } | LoadsError::StrainOutOfRange { index, .. } => {
+                index
+            }
+            _ => 0,
+        };
+        anyhow::Error::from(InputError::Invalid {
+            file: file.clone(),
+            path: format!("column `{}`", col.name),
+            line: col.lines.get(index).copied().unwrap_or(1),
+            column: 1,
+            reason: e.to_string(),
+        })
+    })?;
+    Ok(StrainRecord {
+        path: path.to_path_buf(),
+        column: col,
+        load_n,
+    })
+}
+
+/// One station's suspension force: name, static, max, min and dynamic RMS, N.
+type StationRow = (String, f64, f64, f64, f64);
+
+/// Everything `loads` reports.
+struct Loads<'a> {
+    vehicle: &'a Vehicle,
+    course: &'a str,
+    speed_kmh: f64,
+    response: &'a Response,
+    window: Window,
+    stations: Vec<StationRow>,
+    hull_dyn: Stats,
+    hull_tot: Stats,
+    eq10: Eq10,
+    /// Eq. 10's amplitude and wavelength, m, and whether they are the course's.
+    sine: (f64, f64, bool),
+    cal: StrainCalibration,
+    strain: Option<StrainRecord>,
+}
+
 pub fn run(v: &Vehicle, a: &LoadsArgs) -> Result<()> {
     let cal = match &a.calibrate {
         Some(s) => parse_calibration(s)?,
         None => StrainCalibration::new(paper::STRAIN_CALIBRATION.0, paper::STRAIN_CALIBRATION.1)?,
     };
-    let strain = match &a.strain {
-        Some(p) => {
-            let text = trackride::input::read_text(p, trackride::input::FileKind::Csv)?;
-            let col =
-                trackride::input::csv_column(&text, &p.display().to_string(), a.column.as_deref())?;
-            let load = cal.convert(&col.values)?;
-            Some((p.clone(), col, load))
-        }
-        None => None,
-    };
+    let strain = a
+        .strain
+        .as_deref()
+        .map(|p| read_strain(p, a.column.as_deref(), &cal))
+        .transpose()?;
     let loaded = load_course(&a.run.course)?;
     let model = Model::from_vehicle(v);
     let settings = a.run.checked_settings(&model)?;
     a.run
         .check_memory(trackride::sim::available_channels(v).len(), 0, false)?;
-    let response = run_with_progress(v, &model, &loaded.course, &settings)?;
-    let window = Window::default_for(&response);
-    let m = metrics::channel_metrics(&response, window)?;
-    let get = |n: &str| m.iter().find(|c| c.name == n).expect("channel exists");
     // Eq. 10 on the course's sine, or the paper's 0.1 m / 7 m.
-    let (amp, lambda, from_course) = match &loaded.course.surface {
+    let sine = match &loaded.course.surface {
         Surface::Sine(s) => (s.amplitude_m, s.wavelength_m, true),
         _ => (0.1, 7.0, false),
     };
-    let eq10 = Eq10::new(v, amp, settings.speed_mps, lambda)?;
-    let station_rows: Vec<_> = v
-        .stations
-        .iter()
-        .map(|s| {
-            let f = get(&format!("susp_force_{}", s.name));
-            let st = f.stats;
-            let static_n = response
-                .channel(&format!("susp_force_{}", s.name))
-                .map_or(0.0, |c| c.data[0]);
-            (s.name.clone(), static_n, st.max, st.min, st.std_dev)
-        })
-        .collect();
-    let hull_dyn = get("hull_force_dyn").stats;
-    let hull_tot = get("hull_force_total").stats;
+    let eq10 = Eq10::new(v, sine.0, settings.speed_mps, sine.1)?;
+    let response = run_with_progress(v, &model, &loaded.course, &settings)?;
+    let window = Window::default_for(&response);
+    let m = metrics::channel_metrics(&response, window)?;
+    let get = |n: &str| {
+        m.iter()
+            .find(|c| c.name == n)
+            .map(|c| c.stats)
+            .ok_or_else(|| anyhow::anyhow!("the run has no channel {n}"))
+    };
+    let mut stations = Vec::new();
+    for s in &v.stations {
+        let name = format!("susp_force_{}", s.name);
+        let st = get(&name)?;
+        let static_n = response.channel(&name).map_or(0.0, |c| c.data[0]);
+        stations.push((s.name.clone(), static_n, st.max, st.min, st.std_dev));
+    }
+    let loads = Loads {
+        vehicle: v,
+        course: &loaded.course.name,
+        speed_kmh: a.run.speed_kmh,
+        response: &response,
+        window,
+        stations,
+        hull_dyn: get("hull_force_dyn")?,
+        hull_tot: get("hull_force_total")?,
+        eq10,
+        sine,
+        cal,
+        strain,
+    };
     if a.json {
-        return print_json(&json!({
-            "vehicle": v.name,
-            "course": loaded.course.name,
-            "speed_kmh": a.run.speed_kmh,
-            "solver": response.solver.name(),
-            "window": {"start_s": window.start_s, "end_s": window.end_s},
-            "stations": station_rows.iter().map(|(n, s0, mx, mn, sd)| json!({
+        return print_json(&loads.to_json());
+    }
+    loads.print();
+    Ok(())
+}
+
+impl Loads<'_> {
+    fn to_json(&self) -> serde_json::Value {
+        let (amp, lambda, _) = self.sine;
+        let (eq10, cal, hull_dyn, hull_tot) =
+            (&self.eq10, &self.cal, &self.hull_dyn, &self.hull_tot);
+        json!({
+            "vehicle": self.vehicle.name,
+            "course": self.course,
+            "speed_kmh": self.speed_kmh,
+            "solver": self.response.solver.name(),
+            "window": {"start_s": self.window.start_s, "end_s": self.window.end_s},
+            "stations": self.stations.iter().map(|(n, s0, mx, mn, sd)| json!({
                 "name": n, "static_n": s0, "max_n": mx, "min_n": mn, "dynamic_rms_n": sd,
             })).collect::<Vec<_>>(),
             "hull_force_dyn": {"max_abs_n": hull_dyn.max_abs, "rms_n": hull_dyn.rms, "peak_to_peak_n": hull_dyn.peak_to_peak},
@@ -112,105 +188,111 @@ pub fn run(v: &Vehicle, a: &LoadsArgs) -> Result<()> {
                 "load_n": cal.load_n, "strain_ue": cal.strain_ue, "n_per_ue": cal.n_per_ue(),
                 "paper_example_92ue_n": cal.load_for(92.0),
             },
-            "strain_record": strain.as_ref().map(|(p, col, load)| json!({
-                "file": p.display().to_string(), "column": col.name,
-                "peak_strain_ue": col.values.iter().cloned().fold(f64::MIN, f64::max),
-                "peak_load_n": load.iter().cloned().fold(f64::MIN, f64::max),
-                "min_load_n": load.iter().cloned().fold(f64::MAX, f64::min),
+            "strain_record": self.strain.as_ref().map(|r| json!({
+                "file": r.path.display().to_string(), "column": r.column.name,
+                "peak_strain_ue": r.column.values.iter().cloned().fold(f64::MIN, f64::max),
+                "peak_load_n": r.load_n.iter().cloned().fold(f64::MIN, f64::max),
+                "min_load_n": r.load_n.iter().cloned().fold(f64::MAX, f64::min),
             })),
-        }));
+        })
     }
-    outln!(
-        "Road loads of {} over {} at {} km/h ({} solver), window {:.2}–{:.2} s\n",
-        v.name,
-        loaded.course.name,
-        a.run.speed_kmh,
-        response.solver.name(),
-        window.start_s,
-        window.end_s
-    );
-    let mut t = Table::new(
-        &[
-            "station",
-            "static N",
-            "max N",
-            "min N",
-            "dynamic RMS N",
-            "max / static",
-        ],
-        &[
-            Align::Left,
-            Align::Right,
-            Align::Right,
-            Align::Right,
-            Align::Right,
-            Align::Right,
-        ],
-    );
-    for (n, s0, mx, mn, sd) in &station_rows {
-        t.row(vec![
-            n.clone(),
-            grouped(*s0, 0),
-            grouped(*mx, 0),
-            grouped(*mn, 0),
-            grouped(*sd, 0),
-            format!("{:.2}", mx / s0),
-        ]);
-    }
-    out!("{}", t.render());
-    outln!(
-        "\ntotal suspension force into the hull: static {} N, range {} … {} N; dynamic part peak |F| {} N, RMS {} N",
-        grouped(
-            response
-                .channel("hull_force_total")
-                .map_or(0.0, |c| c.data[0]),
-            0
-        ),
-        grouped(hull_tot.min, 0),
-        grouped(hull_tot.max, 0),
-        grouped(hull_dyn.max_abs, 0),
-        grouped(hull_dyn.rms, 0)
-    );
-    outln!(
-        "\nEq. 10, F_T = sqrt(Σk²Y² + ω²Σc²Y²), Y = {amp} m, λ = {lambda} m{}, ω = 2πv/λ = {:.4} rad/s:",
-        if from_course {
-            " (from the course)"
-        } else {
-            " (the paper's sine; this course is not a sine)"
-        },
-        eq10.omega_rad_per_s
-    );
-    outln!(
-        "  corrected (Y²)          {} N",
-        grouped(eq10.corrected_n(), 2)
-    );
-    outln!(
-        "  as printed (Y, not Y²)  {} N",
-        grouped(eq10.as_printed_n(), 2)
-    );
-    outln!(
-        "  paper prints            {} N  (corrected form {})",
-        grouped(paper::EQ10_PRINTED_N, 2),
-        pct(eq10.corrected_n(), paper::EQ10_PRINTED_N)
-    );
-    outln!(
-        "\nstrain calibration {} N at {} µm/m → {:.3} N per µm/m; the paper's 92 µm/m peak → {} N",
-        grouped(cal.load_n, 0),
-        cal.strain_ue,
-        cal.n_per_ue(),
-        grouped(cal.load_for(92.0), 2)
-    );
-    if let Some((p, col, load)) = &strain {
-        let peak_e = col.values.iter().cloned().fold(f64::MIN, f64::max);
-        let peak = load.iter().cloned().fold(f64::MIN, f64::max);
+
+    fn print(&self) {
         outln!(
-            "strain record {} column `{}`: {} samples, peak {:.2} µm/m → peak load {} N",
-            p.display(),
-            col.name,
-            col.values.len(),
-            peak_e,
-            grouped(peak, 0)
+            "Road loads of {} over {} at {} km/h ({} solver), window {:.2}–{:.2} s\n",
+            self.vehicle.name,
+            self.course,
+            self.speed_kmh,
+            self.response.solver.name(),
+            self.window.start_s,
+            self.window.end_s
+        );
+        self.print_stations();
+        self.print_eq10_and_strain();
+    }
+
+    fn print_stations(&self) {
+        let mut t = Table::new(
+            &[
+                "station",
+                "static N",
+                "max N",
+                "min N",
+                "dynamic RMS N",
+                "max / static",
+            ],
+            &[[Align::Left].as_slice(), &[Align::Right; 5]].concat(),
+        );
+        for (n, s0, mx, mn, sd) in &self.stations {
+            t.row(vec![
+                n.clone(),
+                grouped(*s0, 0),
+                grouped(*mx, 0),
+                grouped(*mn, 0),
+                grouped(*sd, 0),
+                format!("{:.2}", mx / s0),
+            ]);
+        }
+        out!("{}", t.render());
+        let (hull_tot, hull_dyn) = (&self.hull_tot, &self.hull_dyn);
+        outln!(
+            "\ntotal suspension force into the hull: static {} N, range {} … {} N; dynamic part peak |F| {} N, RMS {} N",
+            grouped(
+                self.response
+                    .channel("hull_force_total")
+                    .map_or(0.0, |c| c.data[0]),
+                0
+            ),
+            grouped(hull_tot.min, 0),
+            grouped(hull_tot.max, 0),
+            grouped(hull_dyn.max_abs, 0),
+            grouped(hull_dyn.rms, 0)
         );
     }
-    Ok(())
+
+    fn print_eq10_and_strain(&self) {
+        let (amp, lambda, from_course) = self.sine;
+        let (eq10, cal) = (&self.eq10, &self.cal);
+        outln!(
+            "\nEq. 10, F_T = sqrt(Σk²Y² + ω²Σc²Y²), Y = {amp} m, λ = {lambda} m{}, ω = 2πv/λ = {:.4} rad/s:",
+            if from_course {
+                " (from the course)"
+            } else {
+                " (the paper's sine; this course is not a sine)"
+            },
+            eq10.omega_rad_per_s
+        );
+        outln!(
+            "  corrected (Y²)          {} N",
+            grouped(eq10.corrected_n(), 2)
+        );
+        outln!(
+            "  as printed (Y, not Y²)  {} N",
+            grouped(eq10.as_printed_n(), 2)
+        );
+        outln!(
+            "  paper prints            {} N  (corrected form {})",
+            grouped(paper::EQ10_PRINTED_N, 2),
+            pct(eq10.corrected_n(), paper::EQ10_PRINTED_N)
+        );
+        outln!(
+            "\nstrain calibration {} N at {} µm/m → {:.3} N per µm/m; the paper's 92 µm/m peak → {} N",
+            grouped(cal.load_n, 0),
+            cal.strain_ue,
+            cal.n_per_ue(),
+            grouped(cal.load_for(92.0), 2)
+        );
+        if let Some(r) = &self.strain {
+            let peak_e = r.column.values.iter().cloned().fold(f64::MIN, f64::max);
+            let peak = r.load_n.iter().cloned().fold(f64::MIN, f64::max);
+            outln!(
+                "strain record {} column `{}`: {} samples, peak {:.2} µm/m → peak load {} N",
+                r.path.display(),
+                r.column.name,
+                r.column.values.len(),
+                peak_e,
+                grouped(peak, 0)
+            );
+        }
+    }
 }
