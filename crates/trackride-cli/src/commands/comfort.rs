@@ -153,6 +153,7 @@ fn run_simulation(v: &Vehicle, a: &ComfortArgs, weighting: Weighting) -> Result<
     // Refuse a sample rate the weighting cannot take before the run.
     let filter = WeightingFilter::new(weighting, fs_hz)
         .with_context(|| format!("--dt {}: the output step sets the sample rate", a.run.dt))?;
+    check_window(v, &loaded.course, a)?;
     let response = run_with_progress(v, &model, &loaded.course, &settings)?;
     let window = Window::default_for(&response);
     let (i0, i1) = window.indices(&response.time_s);
@@ -192,6 +193,42 @@ fn run_simulation(v: &Vehicle, a: &ComfortArgs, weighting: Weighting) -> Result<
         eprintln!("warning: {w}");
     }
     report(a, &filter, fs_hz, &source, source_json, &results)
+}
+
+/// Refuse a run whose metrics window (from the front wheel reaching the
+/// course to the end of the run or the rear wheel leaving the course,
+/// [`Window::default_for`]) is shorter than the running RMS's integration
+/// time, before the run, naming `--duration` or `--course`.
+fn check_window(v: &Vehicle, course: &trackride::terrain::Course, a: &ComfortArgs) -> Result<()> {
+    let speed_mps = trackride::units::kmh_to_mps(a.run.speed_kmh);
+    let road = trackride::sim::RoadInput::new(v, course, speed_mps);
+    let (entry_s, exit_s) = (road.course_entry_time_s(), road.course_exit_time_s());
+    let need_s = comfort::metrics::RUNNING_RMS_INTEGRATION_TIME_S;
+    let (start_s, end_s) = if entry_s >= a.run.duration {
+        (0.0, a.run.duration)
+    } else {
+        (entry_s, exit_s.min(a.run.duration))
+    };
+    if end_s - start_s >= need_s {
+        return Ok(());
+    }
+    let window = format!(
+        "the metrics window {start_s:.2}–{end_s:.2} s is {:.2} s long, and the ISO 2631-1 running RMS (MTVV) needs at least {need_s} s",
+        end_s - start_s
+    );
+    if exit_s < a.run.duration {
+        usage_bail!(
+            "--course {} at --speed-kmh {}: {window} (the vehicle is on the course for {:.2} s); use a longer course or a lower speed",
+            a.run.course,
+            a.run.speed_kmh,
+            exit_s - entry_s
+        );
+    }
+    usage_bail!(
+        "--duration {}: {window} (the front wheel reaches the course at {entry_s:.2} s); use --duration {} or more",
+        a.run.duration,
+        ((entry_s + need_s) * 100.0).ceil() / 100.0
+    );
 }
 
 /// An error in the record as an [`InputError`] naming the file, the column and the line.

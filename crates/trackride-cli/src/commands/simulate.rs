@@ -10,7 +10,7 @@ use trackride::metrics::{self, ChannelMetrics, Window};
 use trackride::sim::{self, ChannelKind, Response, RunSettings, SolverReport};
 use trackride::study::course::LoadedCourse;
 use trackride::study::spectra::channel_spectra;
-use trackride::transmissibility;
+use trackride::transmissibility::{self, PeakRatio};
 use trackride::{Model, Vehicle, units};
 
 use super::{UsageError, fnv1a_hex, print_json};
@@ -194,15 +194,7 @@ pub fn run(
     let selected: Vec<&str> = args.channels.iter().map(|c| c.trim()).collect();
     let select = (!selected.is_empty()).then_some(selected.as_slice());
     let known = sim::available_channels(vehicle);
-    if let Some(names) = select {
-        if let Some(bad) = names.iter().find(|n| !known.iter().any(|c| c.0 == **n)) {
-            return Err(UsageError(format!(
-                "--channels: no channel `{bad}` (`trackride channels` lists the {} channels of this vehicle)",
-                known.len()
-            ))
-            .into());
-        }
-    }
+    check_channel_names(select, &known)?;
     let cross: Vec<(String, String)> = args
         .cross
         .iter()
@@ -268,25 +260,7 @@ pub fn run(
         "dominant_frequency_hz": sp.dominant_hz.iter().map(|(n, f)| json!({"name": n, "frequency_hz": f})).collect::<Vec<_>>(),
         "cross_files": cross_files,
     });
-    let (i0, i1) = window.indices(&response.time_s);
-    let mut ratios = Vec::new();
-    for (label, output, input) in [
-        (
-            "wheel station 1 → hull CG (paper Table 11)",
-            "accel_hull_cg",
-            "accel_hull_L1",
-        ),
-        (
-            "hull CG → driver seat (paper Table 12)",
-            "accel_seat",
-            "accel_hull_cg",
-        ),
-    ] {
-        // No ratio when the input is still (a run that ends on the run-in).
-        if let Ok(pr) = transmissibility::peak_to_peak_ratio(&response, output, input, i0, i1) {
-            ratios.push((label, output, input, pr));
-        }
-    }
+    let ratios = peak_ratios(&response, window);
     summary["transmissibility"] = json!(
         ratios
             .iter()
@@ -307,6 +281,63 @@ pub fn run(
         return print_json(&summary);
     }
     print_summary(vehicle, &loaded, &settings, &response, window, &m);
+    print_spectra_and_ratios(&sp, &ratios);
+    let extra: String = cross_files.iter().map(|f| format!(", {f}")).collect();
+    outln!(
+        "\nwrote channels.csv, summary.json, psd.csv, spectrum.csv{extra} in {}",
+        out.path().display()
+    );
+    Ok(())
+}
+
+/// Refuse a `--channels` name the vehicle has no channel of.
+fn check_channel_names(
+    select: Option<&[&str]>,
+    known: &[(String, String, ChannelKind)],
+) -> Result<()> {
+    if let Some(bad) = select
+        .unwrap_or_default()
+        .iter()
+        .find(|n| !known.iter().any(|c| c.0 == **n))
+    {
+        usage_bail!(
+            "--channels: no channel `{bad}` (`trackride channels` lists the {} channels of this vehicle)",
+            known.len()
+        );
+    }
+    Ok(())
+}
+
+/// One of the paper's peak-to-peak transmissibilities: label, output and
+/// input channel, and the ratio.
+type Ratio = (&'static str, &'static str, &'static str, PeakRatio);
+
+/// The paper's peak-to-peak ratios (Tables 11 and 12) over `window`; none
+/// when the input is still (a run that ends on the run-in) or not recorded.
+fn peak_ratios(response: &Response, window: Window) -> Vec<Ratio> {
+    let (i0, i1) = window.indices(&response.time_s);
+    let mut ratios = Vec::new();
+    for (label, output, input) in [
+        (
+            "wheel station 1 → hull CG (paper Table 11)",
+            "accel_hull_cg",
+            "accel_hull_L1",
+        ),
+        (
+            "hull CG → driver seat (paper Table 12)",
+            "accel_seat",
+            "accel_hull_cg",
+        ),
+    ] {
+        if let Ok(pr) = transmissibility::peak_to_peak_ratio(response, output, input, i0, i1) {
+            ratios.push((label, output, input, pr));
+        }
+    }
+    ratios
+}
+
+/// The dominant PSD frequencies and the peak-to-peak ratios, as text.
+fn print_spectra_and_ratios(sp: &SpectraFiles, ratios: &[Ratio]) {
     let dominant: Vec<String> = [
         ("hull CG", "accel_hull_cg"),
         ("seat", "accel_seat"),
@@ -330,7 +361,7 @@ pub fn run(
     if !ratios.is_empty() {
         outln!("\npeak-to-peak transmissibility (the paper's definition):");
     }
-    for (label, o, i, pr) in &ratios {
+    for (label, o, i, pr) in ratios {
         outln!(
             "  {label}: {o} / {i} = {:.3} / {:.3} = {:.3}",
             pr.output_pp,
@@ -338,12 +369,6 @@ pub fn run(
             pr.ratio
         );
     }
-    let extra: String = cross_files.iter().map(|f| format!(", {f}")).collect();
-    outln!(
-        "\nwrote channels.csv, summary.json, psd.csv, spectrum.csv{extra} in {}",
-        out.path().display()
-    );
-    Ok(())
 }
 
 /// `trackride channels`: every channel a run of `vehicle` records, in
