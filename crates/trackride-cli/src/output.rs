@@ -388,8 +388,7 @@ impl OutputDir {
             targets.push(path);
         }
         let pid = std::process::id();
-        let others: Vec<Pending> = std::mem::take(&mut self.record.pending);
-        self.record.pending = files
+        let mine: Vec<Pending> = files
             .iter()
             .map(|(rel, bytes)| {
                 let (folder, base) = rel.rsplit_once('/').unwrap_or(("", rel));
@@ -405,8 +404,9 @@ impl OutputDir {
                 }
             })
             .collect();
-        let mine = self.record.pending.len();
-        self.record.pending.extend(others);
+        // Recorded before the first byte is written, so a killed run's
+        // temporaries are known to the next run.
+        self.record.pending.extend(mine.iter().cloned());
         self.save()?;
         for (path, (_, bytes)) in targets.iter().zip(files) {
             if let Some(parent) = path.parent() {
@@ -415,8 +415,10 @@ impl OutputDir {
             }
             write_atomic(path, bytes)?;
         }
-        let others = self.record.pending.split_off(mine);
-        for p in std::mem::replace(&mut self.record.pending, others) {
+        self.record
+            .pending
+            .retain(|p| !mine.iter().any(|m| m.temporary == p.temporary));
+        for p in mine {
             self.written.insert(p.file.clone());
             self.record.files.insert(p.file, p.entry);
         }
