@@ -24,7 +24,8 @@ fn number(s: &str) -> Result<f64, String> {
     }
 }
 
-/// A finite number > 0.
+/// A finite number > 0, refused as "must be positive, got S" (or "`S`
+/// is not a number", "`S`: must be a finite number").
 pub fn positive(s: &str) -> Result<f64, String> {
     let v = number(s)?;
     if v > 0.0 {
@@ -61,20 +62,6 @@ pub fn frequency_hz(s: &str) -> Result<f64, String> {
         Ok(v)
     } else {
         Err(format!("must be 0.001 to 10000 Hz, got {}", s.trim()))
-    }
-}
-
-/// A finite number > 0 (`ride-limit` and `report` `--dt`, `--limit-w`, …),
-/// refused as "`S`: must be a positive number".
-pub fn parse_positive(s: &str) -> Result<f64, String> {
-    let v: f64 = s
-        .trim()
-        .parse()
-        .map_err(|_| format!("`{s}` is not a number"))?;
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        Err(format!("`{s}`: must be a positive number"))
     }
 }
 
@@ -128,20 +115,15 @@ mod tests {
     use super::*;
 
     #[test]
-    fn positive_number_parse() {
-        assert_eq!(parse_positive("6").unwrap(), 6.0);
-        for bad in ["0", "-1", "nan", "w"] {
-            assert!(parse_positive(bad).is_err(), "{bad}");
-        }
-    }
-
-    #[test]
     fn parsers_accept_and_refuse() {
         assert_eq!(positive("15"), Ok(15.0));
         assert_eq!(positive(" 1e-3 "), Ok(1e-3));
-        for bad in ["0", "-15", "nan", "inf", "-inf", "", "abc", "1e999"] {
+        for bad in [
+            "0", "-15", "nan", "inf", "-inf", "", "abc", "1e999", "-1", "w",
+        ] {
             assert!(positive(bad).is_err(), "{bad}");
         }
+        assert_eq!(positive("-6").unwrap_err(), "must be positive, got -6");
         assert_eq!(sweep_points("300"), Ok(300));
         for bad in ["0", "1", "-3", "100000000", "2.5"] {
             assert!(sweep_points(bad).is_err(), "{bad}");

@@ -5,6 +5,9 @@
 //!
 //! The engine's error types are classified here variant by variant, with
 //! exhaustive matches: a new variant does not compile until it is placed.
+//! Where the engine classifies its own variants ([`SimError::is_user_error`])
+//! that answer is used, so there is one source of truth; the match here only
+//! lists the variants and follows the nested errors.
 
 use trackride::comfort::ComfortError;
 use trackride::dsp::DspError;
@@ -27,14 +30,14 @@ pub const INTERNAL_ERROR: u8 = 1;
 
 fn sim(e: &SimError) -> bool {
     match e {
-        // The model or the tolerances the user chose cannot be run.
+        SimError::Static(s) => statics(s),
+        SimError::Modal(m) => modal(m),
+        // The engine's own answer for its leaf variants.
         SimError::BadSetting { .. }
         | SimError::StepTooCoarse { .. }
         | SimError::Incomplete { .. }
-        | SimError::TooStiff { .. } => true,
-        SimError::Static(s) => statics(s),
-        SimError::Modal(m) => modal(m),
-        SimError::Linalg(_) => false,
+        | SimError::TooStiff { .. }
+        | SimError::Linalg(_) => e.is_user_error(),
     }
 }
 
@@ -55,7 +58,9 @@ fn modal(e: &ModalError) -> bool {
 
 fn ride_limit(e: &RideLimitError) -> bool {
     match e {
-        RideLimitError::BadSetting { .. } => true,
+        RideLimitError::BadSetting { .. }
+        | RideLimitError::TooManySamples { .. }
+        | RideLimitError::TooMuchWork { .. } => true,
         RideLimitError::Sim(s) => sim(s),
         RideLimitError::Search { source, .. } => search(source),
         RideLimitError::MissingChannel(_) => false,
@@ -90,6 +95,8 @@ fn transmissibility(e: &TransmissibilityError) -> bool {
 fn study(e: &StudyError) -> bool {
     match e {
         StudyError::Speed { .. }
+        | StudyError::TooManySamples { .. }
+        | StudyError::Memory { .. }
         | StudyError::Dsp(_)
         | StudyError::Loads(_)
         | StudyError::Comfort(_) => true,

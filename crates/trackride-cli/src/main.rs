@@ -163,10 +163,30 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", message(&e));
             ExitCode::from(exit::code(&e))
         }
     }
+}
+
+/// The error and its causes joined by `: `, each cause left out when the
+/// message before it already says it (an error that prints its source, as
+/// `class A: at 0.278 m/s: …` does, is not repeated by the chain).
+fn message(e: &anyhow::Error) -> String {
+    let mut out = String::new();
+    let mut previous = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if !previous.is_empty() && previous.contains(&text) {
+            continue;
+        }
+        if !out.is_empty() {
+            out.push_str(": ");
+        }
+        out.push_str(&text);
+        previous = text;
+    }
+    out
 }
 
 /// The vehicle selected by `--vehicle`, or the embedded default.
@@ -252,5 +272,44 @@ fn run(cli: Cli) -> Result<()> {
             let (v, text, label) = load_vehicle_text(cli.vehicle.as_ref())?;
             report::run(&v, &text, &label, &args)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::message;
+
+    /// An error whose message includes its source's.
+    #[derive(Debug)]
+    struct Outer(Inner);
+
+    #[derive(Debug)]
+    struct Inner;
+
+    impl std::fmt::Display for Outer {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            write!(f, "outer: {}", self.0)
+        }
+    }
+
+    impl std::fmt::Display for Inner {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str("inner")
+        }
+    }
+
+    impl std::error::Error for Outer {
+        fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+            Some(&self.0)
+        }
+    }
+
+    impl std::error::Error for Inner {}
+
+    #[test]
+    fn a_cause_the_message_already_says_is_not_repeated() {
+        assert_eq!(message(&anyhow::Error::new(Outer(Inner))), "outer: inner");
+        let e = anyhow::Error::new(Inner).context("while reading");
+        assert_eq!(message(&e), "while reading: inner");
     }
 }

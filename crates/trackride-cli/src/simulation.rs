@@ -7,6 +7,9 @@ use std::io::IsTerminal;
 
 use anyhow::Result;
 use clap::{Args, ValueEnum};
+use trackride::mobility::RideLimitError;
+use trackride::mobility::ride_limit;
+use trackride::modal::StepLimit;
 use trackride::sim::{self, NonlinearOptions, Response, RunSettings, Solver, Tolerances};
 use trackride::study::course::{self, CourseError, LoadedCourse};
 use trackride::terrain::Course;
@@ -99,6 +102,16 @@ impl RunArgs {
                 "--dt {} s is longer than --duration {} s",
                 self.dt,
                 self.duration
+            );
+        }
+        let samples = (self.duration / self.dt).round() + 1.0;
+        if samples > sim::MAX_SAMPLES as f64 {
+            usage_bail!(
+                "--duration {} at --dt {}: {} output samples, above the limit of {} a run; shorten --duration or coarsen --dt",
+                self.duration,
+                self.dt,
+                crate::render::grouped(samples, 0),
+                sim::MAX_SAMPLES
             );
         }
         let settings = self.settings();
@@ -236,4 +249,124 @@ pub fn run_channels_with_progress(
         b.finish_and_clear();
     }
     Ok(r?)
+}
+
+/// The step of a study as the user knows it: `--dt S` when given, else
+/// the automatic step and, when it is below the command's `default_s`, the
+/// mode that set it.
+pub fn step_words(dt_s: f64, given: bool, default_s: f64, limit: &StepLimit) -> String {
+    let dt = short(dt_s);
+    if given {
+        format!("--dt {dt}")
+    } else if dt_s < default_s {
+        format!(
+            "the automatic step (--dt) of {dt} s, {} samples per period of the vehicle's highest mode at {:.2} Hz",
+            trackride::sim::MIN_SAMPLES_PER_PERIOD,
+            limit.f_max_hz
+        )
+    } else {
+        format!("the default step (--dt) of {dt} s")
+    }
+}
+
+/// `x` to 12 significant digits, shortest form (`5e-6` s of the 1–2–5
+/// series prints as `0.000005`, not `0.0000049999999999999996`).
+fn short(x: f64) -> String {
+    let rounded: f64 = format!("{x:.11e}").parse().unwrap_or(x);
+    format!("{rounded}")
+}
+
+/// Bytes in a GiB.
+const GIB: f64 = (1u64 << 30) as f64;
+
+/// Refuse a `report` whose runs would exceed `max_memory_gb` or the sample
+/// or work limits, before any folder is made ([`trackride::study::budget::check`]),
+/// with messages naming `--dt` and `--max-memory-gb`.
+///
+/// # Errors
+/// [`UsageError`] naming the options; the engine's error when the modes
+/// cannot be computed.
+pub fn check_study(
+    vehicle: &Vehicle,
+    steps: trackride::study::Steps,
+    dt_given: bool,
+    max_memory_gb: f64,
+) -> Result<()> {
+    use trackride::study::{DURATION_S, StudyError, budget};
+    let model = Model::from_vehicle(vehicle);
+    let limit = StepLimit::of(&model)?;
+    let remedy = if dt_given {
+        "a coarser --dt"
+    } else {
+        "a vehicle whose highest mode is lower (a very stiff element on a light mass sets it)"
+    };
+    let err = match budget::check(vehicle, &model, steps, max_memory_gb * GIB) {
+        Ok(_) => return Ok(()),
+        Err(e) => e,
+    };
+    let message = match err {
+        StudyError::TooManySamples { dt_s, samples } => format!(
+            "{}: each {DURATION_S} s run over a track would have {} samples, above the limit of {}; the report needs {remedy}",
+            step_words(dt_s, dt_given, trackride::study::DT_S, &limit),
+            crate::render::grouped(samples, 0),
+            trackride::sim::MAX_SAMPLES
+        ),
+        StudyError::Memory {
+            dt_s,
+            samples,
+            channels,
+            bytes,
+            ..
+        } => format!(
+            "{}: the {} runs of {DURATION_S} s record {} samples × {channels} channels each, about {:.1} GiB of memory, above --max-memory-gb {max_memory_gb}; raise --max-memory-gb or use {remedy}",
+            step_words(dt_s, dt_given, trackride::study::DT_S, &limit),
+            budget::RUNS,
+            crate::render::grouped(samples, 0),
+            bytes / GIB
+        ),
+        StudyError::RideLimit(r) => {
+            let step = step_words(
+                steps.ride_limit_s,
+                dt_given,
+                ride_limit::DEFAULT_DT_S,
+                &limit,
+            );
+            match ride_limit_budget_message(&r, &step, remedy) {
+                Some(m) => format!("the report's ride-limit curve: {m}"),
+                None => return Err(StudyError::RideLimit(r).into()),
+            }
+        }
+        other => return Err(other.into()),
+    };
+    Err(UsageError(message).into())
+}
+
+/// The usage message of a ride-limit run too long or too much work
+/// ([`RideLimitError::TooManySamples`], [`RideLimitError::TooMuchWork`]),
+/// beginning with the `step` (as [`step_words`] names it) and ending with
+/// `remedy`; `None` for any other error.
+pub fn ride_limit_budget_message(e: &RideLimitError, step: &str, remedy: &str) -> Option<String> {
+    match e {
+        RideLimitError::TooManySamples {
+            what,
+            speed_mps,
+            duration_s,
+            samples,
+            ..
+        } => Some(format!(
+            "the slowest {what} run, at {:.2} km/h, lasts {duration_s:.0} s: {} samples at {step}, above the limit of {} samples a run; use {remedy}",
+            units::mps_to_kmh(*speed_mps),
+            crate::render::grouped(*samples, 0),
+            trackride::sim::MAX_SAMPLES
+        )),
+        RideLimitError::TooMuchWork { work } => Some(format!(
+            "the searches would take about {:.1e} state-steps ({} runs of up to {} steps of {} states at {step}), above the budget of {:.0e}; use {remedy}",
+            work.state_steps,
+            work.runs,
+            crate::render::grouped(work.longest_steps, 0),
+            work.states,
+            ride_limit::MAX_STATE_STEPS
+        )),
+        _ => None,
+    }
 }

@@ -301,9 +301,9 @@ fn ride_limit_chooses_its_step_for_a_15_hz_wheel_hop_and_takes_dt() {
             "too coarse for the vehicle's highest mode at 15.31 Hz",
         ),
         ("0.02", "at least 100 Hz"),
-        ("-1", "must be a positive number"),
-        ("0", "must be a positive number"),
-        ("inf", "must be a positive number"),
+        ("-1", "must be positive"),
+        ("0", "must be positive"),
+        ("inf", "must be a finite number"),
     ] {
         let mut a = vec!["--vehicle", f.as_str(), "ride-limit", "--dt", dt];
         a.extend(quick);

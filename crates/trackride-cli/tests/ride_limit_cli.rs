@@ -121,9 +121,9 @@ fn bad_arguments_exit_2_with_clear_errors() {
         (vec!["--classes", "H-A"], "backwards"),
         (vec!["--rms-mm", "-5"], "positive number of millimetres"),
         (vec!["--rms-mm", "5,x"], "not a number"),
-        (vec!["--limit-w", "0"], "must be a positive number"),
-        (vec!["--limit-w", "-6"], "must be a positive number"),
-        (vec!["--obstacle-m", "0"], "must be a positive number"),
+        (vec!["--limit-w", "0"], "must be positive"),
+        (vec!["--limit-w", "-6"], "must be positive"),
+        (vec!["--obstacle-m", "0"], "must be positive"),
         (
             vec!["--classes", "D", "--rms-mm", "5"],
             "cannot be used with",

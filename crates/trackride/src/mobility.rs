@@ -63,6 +63,35 @@ pub enum RideLimitError {
     /// The simulation did not record a channel the analysis needs.
     #[error("the simulation has no channel `{0}`")]
     MissingChannel(&'static str),
+    /// The slowest run of a search would record more samples than one run
+    /// may ([`crate::sim::MAX_SAMPLES`]).
+    #[error(
+        "the slowest {what} run, at {speed_mps:.3} m/s, lasts {duration_s:.0} s: {samples:.0} samples at dt = {dt_s} s exceed the limit of {}",
+        crate::sim::MAX_SAMPLES
+    )]
+    TooManySamples {
+        /// Which runs: `absorbed-power` or `obstacle`.
+        what: &'static str,
+        /// Speed of the slowest run, m/s.
+        speed_mps: f64,
+        /// Its simulated time, s.
+        duration_s: f64,
+        /// Output step, s.
+        dt_s: f64,
+        /// Its output samples.
+        samples: f64,
+    },
+    /// The runs of a study would be more work than
+    /// [`ride_limit::MAX_STATE_STEPS`] (estimated before any run,
+    /// [`ride_limit::Work`]).
+    #[error(
+        "about {:.2e} state-steps ({} runs of up to {:.3e} steps of {} states), above the budget of {:.0e}",
+        work.state_steps, work.runs, work.longest_steps, work.states, ride_limit::MAX_STATE_STEPS
+    )]
+    TooMuchWork {
+        /// The estimate.
+        work: ride_limit::Work,
+    },
 }
 
 /// Errors of the speed search.

@@ -4,10 +4,13 @@
 
 mod common;
 
+use trackride::mobility::{self, RideLimitError, RideLimitSettings, RoughnessLevel, ride_limit};
+use trackride::modal::StepLimit;
 use trackride::sim::{
     NonlinearOptions, RoadInput, RunSettings, SimError, Simulator, Solver, StiffCause, Tolerances,
     simulate,
 };
+use trackride::study::{self, StudyError};
 use trackride::terrain::Course;
 use trackride::{Model, Vehicle};
 
@@ -76,7 +79,7 @@ fn within_minutes<T: Send + 'static>(minutes: u64, f: impl FnOnce() -> T + Send 
 }
 
 /// The BMP-II with `edits` applied (each `(from, to, count)`).
-fn edited(edits: &'static [(&'static str, &'static str, usize)]) -> Vehicle {
+fn edited(edits: &[(&str, &str, usize)]) -> Vehicle {
     common::bmp2_edited(edits)
 }
 
@@ -109,25 +112,10 @@ const LIGHT_WHEELS_STIFF_STOPS: &[(&str, &str, usize)] = &[
     ),
 ];
 
-/// As [`LIGHT_WHEELS_STIFF_STOPS`], with equal compression and rebound
+/// With [`LIGHT_WHEELS_STIFF_STOPS`]: equal compression and rebound
 /// rates (no damper-direction switch to chatter on) and 1 mm of travel each
 /// way, so the stiff stops are engaged much of the time.
-const LIGHT_WHEELS_ENGAGED_STOPS: &[(&str, &str, usize)] = &[
-    (
-        "wheel_mass_kg = { value = 145.07,",
-        "wheel_mass_kg = { value = 1,",
-        6,
-    ),
-    (
-        "wheel_mass_kg = { value = 398.7,",
-        "wheel_mass_kg = { value = 1,",
-        6,
-    ),
-    (
-        "stop_stiffness_n_per_m = { value = 1.0e6,",
-        "stop_stiffness_n_per_m = { value = 1e12,",
-        3,
-    ),
+const ENGAGED_STOPS: &[(&str, &str, usize)] = &[
     (
         "damper.rebound_n_s_per_m = { value = 690.93,",
         "damper.rebound_n_s_per_m = { value = 4732,",
@@ -148,9 +136,10 @@ const LIGHT_WHEELS_ENGAGED_STOPS: &[(&str, &str, usize)] = &[
 
 /// A 60 s nonlinear run of the edited BMP-II over `sine-7m` at 15 km/h,
 /// under the watchdog.
-fn nonlinear_60s(edits: &'static [(&'static str, &'static str, usize)]) -> Result<(), SimError> {
+fn nonlinear_60s(edits: &[(&'static str, &'static str, usize)]) -> Result<(), SimError> {
+    let edits = edits.to_vec();
     within_minutes(5, move || {
-        let vehicle = edited(edits);
+        let vehicle = edited(&edits);
         let model = Model::from_vehicle(&vehicle);
         let course = Course::builtin("sine-7m").unwrap();
         let settings = RunSettings {
@@ -241,7 +230,7 @@ fn a_chattering_damper_stops_the_run_early_and_is_named() {
 /// the step near 3.3e-6 s: the run stops early naming a stop.
 #[test]
 fn an_engaged_stiff_stop_stops_the_run_early_and_is_named() {
-    match nonlinear_60s(LIGHT_WHEELS_ENGAGED_STOPS) {
+    match nonlinear_60s(&[LIGHT_WHEELS_STIFF_STOPS, ENGAGED_STOPS].concat()) {
         Err(
             e @ SimError::TooStiff {
                 cause: StiffCause::TimeScale { .. },
@@ -351,4 +340,189 @@ fn a_stiff_pad_on_light_wheels_is_refused_for_its_step() {
             other => panic!("expected StepTooCoarse, got {other:?}"),
         }
     }
+}
+
+/// `per_side` identical stations a side, 0.1 m apart, under a hull of
+/// `hull` (mass kg, pitch and roll inertia kg·m²) with a seat of `seat`
+/// (mass kg, stiffness N/m, damping N·s/m).
+fn stations_a_side(per_side: usize, hull: (f64, f64, f64), seat: (f64, f64, f64)) -> Vehicle {
+    let mut stations = Vec::new();
+    for left in [true, false] {
+        for i in 0..per_side {
+            stations.push(common::spec::St {
+                left,
+                x: 2.45 - 0.1 * i as f64,
+                y: if left { 1.275 } else { -1.275 },
+                wheel_mass: 145.0,
+                k: 75_530.0,
+                damper: Some((4_732.0, 690.93)),
+                ground: None,
+            });
+        }
+    }
+    common::spec::Spec {
+        gravity: 9.80665,
+        linear_damping: "compression",
+        hull,
+        seat: (seat.0, seat.1, seat.2, 1.9, 0.45),
+        ground: (75_530.0, 1_000.0),
+        track: common::spec::Track::Parallel(65_672.0),
+        stations,
+    }
+    .vehicle()
+}
+
+/// The default curve's settings and levels (classes A–H).
+fn curve(dt_s: f64) -> (RideLimitSettings, Vec<RoughnessLevel>) {
+    let settings = RideLimitSettings {
+        dt_s,
+        ..RideLimitSettings::default()
+    };
+    let levels = ('A'..='H')
+        .map(|c| RoughnessLevel::class(c, &settings.road).unwrap())
+        .collect();
+    (settings, levels)
+}
+
+/// 50 stations a side under a 10 kg hull: the hull modes reach 176 Hz, the
+/// step falls to 0.5 ms and the curve ran for minutes. The study refuses it
+/// from its estimate before any run (under the watchdog: the refusal takes
+/// milliseconds), while the BMP-II's default curve and 50 stations under
+/// the BMP-like hull stay below the budget, the BMP-II far below.
+#[test]
+fn a_ride_limit_study_beyond_the_work_budget_is_refused_before_any_run() {
+    let light = stations_a_side(50, (10.0, 40.0, 10.0), (1.0, 175.0, 6.36));
+    let model = Model::from_vehicle(&light);
+    let dt = StepLimit::of(&model)
+        .unwrap()
+        .step(ride_limit::DEFAULT_DT_S);
+    assert_eq!(dt, 5e-4);
+    let (settings, levels) = curve(dt);
+    let e = within_minutes(1, move || {
+        let model = Model::from_vehicle(&light);
+        mobility::study(&light, &model, &levels, &settings, None, &|_| {}).map(|_| ())
+    })
+    .unwrap_err();
+    let RideLimitError::TooMuchWork { work } = e else {
+        panic!("{e}");
+    };
+    assert_eq!(work.states, 208);
+    assert!(
+        work.state_steps > 5.0 * ride_limit::MAX_STATE_STEPS,
+        "{work:?}"
+    );
+
+    let (settings, levels) = curve(ride_limit::DEFAULT_DT_S);
+    let fifty = stations_a_side(50, (30_000.0, 150_000.0, 30_000.0), (90.0, 17_500.0, 636.0));
+    for (vehicle, margin) in [(Vehicle::bmp2(), 10.0), (fifty, 1.0)] {
+        let model = Model::from_vehicle(&vehicle);
+        let w = ride_limit::check_work(&vehicle, &model, levels.len(), &settings, None).unwrap();
+        assert!(
+            w.state_steps * margin < ride_limit::MAX_STATE_STEPS,
+            "{w:?}"
+        );
+    }
+}
+
+/// A step that gives the slowest run more samples than a run may is
+/// refused before any run, naming the run and its samples.
+#[test]
+fn a_ride_limit_step_beyond_the_sample_limit_is_refused() {
+    let v = Vehicle::bmp2();
+    let (settings, levels) = curve(1e-5);
+    let e = mobility::study(
+        &v,
+        &Model::from_vehicle(&v),
+        &levels,
+        &settings,
+        None,
+        &|_| {},
+    )
+    .unwrap_err();
+    assert!(
+        matches!(e, RideLimitError::TooManySamples { what: "absorbed-power", samples, .. } if samples > 3.6e8),
+        "{e}"
+    );
+}
+
+/// The report's study of a vehicle with a 19.2 kHz mode (a 1e6 kg hull on
+/// 1e12 N/m wheel rates and pads): the automatic step is 5 µs and the six
+/// runs would hold about 21 GiB; [`study::budget::check`] refuses it
+/// before any run. The BMP-II's study is far below the 4 GiB default.
+#[test]
+fn a_study_beyond_the_memory_budget_is_refused_before_any_run() {
+    let stiff = common::bmp2_edited(&[
+        (
+            "mass_kg = { value = 10250, source = \"paper Table 2: hull",
+            "mass_kg = { value = 1e6, source = \"paper Table 2: hull",
+            1,
+        ),
+        (
+            "wheel_rate_n_per_m = { value = 75530,",
+            "wheel_rate_n_per_m = { value = 1e12,",
+            3,
+        ),
+        (
+            "stiffness_n_per_m = { value = 75530,",
+            "stiffness_n_per_m = { value = 1e12,",
+            1,
+        ),
+    ]);
+    let model = Model::from_vehicle(&stiff);
+    let steps = study::Steps::choose(&model, None).unwrap();
+    assert!(steps.tracks_s <= 5e-6, "{steps:?}");
+    let four_gib = 4.0 * (1u64 << 30) as f64;
+    let e = study::budget::check(&stiff, &model, steps, four_gib).unwrap_err();
+    let StudyError::Memory {
+        bytes, channels, ..
+    } = e
+    else {
+        panic!("{e}");
+    };
+    assert!(bytes > 20.0 * (1u64 << 30) as f64, "{bytes}");
+    assert_eq!(channels, study::recorded_channels(&stiff).len());
+
+    let bmp2 = Vehicle::bmp2();
+    let model = Model::from_vehicle(&bmp2);
+    let steps = study::Steps::choose(&model, None).unwrap();
+    let e = study::budget::check(&bmp2, &model, steps, four_gib).unwrap();
+    assert!(e.memory_bytes * 10.0 < four_gib, "{e:?}");
+    // A step that gives each 60 s run more samples than a run may.
+    let fine = study::Steps {
+        tracks_s: 1e-6,
+        ride_limit_s: 1e-2,
+    };
+    assert!(matches!(
+        study::budget::check(&bmp2, &model, fine, f64::INFINITY),
+        Err(StudyError::TooManySamples { .. })
+    ));
+    // The ride-limit curve's slowest run at 0.1 ms is refused likewise.
+    let fine = study::Steps {
+        tracks_s: 1e-3,
+        ride_limit_s: 1e-4,
+    };
+    assert!(matches!(
+        study::budget::check(&bmp2, &model, fine, four_gib),
+        Err(StudyError::RideLimit(RideLimitError::TooManySamples { .. }))
+    ));
+}
+
+/// The study records 2 channels a station (suspension force and lift-off)
+/// and a fixed set of at most 14, not the 7 a station of a full run: 50
+/// stations a side record at most 214 channels of 710.
+#[test]
+fn the_study_records_two_channels_a_station() {
+    let fifty = stations_a_side(50, (30_000.0, 150_000.0, 30_000.0), (90.0, 17_500.0, 636.0));
+    let names = study::recorded_channels(&fifty);
+    assert!(trackride::sim::available_channels(&fifty).len() >= 7 * 100);
+    let per_station = names
+        .iter()
+        .filter(|n| n.starts_with("susp_force_") || n.starts_with("lift_off_"))
+        .count();
+    assert_eq!(per_station, 2 * 100, "{names:?}");
+    assert!(names.len() <= 2 * 100 + 14, "{names:?}");
+    // Every name is a channel the simulator knows.
+    let model = Model::from_vehicle(&fifty);
+    let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+    Simulator::new(&fifty, &model, 1e-3, Solver::Linear, Some(&refs)).unwrap();
 }

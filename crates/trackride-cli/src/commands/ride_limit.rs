@@ -11,7 +11,7 @@ use anyhow::Result;
 use clap::Args;
 use serde_json::{Value, json};
 use trackride::mobility::obstacle::{self, ObstacleResult, ObstacleSettings};
-use trackride::mobility::ride_limit::{self, LevelResult, RideLimitSettings};
+use trackride::mobility::ride_limit::{self, LevelResult, RideLimitError, RideLimitSettings};
 use trackride::mobility::{LimitSpeed, Progress, RoughnessLevel, SearchSettings};
 use trackride::modal::StepLimit;
 use trackride::sim::{NonlinearOptions, Solver, Tolerances};
@@ -102,37 +102,37 @@ pub struct RideLimitArgs {
     #[arg(long, value_name = "LIST", value_parser = parse_rms, allow_hyphen_values = true)]
     pub rms_mm: Option<RmsList>,
     /// Absorbed-power limit at the seat, W.
-    #[arg(long, value_name = "W", default_value_t = trackride::comfort::DEFAULT_LIMIT_W, value_parser = crate::args::parse_positive, allow_hyphen_values = true)]
+    #[arg(long, value_name = "W", default_value_t = trackride::comfort::DEFAULT_LIMIT_W, value_parser = crate::args::positive, allow_hyphen_values = true)]
     pub limit_w: f64,
     /// Also find the speed at which a half-round obstacle of this height
     /// (chord twice the height, under both tracks) reaches the peak seat
     /// acceleration limit, m.
-    #[arg(long, value_name = "H", value_parser = crate::args::parse_positive, allow_hyphen_values = true)]
+    #[arg(long, value_name = "H", value_parser = crate::args::positive, allow_hyphen_values = true)]
     pub obstacle_m: Option<f64>,
     /// Peak seat acceleration limit over the obstacle, g.
-    #[arg(long, value_name = "G", default_value_t = 2.5, value_parser = crate::args::parse_positive, allow_hyphen_values = true)]
+    #[arg(long, value_name = "G", default_value_t = 2.5, value_parser = crate::args::positive, allow_hyphen_values = true)]
     pub obstacle_limit_g: f64,
     /// Solver (nonlinear: asymmetric dampers, lift-off and bump stops).
     #[arg(long, value_enum, default_value_t = SolverArg::Linear)]
     pub solver: SolverArg,
     /// Road length driven at every speed, m.
-    #[arg(long, value_name = "M", default_value_t = ride_limit::DEFAULT_LENGTH_M, value_parser = crate::args::parse_positive, allow_hyphen_values = true)]
+    #[arg(long, value_name = "M", default_value_t = ride_limit::DEFAULT_LENGTH_M, value_parser = crate::args::positive, allow_hyphen_values = true)]
     pub length_m: f64,
     /// Seed of the random road (the same road at every speed).
     #[arg(long, default_value_t = ride_limit::DEFAULT_SEED)]
     pub seed: u64,
     /// Lowest speed searched, km/h.
-    #[arg(long, value_name = "V", default_value_t = 1.0, value_parser = crate::args::parse_positive, allow_hyphen_values = true)]
+    #[arg(long, value_name = "V", default_value_t = 1.0, value_parser = crate::args::positive, allow_hyphen_values = true)]
     pub min_kmh: f64,
     /// Highest speed searched, km/h.
-    #[arg(long, value_name = "V", default_value_t = 100.0, value_parser = crate::args::parse_positive, allow_hyphen_values = true)]
+    #[arg(long, value_name = "V", default_value_t = 100.0, value_parser = crate::args::positive, allow_hyphen_values = true)]
     pub max_kmh: f64,
     /// Output step of the absorbed-power runs, s (at most 0.01: the
     /// absorbed-power filter needs 100 Hz). Default: 0.01 s, or the largest
     /// of 5, 2, 1, 0.5 ms … that gives the vehicle's highest mode 10 samples
     /// per period. The obstacle runs use 1 ms (or finer, likewise), or --dt
     /// when it is finer.
-    #[arg(long, value_name = "S", value_parser = crate::args::parse_positive, allow_hyphen_values = true)]
+    #[arg(long, value_name = "S", value_parser = crate::args::positive, allow_hyphen_values = true)]
     pub dt: Option<f64>,
     /// Print JSON.
     #[arg(long)]
@@ -162,17 +162,6 @@ impl RideLimitArgs {
                 "--length-m {}: at most {} m of road per simulation",
                 self.length_m,
                 ride_limit::MAX_LENGTH_M
-            );
-        }
-        // The slowest run is the longest: bound it before any simulation.
-        let longest_s = (self.length_m + 2.0) / kmh_to_mps(self.min_kmh);
-        let samples = longest_s / 1e-3;
-        if samples > trackride::sim::MAX_SAMPLES as f64 {
-            usage_bail!(
-                "--length-m {} at --min-kmh {}: the slowest run lasts {longest_s:.0} s, too long to simulate (at most {} samples); shorten --length-m or raise --min-kmh",
-                self.length_m,
-                self.min_kmh,
-                trackride::sim::MAX_SAMPLES
             );
         }
         if self.min_kmh >= self.max_kmh {
@@ -213,6 +202,74 @@ fn check_plot_target(path: &Path, force: bool) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// The engine's checks of the settings and of the size of the study
+/// ([`RideLimitSettings::check`], [`ObstacleSettings::check`],
+/// [`ride_limit::check_work`]) before any run, with messages naming the
+/// options as typed and in their units.
+fn check_before_runs(
+    v: &Vehicle,
+    model: &Model,
+    limit: &StepLimit,
+    a: &RideLimitArgs,
+    levels: usize,
+    settings: &RideLimitSettings,
+    obstacle: Option<&ObstacleSettings>,
+) -> Result<()> {
+    let option = |name: &str, value: f64| -> String {
+        match name {
+            "limit_w" => format!("--limit-w {}", a.limit_w),
+            "length_m" => format!("--length-m {}", a.length_m),
+            "height_m" => format!("--obstacle-m {}", a.obstacle_m.unwrap_or(value)),
+            "limit_mps2" => format!("--obstacle-limit-g {}", a.obstacle_limit_g),
+            "dt_s" => format!("--dt {value}"),
+            other => format!("{other} = {value}"),
+        }
+    };
+    let bad = |e: RideLimitError| -> anyhow::Error {
+        match e {
+            RideLimitError::BadSetting {
+                name,
+                value,
+                reason,
+            } => UsageError(format!("{}: {reason}", option(name, value))).into(),
+            other => other.into(),
+        }
+    };
+    settings.check().map_err(bad)?;
+    if let Some(o) = obstacle {
+        o.check().map_err(bad)?;
+    }
+    let Err(e) = ride_limit::check_work(v, model, levels, settings, obstacle) else {
+        return Ok(());
+    };
+    let step = crate::simulation::step_words(
+        settings.dt_s,
+        a.dt.is_some(),
+        ride_limit::DEFAULT_DT_S,
+        limit,
+    );
+    let levels_remedy = match e {
+        RideLimitError::TooMuchWork { .. } => ", fewer levels (--classes, --rms-mm)",
+        _ => "",
+    };
+    let dt_remedy = if a.dt.is_some() && settings.dt_s < ride_limit::DEFAULT_DT_S {
+        ", or a coarser --dt"
+    } else if settings.dt_s < ride_limit::DEFAULT_DT_S {
+        " (the step is as coarse as the vehicle's highest mode allows)"
+    } else {
+        ""
+    };
+    let remedy = format!("a shorter --length-m, a higher --min-kmh{levels_remedy}{dt_remedy}");
+    match crate::simulation::ride_limit_budget_message(&e, &step, &remedy) {
+        Some(m) => Err(UsageError(format!(
+            "--length-m {} from --min-kmh {}: {m}",
+            a.length_m, a.min_kmh
+        ))
+        .into()),
+        None => Err(e.into()),
+    }
 }
 
 pub fn run(v: &Vehicle, a: &RideLimitArgs) -> Result<()> {
@@ -269,6 +326,15 @@ pub fn run(v: &Vehicle, a: &RideLimitArgs) -> Result<()> {
         },
         ..ObstacleSettings::new(h)
     });
+    check_before_runs(
+        v,
+        &model,
+        &limit,
+        a,
+        levels.len(),
+        &settings,
+        obstacle.as_ref(),
+    )?;
     let bar = progress_bar(levels.len() + usize::from(obstacle.is_some()));
     let progress = |p: Progress| {
         if let Some(b) = &bar {

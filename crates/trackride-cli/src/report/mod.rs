@@ -48,8 +48,11 @@ pub struct ReportArgs {
     /// Default: 1 ms over the tracks and 10 ms for the ride-limit curve,
     /// each the largest of 5, 2, 1, 0.5 ms … below it when the vehicle's
     /// highest mode needs 10 samples per period.
-    #[arg(long, value_name = "S", value_parser = crate::args::parse_positive, allow_hyphen_values = true)]
+    #[arg(long, value_name = "S", value_parser = crate::args::positive, allow_hyphen_values = true)]
     pub dt: Option<f64>,
+    /// Refuse a report whose six runs would need more memory than this, GiB.
+    #[arg(long, default_value_t = crate::simulation::DEFAULT_MAX_MEMORY_GIB, value_name = "GIB", value_parser = crate::args::memory_gib, allow_hyphen_values = true)]
+    pub max_memory_gb: f64,
 }
 
 /// A progress bar on stderr, shown only when stderr is a terminal.
@@ -145,6 +148,7 @@ pub fn run(
     // The steps from the vehicle's highest mode, and a bad --dt, before any folder.
     let steps = study::Steps::choose(&trackride::Model::from_vehicle(vehicle), args.dt)
         .map_err(crate::args::dt_error)?;
+    crate::simulation::check_study(vehicle, steps, args.dt.is_some(), args.max_memory_gb)?;
     // Prepare the folder next so a bad --out fails before the study.
     let mut out = OutputDir::prepare(&args.out, args.force)?;
     let sections = 9 + u64::from(measured.is_some());

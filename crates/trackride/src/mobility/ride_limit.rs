@@ -122,6 +122,155 @@ impl Default for RideLimitSettings {
 /// Longest road accepted, m (a guard against unit slips).
 pub const MAX_LENGTH_M: f64 = 100_000.0;
 
+/// Most work a [`study`] may take, in state-steps (runs × output steps ×
+/// states, [`Work`]). The default curve of the BMP-II is estimated at
+/// 7.6e8 (13 times below), 50 stations a side (104 DOF, 9 s) at 4.9e9; the
+/// same stations under a 10 kg hull, whose highest mode at 176 Hz sets a
+/// step of 0.5 ms, at 9.9e10 over classes A–H (it ran for minutes) and at
+/// 1.4e10 for one class: both refused.
+pub const MAX_STATE_STEPS: f64 = 1e10;
+
+/// Evaluations assumed for the refinement of each level's search (and the
+/// obstacle's) by [`Work`]: Illinois to the default tolerance takes 4–7
+/// evaluations after the scan, plus one at the speed found.
+pub const REFINE_EVALUATIONS: usize = 8;
+
+/// An upper estimate of the work of a [`study`], made before any run from
+/// the step, the road length, the speeds and the model's size: every scan
+/// speed simulated once (for the linear solver, whose levels share the
+/// unit road's runs) or once per level (nonlinear), and
+/// [`REFINE_EVALUATIONS`] runs per level at the slowest speed (the
+/// refinement's speeds are not known before the scan, and no run is
+/// longer); the same for the obstacle's search. A run of duration `T` at
+/// step `dt` has `T / dt + 1` output steps and marches `2 n` states for `n`
+/// DOF.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Work {
+    /// Runs counted.
+    pub runs: usize,
+    /// Output steps of the longest run.
+    pub longest_steps: f64,
+    /// States of the model (twice its DOF).
+    pub states: usize,
+    /// Σ over the runs of output steps × states.
+    pub state_steps: f64,
+}
+
+/// Output steps of a run of `duration_s` at `dt_s`.
+fn output_steps(duration_s: f64, dt_s: f64) -> f64 {
+    (duration_s / dt_s).round() + 1.0
+}
+
+impl Work {
+    /// The estimate for `levels` roughness levels with `settings` and,
+    /// when given, the `obstacle` search (see [`Work`]).
+    pub fn estimate(
+        vehicle: &Vehicle,
+        model: &Model,
+        levels: usize,
+        settings: &RideLimitSettings,
+        obstacle: Option<&ObstacleSettings>,
+    ) -> Self {
+        let states = 2 * model.n_dofs();
+        let mut runs = 0usize;
+        let mut steps = 0.0f64;
+        let mut longest = 0.0f64;
+        let mut add = |count: usize, n: f64| {
+            runs += count;
+            steps += count as f64 * n;
+            longest = longest.max(if count > 0 { n } else { 0.0 });
+        };
+        if levels > 0 {
+            let per_scan_speed = match settings.solver {
+                Solver::Linear => 1,
+                Solver::Nonlinear { .. } => levels,
+            };
+            let power_steps = |v: f64| output_steps(power_duration_s(settings, v), settings.dt_s);
+            for v in settings.search.scan_speeds_mps() {
+                add(per_scan_speed, power_steps(v));
+            }
+            add(
+                levels * REFINE_EVALUATIONS,
+                power_steps(settings.search.min_speed_mps),
+            );
+        }
+        if let Some(o) = obstacle {
+            let obstacle_steps = |v: f64| output_steps(obstacle_duration_s(vehicle, o, v), o.dt_s);
+            for v in o.search.scan_speeds_mps() {
+                add(1, obstacle_steps(v));
+            }
+            add(REFINE_EVALUATIONS, obstacle_steps(o.search.min_speed_mps));
+        }
+        Self {
+            runs,
+            longest_steps: longest,
+            states,
+            state_steps: steps * states as f64,
+        }
+    }
+}
+
+/// Simulated time of an absorbed-power run at `speed_mps`, s: the run-in
+/// and the road, `T = (run_in + length) / v`.
+fn power_duration_s(settings: &RideLimitSettings, speed_mps: f64) -> f64 {
+    (settings.run_in_m + settings.length_m) / speed_mps
+}
+
+/// Simulated time of an obstacle run at `speed_mps`, s: until the rear
+/// wheel leaves the obstacle, then `settle_s`.
+fn obstacle_duration_s(vehicle: &Vehicle, o: &ObstacleSettings, speed_mps: f64) -> f64 {
+    let course = o.course();
+    crate::sim::RoadInput::new(vehicle, &course, speed_mps).course_exit_time_s() + o.settle_s
+}
+
+/// Check the size of a [`study`] before any run: the slowest run of each
+/// search within [`crate::sim::MAX_SAMPLES`] output samples, and the
+/// [`Work`] within [`MAX_STATE_STEPS`].
+///
+/// # Errors
+/// [`RideLimitError::TooManySamples`] naming the slowest run;
+/// [`RideLimitError::TooMuchWork`] with the estimate.
+pub fn check_work(
+    vehicle: &Vehicle,
+    model: &Model,
+    levels: usize,
+    settings: &RideLimitSettings,
+    obstacle: Option<&ObstacleSettings>,
+) -> Result<Work, RideLimitError> {
+    let too_many = |what, speed_mps: f64, duration_s: f64, dt_s: f64| {
+        let samples = output_steps(duration_s, dt_s);
+        if samples > crate::sim::MAX_SAMPLES as f64 {
+            Err(RideLimitError::TooManySamples {
+                what,
+                speed_mps,
+                duration_s,
+                dt_s,
+                samples,
+            })
+        } else {
+            Ok(())
+        }
+    };
+    if levels > 0 {
+        let v = settings.search.min_speed_mps;
+        too_many(
+            "absorbed-power",
+            v,
+            power_duration_s(settings, v),
+            settings.dt_s,
+        )?;
+    }
+    if let Some(o) = obstacle {
+        let v = o.search.min_speed_mps;
+        too_many("obstacle", v, obstacle_duration_s(vehicle, o, v), o.dt_s)?;
+    }
+    let work = Work::estimate(vehicle, model, levels, settings, obstacle);
+    if work.state_steps > MAX_STATE_STEPS {
+        return Err(RideLimitError::TooMuchWork { work });
+    }
+    Ok(work)
+}
+
 impl RideLimitSettings {
     /// Check the settings before any run.
     ///
@@ -346,8 +495,9 @@ impl<'a> PowerModel<'a> {
 /// `on_simulation` is called after every simulation.
 ///
 /// # Errors
-/// As [`RideLimitSettings::check`]; [`RideLimitError::Search`] naming the
-/// level when a run fails or the search range is invalid.
+/// As [`RideLimitSettings::check`] and [`check_work`];
+/// [`RideLimitError::Search`] naming the level when a run fails or the
+/// search range is invalid.
 pub fn ride_limit_speed(
     vehicle: &Vehicle,
     model: &Model,
@@ -356,6 +506,7 @@ pub fn ride_limit_speed(
     on_simulation: &(dyn Fn() + Sync),
 ) -> Result<LevelResult, RideLimitError> {
     settings.check()?;
+    check_work(vehicle, model, 1, settings, None)?;
     PowerModel::new(vehicle, model, settings)?.search(level, on_simulation)
 }
 
@@ -390,8 +541,8 @@ pub struct Study {
 /// every simulation and every finished search.
 ///
 /// # Errors
-/// As [`RideLimitSettings::check`] and [`ObstacleSettings::check`] (before
-/// any run), and the first failing search's error.
+/// As [`RideLimitSettings::check`], [`ObstacleSettings::check`] and
+/// [`check_work`] (before any run), and the first failing search's error.
 pub fn study(
     vehicle: &Vehicle,
     model: &Model,
@@ -404,6 +555,7 @@ pub fn study(
     if let Some(o) = obstacle {
         o.check()?;
     }
+    check_work(vehicle, model, levels.len(), settings, obstacle)?;
     let total = levels.len() + usize::from(obstacle.is_some());
     let done = AtomicUsize::new(0);
     let evaluations = AtomicUsize::new(0);

@@ -17,6 +17,7 @@
 //!   measurement set against its simulation), [`spectra::dominant_frequency`],
 //!   [`vehicle_warnings`].
 
+pub mod budget;
 pub mod comfort;
 pub mod course;
 pub mod differences;
@@ -44,6 +45,7 @@ use crate::transmissibility::TransmissibilityError;
 use crate::vehicle::Vehicle;
 use crate::vehicle::physical::{self, Severity};
 
+pub use budget::{Estimate, recorded_channels};
 pub use frf::{FrfCurve, FrfPath};
 pub use paper_study::{Progress, Stage, Study, Timing};
 pub use run::{DURATION_S, Run, RunKind};
@@ -53,6 +55,9 @@ pub use table4::{Table4Match, match_table4, table6};
 pub use tracks::{
     Excitation, ExcitationBasis, TrackKey, TrackStudy, location_channel, station_channel,
 };
+
+/// Bytes in a GiB.
+const GIB: f64 = (1u64 << 30) as f64;
 
 /// Errors of the study.
 #[derive(Debug, Error)]
@@ -105,6 +110,38 @@ pub enum StudyError {
         course: String,
         /// Why.
         source: Box<StudyError>,
+    },
+    /// A run over a track would record more samples than one run may
+    /// ([`crate::sim::MAX_SAMPLES`]).
+    #[error(
+        "each {DURATION_S} s run at dt = {dt_s} s has {samples:.0} samples, above the limit of {}",
+        crate::sim::MAX_SAMPLES
+    )]
+    TooManySamples {
+        /// Output step of the runs, s.
+        dt_s: f64,
+        /// Samples of each run.
+        samples: f64,
+    },
+    /// The runs over the tracks would need more memory than allowed
+    /// ([`budget::check`]).
+    #[error(
+        "the {} runs of {DURATION_S} s at dt = {dt_s} s record {samples:.0} samples × {channels} channels each: about {:.1} GiB, above the budget of {:.1} GiB",
+        budget::RUNS,
+        bytes / GIB,
+        max_bytes / GIB
+    )]
+    Memory {
+        /// Output step of the runs, s.
+        dt_s: f64,
+        /// Samples of each run.
+        samples: f64,
+        /// Channels each run records.
+        channels: usize,
+        /// Estimated memory, bytes.
+        bytes: f64,
+        /// The budget, bytes.
+        max_bytes: f64,
     },
     /// A simulation thread panicked.
     #[error("a simulation thread panicked")]

@@ -188,6 +188,10 @@ fn run_tracks(
                 .ok_or(StudyError::MissingCourse(k.course_name()))
         })
         .collect::<Result<_, _>>()?;
+    // Only the channels the study reads (2 a station, not 7).
+    let names = super::budget::recorded_channels(vehicle);
+    let names: Vec<&str> = names.iter().map(String::as_str).collect();
+    let names = &names[..];
     // The runs are independent: one thread each, results in a fixed order.
     let results: Vec<Result<Run, StudyError>> = std::thread::scope(|scope| {
         let mut handles = Vec::new();
@@ -196,7 +200,16 @@ fn run_tracks(
                 let index = handles.len();
                 handles.push(scope.spawn(move || {
                     let mut cb = |fraction: f64| progress(Progress::Run { index, fraction });
-                    Run::simulate(vehicle, model, course, speed_mps, dt_s, kind, &mut cb)
+                    Run::simulate(
+                        vehicle,
+                        model,
+                        course,
+                        speed_mps,
+                        dt_s,
+                        kind,
+                        Some(names),
+                        &mut cb,
+                    )
                 }));
             }
         }

@@ -21,6 +21,15 @@ pub struct RideLimitCurve {
     pub levels: Vec<LevelResult>,
 }
 
+/// The settings of the curve: [`RideLimitSettings::default`] with the
+/// output step `dt_s`, s.
+pub fn curve_settings(dt_s: f64) -> RideLimitSettings {
+    RideLimitSettings {
+        dt_s,
+        ..RideLimitSettings::default()
+    }
+}
+
 /// The ride-limiting speed at the default absorbed-power limit on every
 /// class of [`CLASSES`] ([`mobility::study`], default road, length, limit,
 /// search range and linear solver, output step `dt_s`).
@@ -28,10 +37,7 @@ pub struct RideLimitCurve {
 /// # Errors
 /// [`StudyError::RideLimit`] when the settings are refused or a search fails.
 pub fn ride_limit_curve(vehicle: &Vehicle, dt_s: f64) -> Result<RideLimitCurve, StudyError> {
-    let settings = RideLimitSettings {
-        dt_s,
-        ..RideLimitSettings::default()
-    };
+    let settings = curve_settings(dt_s);
     let levels: Vec<RoughnessLevel> = CLASSES
         .map(|c| RoughnessLevel::class(c, &settings.road))
         .collect::<Result<_, _>>()?;

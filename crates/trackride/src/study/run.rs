@@ -6,8 +6,8 @@ use serde::Serialize;
 
 use crate::metrics::{self, ChannelMetrics, Window};
 use crate::sim::{
-    self, ChannelKind, NonlinearOptions, Response, RoadInput, RunSettings, Solver, Tolerances,
-    WheelbaseDelay,
+    self, ChannelKind, NonlinearOptions, Response, RoadInput, RunSettings, Simulator, Solver,
+    Tolerances, WheelbaseDelay,
 };
 use crate::terrain::Course;
 use crate::transmissibility::{self, PeakRatio};
@@ -88,11 +88,14 @@ pub struct Run {
 
 impl Run {
     /// Simulate `kind` over `course` at `speed_mps` with output step `dt_s`
-    /// for [`DURATION_S`], and take the metrics over the default window.
-    /// `progress` receives the fraction done, 0–1.
+    /// for [`DURATION_S`], recording the channels named in `channels`
+    /// (every channel when `None`), and take the metrics over the default
+    /// window. `progress` receives the fraction done, 0–1.
     ///
     /// # Errors
-    /// [`StudyError::Run`] when the simulation or its metrics fail.
+    /// [`StudyError::Run`] when the simulation or its metrics fail, or a
+    /// channel name is unknown.
+    #[allow(clippy::too_many_arguments)]
     pub fn simulate(
         vehicle: &Vehicle,
         model: &Model,
@@ -100,6 +103,7 @@ impl Run {
         speed_mps: f64,
         dt_s: f64,
         kind: RunKind,
+        channels: Option<&[&str]>,
         progress: &mut dyn FnMut(f64),
     ) -> Result<Self, StudyError> {
         let t0 = Instant::now();
@@ -109,14 +113,11 @@ impl Run {
             course: course.name.clone(),
             source: Box::new(source),
         };
-        let response = sim::simulate_on(
-            vehicle,
-            model,
-            &road,
-            &kind.settings(speed_mps, dt_s),
-            progress,
-        )
-        .map_err(|e| run_error(e.into()))?;
+        let settings = kind.settings(speed_mps, dt_s);
+        let response = sim::check_settings(model, &settings)
+            .and_then(|()| Simulator::new(vehicle, model, dt_s, settings.solver, channels))
+            .and_then(|s| s.run(&road, speed_mps, DURATION_S, progress))
+            .map_err(|e| run_error(e.into()))?;
         let window = Window::default_for(&response);
         let metrics =
             metrics::channel_metrics(&response, window).map_err(|e| run_error(e.into()))?;
