@@ -1,42 +1,23 @@
 //! Bounded work from the command line (issue #10 §2): a model too stiff for
 //! the nonlinear solver is refused with exit code 2 naming the element.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
 
-use trackride::vehicle::BMP2_TOML;
+use std::path::PathBuf;
+use std::process::Output;
+
+use common::{bmp2_edited, run, stations_toml};
 
 /// Exit code for a user error.
 const EXIT_USER: i32 = 2;
 
 /// A fresh path under the system temporary folder for `tag`.
 fn tmp(tag: &str) -> PathBuf {
-    let p = std::env::temp_dir().join(format!("trackride-bounded-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&p);
-    let _ = std::fs::remove_file(&p);
-    p
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_trackride"))
-        .args(args)
-        .output()
-        .expect("binary runs")
+    common::temp(&format!("bounded-{tag}"))
 }
 
 fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// The BMP-II file with every `(from, to)` applied; each `from` must occur
-/// exactly `count` times.
-fn bmp2_edited(edits: &[(&str, &str, usize)]) -> String {
-    let mut text = BMP2_TOML.to_string();
-    for &(from, to, count) in edits {
-        assert_eq!(text.matches(from).count(), count, "{from:?}");
-        text = text.replace(from, to);
-    }
-    text
+    common::text(&o.stderr)
 }
 
 #[test]
@@ -91,26 +72,14 @@ fn a_stiff_seat_damper_exits_2_naming_it_before_any_output() {
     let _ = std::fs::remove_file(&vehicle);
 }
 
-/// A vehicle file of `per_side` identical stations a side, 0.1 m apart.
+/// A vehicle file of `per_side` identical stations a side, 0.1 m apart,
+/// under the BMP-like hull and seat.
 fn many_stations_toml(per_side: usize) -> String {
-    let mut s = String::from(
-        "name = \"many stations\"\n\
-         [hull]\nmass_kg = 30000.0\npitch_inertia_kg_m2 = 150000.0\nroll_inertia_kg_m2 = 30000.0\n\
-         [seat]\nmass_kg = 90.0\nstiffness_n_per_m = 17500.0\ndamping_n_s_per_m = 636.0\nx_m = 1.9\ny_m = 0.45\n\
-         [ground]\nstiffness_n_per_m = 75530.0\ndamping_n_s_per_m = 1000.0\n\
-         [track_tension]\nmodel = \"parallel\"\nstiffness_n_per_m = 65672.0\n\
-         [suspensions.s]\nspring.wheel_rate_n_per_m = 75530.0\n\
-         damper.compression_n_s_per_m = 4732.0\ndamper.rebound_n_s_per_m = 690.93\n",
-    );
-    for (side, y) in [("left", 1.275), ("right", -1.275)] {
-        for i in 0..per_side {
-            let x = 2.45 - 0.1 * i as f64;
-            s.push_str(&format!(
-                "[[stations]]\nside = \"{side}\"\nx_m = {x:.3}\ny_m = {y}\nwheel_mass_kg = 145.0\nsuspension = \"s\"\n"
-            ));
-        }
-    }
-    s
+    stations_toml(
+        per_side,
+        (30_000.0, 150_000.0, 30_000.0),
+        (90.0, 17_500.0, 636.0),
+    )
 }
 
 /// 50 stations a side: `modal` exits 0 with finite energy shares summing to
@@ -161,13 +130,7 @@ fn report_of_fifty_stations_a_side_completes_with_finite_tables() {
     let vehicle = tmp("fifty-report.toml");
     std::fs::write(&vehicle, many_stations_toml(50)).unwrap();
     let out = tmp("fifty-report-out");
-    let o = run(&[
-        "report",
-        "--vehicle",
-        vehicle.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let o = common::report(&vehicle, &out, &[]);
     assert!(o.status.success(), "{}", stderr(&o));
     let mut tables = 0;
     for entry in std::fs::read_dir(out.join("tables")).unwrap() {

@@ -3,39 +3,17 @@
 //! known; and clean failures (exit code 2, file, field or column, line)
 //! for a bad set.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
+use std::path::{Path, PathBuf};
+use std::process::Output;
+
+use common::{assert_user_error, cleanup, example, run, text};
 use serde_json::Value;
 
-fn example() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/measured-bmp2-synthetic")
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_trackride"))
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
-
 /// A copy of the example set in a fresh temp folder, `edit` applied to `file`.
-fn broken_copy(tag: &str, file: &str, edit: impl Fn(&str) -> String) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("trackride-compare-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    for entry in std::fs::read_dir(example()).unwrap() {
-        let p = entry.unwrap().path();
-        let name = p.file_name().unwrap().to_string_lossy().into_owned();
-        let t = std::fs::read_to_string(&p).unwrap();
-        let t = if name == file { edit(&t) } else { t };
-        std::fs::write(dir.join(&name), t).unwrap();
-    }
-    dir
+fn broken_copy(tag: &str, file: &'static str, edit: impl Fn(&str) -> String + 'static) -> PathBuf {
+    common::edited_copy(tag, &[(file, Box::new(edit))])
 }
 
 #[test]
@@ -119,24 +97,16 @@ fn report_with_measured_adds_the_experiment_section() {
     std::fs::remove_dir_all(&out).unwrap();
 }
 
-fn assert_input_error(o: &Output, needles: &[&str]) {
-    let e = text(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "stderr: {e}");
-    assert!(!e.contains("panicked"), "{e}");
-    for n in needles {
-        assert!(e.contains(n), "expected `{n}` in: {e}");
-    }
-}
-
-fn cleanup(dir: &Path) {
-    let _ = std::fs::remove_dir_all(dir);
-}
-
 /// `compare` on the example set with `edit` applied to `file` exits 2 with every needle.
-fn compare_refuses(tag: &str, file: &str, edit: impl Fn(&str) -> String, needles: &[&str]) {
+fn compare_refuses(
+    tag: &str,
+    file: &'static str,
+    edit: impl Fn(&str) -> String + 'static,
+    needles: &[&str],
+) {
     let dir = broken_copy(tag, file, edit);
     let o = run(&["compare", "--measured", dir.to_str().unwrap()]);
-    assert_input_error(&o, needles);
+    assert_user_error(&o, needles);
     cleanup(&dir);
 }
 
@@ -171,7 +141,7 @@ fn bad_sets_exit_2_naming_file_field_and_line() {
     let out =
         std::env::temp_dir().join(format!("trackride-compare-noreport-{}", std::process::id()));
     let o = report_measured(&dir, &out);
-    assert_input_error(&o, &["conditions.speed_kmh", "must be positive"]);
+    assert_user_error(&o, &["conditions.speed_kmh", "must be positive"]);
     assert!(!out.exists(), "no report folder for a bad set");
     cleanup(&dir);
 }

@@ -4,35 +4,12 @@
 //! doubtful lag is said in the text, the JSON and the report; no `inf` or
 //! `NaN` reaches any output; a time gap is named at its own line.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
+use common::{Edit, edited_copy, run, temp, text};
 use serde_json::Value;
-
-fn example() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/measured-bmp2-synthetic")
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_trackride"))
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
-
-fn temp(tag: &str) -> PathBuf {
-    std::env::temp_dir().join(format!(
-        "trackride-measured-cli-{tag}-{}",
-        std::process::id()
-    ))
-}
-
-/// An edit of one file of the example set.
-type Edit = (&'static str, Box<dyn Fn(&str) -> String>);
 
 fn manifest(edit: impl Fn(&str) -> String + 'static) -> Edit {
     ("manifest.toml", Box::new(edit))
@@ -57,25 +34,6 @@ fn rows(file: &'static str, f: impl Fn(usize, &mut Vec<String>) + 'static) -> Ed
             out
         }),
     )
-}
-
-/// A copy of the example set in a fresh temp folder with `edits` applied.
-fn edited_copy(tag: &str, edits: &[Edit]) -> PathBuf {
-    let dir = temp(tag);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    for entry in std::fs::read_dir(example()).unwrap() {
-        let p = entry.unwrap().path();
-        let name = p.file_name().unwrap().to_string_lossy().into_owned();
-        let mut t = std::fs::read_to_string(&p).unwrap();
-        for (file, edit) in edits {
-            if *file == name {
-                t = edit(&t);
-            }
-        }
-        std::fs::write(dir.join(&name), t).unwrap();
-    }
-    dir
 }
 
 /// Whether `s` holds `inf`, `infinity` or `nan` as a word (any case).

@@ -79,6 +79,15 @@ fn checked(text: &str) -> Result<CheckedVehicle, InputError> {
     Vehicle::from_toml_str_checked(text, FILE)
 }
 
+/// The field error of `text` (a value out of its own range): (path, reason).
+#[track_caller]
+fn field_error(text: &str) -> (String, String) {
+    match Vehicle::from_toml_str(text, FILE) {
+        Err(InputError::Invalid { path, reason, .. }) => (path, reason),
+        other => panic!("expected an error, got {other:?}"),
+    }
+}
+
 /// The physical error of `text`: (path, line, reason). The file itself is
 /// valid field by field.
 fn refused(text: &str) -> (String, usize, String) {
@@ -397,14 +406,9 @@ fn lower_bounds_are_physical() {
         ),
     ];
     for (from, to, n, field, word) in cases {
-        let text = edit(BMP2_TOML, from, to, n);
-        match Vehicle::from_toml_str(&text, FILE) {
-            Err(InputError::Invalid { path, reason, .. }) => {
-                assert!(path.ends_with(field), "{to}: {path}");
-                assert!(reason.contains(word), "{to}: {reason}");
-            }
-            other => panic!("{to}: expected an error, got {other:?}"),
-        }
+        let (path, reason) = field_error(&edit(BMP2_TOML, from, to, n));
+        assert!(path.ends_with(field), "{to}: {path}");
+        assert!(reason.contains(word), "{to}: {reason}");
     }
 }
 
@@ -418,13 +422,9 @@ fn torsion_bar_geometry_must_give_a_wheel_rate_of_at_least_1_n_per_m() {
         "spring.torsion_bar = { bar_diameter_m = 0.001, bar_length_m = 10, shear_modulus_pa = 1e9, arm_length_m = 5, arm_angle_deg = 80 }",
         1,
     );
-    match Vehicle::from_toml_str(&text, FILE) {
-        Err(InputError::Invalid { path, reason, .. }) => {
-            assert_eq!(path, "suspensions.front_damped.spring.torsion_bar");
-            assert!(reason.contains("allowed ≥ 1"), "{reason}");
-        }
-        other => panic!("expected an error, got {other:?}"),
-    }
+    let (path, reason) = field_error(&text);
+    assert_eq!(path, "suspensions.front_damped.spring.torsion_bar");
+    assert!(reason.contains("allowed ≥ 1"), "{reason}");
 }
 
 #[test]
@@ -435,13 +435,9 @@ fn belt_tension_has_a_physical_lower_bound() {
         "model = \"belt\"\ntension_n = 1e-300\nsprocket_x_m = 2.4\nidler_x_m = -2.4",
         1,
     );
-    match Vehicle::from_toml_str(&text, FILE) {
-        Err(InputError::Invalid { path, reason, .. }) => {
-            assert_eq!(path, "track_tension.tension_n");
-            assert!(reason.contains("allowed ≥ 1"), "{reason}");
-        }
-        other => panic!("expected an error, got {other:?}"),
-    }
+    let (path, reason) = field_error(&text);
+    assert_eq!(path, "track_tension.tension_n");
+    assert!(reason.contains("allowed ≥ 1"), "{reason}");
     // A real tension passes.
     let ok = text.replace("tension_n = 1e-300", "tension_n = 30000");
     checked(&ok).expect("a belt under 30 kN is physical");
