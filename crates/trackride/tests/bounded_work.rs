@@ -526,3 +526,25 @@ fn the_study_records_two_channels_a_station() {
     let refs: Vec<&str> = names.iter().map(String::as_str).collect();
     Simulator::new(&fifty, &model, 1e-3, Solver::Linear, Some(&refs)).unwrap();
 }
+
+/// A road of a nanometre or an RMS roughness of 1000 km gave a "limit" with
+/// exit 0; both are refused as settings.
+#[test]
+fn ride_limit_roads_are_bounded() {
+    let (mut settings, _) = curve(ride_limit::DEFAULT_DT_S);
+    settings.length_m = 1e-9;
+    assert!(matches!(
+        settings.check(),
+        Err(RideLimitError::BadSetting {
+            name: "length_m",
+            ..
+        })
+    ));
+    settings.length_m = ride_limit::MIN_LENGTH_M;
+    settings.check().unwrap();
+    assert!(matches!(
+        RoughnessLevel::rms(1e6, &settings.road),
+        Err(RideLimitError::BadSetting { name: "rms_m", .. })
+    ));
+    RoughnessLevel::rms(mobility::roughness::MAX_RMS_M, &settings.road).unwrap();
+}

@@ -122,10 +122,10 @@ pub struct RideLimitArgs {
     #[arg(long, default_value_t = ride_limit::DEFAULT_SEED)]
     pub seed: u64,
     /// Lowest speed searched, km/h.
-    #[arg(long, value_name = "V", default_value_t = 1.0, value_parser = crate::args::positive, allow_hyphen_values = true)]
+    #[arg(long, value_name = "V", default_value_t = 1.0, value_parser = crate::args::speed_kmh, allow_hyphen_values = true)]
     pub min_kmh: f64,
     /// Highest speed searched, km/h.
-    #[arg(long, value_name = "V", default_value_t = 100.0, value_parser = crate::args::positive, allow_hyphen_values = true)]
+    #[arg(long, value_name = "V", default_value_t = 100.0, value_parser = crate::args::speed_kmh, allow_hyphen_values = true)]
     pub max_kmh: f64,
     /// Output step of the absorbed-power runs, s (at most 0.01: the
     /// absorbed-power filter needs 100 Hz). Default: 0.01 s, or the largest
@@ -302,8 +302,15 @@ pub fn run(v: &Vehicle, a: &RideLimitArgs) -> Result<()> {
     let levels: Vec<RoughnessLevel> = match (&a.rms_mm, &a.classes) {
         (Some(RmsList(list)), _) => list
             .iter()
-            .map(|mm| RoughnessLevel::rms(mm * 1e-3, &settings.road))
-            .collect::<Result<_, _>>()?,
+            .map(|mm| {
+                RoughnessLevel::rms(mm * 1e-3, &settings.road).map_err(|e| match e {
+                    RideLimitError::BadSetting { reason, .. } => {
+                        anyhow::Error::from(UsageError(format!("--rms-mm {mm}: {reason}")))
+                    }
+                    other => other.into(),
+                })
+            })
+            .collect::<Result<_>>()?,
         (None, classes) => {
             let default = Classes(('A'..='H').collect());
             classes

@@ -122,6 +122,11 @@ impl Default for RideLimitSettings {
 /// Longest road accepted, m (a guard against unit slips).
 pub const MAX_LENGTH_M: f64 = 100_000.0;
 
+/// Shortest road accepted, m: the absorbed power is a mean over the road,
+/// and over less than a few metres it is the run-in's transient, not the
+/// road's roughness.
+pub const MIN_LENGTH_M: f64 = 10.0;
+
 /// Most work a [`study`] may take, in state-steps (runs × output steps ×
 /// states, [`Work`]). The default curve of the BMP-II is estimated at
 /// 7.6e8 (13 times below), 50 stations a side (104 DOF, 9 s) at 4.9e9; the
@@ -276,13 +281,23 @@ impl RideLimitSettings {
     ///
     /// # Errors
     /// [`RideLimitError::BadSetting`] for a non-positive limit, length or
-    /// step, a negative run-in, a length above [`MAX_LENGTH_M`], or a step
+    /// step, a negative run-in, a length below [`MIN_LENGTH_M`] or above
+    /// [`MAX_LENGTH_M`], or a step
     /// the absorbed-power filter cannot take (`1/dt` < 100 Hz).
     pub fn check(&self) -> Result<(), RideLimitError> {
         positive("limit_w", self.limit_w, "watts")?;
         positive("length_m", self.length_m, "metres")?;
         positive("dt_s", self.dt_s, "seconds")?;
         at_most("length_m", self.length_m, MAX_LENGTH_M, "m")?;
+        if self.length_m < MIN_LENGTH_M {
+            return Err(RideLimitError::BadSetting {
+                name: "length_m",
+                value: self.length_m,
+                reason: format!(
+                    "below the shortest accepted, {MIN_LENGTH_M} m: the absorbed power is a mean over the road"
+                ),
+            });
+        }
         non_negative("run_in_m", self.run_in_m, "metres")?;
         self.filter()?;
         Ok(())

@@ -31,6 +31,10 @@ pub struct RoughnessLevel {
     pub rms_m: f64,
 }
 
+/// Largest RMS roughness accepted, m (20 times ISO 8608 class H's 0.49 m:
+/// a guard against unit slips, such as metres typed as millimetres).
+pub const MAX_RMS_M: f64 = 10.0;
+
 impl RoughnessLevel {
     /// ISO 8608 class `class` (A–H, either case, its geometric-mean
     /// `G_d(n₀)`) on the band and waviness of `road`; `rms_m` = `√σ²`.
@@ -57,14 +61,23 @@ impl RoughnessLevel {
     /// band and waviness of `road`: `G_d(n₀) = rms² / σ²₁` (module docs).
     ///
     /// # Errors
-    /// [`RideLimitError::BadSetting`] unless `rms_m` is positive and finite,
-    /// or when the band of `road` has no variance.
+    /// [`RideLimitError::BadSetting`] unless `rms_m` is positive, finite and
+    /// at most [`MAX_RMS_M`], or when the band of `road` has no variance.
     pub fn rms(rms_m: f64, road: &Iso8608) -> Result<Self, RideLimitError> {
         if !(rms_m.is_finite() && rms_m > 0.0) {
             return Err(RideLimitError::BadSetting {
                 name: "rms_m",
                 value: rms_m,
                 reason: "the RMS roughness must be a positive number of metres".into(),
+            });
+        }
+        if rms_m > MAX_RMS_M {
+            return Err(RideLimitError::BadSetting {
+                name: "rms_m",
+                value: rms_m,
+                reason: format!(
+                    "above the roughest road accepted, {MAX_RMS_M} m RMS (ISO 8608 class H is about 0.49 m)"
+                ),
             });
         }
         let unit = unit_band_variance_m2(road);
