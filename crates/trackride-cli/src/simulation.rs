@@ -297,8 +297,12 @@ pub fn check_study(
     let limit = StepLimit::of(&model)?;
     let remedy = if dt_given {
         "a coarser --dt"
-    } else {
+    } else if steps.tracks_s < trackride::study::DT_S
+        || steps.ride_limit_s < ride_limit::DEFAULT_DT_S
+    {
         "a vehicle whose highest mode is lower (a very stiff element on a light mass sets it)"
+    } else {
+        "a vehicle with fewer stations (the runs record 2 channels a station)"
     };
     let err = match budget::check(vehicle, &model, steps, max_memory_gb * GIB) {
         Ok(_) => return Ok(()),

@@ -117,7 +117,7 @@ fn options_are_named_as_typed_in_their_units() {
     let o = run(&["ride-limit", "--obstacle-m", "3"]);
     assert_user_error(&o, &["--obstacle-m 3"]);
     let o = run(&["ride-limit", "--rms-mm", "1e9"]);
-    assert_user_error(&o, &["--rms-mm 1000000000", "10 m RMS"]);
+    assert_user_error(&o, &["--rms-mm 1000000000", "100 m RMS"]);
     let o = run(&["ride-limit", "--length-m", "1e-9"]);
     assert_user_error(&o, &["--length-m 0.000000001", "10 m"]);
     let o = run(&["ride-limit", "--max-kmh", "1e9"]);

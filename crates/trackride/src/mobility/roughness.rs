@@ -31,9 +31,10 @@ pub struct RoughnessLevel {
     pub rms_m: f64,
 }
 
-/// Largest RMS roughness accepted, m (20 times ISO 8608 class H's 0.49 m:
-/// a guard against unit slips, such as metres typed as millimetres).
-pub const MAX_RMS_M: f64 = 10.0;
+/// Largest RMS roughness accepted, m (200 times ISO 8608 class H's 0.49 m,
+/// so a deliberately extreme road stays possible: a guard against unit
+/// slips, such as kilometres or metres typed as millimetres).
+pub const MAX_RMS_M: f64 = 100.0;
 
 impl RoughnessLevel {
     /// ISO 8608 class `class` (A–H, either case, its geometric-mean
