@@ -16,9 +16,9 @@ use trackride::{Model, Vehicle, modal, statics};
 
 mod common;
 use common::models::{
-    QC, omega2, quadratic_roots, quarter_bounce_roots, quarter_car, quarter_roll_roots,
+    BP, FIXED_BASE_SEAT, QC, bounce_pitch, fixed_base_seat, quarter_bounce_roots, quarter_car,
+    quarter_roll_roots,
 };
-use common::spec::{Spec, St, Track};
 
 // ---------------------------------------------------------------- vehicles --
 
@@ -70,39 +70,14 @@ fn single_dof_through_the_generalized_eigensolver() {
 /// magnitude below any coupling error (a doubled k_s gives +41 %).
 #[test]
 fn seat_mode_on_a_fixed_base_is_sqrt_ks_over_ms() {
-    let (m_h, i_p, i_r) = (1.0e6, 1.0e6, 1.0e6);
-    let (m_s, f_s, x_s, y_s) = (1.0, 2.0, 0.7, 0.3);
-    let k_s = m_s * omega2(f_s);
-    let st = |left: bool, x: f64| St {
-        left,
-        x,
-        y: if left { 1.2 } else { -1.2 },
-        wheel_mass: 50.0,
-        k: 1.0e11,
-        damper: None,
-        ground: None,
-    };
-    let spec = Spec {
-        gravity: 9.80665,
-        hull: (m_h, i_p, i_r),
-        seat: (m_s, k_s, 0.0, x_s, y_s),
-        ground: (1.0e11, 0.0),
-        track: Track::None,
-        linear_damping: "compression",
-        stations: vec![
-            st(true, 1.5),
-            st(true, -1.5),
-            st(false, 1.5),
-            st(false, -1.5),
-        ],
-    };
-    let model = Model::from_vehicle(&spec.vehicle());
+    let p = &FIXED_BASE_SEAT;
+    let (m_s, f_s) = (p.m_s, p.f_s);
+    let model = Model::from_vehicle(&fixed_base_seat(0.0).vehicle());
     let modes = modal::undamped(&model).unwrap();
     let seat: Vec<_> = modes.iter().filter(|m| m.name == "seat bounce").collect();
     assert_eq!(seat.len(), 1, "exactly one seat mode");
     let f = seat[0].frequency_hz;
-    let m_eff = 1.0 / (1.0 / m_h + x_s * x_s / i_p + y_s * y_s / i_r);
-    let tol = m_s / m_eff;
+    let tol = m_s / p.m_eff();
     assert!(
         rel(f, f_s) <= tol,
         "seat {f} Hz vs sqrt(k_s/m_s)/2π = {f_s} Hz (tol {tol:e})"
@@ -230,58 +205,17 @@ fn quarter_car_with_offset_seat_has_no_equilibrium() {
 // ------------------------------------------------------- (c) bounce–pitch --
 
 /// Two stations per side on nearly rigid ground (k_g = 1e10 N/m) with a
-/// 0.5 kg seat tuned to 30 Hz, far above the ~1–2 Hz hull modes.
-///
-/// The closed form is the classical 2-DOF bounce–pitch model with axle rates
-/// K_f = 2k_f at x = a, K_r = 2k_r at x = -b. Neglected effects, each bounded:
-/// * ground compliance: the suspension acts in series with the pad, rate
-///   `k k_g/(k + k_g)`, a relative stiffness change ≤ k_max/k_g (frequency
-///   ≤ half of it): 9e-6 here;
-/// * the seat: far above the hull modes it rides with the hull, adding at most
-///   `m_s/(M_h (1 - (f/f_s)²))` of modal mass (frequency ≤ half of it):
-///   ≈ 6.3e-5 here;
-/// * wheel inertia: the wheels barely move (their hop is at ~1.6 kHz): their
-///   contribution is O((k/k_g)²), negligible.
-///
-/// Tolerance: `k_max/k_g + 1.01 m_s/M_h` (the sum, each term twice its bound).
+/// 0.5 kg seat tuned to 30 Hz, far above the ~1–2 Hz hull modes: the
+/// classical 2-DOF bounce–pitch model `BP`, to `BouncePitch::tolerance`
+/// (its bounds are stated there).
 #[test]
 fn bounce_pitch_on_rigid_ground_matches_the_two_dof_model() {
-    let (m_h, r_p, i_r) = (8000.0_f64, 1.4_f64, 6480.0);
-    let i_p = m_h * r_p * r_p;
-    let (a, b, k_f, k_r, k_g) = (1.3, 1.7, 90_000.0, 50_000.0, 1.0e10);
-    let (m_s, f_s) = (0.5, 30.0);
-    let st = |left: bool, front: bool| St {
-        left,
-        x: if front { a } else { -b },
-        y: if left { 1.1 } else { -1.1 },
-        wheel_mass: 100.0,
-        k: if front { k_f } else { k_r },
-        damper: Some((2000.0, 800.0)),
-        ground: None,
-    };
-    let spec = Spec {
-        gravity: 9.80665,
-        hull: (m_h, i_p, i_r),
-        seat: (m_s, m_s * omega2(f_s), 5.0, 0.0, 0.0),
-        ground: (k_g, 100.0),
-        track: Track::None,
-        linear_damping: "compression",
-        stations: vec![
-            st(true, true),
-            st(true, false),
-            st(false, true),
-            st(false, false),
-        ],
-    };
-    let model = Model::from_vehicle(&spec.vehicle());
+    let model = Model::from_vehicle(&bounce_pitch(&BP).vehicle());
     let modes = modal::undamped(&model).unwrap();
 
-    let (kf, kr) = (2.0 * k_f, 2.0 * k_r);
-    let k11 = kf + kr;
-    let k12 = kf * a - kr * b;
-    let k22 = kf * a * a + kr * b * b;
-    let want = quadratic_roots(m_h * i_p, -(k11 * i_p + k22 * m_h), k11 * k22 - k12 * k12);
-    let want_hz = want.map(|l| l.sqrt() / TAU);
+    let kf = 2.0 * BP.k_f;
+    let (_, k12, _) = BP.stiffness();
+    let want_hz = BP.roots().map(|l| l.sqrt() / TAU);
 
     let hull_modes: Vec<_> = modes
         .iter()
@@ -292,7 +226,7 @@ fn bounce_pitch_on_rigid_ground_matches_the_two_dof_model() {
         2,
         "one bounce-like and one pitch-like mode"
     );
-    let tol = k_f.max(k_r) / k_g + 1.01 * m_s / m_h;
+    let tol = BP.tolerance();
     for (m, &f) in hull_modes.iter().zip(&want_hz) {
         assert!(
             rel(m.frequency_hz, f) <= tol,
@@ -302,7 +236,7 @@ fn bounce_pitch_on_rigid_ground_matches_the_two_dof_model() {
         );
     }
     // The two are genuinely coupled (k_f a ≠ k_r b) and both names occur.
-    assert!(k12.abs() > 0.1 * kf * a);
+    assert!(k12.abs() > 0.1 * kf * BP.a);
     let mut names: Vec<_> = hull_modes.iter().map(|m| m.name.as_str()).collect();
     names.sort_unstable();
     assert_eq!(names, ["hull bounce", "hull pitch"]);

@@ -30,6 +30,7 @@
 #![allow(clippy::needless_range_loop)]
 
 mod common;
+use common::models::Sdof;
 use common::spec;
 
 use std::f64::consts::{PI, TAU};
@@ -684,11 +685,6 @@ fn fit_phasor(t: &[f64], x: &[f64], omega: f64) -> (Complex64, f64) {
     (Complex64::new(a, b), (res / t.len() as f64).sqrt())
 }
 
-/// `a / b`.
-fn cdiv(a: Complex64, b: Complex64) -> Complex64 {
-    (a * b.conj()).scale(1.0 / b.norm_sqr())
-}
-
 /// Phase difference wrapped to (−π, π].
 fn wrap(phi: f64) -> f64 {
     let mut p = phi % TAU;
@@ -723,9 +719,9 @@ fn wrap(phi: f64) -> f64 {
 /// measured ≤ 3e-12).
 #[test]
 fn single_dof_base_excitation_matches_the_closed_form() {
-    let (m, k, zeta): (f64, f64, f64) = (100.0, 1.0e5, 0.1);
-    let c = 2.0 * zeta * (k * m).sqrt();
-    let omega_n = (k / m).sqrt();
+    let sdof = Sdof::with_damping_ratio(100.0, 1.0e5, 0.1);
+    let (m, k, c) = (sdof.m, sdof.k, sdof.c);
+    let omega_n = sdof.omega_n();
     let model = single_dof_model(m, k, c);
     let (y_amp, dt) = (0.05, 1e-4);
     let disc = LinearDiscretization::new(&model, dt).unwrap();
@@ -759,13 +755,10 @@ fn single_dof_base_excitation_matches_the_closed_form() {
         }
         assert_eq!(others, 0.0, "the decoupled DOFs must stay at rest");
 
-        let h = cdiv(
-            Complex64::new(k, c * omega),
-            Complex64::new(k - m * omega * omega, c * omega),
-        );
-        let closed_mag = (k * k + (c * omega).powi(2)).sqrt()
-            / ((k - m * omega * omega).powi(2) + (c * omega).powi(2)).sqrt();
+        let h = sdof.base_transmissibility(omega);
+        let closed_mag = sdof.base_magnitude(omega);
         assert!((h.norm() - closed_mag).abs() <= 1e-14 * closed_mag);
+        assert!(wrap(h.arg() - sdof.base_phase(omega)).abs() <= 1e-14);
         let i_omega = Complex64::new(0.0, omega);
         let eps = (omega * dt).powi(2) / 12.0;
         let eps_v = eps * (1.0 + c / (m * omega * h.norm()));
