@@ -2,9 +2,15 @@
 //! `VehicleError::Invalid` naming the file, the field path and the line, and
 //! nothing panics.
 //!
-//! Each bad file is the embedded BMP-II text with one precise edit. The edit
-//! helpers assert that the edit happened, and the expected line is found in the
-//! edited text (never hard-coded), so a test cannot pass by accident.
+//! Most bad files are rows of [`CASES`]: the BMP-II parsed into a
+//! `toml::Table` ([`Doc`]), edited by field path (set, remove, rename, push),
+//! written back as TOML with the line of every key recorded, and checked for
+//! the error path, line and reason words; a new check is one row. The tests
+//! that remain below need more than one row can say (columns, positive
+//! cases, sorting, syntax errors, every key in turn) and still edit the
+//! embedded text; their helpers assert that the edit happened and find the
+//! expected line in the edited text (never hard-coded), so a test cannot
+//! pass by accident.
 
 use std::ops::Range;
 
@@ -241,6 +247,797 @@ fn bmp2() -> String {
 const ST: &str = "[[stations]]";
 const FRONT: &str = "[suspensions.front_damped]";
 const UNDAMPED: &str = "[suspensions.undamped]";
+
+// ---------------------------------------------------------------------------
+// The vehicle document: BMP-II parsed into a `toml::Table`, edited by field
+// path, written back as TOML with the line of every key recorded
+// ---------------------------------------------------------------------------
+
+/// A value written verbatim (possibly not valid TOML) is stored as a string
+/// starting with this marker.
+const RAW: char = '\u{1}';
+
+/// Top-level tables whose entries are sections of their own (`[suspensions.NAME]`).
+const SUBSECTIONS: &[&str] = &["suspensions"];
+/// Tables written as dotted keys inside their section (`spring.wheel_rate_n_per_m = …`),
+/// as the vehicle files do.
+const DOTTED: &[&str] = &["spring", "damper"];
+
+/// One step of a field path: a key or an array index.
+enum Seg {
+    Key(String),
+    Index(usize),
+}
+
+/// `stations[3].x_m` → [Key(stations), Index(3), Key(x_m)].
+fn segments(path: &str) -> Vec<Seg> {
+    let mut out = Vec::new();
+    for part in path.split('.') {
+        let (key, rest) = part.split_once('[').unwrap_or((part, ""));
+        out.push(Seg::Key(key.to_string()));
+        if !rest.is_empty() {
+            out.push(Seg::Index(rest.trim_end_matches(']').parse().unwrap()));
+        }
+    }
+    out
+}
+
+/// An edit of the document at a field path.
+#[derive(Clone, Copy, Debug)]
+enum Op {
+    /// Set (or add) the field to this TOML text, written verbatim.
+    Set(&'static str),
+    /// Remove the field.
+    Remove,
+    /// Rename the field's key.
+    Rename(&'static str),
+    /// Append this inline table to the array of tables at the path.
+    Push(&'static str),
+}
+
+/// The BMP-II vehicle document.
+#[derive(Clone)]
+struct Doc {
+    root: toml::Table,
+}
+
+/// A written document: its text, the line of every field path (nested
+/// fields of an inline value share its line) and of every section header.
+struct Written {
+    text: String,
+    keys: std::collections::HashMap<String, usize>,
+    headers: std::collections::HashMap<String, usize>,
+}
+
+impl Written {
+    fn key(&self, path: &str) -> usize {
+        *self
+            .keys
+            .get(path)
+            .unwrap_or_else(|| panic!("no key {path} in the document"))
+    }
+
+    fn first(&self, path: &str) -> usize {
+        let prefix = format!("{path}.");
+        self.keys
+            .iter()
+            .filter(|(k, _)| k.starts_with(&prefix))
+            .map(|(_, &l)| l)
+            .min()
+            .unwrap_or_else(|| panic!("no field under {path} in the document"))
+    }
+
+    fn header(&self, path: &str) -> usize {
+        *self
+            .headers
+            .get(path)
+            .unwrap_or_else(|| panic!("no section {path} in the document"))
+    }
+}
+
+impl Doc {
+    fn bmp2() -> Self {
+        Self {
+            root: toml::from_str(BMP2_TOML).expect("BMP-II parses"),
+        }
+    }
+
+    /// The parent table of `path` and the last key.
+    fn parent(&mut self, path: &str) -> (&mut toml::Table, String) {
+        let segs = segments(path);
+        let (last, init) = segs.split_last().unwrap();
+        let Seg::Key(last) = last else {
+            panic!("{path}: ends in an index")
+        };
+        let mut table = &mut self.root;
+        let mut k = 0;
+        while k < init.len() {
+            let Seg::Key(key) = &init[k] else {
+                unreachable!()
+            };
+            let v = table
+                .get_mut(key)
+                .unwrap_or_else(|| panic!("{path}: no {key}"));
+            let v = if let Some(Seg::Index(i)) = init.get(k + 1) {
+                k += 1;
+                &mut v.as_array_mut().unwrap()[*i]
+            } else {
+                v
+            };
+            table = v
+                .as_table_mut()
+                .unwrap_or_else(|| panic!("{path}: {key} is not a table"));
+            k += 1;
+        }
+        (table, last.clone())
+    }
+
+    fn edit(mut self, path: &str, op: Op) -> Self {
+        let (table, key) = self.parent(path);
+        match op {
+            Op::Set(text) => {
+                table.insert(key, toml::Value::String(format!("{RAW}{text}")));
+            }
+            Op::Remove => {
+                assert!(table.remove(&key).is_some(), "remove {path}: not there");
+            }
+            Op::Push(text) => {
+                let item: toml::Table = toml::from_str(&format!("x = {text}")).unwrap();
+                let item = item["x"].clone();
+                table
+                    .get_mut(&key)
+                    .unwrap()
+                    .as_array_mut()
+                    .unwrap()
+                    .push(item);
+            }
+            Op::Rename(new_key) => {
+                let v = table
+                    .remove(&key)
+                    .unwrap_or_else(|| panic!("rename {path}: not there"));
+                table.insert(new_key.to_string(), v);
+            }
+        }
+        self
+    }
+
+    fn write(&self) -> Written {
+        let mut w = Written {
+            text: String::new(),
+            keys: Default::default(),
+            headers: Default::default(),
+        };
+        let mut sections: Vec<(String, String, &toml::Table)> = Vec::new();
+        let mut top = Vec::new();
+        for (key, v) in &self.root {
+            match v {
+                toml::Value::Table(t) if SUBSECTIONS.contains(&key.as_str()) => {
+                    for (name, sub) in t {
+                        let sub = sub.as_table().expect("a section");
+                        sections.push((format!("[{key}.{name}]"), format!("{key}.{name}"), sub));
+                    }
+                }
+                // A value with its source stays an inline `key = { value, source }`.
+                toml::Value::Table(t) if !t.contains_key("value") => {
+                    sections.push((format!("[{key}]"), key.clone(), t))
+                }
+                toml::Value::Array(a) if a.iter().all(toml::Value::is_table) && !a.is_empty() => {
+                    for (i, item) in a.iter().enumerate() {
+                        sections.push((
+                            format!("[[{key}]]"),
+                            format!("{key}[{i}]"),
+                            item.as_table().unwrap(),
+                        ));
+                    }
+                }
+                _ => top.push((key, v)),
+            }
+        }
+        for (key, v) in top {
+            w.line(key, key, v);
+        }
+        for (header, path, table) in sections {
+            w.text.push('\n');
+            w.text.push_str(&header);
+            w.text.push('\n');
+            let n = w.text.lines().count();
+            w.headers.insert(path.clone(), n);
+            for (key, v) in table {
+                match v {
+                    toml::Value::Table(t) if DOTTED.contains(&key.as_str()) => {
+                        for (sub, sv) in t {
+                            w.line(&format!("{key}.{sub}"), &format!("{path}.{key}.{sub}"), sv);
+                        }
+                    }
+                    _ => w.line(key, &format!("{path}.{key}"), v),
+                }
+            }
+        }
+        w
+    }
+}
+
+impl Written {
+    /// Write `key = value` and record the line of `path` and of everything in `value`.
+    fn line(&mut self, key: &str, path: &str, v: &toml::Value) {
+        self.text.push_str(&format!("{key} = {}\n", inline(v)));
+        let n = self.text.lines().count();
+        self.record(path, v, n);
+    }
+
+    fn record(&mut self, path: &str, v: &toml::Value, line: usize) {
+        self.keys.insert(path.to_string(), line);
+        if let toml::Value::Table(t) = v {
+            for (k, sv) in t {
+                self.record(&format!("{path}.{k}"), sv, line);
+            }
+        }
+    }
+}
+
+/// A value as inline TOML; a raw value verbatim.
+fn inline(v: &toml::Value) -> String {
+    match v {
+        toml::Value::String(s) if s.starts_with(RAW) => s[RAW.len_utf8()..].to_string(),
+        toml::Value::Table(t) => {
+            let items: Vec<String> = t
+                .iter()
+                .map(|(k, v)| format!("{k} = {}", inline(v)))
+                .collect();
+            format!("{{ {} }}", items.join(", "))
+        }
+        toml::Value::Array(a) => {
+            let items: Vec<String> = a.iter().map(inline).collect();
+            format!("[{}]", items.join(", "))
+        }
+        other => other.to_string(),
+    }
+}
+
+/// Where a case expects the error.
+#[derive(Clone, Copy, Debug)]
+enum At {
+    /// The line of this field path.
+    Key(&'static str),
+    /// The header line of this section.
+    Header(&'static str),
+    /// A fixed line.
+    Line(usize),
+    /// The first line of any field under this path (a table written as
+    /// dotted keys starts there).
+    First(&'static str),
+}
+
+/// One bad document: edits of the BMP-II document, then the expected error
+/// path, where it points and words its reason must contain.
+struct Case {
+    edits: &'static [(&'static str, Op)],
+    path: &'static str,
+    at: At,
+    words: &'static [&'static str],
+}
+
+/// A case whose only edit sets `field` to `value` and whose error is at that
+/// field: `bad!("hull.mass_kg", "0", ["allowed", "kg"])`.
+macro_rules! bad {
+    ($field:literal, $value:literal, [$($w:literal),*]) => {
+        Case {
+            edits: &[($field, Op::Set($value))],
+            path: $field,
+            at: At::Key($field),
+            words: &[$($w),*],
+        }
+    };
+}
+
+/// Apply `case` to the BMP-II document and check the error.
+#[track_caller]
+fn check(case: &Case) -> Invalid {
+    let mut doc = Doc::bmp2();
+    for &(path, op) in case.edits {
+        doc = doc.edit(path, op);
+    }
+    let w = doc.write();
+    let line = match case.at {
+        At::Key(p) => w.key(p),
+        At::Header(p) => w.header(p),
+        At::Line(n) => n,
+        At::First(p) => w.first(p),
+    };
+    assert_invalid(&w.text, case.path, line, case.words)
+}
+
+/// The edits that make the BMP-II's track tension a belt (sprocket 2.4 m,
+/// idler −2.3 m, 30 kN), without removing its stiffness.
+macro_rules! belt_keeping_stiffness {
+    ($($more:expr),*) => {
+        &[
+            ("track_tension.model", Op::Set("\"belt\"")),
+            ("track_tension.tension_n", Op::Set("30000")),
+            ("track_tension.sprocket_x_m", Op::Set("2.4")),
+            ("track_tension.idler_x_m", Op::Set("-2.3")),
+            $($more),*
+        ]
+    };
+}
+
+const GEOMETRY_CHECK_FRONT_SPRING: &str = "{ bar_diameter_m = 0.038, bar_length_m = 2.075, shear_modulus_pa = 84e9, arm_length_m = 0.325, arm_angle_deg = 30 }";
+const GEOMETRY_CHECK_FRONT_DAMPER: &str = "{ coefficient_compression_n_s_per_m = 70000, lever_length_m = 0.125, damper_arm_angle_deg = 36, arm_length_m = 0.325, arm_angle_deg = 30, stated_suspension_ratio = 0.26 }";
+
+/// Every bad document that is one row: (edits, error path, where, words).
+const CASES: &[Case] = &[
+    // Missing fields.
+    Case {
+        edits: &[("hull", Op::Remove)],
+        path: "(document)",
+        at: At::Line(1),
+        words: &["missing field", "hull"],
+    },
+    Case {
+        edits: &[("hull.mass_kg", Op::Remove)],
+        path: "hull",
+        at: At::Header("hull"),
+        words: &["missing field", "mass_kg"],
+    },
+    Case {
+        edits: &[("stations[1].wheel_mass_kg", Op::Remove)],
+        path: "stations[1]",
+        at: At::Header("stations[1]"),
+        words: &["missing field", "wheel_mass_kg"],
+    },
+    Case {
+        edits: &[("suspensions.undamped.travel.bump_m", Op::Remove)],
+        path: "suspensions.undamped.travel",
+        at: At::Key("suspensions.undamped.travel"),
+        words: &["missing field", "bump_m"],
+    },
+    bad!(
+        "seat.x_m",
+        "{ source = \"assumed\" }",
+        ["missing field", "value"]
+    ),
+    // Unknown fields.
+    bad!("wheel_count", "12", ["unknown field", "wheel_count"]),
+    Case {
+        edits: &[("hull", Op::Rename("hulls"))],
+        path: "hulls",
+        at: At::Header("hulls"),
+        words: &["unknown field", "hulls"],
+    },
+    bad!(
+        "hull.yaw_inertia_kg_m2",
+        "30000",
+        ["unknown field", "yaw_inertia_kg_m2"]
+    ),
+    Case {
+        edits: &[(
+            "suspensions.front_damped.damper.rebound_n_s_per_m",
+            Op::Rename("rebound_n_s_per_mm"),
+        )],
+        path: "suspensions.front_damped.damper.rebound_n_s_per_mm",
+        at: At::Key("suspensions.front_damped.damper.rebound_n_s_per_mm"),
+        words: &["unknown field", "rebound_n_s_per_mm"],
+    },
+    Case {
+        edits: &[("stations[3].wheel_mass_kg", Op::Rename("wheel_mass"))],
+        path: "stations[3].wheel_mass",
+        at: At::Key("stations[3].wheel_mass"),
+        words: &["unknown field", "wheel_mass"],
+    },
+    // Wrong types.
+    bad!(
+        "hull.roll_inertia_kg_m2",
+        "\"7659.46\"",
+        ["invalid type", "string"]
+    ),
+    bad!(
+        "stations[2].x_m.value",
+        "\"0.25\"",
+        ["invalid type", "number"]
+    ),
+    bad!("stations[7].suspension", "2", ["invalid type", "string"]),
+    bad!("name", "5", ["invalid type", "string"]),
+    bad!("ground.damping_n_s_per_m", "true", ["invalid type"]),
+    bad!("seat.mass_kg", "[90]", ["invalid type", "number"]),
+    // Non-finite values.
+    Case {
+        edits: &[("hull.mass_kg.value", Op::Set("nan"))],
+        path: "hull.mass_kg",
+        at: At::Key("hull.mass_kg"),
+        words: &["finite"],
+    },
+    bad!("track_tension.stiffness_n_per_m", "inf", ["finite"]),
+    bad!("stations[9].x_m", "-inf", ["finite"]),
+    // Values out of range.
+    bad!("hull.mass_kg", "0", ["allowed", "kg"]),
+    bad!("hull.mass_kg", "-10250", ["-10250"]),
+    bad!("hull.pitch_inertia_kg_m2", "0", ["positive"]),
+    bad!("hull.roll_inertia_kg_m2", "-7659.46", ["positive"]),
+    // sqrt(1e8 / 10250) ≈ 99 m and sqrt(1 / 10250) ≈ 0.01 m: unit mistakes.
+    bad!("hull.pitch_inertia_kg_m2", "1e8", ["radius of gyration"]),
+    bad!("hull.roll_inertia_kg_m2", "1", ["radius of gyration"]),
+    bad!("stations[0].wheel_mass_kg", "0", ["allowed"]),
+    bad!("stations[8].wheel_mass_kg", "-398.7", ["allowed"]),
+    bad!(
+        "suspensions.front_damped.spring.wheel_rate_n_per_m",
+        "0",
+        ["positive"]
+    ),
+    bad!("ground.stiffness_n_per_m", "0", ["positive"]),
+    bad!("seat.stiffness_n_per_m", "-17500", ["positive"]),
+    bad!("track_tension.stiffness_n_per_m", "0", ["positive"]),
+    bad!(
+        "suspensions.undamped.travel.stop_stiffness_n_per_m",
+        "0",
+        ["positive"]
+    ),
+    Case {
+        edits: &[("stations[4].ground", Op::Set("{ stiffness_n_per_m = -1 }"))],
+        path: "stations[4].ground.stiffness_n_per_m",
+        at: At::Key("stations[4].ground"),
+        words: &["positive"],
+    },
+    bad!(
+        "suspensions.undamped.spring.geometry_check.bar_length_m",
+        "0",
+        ["allowed"]
+    ),
+    bad!(
+        "suspensions.undamped.spring.geometry_check.bar_diameter_m",
+        "-0.038",
+        ["allowed"]
+    ),
+    bad!(
+        "suspensions.undamped.spring.geometry_check.arm_length_m",
+        "0",
+        ["allowed"]
+    ),
+    bad!(
+        "suspensions.undamped.spring.geometry_check.shear_modulus_pa",
+        "0",
+        ["allowed"]
+    ),
+    // The same checks apply when the geometry sets the rate.
+    Case {
+        edits: &[
+            (
+                "suspensions.front_damped.spring.wheel_rate_n_per_m",
+                Op::Remove,
+            ),
+            (
+                "suspensions.front_damped.spring.geometry_check",
+                Op::Rename("torsion_bar"),
+            ),
+            (
+                "suspensions.front_damped.spring.torsion_bar.arm_length_m",
+                Op::Set("-0.325"),
+            ),
+        ],
+        path: "suspensions.front_damped.spring.torsion_bar.arm_length_m",
+        at: At::Key("suspensions.front_damped.spring.torsion_bar"),
+        words: &["allowed"],
+    },
+    bad!(
+        "suspensions.front_damped.damper.geometry_check.lever_length_m",
+        "0",
+        ["allowed"]
+    ),
+    bad!("seat.damping_n_s_per_m", "-1", ["negative"]),
+    bad!("ground.damping_n_s_per_m", "-1000", ["negative"]),
+    bad!(
+        "suspensions.front_damped.damper.compression_n_s_per_m",
+        "-4732",
+        ["negative"]
+    ),
+    bad!(
+        "suspensions.rear_damped.damper.rebound_n_s_per_m",
+        "-231.44",
+        ["negative"]
+    ),
+    bad!(
+        "suspensions.front_damped.damper.geometry_check.coefficient_compression_n_s_per_m",
+        "-70000",
+        ["negative"]
+    ),
+    // Hull 1000 kg keeps plausible radii of gyration (5.4 m, 2.8 m).
+    Case {
+        edits: &[
+            ("hull.mass_kg", Op::Set("1000")),
+            ("seat.mass_kg", Op::Set("1000")),
+        ],
+        path: "seat.mass_kg",
+        at: At::Key("seat.mass_kg"),
+        words: &["hull mass"],
+    },
+    Case {
+        edits: &[
+            ("hull.mass_kg", Op::Set("1000")),
+            ("seat.mass_kg", Op::Set("1500")),
+        ],
+        path: "seat.mass_kg",
+        at: At::Key("seat.mass_kg"),
+        words: &["hull mass"],
+    },
+    // sqrt(1 / 90) / 2π ≈ 0.017 Hz; sqrt(1e9 / 90) / 2π ≈ 530 Hz.
+    bad!("seat.stiffness_n_per_m", "1", ["frequency", "Hz"]),
+    bad!("seat.stiffness_n_per_m", "1e9", ["frequency", "Hz"]),
+    bad!("seat.x_m", "20.5", ["allowed", "20"]),
+    bad!("seat.x_m", "-25", ["allowed"]),
+    bad!("seat.y_m", "5.01", ["allowed", "5"]),
+    bad!("seat.y_m", "-6", ["allowed"]),
+    bad!("stations[3].x_m", "21", ["allowed", "20"]),
+    bad!("stations[10].x_m", "-20.01", ["allowed"]),
+    bad!("stations[0].y_m", "5.5", ["allowed", "5"]),
+    bad!("stations[6].y_m", "-5.5", ["allowed"]),
+    bad!("sensors[0].y_m", "7", ["allowed"]),
+    bad!("stations[2].y_m", "0", ["left station"]),
+    bad!("stations[2].y_m", "-1.275", ["left station"]),
+    bad!("stations[8].y_m", "0", ["right station"]),
+    bad!("stations[8].y_m", "1.275", ["right station"]),
+    Case {
+        edits: &[("gravity_m_per_s2.value", Op::Set("0"))],
+        path: "gravity_m_per_s2",
+        at: At::Key("gravity_m_per_s2"),
+        words: &["positive"],
+    },
+    Case {
+        edits: &[(
+            "suspensions.front_damped.travel.bump_m.value",
+            Op::Set("150"),
+        )],
+        path: "suspensions.front_damped.travel.bump_m",
+        at: At::Key("suspensions.front_damped.travel"),
+        words: &["allowed"],
+    },
+    bad!("name", "\"  \"", ["empty"]),
+    // Enumerated strings.
+    bad!(
+        "stations[2].suspension",
+        "\"undampd\"",
+        ["undampd", "undamped", "front_damped"]
+    ),
+    bad!(
+        "stations[0].side",
+        "\"middle\"",
+        ["middle", "left", "right"]
+    ),
+    bad!("stations[0].side", "\"Left\"", ["Left"]),
+    bad!(
+        "linear_damping",
+        "\"median\"",
+        ["median", "compression", "rebound", "mean"]
+    ),
+    bad!(
+        "track_tension.model",
+        "\"spring\"",
+        ["spring", "parallel", "belt"]
+    ),
+    // Springs and dampers given twice or not at all.
+    Case {
+        edits: &[(
+            "suspensions.front_damped.spring.geometry_check",
+            Op::Rename("torsion_bar"),
+        )],
+        path: "suspensions.front_damped.spring.torsion_bar",
+        at: At::Key("suspensions.front_damped.spring.torsion_bar"),
+        words: &["both", "geometry_check"],
+    },
+    Case {
+        edits: &[
+            (
+                "suspensions.front_damped.spring.wheel_rate_n_per_m",
+                Op::Remove,
+            ),
+            (
+                "suspensions.front_damped.spring.torsion_bar",
+                Op::Set(GEOMETRY_CHECK_FRONT_SPRING),
+            ),
+        ],
+        path: "suspensions.front_damped.spring.geometry_check",
+        at: At::Key("suspensions.front_damped.spring.geometry_check"),
+        words: &["redundant"],
+    },
+    // geometry_check alone does not set a rate.
+    Case {
+        edits: &[(
+            "suspensions.front_damped.spring.wheel_rate_n_per_m",
+            Op::Remove,
+        )],
+        path: "suspensions.front_damped.spring",
+        at: At::First("suspensions.front_damped.spring"),
+        words: &["wheel_rate_n_per_m", "torsion_bar"],
+    },
+    // No spring at all.
+    Case {
+        edits: &[("suspensions.front_damped.spring", Op::Remove)],
+        path: "suspensions.front_damped",
+        at: At::Header("suspensions.front_damped"),
+        words: &["missing field", "spring"],
+    },
+    Case {
+        edits: &[(
+            "suspensions.front_damped.damper.geometry_check",
+            Op::Rename("geometry"),
+        )],
+        path: "suspensions.front_damped.damper.geometry",
+        at: At::Key("suspensions.front_damped.damper.geometry"),
+        words: &["both"],
+    },
+    // Rebound alone counts as "directly" too.
+    Case {
+        edits: &[
+            (
+                "suspensions.front_damped.damper.geometry_check",
+                Op::Rename("geometry"),
+            ),
+            (
+                "suspensions.front_damped.damper.compression_n_s_per_m",
+                Op::Remove,
+            ),
+        ],
+        path: "suspensions.front_damped.damper.geometry",
+        at: At::Key("suspensions.front_damped.damper.geometry"),
+        words: &["both"],
+    },
+    Case {
+        edits: &[
+            (
+                "suspensions.front_damped.damper.compression_n_s_per_m",
+                Op::Remove,
+            ),
+            (
+                "suspensions.front_damped.damper.rebound_n_s_per_m",
+                Op::Remove,
+            ),
+            (
+                "suspensions.front_damped.damper.geometry_check",
+                Op::Rename("geometry"),
+            ),
+            (
+                "suspensions.front_damped.damper.geometry_check",
+                Op::Set(GEOMETRY_CHECK_FRONT_DAMPER),
+            ),
+        ],
+        path: "suspensions.front_damped.damper.geometry_check",
+        at: At::Key("suspensions.front_damped.damper.geometry_check"),
+        words: &["redundant"],
+    },
+    Case {
+        edits: &[(
+            "suspensions.front_damped.damper.compression_n_s_per_m",
+            Op::Remove,
+        )],
+        path: "suspensions.front_damped.damper",
+        at: At::First("suspensions.front_damped.damper"),
+        words: &["compression_n_s_per_m"],
+    },
+    Case {
+        edits: &[
+            (
+                "suspensions.front_damped.damper.compression_n_s_per_m",
+                Op::Remove,
+            ),
+            (
+                "suspensions.front_damped.damper.rebound_n_s_per_m",
+                Op::Remove,
+            ),
+        ],
+        path: "suspensions.front_damped.damper",
+        at: At::First("suspensions.front_damped.damper"),
+        words: &["missing damper rates"],
+    },
+    // Track tension.
+    Case {
+        edits: &[("track_tension.stiffness_n_per_m", Op::Remove)],
+        path: "track_tension",
+        at: At::Header("track_tension"),
+        words: &["missing field", "stiffness_n_per_m", "parallel"],
+    },
+    bad!("track_tension.tension_n", "30000", ["not used", "parallel"]),
+    Case {
+        edits: belt_keeping_stiffness!(),
+        path: "track_tension.stiffness_n_per_m",
+        at: At::Key("track_tension.stiffness_n_per_m"),
+        words: &["not used", "belt"],
+    },
+    Case {
+        edits: &[("track_tension.model", Op::Set("\"none\""))],
+        path: "track_tension.stiffness_n_per_m",
+        at: At::Key("track_tension.stiffness_n_per_m"),
+        words: &["not used", "none"],
+    },
+    Case {
+        edits: belt_keeping_stiffness!(
+            ("track_tension.stiffness_n_per_m", Op::Remove),
+            ("track_tension.tension_n", Op::Remove)
+        ),
+        path: "track_tension",
+        at: At::Header("track_tension"),
+        words: &["missing field", "tension_n", "belt"],
+    },
+    // Sprocket behind L1 (x = 1.575 m).
+    Case {
+        edits: belt_keeping_stiffness!(
+            ("track_tension.stiffness_n_per_m", Op::Remove),
+            ("track_tension.sprocket_x_m", Op::Set("1.0"))
+        ),
+        path: "track_tension",
+        at: At::Header("track_tension"),
+        words: &["L1", "between"],
+    },
+    // Idler ahead of L6 (x = -1.885 m) but behind R6 (x = -1.795 m).
+    Case {
+        edits: belt_keeping_stiffness!(
+            ("track_tension.stiffness_n_per_m", Op::Remove),
+            ("track_tension.idler_x_m", Op::Set("-1.85"))
+        ),
+        path: "track_tension",
+        at: At::Header("track_tension"),
+        words: &["L6", "between"],
+    },
+    Case {
+        edits: belt_keeping_stiffness!(
+            ("track_tension.stiffness_n_per_m", Op::Remove),
+            ("track_tension.tension_n", Op::Set("0"))
+        ),
+        path: "track_tension.tension_n",
+        at: At::Key("track_tension.tension_n"),
+        words: &["positive"],
+    },
+    // Sensors.
+    Case {
+        edits: &[(
+            "sensors",
+            Op::Push("{ name = \"turret_ring\", x_m = -1.0, y_m = 0.5 }"),
+        )],
+        path: "sensors[1].name",
+        at: At::Key("sensors[1].name"),
+        words: &["duplicate", "turret_ring"],
+    },
+    Case {
+        edits: &[(
+            "sensors",
+            Op::Push("{ name = \"engine deck\", x_m = -1.0, y_m = 0.5 }"),
+        )],
+        path: "sensors[1].name",
+        at: At::Key("sensors[1].name"),
+        words: &["sensor name"],
+    },
+];
+
+/// Every row of [`CASES`] is rejected where it says.
+#[test]
+fn every_case_is_rejected_at_its_field() {
+    for (k, case) in CASES.iter().enumerate() {
+        eprintln!("row {k}: {} {:?}", case.path, case.edits);
+        check(case);
+    }
+}
+
+/// The document round trip: BMP-II parsed and written back is the same
+/// vehicle, and each edit changes what it names.
+#[test]
+fn the_document_writes_the_bmp2_back() {
+    let w = Doc::bmp2().write();
+    let v = Vehicle::from_toml_str(&w.text, FILE).expect("the written BMP-II is valid");
+    assert_eq!(v, Vehicle::bmp2());
+    let ls: Vec<&str> = w.text.lines().collect();
+    assert!(ls[w.key("hull.mass_kg") - 1].starts_with("mass_kg = { "));
+    assert_eq!(ls[w.header("hull") - 1], "[hull]");
+    assert_eq!(ls[w.header("stations[3]") - 1], "[[stations]]");
+    assert!(ls[w.key("stations[3].x_m") - 1].contains("a4 = 0.4 m"));
+    assert!(ls[w.key("stations[11].x_m") - 1].contains("a12 = 1.795 m"));
+    let edited = Doc::bmp2().edit("hull.mass_kg", Op::Set("1")).write();
+    assert_eq!(
+        edited.text.lines().nth(w.key("hull.mass_kg") - 1),
+        Some("mass_kg = 1")
+    );
+    assert_eq!(edited.text.lines().count(), w.text.lines().count());
+    let removed = Doc::bmp2().edit("hull.mass_kg", Op::Remove).write();
+    assert_eq!(removed.text.lines().count(), w.text.lines().count() - 1);
+    let no_hull = Doc::bmp2().edit("hull", Op::Remove).write();
+    assert!(!no_hull.text.contains("[hull]"));
+}
 
 // ---------------------------------------------------------------------------
 // The edit helpers themselves
@@ -550,112 +1347,9 @@ fn syntax_error_duplicate_key() {
 // Missing fields
 // ---------------------------------------------------------------------------
 
-#[test]
-fn missing_top_level_table() {
-    let t = remove_section(&bmp2(), "[hull]", 0);
-    assert!(!t.contains("[hull]"));
-    assert_invalid(&t, "(document)", 1, &["missing field", "hull"]);
-}
-
-#[test]
-fn missing_nested_field() {
-    let t = remove(&bmp2(), "[hull]", 0, "mass_kg");
-    let line = line_of_header(&t, "[hull]", 0);
-    assert_invalid(&t, "hull", line, &["missing field", "mass_kg"]);
-}
-
-#[test]
-fn missing_field_in_a_station() {
-    let t = remove(&bmp2(), ST, 1, "wheel_mass_kg");
-    let line = line_of_header(&t, ST, 1);
-    assert_invalid(&t, "stations[1]", line, &["missing field", "wheel_mass_kg"]);
-}
-
-#[test]
-fn missing_field_in_an_inline_table() {
-    let t = edit_in_key(
-        &bmp2(),
-        UNDAMPED,
-        0,
-        "travel",
-        "bump_m = { value = 0.15, source = \"assumed\" }, ",
-        "",
-    );
-    let line = line_of_key(&t, UNDAMPED, 0, "travel");
-    assert_invalid(
-        &t,
-        "suspensions.undamped.travel",
-        line,
-        &["missing field", "bump_m"],
-    );
-}
-
-#[test]
-fn missing_value_in_a_param_table() {
-    let t = set(&bmp2(), "[seat]", 0, "x_m", "{ source = \"assumed\" }");
-    let line = line_of_key(&t, "[seat]", 0, "x_m");
-    assert_invalid(&t, "seat.x_m", line, &["missing field", "value"]);
-}
-
 // ---------------------------------------------------------------------------
 // Unknown fields
 // ---------------------------------------------------------------------------
-
-#[test]
-fn unknown_field_at_top_level() {
-    let t = insert_after_line(&bmp2(), "linear_damping =", "wheel_count = 12");
-    let line = line_starting(&t, "wheel_count");
-    assert_invalid(&t, "wheel_count", line, &["unknown field", "wheel_count"]);
-}
-
-#[test]
-fn unknown_top_level_table() {
-    let t = replace_unique(&bmp2(), "\n[hull]\n", "\n[hulls]\n");
-    let line = line_starting(&t, "[hulls]");
-    assert_invalid(&t, "hulls", line, &["unknown field", "hulls"]);
-}
-
-#[test]
-fn unknown_field_in_a_nested_table() {
-    let t = insert_after_header(&bmp2(), "[hull]", 0, "yaw_inertia_kg_m2 = 30000");
-    let line = line_starting(&t, "yaw_inertia_kg_m2");
-    assert_invalid(
-        &t,
-        "hull.yaw_inertia_kg_m2",
-        line,
-        &["unknown field", "yaw_inertia_kg_m2"],
-    );
-}
-
-#[test]
-fn unknown_field_in_a_suspension() {
-    let t = rename(
-        &bmp2(),
-        FRONT,
-        0,
-        "damper.rebound_n_s_per_m",
-        "damper.rebound_n_s_per_mm",
-    );
-    let line = line_of_key(&t, FRONT, 0, "damper.rebound_n_s_per_mm");
-    assert_invalid(
-        &t,
-        "suspensions.front_damped.damper.rebound_n_s_per_mm",
-        line,
-        &["unknown field", "rebound_n_s_per_mm"],
-    );
-}
-
-#[test]
-fn unknown_field_in_a_station() {
-    let t = rename(&bmp2(), ST, 3, "wheel_mass_kg", "wheel_mass");
-    let line = line_of_key(&t, ST, 3, "wheel_mass");
-    assert_invalid(
-        &t,
-        "stations[3].wheel_mass",
-        line,
-        &["unknown field", "wheel_mass"],
-    );
-}
 
 #[test]
 fn unknown_field_in_a_value_source_table() {
@@ -682,52 +1376,6 @@ fn unknown_field_in_a_value_source_table() {
 // ---------------------------------------------------------------------------
 // Wrong types
 // ---------------------------------------------------------------------------
-
-#[test]
-fn string_for_a_number() {
-    let t = set(&bmp2(), "[hull]", 0, "roll_inertia_kg_m2", "\"7659.46\"");
-    let line = line_of_key(&t, "[hull]", 0, "roll_inertia_kg_m2");
-    assert_invalid(
-        &t,
-        "hull.roll_inertia_kg_m2",
-        line,
-        &["invalid type", "string"],
-    );
-}
-
-#[test]
-fn string_for_the_value_of_a_param_table() {
-    let t = edit_in_key(&bmp2(), ST, 2, "x_m", "value = 0.25", "value = \"0.25\"");
-    let line = line_of_key(&t, ST, 2, "x_m");
-    assert_invalid(
-        &t,
-        "stations[2].x_m.value",
-        line,
-        &["invalid type", "number"],
-    );
-}
-
-#[test]
-fn number_for_a_string() {
-    let t = set(&bmp2(), ST, 7, "suspension", "2");
-    let line = line_of_key(&t, ST, 7, "suspension");
-    assert_invalid(
-        &t,
-        "stations[7].suspension",
-        line,
-        &["invalid type", "string"],
-    );
-    let t = replace_unique(&bmp2(), "name = \"ICV BMP-II\"", "name = 5");
-    let line = line_starting(&t, "name = 5");
-    assert_invalid(&t, "name", line, &["invalid type", "string"]);
-}
-
-#[test]
-fn boolean_for_a_number() {
-    let t = set(&bmp2(), "[ground]", 0, "damping_n_s_per_m", "true");
-    let line = line_of_key(&t, "[ground]", 0, "damping_n_s_per_m");
-    assert_invalid(&t, "ground.damping_n_s_per_m", line, &["invalid type"]);
-}
 
 #[test]
 fn array_for_a_table_is_rejected() {
@@ -769,305 +1417,13 @@ fn number_for_a_table() {
     assert!(!e.reason.contains("Raw"), "leaks a Rust type name: {e:?}");
 }
 
-#[test]
-fn array_for_a_number() {
-    let t = set(&bmp2(), "[seat]", 0, "mass_kg", "[90]");
-    let line = line_of_key(&t, "[seat]", 0, "mass_kg");
-    assert_invalid(&t, "seat.mass_kg", line, &["invalid type", "number"]);
-}
-
 // ---------------------------------------------------------------------------
 // Non-finite values
 // ---------------------------------------------------------------------------
 
-#[test]
-fn nan_is_rejected() {
-    let t = edit_in_key(
-        &bmp2(),
-        "[hull]",
-        0,
-        "mass_kg",
-        "value = 10250",
-        "value = nan",
-    );
-    let line = line_of_key(&t, "[hull]", 0, "mass_kg");
-    assert_invalid(&t, "hull.mass_kg", line, &["finite"]);
-}
-
-#[test]
-fn inf_is_rejected() {
-    let t = set(&bmp2(), "[track_tension]", 0, "stiffness_n_per_m", "inf");
-    let line = line_of_key(&t, "[track_tension]", 0, "stiffness_n_per_m");
-    assert_invalid(&t, "track_tension.stiffness_n_per_m", line, &["finite"]);
-    let t = set(&bmp2(), ST, 9, "x_m", "-inf");
-    let line = line_of_key(&t, ST, 9, "x_m");
-    assert_invalid(&t, "stations[9].x_m", line, &["finite"]);
-}
-
 // ---------------------------------------------------------------------------
 // Values out of range
 // ---------------------------------------------------------------------------
-
-/// One numeric field set to `value`: rejected at that field's line.
-#[track_caller]
-fn rejects(header: &str, nth: usize, key: &str, value: &str, path: &str, words: &[&str]) {
-    let t = set(&bmp2(), header, nth, key, value);
-    let line = line_of_key(&t, header, nth, key);
-    assert_invalid(&t, path, line, words);
-}
-
-#[test]
-fn non_positive_hull_mass() {
-    rejects(
-        "[hull]",
-        0,
-        "mass_kg",
-        "0",
-        "hull.mass_kg",
-        &["allowed", "kg"],
-    );
-    rejects(
-        "[hull]",
-        0,
-        "mass_kg",
-        "-10250",
-        "hull.mass_kg",
-        &["-10250"],
-    );
-}
-
-#[test]
-fn non_positive_inertias() {
-    rejects(
-        "[hull]",
-        0,
-        "pitch_inertia_kg_m2",
-        "0",
-        "hull.pitch_inertia_kg_m2",
-        &["positive"],
-    );
-    rejects(
-        "[hull]",
-        0,
-        "roll_inertia_kg_m2",
-        "-7659.46",
-        "hull.roll_inertia_kg_m2",
-        &["positive"],
-    );
-}
-
-#[test]
-fn implausible_radius_of_gyration() {
-    // sqrt(1e8 / 10250) ≈ 99 m: a unit mistake.
-    rejects(
-        "[hull]",
-        0,
-        "pitch_inertia_kg_m2",
-        "1e8",
-        "hull.pitch_inertia_kg_m2",
-        &["radius of gyration"],
-    );
-    // sqrt(1 / 10250) ≈ 0.01 m.
-    rejects(
-        "[hull]",
-        0,
-        "roll_inertia_kg_m2",
-        "1",
-        "hull.roll_inertia_kg_m2",
-        &["radius of gyration"],
-    );
-}
-
-#[test]
-fn non_positive_wheel_mass() {
-    rejects(
-        ST,
-        0,
-        "wheel_mass_kg",
-        "0",
-        "stations[0].wheel_mass_kg",
-        &["allowed"],
-    );
-    rejects(
-        ST,
-        8,
-        "wheel_mass_kg",
-        "-398.7",
-        "stations[8].wheel_mass_kg",
-        &["allowed"],
-    );
-}
-
-#[test]
-fn non_positive_stiffnesses() {
-    rejects(
-        FRONT,
-        0,
-        "spring.wheel_rate_n_per_m",
-        "0",
-        "suspensions.front_damped.spring.wheel_rate_n_per_m",
-        &["positive"],
-    );
-    rejects(
-        "[ground]",
-        0,
-        "stiffness_n_per_m",
-        "0",
-        "ground.stiffness_n_per_m",
-        &["positive"],
-    );
-    rejects(
-        "[seat]",
-        0,
-        "stiffness_n_per_m",
-        "-17500",
-        "seat.stiffness_n_per_m",
-        &["positive"],
-    );
-    rejects(
-        "[track_tension]",
-        0,
-        "stiffness_n_per_m",
-        "0",
-        "track_tension.stiffness_n_per_m",
-        &["positive"],
-    );
-    rejects(
-        UNDAMPED,
-        0,
-        "travel",
-        "{ bump_m = 0.15, rebound_m = 0.1, stop_stiffness_n_per_m = 0 }",
-        "suspensions.undamped.travel.stop_stiffness_n_per_m",
-        &["positive"],
-    );
-}
-
-#[test]
-fn station_ground_override_is_checked() {
-    let t = insert_after_header(&bmp2(), ST, 4, "ground = { stiffness_n_per_m = -1 }");
-    let line = line_of_key(&t, ST, 4, "ground");
-    assert_invalid(
-        &t,
-        "stations[4].ground.stiffness_n_per_m",
-        line,
-        &["positive"],
-    );
-}
-
-#[test]
-fn non_positive_lengths_in_torsion_bar_geometry() {
-    for (from, to, field) in [
-        ("bar_length_m = 2.075", "bar_length_m = 0", "bar_length_m"),
-        (
-            "bar_diameter_m = 0.038",
-            "bar_diameter_m = -0.038",
-            "bar_diameter_m",
-        ),
-        ("arm_length_m = 0.325", "arm_length_m = 0", "arm_length_m"),
-        (
-            "shear_modulus_pa = 84e9",
-            "shear_modulus_pa = 0",
-            "shear_modulus_pa",
-        ),
-    ] {
-        let t = edit_in_key(&bmp2(), UNDAMPED, 0, "spring.geometry_check", from, to);
-        let line = line_of_key(&t, UNDAMPED, 0, "spring.geometry_check");
-        assert_invalid(
-            &t,
-            &format!("suspensions.undamped.spring.geometry_check.{field}"),
-            line,
-            &["allowed"],
-        );
-    }
-    // The same checks apply when the geometry sets the rate.
-    let t = remove(&bmp2(), FRONT, 0, "spring.wheel_rate_n_per_m");
-    let t = rename(&t, FRONT, 0, "spring.geometry_check", "spring.torsion_bar");
-    let t = edit_in_key(
-        &t,
-        FRONT,
-        0,
-        "spring.torsion_bar",
-        "arm_length_m = 0.325",
-        "arm_length_m = -0.325",
-    );
-    let line = line_of_key(&t, FRONT, 0, "spring.torsion_bar");
-    assert_invalid(
-        &t,
-        "suspensions.front_damped.spring.torsion_bar.arm_length_m",
-        line,
-        &["allowed"],
-    );
-}
-
-#[test]
-fn non_positive_lengths_in_damper_geometry() {
-    let t = edit_in_key(
-        &bmp2(),
-        FRONT,
-        0,
-        "damper.geometry_check",
-        "lever_length_m = 0.125",
-        "lever_length_m = 0",
-    );
-    let line = line_of_key(&t, FRONT, 0, "damper.geometry_check");
-    assert_invalid(
-        &t,
-        "suspensions.front_damped.damper.geometry_check.lever_length_m",
-        line,
-        &["allowed"],
-    );
-}
-
-#[test]
-fn negative_damping() {
-    rejects(
-        "[seat]",
-        0,
-        "damping_n_s_per_m",
-        "-1",
-        "seat.damping_n_s_per_m",
-        &["negative"],
-    );
-    rejects(
-        "[ground]",
-        0,
-        "damping_n_s_per_m",
-        "-1000",
-        "ground.damping_n_s_per_m",
-        &["negative"],
-    );
-    rejects(
-        FRONT,
-        0,
-        "damper.compression_n_s_per_m",
-        "-4732",
-        "suspensions.front_damped.damper.compression_n_s_per_m",
-        &["negative"],
-    );
-    rejects(
-        "[suspensions.rear_damped]",
-        0,
-        "damper.rebound_n_s_per_m",
-        "-231.44",
-        "suspensions.rear_damped.damper.rebound_n_s_per_m",
-        &["negative"],
-    );
-    let t = edit_in_key(
-        &bmp2(),
-        FRONT,
-        0,
-        "damper.geometry_check",
-        "coefficient_compression_n_s_per_m = 70000",
-        "coefficient_compression_n_s_per_m = -70000",
-    );
-    let line = line_of_key(&t, FRONT, 0, "damper.geometry_check");
-    assert_invalid(
-        &t,
-        "suspensions.front_damped.damper.geometry_check.coefficient_compression_n_s_per_m",
-        line,
-        &["negative"],
-    );
-}
 
 #[test]
 fn zero_damping_is_allowed() {
@@ -1076,106 +1432,15 @@ fn zero_damping_is_allowed() {
     assert_eq!(v.seat.damping_n_s_per_m.value, 0.0);
 }
 
+/// The seat just lighter than the hull is accepted (the rows above reject
+/// 1000 kg and 1500 kg on a 1000 kg hull).
 #[test]
-fn seat_mass_not_less_than_hull_mass() {
-    // Hull 1000 kg keeps plausible radii of gyration (5.4 m, 2.8 m).
-    let t = set(&bmp2(), "[hull]", 0, "mass_kg", "1000");
-    let t = set(&t, "[seat]", 0, "mass_kg", "1000");
-    let line = line_of_key(&t, "[seat]", 0, "mass_kg");
-    assert_invalid(&t, "seat.mass_kg", line, &["hull mass"]);
-    let t = set(&t, "[seat]", 0, "mass_kg", "1500");
-    assert_invalid(&t, "seat.mass_kg", line, &["hull mass"]);
-    // Just below is accepted.
-    let t = set(&t, "[seat]", 0, "mass_kg", "999");
-    Vehicle::from_toml_str(&t, FILE).expect("seat lighter than hull is valid");
-}
-
-#[test]
-fn seat_frequency_out_of_range() {
-    // sqrt(1 / 90) / 2π ≈ 0.017 Hz.
-    rejects(
-        "[seat]",
-        0,
-        "stiffness_n_per_m",
-        "1",
-        "seat.stiffness_n_per_m",
-        &["frequency", "Hz"],
-    );
-    // sqrt(1e9 / 90) / 2π ≈ 530 Hz.
-    rejects(
-        "[seat]",
-        0,
-        "stiffness_n_per_m",
-        "1e9",
-        "seat.stiffness_n_per_m",
-        &["frequency", "Hz"],
-    );
-}
-
-#[test]
-fn seat_position_out_of_range() {
-    rejects("[seat]", 0, "x_m", "20.5", "seat.x_m", &["allowed", "20"]);
-    rejects("[seat]", 0, "x_m", "-25", "seat.x_m", &["allowed"]);
-    rejects("[seat]", 0, "y_m", "5.01", "seat.y_m", &["allowed", "5"]);
-    rejects("[seat]", 0, "y_m", "-6", "seat.y_m", &["allowed"]);
-}
-
-#[test]
-fn station_position_out_of_range() {
-    rejects(ST, 3, "x_m", "21", "stations[3].x_m", &["allowed", "20"]);
-    rejects(ST, 10, "x_m", "-20.01", "stations[10].x_m", &["allowed"]);
-    rejects(ST, 0, "y_m", "5.5", "stations[0].y_m", &["allowed", "5"]);
-    rejects(ST, 6, "y_m", "-5.5", "stations[6].y_m", &["allowed"]);
-}
-
-#[test]
-fn sensor_position_out_of_range() {
-    rejects("[[sensors]]", 0, "y_m", "7", "sensors[0].y_m", &["allowed"]);
-}
-
-#[test]
-fn station_on_the_wrong_side() {
-    rejects(ST, 2, "y_m", "0", "stations[2].y_m", &["left station"]);
-    rejects(ST, 2, "y_m", "-1.275", "stations[2].y_m", &["left station"]);
-    rejects(ST, 8, "y_m", "0", "stations[8].y_m", &["right station"]);
-    rejects(ST, 8, "y_m", "1.275", "stations[8].y_m", &["right station"]);
-}
-
-#[test]
-fn gravity_out_of_range() {
-    let t = replace_unique(
-        &bmp2(),
-        "gravity_m_per_s2 = { value = 9.80665,",
-        "gravity_m_per_s2 = { value = 0,",
-    );
-    let line = line_starting(&t, "gravity_m_per_s2");
-    assert_invalid(&t, "gravity_m_per_s2", line, &["positive"]);
-}
-
-#[test]
-fn travel_out_of_range() {
-    let t = edit_in_key(
-        &bmp2(),
-        FRONT,
-        0,
-        "travel",
-        "bump_m = { value = 0.15,",
-        "bump_m = { value = 150,",
-    );
-    let line = line_of_key(&t, FRONT, 0, "travel");
-    assert_invalid(
-        &t,
-        "suspensions.front_damped.travel.bump_m",
-        line,
-        &["allowed"],
-    );
-}
-
-#[test]
-fn empty_name() {
-    let t = replace_unique(&bmp2(), "name = \"ICV BMP-II\"", "name = \"  \"");
-    let line = line_starting(&t, "name = \"  \"");
-    assert_invalid(&t, "name", line, &["empty"]);
+fn seat_just_lighter_than_the_hull_is_valid() {
+    let w = Doc::bmp2()
+        .edit("hull.mass_kg", Op::Set("1000"))
+        .edit("seat.mass_kg", Op::Set("999"))
+        .write();
+    Vehicle::from_toml_str(&w.text, FILE).expect("seat lighter than hull is valid");
 }
 
 // ---------------------------------------------------------------------------
@@ -1235,176 +1500,13 @@ fn two_stations_at_the_same_point() {
     Vehicle::from_toml_str(&t, FILE).expect("opposite sides may share x");
 }
 
-#[test]
-fn unknown_suspension_type() {
-    let t = set(&bmp2(), ST, 2, "suspension", "\"undampd\"");
-    let line = line_of_key(&t, ST, 2, "suspension");
-    assert_invalid(
-        &t,
-        "stations[2].suspension",
-        line,
-        &["undampd", "undamped", "front_damped"],
-    );
-}
-
-#[test]
-fn bad_side() {
-    let t = set(&bmp2(), ST, 0, "side", "\"middle\"");
-    let line = line_of_key(&t, ST, 0, "side");
-    assert_invalid(&t, "stations[0].side", line, &["middle", "left", "right"]);
-    let t = set(&bmp2(), ST, 0, "side", "\"Left\"");
-    assert_invalid(&t, "stations[0].side", line, &["Left"]);
-}
-
 // ---------------------------------------------------------------------------
 // Springs and dampers given twice or not at all
 // ---------------------------------------------------------------------------
 
-#[test]
-fn spring_rate_given_directly_and_by_torsion_bar() {
-    let t = rename(
-        &bmp2(),
-        FRONT,
-        0,
-        "spring.geometry_check",
-        "spring.torsion_bar",
-    );
-    let line = line_of_key(&t, FRONT, 0, "spring.torsion_bar");
-    assert_invalid(
-        &t,
-        "suspensions.front_damped.spring.torsion_bar",
-        line,
-        &["both", "geometry_check"],
-    );
-}
-
-#[test]
-fn geometry_check_with_torsion_bar() {
-    let t = bmp2();
-    let gc = &t[key_line(&t, FRONT, 0, "spring.geometry_check")];
-    let tb = gc.replacen("spring.geometry_check", "spring.torsion_bar", 1);
-    let t = set(&t, FRONT, 0, "spring.wheel_rate_n_per_m", "0");
-    let r = key_line(&t, FRONT, 0, "spring.wheel_rate_n_per_m");
-    let t = format!("{}{tb}{}", &t[..r.start], &t[r.end..]);
-    let line = line_of_key(&t, FRONT, 0, "spring.geometry_check");
-    assert_invalid(
-        &t,
-        "suspensions.front_damped.spring.geometry_check",
-        line,
-        &["redundant"],
-    );
-}
-
-#[test]
-fn spring_with_neither_rate_nor_torsion_bar() {
-    // geometry_check alone does not set a rate.
-    let t = remove(&bmp2(), FRONT, 0, "spring.wheel_rate_n_per_m");
-    let line = line_of_key(&t, FRONT, 0, "spring.geometry_check");
-    assert_invalid(
-        &t,
-        "suspensions.front_damped.spring",
-        line,
-        &["wheel_rate_n_per_m", "torsion_bar"],
-    );
-    // No spring at all.
-    let t = remove(&t, FRONT, 0, "spring.geometry_check");
-    let line = line_of_header(&t, FRONT, 0);
-    assert_invalid(
-        &t,
-        "suspensions.front_damped",
-        line,
-        &["missing field", "spring"],
-    );
-}
-
-#[test]
-fn damper_given_directly_and_by_geometry() {
-    let t = rename(
-        &bmp2(),
-        FRONT,
-        0,
-        "damper.geometry_check",
-        "damper.geometry",
-    );
-    let line = line_of_key(&t, FRONT, 0, "damper.geometry");
-    assert_invalid(
-        &t,
-        "suspensions.front_damped.damper.geometry",
-        line,
-        &["both"],
-    );
-    // Rebound alone counts as "directly" too.
-    let t = remove(&t, FRONT, 0, "damper.compression_n_s_per_m");
-    let line = line_of_key(&t, FRONT, 0, "damper.geometry");
-    assert_invalid(
-        &t,
-        "suspensions.front_damped.damper.geometry",
-        line,
-        &["both"],
-    );
-}
-
-#[test]
-fn damper_geometry_check_with_geometry() {
-    let t = bmp2();
-    let gc = t[key_line(&t, FRONT, 0, "damper.geometry_check")].to_string();
-    let t = remove(&t, FRONT, 0, "damper.compression_n_s_per_m");
-    let t = remove(&t, FRONT, 0, "damper.rebound_n_s_per_m");
-    let t = rename(&t, FRONT, 0, "damper.geometry_check", "damper.geometry");
-    let t = insert_after_header(&t, FRONT, 0, &gc);
-    let line = line_of_key(&t, FRONT, 0, "damper.geometry_check");
-    assert_invalid(
-        &t,
-        "suspensions.front_damped.damper.geometry_check",
-        line,
-        &["redundant"],
-    );
-}
-
-#[test]
-fn damper_with_rebound_only() {
-    let t = remove(&bmp2(), FRONT, 0, "damper.compression_n_s_per_m");
-    let line = line_of_key(&t, FRONT, 0, "damper.rebound_n_s_per_m");
-    assert_invalid(
-        &t,
-        "suspensions.front_damped.damper",
-        line,
-        &["compression_n_s_per_m"],
-    );
-}
-
-#[test]
-fn damper_with_no_rates() {
-    let t = remove(&bmp2(), FRONT, 0, "damper.compression_n_s_per_m");
-    let t = remove(&t, FRONT, 0, "damper.rebound_n_s_per_m");
-    let line = line_of_key(&t, FRONT, 0, "damper.geometry_check");
-    assert_invalid(
-        &t,
-        "suspensions.front_damped.damper",
-        line,
-        &["missing damper rates"],
-    );
-}
-
 // ---------------------------------------------------------------------------
 // Enumerated strings
 // ---------------------------------------------------------------------------
-
-#[test]
-fn bad_linear_damping() {
-    let t = replace_unique(
-        &bmp2(),
-        "linear_damping = \"compression\"",
-        "linear_damping = \"median\"",
-    );
-    let line = line_starting(&t, "linear_damping");
-    assert_invalid(
-        &t,
-        "linear_damping",
-        line,
-        &["median", "compression", "rebound", "mean"],
-    );
-}
 
 #[test]
 fn other_linear_damping_choices_are_valid() {
@@ -1428,90 +1530,6 @@ fn other_linear_damping_choices_are_valid() {
 const TT: &str = "[track_tension]";
 
 #[test]
-fn bad_track_tension_model() {
-    rejects(
-        TT,
-        0,
-        "model",
-        "\"spring\"",
-        "track_tension.model",
-        &["spring", "parallel", "belt"],
-    );
-}
-
-#[test]
-fn parallel_without_stiffness() {
-    let t = remove(&bmp2(), TT, 0, "stiffness_n_per_m");
-    let line = line_of_header(&t, TT, 0);
-    assert_invalid(
-        &t,
-        "track_tension",
-        line,
-        &["missing field", "stiffness_n_per_m", "parallel"],
-    );
-}
-
-#[test]
-fn field_not_used_by_the_model() {
-    let t = insert_after_header(&bmp2(), TT, 0, "tension_n = 30000");
-    let line = line_of_key(&t, TT, 0, "tension_n");
-    assert_invalid(
-        &t,
-        "track_tension.tension_n",
-        line,
-        &["not used", "parallel"],
-    );
-    let t = insert_after_header(
-        &belt(&bmp2(), "2.4", "-2.3"),
-        TT,
-        0,
-        "stiffness_n_per_m = 65672",
-    );
-    let line = line_of_key(&t, TT, 0, "stiffness_n_per_m");
-    assert_invalid(
-        &t,
-        "track_tension.stiffness_n_per_m",
-        line,
-        &["not used", "belt"],
-    );
-    let t = set(&bmp2(), TT, 0, "model", "\"none\"");
-    let line = line_of_key(&t, TT, 0, "stiffness_n_per_m");
-    assert_invalid(
-        &t,
-        "track_tension.stiffness_n_per_m",
-        line,
-        &["not used", "none"],
-    );
-}
-
-#[test]
-fn belt_without_tension() {
-    let t = remove(&belt(&bmp2(), "2.4", "-2.3"), TT, 0, "tension_n");
-    let line = line_of_header(&t, TT, 0);
-    assert_invalid(
-        &t,
-        "track_tension",
-        line,
-        &["missing field", "tension_n", "belt"],
-    );
-}
-
-#[test]
-fn belt_with_stations_outside_sprocket_and_idler() {
-    // Sprocket behind L1 (x = 1.575 m).
-    let t = belt(&bmp2(), "1.0", "-2.3");
-    let line = line_of_header(&t, TT, 0);
-    assert_invalid(&t, "track_tension", line, &["L1", "between"]);
-    // Idler ahead of L6 (x = -1.885 m) but behind R6 (x = -1.795 m).
-    let t = belt(&bmp2(), "2.4", "-1.85");
-    assert_invalid(&t, "track_tension", line, &["L6", "between"]);
-    // Non-positive tension.
-    let t = set(&belt(&bmp2(), "2.4", "-2.3"), TT, 0, "tension_n", "0");
-    let line = line_of_key(&t, TT, 0, "tension_n");
-    assert_invalid(&t, "track_tension.tension_n", line, &["positive"]);
-}
-
-#[test]
 fn no_track_tension_is_valid() {
     let v = Vehicle::from_toml_str(&remove_section(&bmp2(), TT, 0), FILE).unwrap();
     assert_eq!(v.track_tension, TrackTension::None);
@@ -1530,30 +1548,18 @@ fn no_track_tension_is_valid() {
 // Sensors
 // ---------------------------------------------------------------------------
 
-fn with_second_sensor(text: &str, name: &str) -> String {
-    let first = section(text, ST, 0).start;
-    format!(
-        "{}[[sensors]]\nname = \"{name}\"\nx_m = -1.0\ny_m = 0.5\n\n{}",
-        &text[..first],
-        &text[first..]
-    )
-}
-
+/// A second sensor with a distinct name is fine (a repeated name is a row of
+/// `CASES`).
 #[test]
-fn duplicate_sensor_names() {
-    let t = with_second_sensor(&bmp2(), "turret_ring");
-    let line = line_of_key(&t, "[[sensors]]", 1, "name");
-    assert_invalid(&t, "sensors[1].name", line, &["duplicate", "turret_ring"]);
-    // A distinct name is fine.
-    let v = Vehicle::from_toml_str(&with_second_sensor(&bmp2(), "engine_deck"), FILE).unwrap();
+fn a_second_sensor_with_its_own_name_is_valid() {
+    let w = Doc::bmp2()
+        .edit(
+            "sensors",
+            Op::Push("{ name = \"engine_deck\", x_m = -1.0, y_m = 0.5 }"),
+        )
+        .write();
+    let v = Vehicle::from_toml_str(&w.text, FILE).unwrap();
     assert_eq!(v.sensors.len(), 2);
-}
-
-#[test]
-fn bad_sensor_name() {
-    let t = with_second_sensor(&bmp2(), "engine deck");
-    let line = line_of_key(&t, "[[sensors]]", 1, "name");
-    assert_invalid(&t, "sensors[1].name", line, &["sensor name"]);
 }
 
 // ---------------------------------------------------------------------------
