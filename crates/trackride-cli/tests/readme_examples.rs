@@ -82,9 +82,9 @@ fn fixtures(dir: &Path, args: &[String]) -> bool {
     let bin = env!("CARGO_BIN_EXE_trackride");
     for a in args {
         match a.as_str() {
-            "vehicles/bmp2.toml" => {
+            "vehicles/bmp2.toml" | "vehicles/bmp2-hydropneumatic.toml" => {
                 fs::create_dir_all(dir.join("vehicles")).unwrap();
-                fs::copy(repo().join("vehicles/bmp2.toml"), dir.join(a)).unwrap();
+                fs::copy(repo().join(a), dir.join(a)).unwrap();
             }
             "examples/measured-bmp2-synthetic" => {
                 fs::create_dir_all(dir.join("examples")).unwrap();

@@ -19,6 +19,7 @@ table_only!(
     RawGround,
     RawTrackTension,
     RawTorsionBar,
+    RawHydropneumatic,
     RawSpring,
     RawDamperGeometry,
     RawDamper,
@@ -127,6 +128,20 @@ pub struct RawSpring {
     pub torsion_bar: Option<Spanned<RawTorsionBar>>,
     #[serde(default)]
     pub geometry_check: Option<Spanned<RawTorsionBar>>,
+    #[serde(default)]
+    pub hydropneumatic: Option<Spanned<RawHydropneumatic>>,
+}
+
+/// `spring.hydropneumatic`: a gas-spring unit instead of a linear rate.
+#[derive(Debug, Deserialize)]
+#[serde(remote = "Self", deny_unknown_fields)]
+pub struct RawHydropneumatic {
+    pub piston_area_m2: Num,
+    pub static_gas_volume_m3: Num,
+    pub static_pressure_pa: Num,
+    pub polytropic_index: Num,
+    #[serde(default)]
+    pub motion_ratio: Option<Num>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -8,11 +8,14 @@ use std::ops::Range;
 use toml::Spanned;
 
 use crate::input::FileCtx;
+use crate::model::elements::SpringCharacteristic;
+use crate::model::elements::hydropneumatic::{Hydropneumatic, MIN_VOLUME_FRACTION};
 
 use super::physical::{self, Severity, Subject};
 use super::raw::{
-    Num, RawDamper, RawDamperGeometry, RawGround, RawLinearDamping, RawSide, RawSpring, RawStation,
-    RawSuspension, RawTorsionBar, RawTrackTensionModel, RawTravel, RawVehicle,
+    Num, RawDamper, RawDamperGeometry, RawGround, RawHydropneumatic, RawLinearDamping, RawSide,
+    RawSpring, RawStation, RawSuspension, RawTorsionBar, RawTrackTensionModel, RawTravel,
+    RawVehicle,
 };
 use super::{
     CheckedVehicle, Damper, DamperGeometry, Ground, Hull, LinearDamping, Quantity, RateOrigin,
@@ -107,6 +110,13 @@ fn locate(vehicle: &Vehicle, raw: &RawVehicle, subject: &Subject) -> (String, Ra
             let base = format!("suspensions.{}.spring", s.suspension_type);
             match suspension(&s.suspension_type).map(|t| t.spring.get_ref()) {
                 Some(sp) => match (&sp.wheel_rate_n_per_m, &sp.torsion_bar) {
+                    _ if sp.hydropneumatic.is_some() => {
+                        let h = sp.hydropneumatic.as_ref().expect("checked").get_ref();
+                        (
+                            format!("{base}.hydropneumatic.static_pressure_pa"),
+                            h.static_pressure_pa.span(),
+                        )
+                    }
                     (Some(k), _) => (format!("{base}.wheel_rate_n_per_m"), k.span()),
                     (None, Some(tb)) => (format!("{base}.torsion_bar"), tb.span()),
                     (None, None) => (base, r.suspension.span()),
@@ -643,6 +653,7 @@ impl Validator<'_> {
             Some(tr) => Some(self.travel(&format!("{path}.travel"), tr.get_ref())?),
             None => None,
         };
+        self.hydropneumatic_travel(path, t, &spring, travel.as_ref())?;
         Ok((spring, damper, travel))
     }
 
@@ -687,6 +698,9 @@ impl Validator<'_> {
 
     fn spring(&self, path: &str, s: &Spanned<RawSpring>) -> Result<Spring, VehicleError> {
         let r = s.get_ref();
+        if let Some(h) = &r.hydropneumatic {
+            return self.hydropneumatic_spring(path, r, h);
+        }
         match (&r.wheel_rate_n_per_m, &r.torsion_bar) {
             (Some(_), Some(tb)) => Err(self.err(
                 &format!("{path}.torsion_bar"),
@@ -735,6 +749,125 @@ impl Validator<'_> {
                     law: SpringLaw::Linear,
                 })
             }
+        }
+    }
+
+    /// `spring.hydropneumatic`: the unit's parameters, alone (no wheel rate,
+    /// torsion bar or geometry check beside it); its tangent rate is the
+    /// wheel rate of the linear model.
+    fn hydropneumatic_spring(
+        &self,
+        path: &str,
+        r: &RawSpring,
+        h: &Spanned<RawHydropneumatic>,
+    ) -> Result<Spring, VehicleError> {
+        let hp = format!("{path}.hydropneumatic");
+        let others = [
+            (
+                "wheel_rate_n_per_m",
+                r.wheel_rate_n_per_m.as_ref().map(|n| n.span()),
+            ),
+            ("torsion_bar", r.torsion_bar.as_ref().map(|t| t.span())),
+            (
+                "geometry_check",
+                r.geometry_check.as_ref().map(|t| t.span()),
+            ),
+        ];
+        for (name, span) in others {
+            if let Some(span) = span {
+                return Err(self.err(
+                    &format!("{path}.{name}"),
+                    span,
+                    "a hydropneumatic unit sets the spring by itself (its tangent rate is the wheel rate); remove this",
+                ));
+            }
+        }
+        let g = h.get_ref();
+        let unit = Hydropneumatic {
+            piston_area_m2: self.positive(
+                &format!("{hp}.piston_area_m2"),
+                &g.piston_area_m2,
+                1.0,
+                "m²",
+            )?,
+            static_gas_volume_m3: self.positive(
+                &format!("{hp}.static_gas_volume_m3"),
+                &g.static_gas_volume_m3,
+                1.0,
+                "m³",
+            )?,
+            static_pressure_pa: self.positive(
+                &format!("{hp}.static_pressure_pa"),
+                &g.static_pressure_pa,
+                1e9,
+                "Pa",
+            )?,
+            polytropic_index: self.within(
+                &format!("{hp}.polytropic_index"),
+                &g.polytropic_index,
+                1.0,
+                2.0,
+                "",
+            )?,
+            motion_ratio: match &g.motion_ratio {
+                Some(mr) => self.within(&format!("{hp}.motion_ratio"), mr, 0.1, 10.0, "")?,
+                None => Quantity {
+                    value: 1.0,
+                    source: Some("not given: parameters referred to the wheel".into()),
+                },
+            },
+        };
+        let k = unit.tangent_rate_n_per_m();
+        if !(k.is_finite() && (MIN_STIFFNESS..=MAX_STIFFNESS).contains(&k)) {
+            return Err(self.err(
+                &hp,
+                h.span(),
+                format!("the unit's tangent rate n p₀ A² MR² / V₀ is {k} N/m, allowed ≥ {MIN_STIFFNESS} and ≤ {MAX_STIFFNESS} N/m"),
+            ));
+        }
+        Ok(Spring {
+            wheel_rate_n_per_m: Quantity {
+                value: k,
+                source: Some("tangent rate n p₀ A² MR² / V₀ of the hydropneumatic unit".into()),
+            },
+            origin: RateOrigin::Geometry,
+            geometry: None,
+            law: SpringLaw::Hydropneumatic(unit),
+        })
+    }
+
+    /// A hydropneumatic unit needs travel limits whose bump stop engages
+    /// before the gas is compressed to [`MIN_VOLUME_FRACTION`] of its static
+    /// volume (where its law continues along the tangent).
+    fn hydropneumatic_travel(
+        &self,
+        path: &str,
+        t: &Spanned<RawSuspension>,
+        spring: &Spring,
+        travel: Option<&Travel>,
+    ) -> Result<(), VehicleError> {
+        let SpringLaw::Hydropneumatic(unit) = &spring.law else {
+            return Ok(());
+        };
+        let limit = unit.limit_compression_m();
+        let r = t.get_ref();
+        match (travel, &r.travel) {
+            (Some(tr), Some(raw)) if tr.bump_m.value >= limit => Err(self.err(
+                &format!("{path}.travel.bump_m"),
+                raw.get_ref().bump_m.span(),
+                format!(
+                    "the bump stop at {} m of compression comes after the hydropneumatic unit's gas is at {:.0} % of its static volume ({limit:.4} m, V₀ / (MR A) = {:.4} m): the stop must engage first",
+                    tr.bump_m.value,
+                    100.0 * MIN_VOLUME_FRACTION,
+                    unit.collapse_compression_m()
+                ),
+            )),
+            (Some(_), _) => Ok(()),
+            (None, _) => Err(self.err(
+                path,
+                t.span(),
+                format!("a hydropneumatic spring needs travel = {{ bump_m, rebound_m, stop_stiffness_n_per_m }} with bump_m below {limit:.4} m, so that the bump stop engages before the gas volume collapses"),
+            )),
         }
     }
 

@@ -447,7 +447,7 @@ macro_rules! spring_characteristics {
     };
 }
 
-spring_characteristics! {}
+spring_characteristics! { Hydropneumatic(hydropneumatic::Hydropneumatic) }
 
 /// An element of the model.
 #[derive(Clone, Debug, PartialEq)]
