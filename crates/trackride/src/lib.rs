@@ -4,7 +4,7 @@
 //! DOF linear model ([`model`]), static equilibrium ([`statics`]) and modal
 //! analysis ([`modal`]). It never prints, exits or reads the environment.
 //!
-//! Coordinates (MODEL.md §1): body axes at the hull CG, x forward, y left,
+//! Coordinates (docs/model.md §1): body axes at the hull CG, x forward, y left,
 //! z up; `q = [Z_h, θ, φ, Z_s, z_1 … z_2N]`. SI units throughout.
 
 // Numerical loops index several arrays in step; the indexed loop reads like the maths.

@@ -1,4 +1,4 @@
-//! Road loads into the hull (MODEL.md §4.7): the paper's closed-form Eq. 10
+//! Road loads into the hull (docs/model.md §4.7): the paper's closed-form Eq. 10
 //! (as printed and corrected) and the strain-gauge calibration.
 
 use serde::Serialize;
@@ -279,7 +279,7 @@ mod tests {
         let w2 = e.omega_rad_per_s.powi(2);
         assert!((e.corrected_n() - (k2 * 0.01 + w2 * c2 * 0.01).sqrt()).abs() < 1e-6);
         assert!((e.as_printed_n() - (k2 * 0.01 + w2 * c2 * 0.1).sqrt()).abs() < 1e-6);
-        // MODEL.md §6: about 26,400 N corrected.
+        // docs/model.md §6: about 26,400 N corrected.
         assert!(
             (e.corrected_n() - 26_400.0).abs() < 50.0,
             "{}",

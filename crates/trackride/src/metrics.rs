@@ -1,4 +1,4 @@
-//! Signal metrics per channel over a time window (MODEL.md §4.5): peak-to-peak,
+//! Signal metrics per channel over a time window (docs/model.md §4.5): peak-to-peak,
 //! RMS, max |x|, crest factor, in SI and, for accelerations, in g.
 
 use crate::dsp::{self, DspError};

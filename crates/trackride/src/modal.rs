@@ -1,4 +1,4 @@
-//! Modal analysis (MODEL.md §4.2, paper Eq. 5): undamped generalized symmetric
+//! Modal analysis (docs/model.md §4.2, paper Eq. 5): undamped generalized symmetric
 //! eigenproblem and damped complex eigenvalues of the first-order system.
 
 use serde::Serialize;

@@ -162,7 +162,7 @@ pub enum Location {
 
 /// One row of an acceleration table (Tables 7, 9), as printed: peak-to-peak
 /// and RMS, experimental and simulated. The paper labels the columns g; their
-/// magnitudes match m/s² (MODEL.md §6).
+/// magnitudes match m/s² (docs/model.md §6).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct AccelerationRow {
     /// The row label as printed.

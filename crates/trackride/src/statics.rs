@@ -1,4 +1,4 @@
-//! Static equilibrium under gravity (MODEL.md §4.1): `K q = f_g`, and the
+//! Static equilibrium under gravity (docs/model.md §4.1): `K q = f_g`, and the
 //! test of whether every motion is supported at all.
 
 use serde::Serialize;

@@ -1,4 +1,4 @@
-//! Transmissibility (MODEL.md §4.6): the paper's peak-to-peak ratios
+//! Transmissibility (docs/model.md §4.6): the paper's peak-to-peak ratios
 //! (Tables 11–12) and the model's frequency response from the road to any
 //! linear output channel.
 //!

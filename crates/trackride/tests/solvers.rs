@@ -1,5 +1,5 @@
 //! The time-simulation solvers against each other, against a slow reference
-//! and against closed forms (MODEL.md §2, §4.3).
+//! and against closed forms (docs/model.md §2, §4.3).
 //!
 //! The linear solver is the exact first-order-hold (FOH) discretisation: for a
 //! road that is not piecewise linear on the output grid its only error is the
@@ -462,7 +462,7 @@ fn probes(v: &Vehicle, m: &Model) -> Vec<Probe> {
     out
 }
 
-/// `q̈ = M⁻¹(K_r r + C_r ṙ − K q − C q̇)`, the model of MODEL.md §2.
+/// `q̈ = M⁻¹(K_r r + C_r ṙ − K q − C q̇)`, the model of docs/model.md §2.
 fn acceleration(m: &Model, q: &[f64], qd: &[f64], r: &[f64], rd: &[f64], qdd: &mut [f64]) {
     for i in 0..m.n_dofs() {
         let mut f = 0.0;

@@ -1,6 +1,6 @@
 //! Roughness levels of a ride-limit curve: an ISO 8608 class (A–H) or an RMS
 //! road height, each turned into the displacement PSD level `G_d(n₀)` of
-//! a seeded random road (MODEL.md §5).
+//! a seeded random road (docs/model.md §5).
 //!
 //! For the ISO 8608 PSD `G_d(n) = G_d(n₀) (n / n₀)^(−w)` band-limited to
 //! `[n_min, n_max]` (the band of the generator,

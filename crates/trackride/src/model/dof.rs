@@ -1,4 +1,4 @@
-//! Degrees of freedom of the 2N + 4 model (MODEL.md §1), in their fixed order
+//! Degrees of freedom of the 2N + 4 model (docs/model.md §1), in their fixed order
 //! `q = [Z_h, θ, φ, Z_s, z_1 … z_2N]`.
 //!
 //! [`Dof`] names a coordinate in the public API of the model (element

@@ -1,4 +1,4 @@
-//! The linear 2N + 4 DOF model `M q̈ + C q̇ + K q = K_r r + C_r ṙ` (MODEL.md §2).
+//! The linear 2N + 4 DOF model `M q̈ + C q̇ + K q = K_r r + C_r ṙ` (docs/model.md §2).
 
 #![allow(non_snake_case)]
 
@@ -44,7 +44,7 @@ pub struct Model {
 }
 
 impl Model {
-    /// Assemble M, C, K, K_r, C_r element by element (MODEL.md §2).
+    /// Assemble M, C, K, K_r, C_r element by element (docs/model.md §2).
     ///
     /// Every element ([`elements`]) contributes through its relative
     /// coordinate `δ = Σ a_j q_j + b r_s`: `K += k a aᵀ`, `C += c a aᵀ`,

@@ -1,5 +1,5 @@
 //! Element forces for the time simulation, linear or with the nonlinear
-//! laws of MODEL.md §2 (asymmetric dampers, unilateral ground contact with
+//! laws of docs/model.md §2 (asymmetric dampers, unilateral ground contact with
 //! the static preload, bump stops at the travel limits).
 //!
 //! All quantities are deviations from static equilibrium except where a name

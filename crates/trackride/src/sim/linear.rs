@@ -1,5 +1,5 @@
 //! Exact discretisation of the linear model for a piecewise-linear road input
-//! (first-order hold), MODEL.md §4.3.
+//! (first-order hold), docs/model.md §4.3.
 //!
 //! The road-velocity term is removed by the state `x = [q, p]`,
 //! `p = q̇ − M⁻¹ C_r r`:

@@ -1,4 +1,4 @@
-//! Time simulation (MODEL.md §4.3–4.4): the vehicle at constant speed over a
+//! Time simulation (docs/model.md §4.3–4.4): the vehicle at constant speed over a
 //! course, by the exact linear discretisation or the adaptive nonlinear
 //! solver, recorded into named channels.
 
@@ -389,7 +389,7 @@ fn check_step(model: &Model, dt_s: f64, solver: Solver) -> Result<(), SimError> 
 /// Simulate `vehicle` over `course`. `progress(fraction)` is called now and
 /// then with the fraction of simulated time done.
 ///
-/// Every station sees the road with its wheelbase delay (MODEL.md §4.3); see
+/// Every station sees the road with its wheelbase delay (docs/model.md §4.3); see
 /// [`simulate_on`] for another [`RoadInput`].
 ///
 /// # Errors

@@ -1,5 +1,5 @@
 //! Adaptive Dormand–Prince 5(4) integration of the nonlinear model
-//! (MODEL.md §4.3) with error control, dense output onto the output grid and
+//! (docs/model.md §4.3) with error control, dense output onto the output grid and
 //! location of force-law switches (contact, damper direction, stops).
 //!
 //! Coefficients: Dormand & Prince (1980); dense output of order 4 after

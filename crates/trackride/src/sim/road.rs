@@ -1,4 +1,4 @@
-//! Road inputs under the stations (MODEL.md §4.3): station i reads its
+//! Road inputs under the stations (docs/model.md §4.3): station i reads its
 //! side's profile at `s(t) + x_i`, with `s(t) = s₀ + v t` the CG position.
 //!
 //! The wheelbase delay can be switched off for diagnosis
@@ -13,7 +13,7 @@ use crate::vehicle::{Side, Vehicle};
 pub enum WheelbaseDelay {
     /// Station i reads its side's road at `s(t) + x_i`: the front wheels meet
     /// a feature first and the rear ones `(x_front − x_i) / v` later
-    /// (MODEL.md §4.3). The physical input, and the default.
+    /// (docs/model.md §4.3). The physical input, and the default.
     #[default]
     Delayed,
     /// Every station reads its side's road at `s(t) + x_front`, under the

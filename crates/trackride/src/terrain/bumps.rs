@@ -1,4 +1,4 @@
-//! Discrete bumps (MODEL.md §5): half-sine, half-round (circular arc) and
+//! Discrete bumps (docs/model.md §5): half-sine, half-round (circular arc) and
 //! trapezoid, listed explicitly or drawn by a seeded random generator.
 
 use super::rng::SplitMix64;

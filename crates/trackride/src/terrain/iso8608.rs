@@ -1,4 +1,4 @@
-//! ISO 8608 random road profiles (MODEL.md §5): displacement PSD
+//! ISO 8608 random road profiles (docs/model.md §5): displacement PSD
 //! `G_d(n) = G_d(n₀) (n / n₀)^(−w)`, n₀ = 0.1 cycle/m, generated as a sum of
 //! harmonics with seeded random phases by inverse FFT.
 

@@ -1,4 +1,4 @@
-//! Terrain courses (MODEL.md §5): sinusoid, bumps (listed or seeded random),
+//! Terrain courses (docs/model.md §5): sinusoid, bumps (listed or seeded random),
 //! ISO 8608 random road and measured profiles, each with a flat run-in and
 //! optional track enveloping.
 //!

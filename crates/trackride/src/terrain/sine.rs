@@ -1,4 +1,4 @@
-//! Sinusoidal course (MODEL.md §5): `h(s) = Y sin(2π s / λ + ϕ_side)`.
+//! Sinusoidal course (docs/model.md §5): `h(s) = Y sin(2π s / λ + ϕ_side)`.
 
 use std::f64::consts::TAU;
 

@@ -1,6 +1,6 @@
 //! A belt span under the static track tension T between two wheels of a
 //! side, or between an end wheel and the hull-mounted sprocket or idler hub
-//! (the `belt` track-tension model, MODEL.md §2): stiffness `T / L` on the
+//! (the `belt` track-tension model, docs/model.md §2): stiffness `T / L` on the
 //! span's transverse stretch, linear in every model.
 //!
 //! A span's stretch is the transverse displacement of its ends in the hull

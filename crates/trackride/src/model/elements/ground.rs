@@ -1,6 +1,6 @@
 //! The ground contact of a station: the track pad and, with the `parallel`
 //! track-tension model, the equivalent track-tension spring beside it, merged
-//! into one element between wheel i and the road under it (MODEL.md §2).
+//! into one element between wheel i and the road under it (docs/model.md §2).
 //!
 //! Relative coordinate `δ = z_i − r_i` (δ < 0: compressed). Linear model:
 //! `N = (k_pad + k_tt) δ + c_pad δ̇`. Nonlinear: the contact cannot pull, so

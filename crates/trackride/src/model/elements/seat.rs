@@ -1,5 +1,5 @@
 //! The seat mount: spring and damper between the hull point `u(x_s, y_s)`
-//! and the seat mass (MODEL.md §2), linear in every model.
+//! and the seat mass (docs/model.md §2), linear in every model.
 //!
 //! Relative coordinate `δ = Z_s − u(x_s, y_s)`; `N = k_s δ + c_s δ̇`.
 

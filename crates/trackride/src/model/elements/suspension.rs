@@ -1,6 +1,6 @@
 //! The suspension unit of a station: spring (torsion bar, or another
 //! [`SpringLaw`]) and damper between the hull point `u(x_i, y_i)` and wheel i,
-//! with bump and rebound stops (MODEL.md §2).
+//! with bump and rebound stops (docs/model.md §2).
 //!
 //! Relative coordinate `δ = u(x_i, y_i) − z_i = Z_h + x_i θ + y_i φ − z_i`
 //! (δ < 0: compressed). Linear model: `N = k δ + c δ̇` with the linear
