@@ -11,7 +11,9 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod comfort;
+pub mod dof;
 pub mod dsp;
+pub mod elements;
 pub mod input;
 pub mod linalg;
 pub mod loads;
@@ -21,6 +23,7 @@ pub mod mobility;
 pub mod modal;
 pub mod model;
 pub mod paper;
+pub mod physical;
 pub mod sim;
 pub mod statics;
 pub mod study;

@@ -392,8 +392,12 @@ pub fn assign_modes_to_dofs(shares: &[&[f64]], dofs: &[usize]) -> Vec<Option<usi
     out
 }
 
+/// Fewest output samples per period of the highest undamped mode that a
+/// simulation's output step must give (`dt ≤ 1 / (N f_max)`).
+pub const MIN_SAMPLES_PER_PERIOD: f64 = 10.0;
+
 /// The step limit of a time simulation of a model: the linear solver needs
-/// at least [`crate::sim::MIN_SAMPLES_PER_PERIOD`] samples per period of the
+/// at least [`MIN_SAMPLES_PER_PERIOD`] samples per period of the
 /// highest undamped mode, `dt ≤ dt_max = 1 / (N f_max)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepLimit {
@@ -412,7 +416,7 @@ impl StepLimit {
         let f_max_hz = undamped(model)?.last().map_or(0.0, |m| m.frequency_hz);
         Ok(Self {
             f_max_hz,
-            dt_max_s: 1.0 / (crate::sim::MIN_SAMPLES_PER_PERIOD * f_max_hz),
+            dt_max_s: 1.0 / (MIN_SAMPLES_PER_PERIOD * f_max_hz),
         })
     }
 

@@ -7,8 +7,8 @@
 //! Every vehicle is the embedded BMP-II text with a precise edit; expected
 //! lines are found in the edited text, never hard-coded.
 
+use trackride::physical::{self, MAX_STATIC_DEFLECTION_M, Severity};
 use trackride::terrain::{Course, Tabulated};
-use trackride::vehicle::physical::{self, MAX_STATIC_DEFLECTION_M, Severity};
 use trackride::vehicle::{BMP2_TOML, CheckedVehicle};
 use trackride::{InputError, Model, Vehicle, modal, statics};
 

@@ -52,7 +52,7 @@ use super::{
 use crate::comfort::absorbed_power::{AbsorbedPowerFilter, DEFAULT_LIMIT_W};
 use crate::model::Model;
 use crate::sim::{Simulator, Solver};
-use crate::terrain::{Course, Iso8608, LeftRight};
+use crate::terrain::{Course, Iso8608};
 use crate::vehicle::Vehicle;
 
 pub use super::{RideLimitError, SEAT_CHANNEL};
@@ -66,24 +66,7 @@ pub const DEFAULT_DT_S: f64 = 0.01;
 /// Flat run-in before the road, m.
 pub const DEFAULT_RUN_IN_M: f64 = 2.0;
 
-/// Seed of the default road (the embedded `iso-d` course's).
-pub const DEFAULT_SEED: u64 = 8608;
-
-/// The default random road of the ride-limit curve; its `gd_n0_m3` is
-/// replaced by each level's (see the module docs).
-pub fn default_road() -> Iso8608 {
-    Iso8608 {
-        gd_n0_m3: 1024e-6,
-        waviness: 2.0,
-        band_cycles_per_m: [0.011, 2.83],
-        seed: DEFAULT_SEED,
-        left_right: LeftRight::Coherent {
-            coherence_length_m: 2.0,
-        },
-        spacing_m: 0.05,
-        taper_m: 5.0,
-    }
-}
+pub use super::roughness::{DEFAULT_SEED, default_road};
 
 /// Settings of the absorbed-power ride limit.
 #[derive(Clone, Debug, PartialEq, Serialize)]

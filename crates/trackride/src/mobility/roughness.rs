@@ -15,7 +15,7 @@
 //! A…H have σ = 3.8, 7.6, …, 486 mm (each class doubles σ).
 
 use crate::terrain::iso8608::{CLASS_GD_N0_M3, class_gd_n0_m3};
-use crate::terrain::{Course, CourseKind, Iso8608, Surface};
+use crate::terrain::{Course, CourseKind, Iso8608, LeftRight, Surface};
 use serde::Serialize;
 
 use super::RideLimitError;
@@ -138,10 +138,28 @@ fn unit_band_variance_m2(road: &Iso8608) -> f64 {
     .band_variance_m2()
 }
 
+/// Seed of the default road (the embedded `iso-d` course's).
+pub const DEFAULT_SEED: u64 = 8608;
+
+/// The default random road of the ride-limit curve; its `gd_n0_m3` is
+/// replaced by each level's (see [`crate::mobility::ride_limit`]).
+pub fn default_road() -> Iso8608 {
+    Iso8608 {
+        gd_n0_m3: 1024e-6,
+        waviness: 2.0,
+        band_cycles_per_m: [0.011, 2.83],
+        seed: DEFAULT_SEED,
+        left_right: LeftRight::Coherent {
+            coherence_length_m: 2.0,
+        },
+        spacing_m: 0.05,
+        taper_m: 5.0,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mobility::ride_limit::default_road;
 
     #[test]
     fn rms_and_class_levels_agree() {

@@ -1,10 +1,10 @@
 //! Element-by-element assembly of the system matrices.
 
 use super::Model;
-use super::dof::{self, FIRST_WHEEL, HULL_BOUNCE, HULL_PITCH, HULL_ROLL, SEAT_BOUNCE};
-use super::elements::belt::SpanEnd;
-use super::elements::suspension::DamperRates;
-use super::elements::{
+use crate::dof::{self, FIRST_WHEEL, HULL_BOUNCE, HULL_PITCH, HULL_ROLL, SEAT_BOUNCE};
+use crate::elements::belt::SpanEnd;
+use crate::elements::suspension::DamperRates;
+use crate::elements::{
     BeltSpan, Element, GroundContact, LinearMatrices, SeatMount, Stops, Suspension,
 };
 use crate::linalg::Matrix;

@@ -3,9 +3,12 @@
 #![allow(non_snake_case)]
 
 mod assemble;
-pub mod dof;
-pub mod elements;
 pub mod outputs;
+
+/// The DOF numbering, at the crate root ([`crate::dof`]); here for the model's users.
+pub use crate::dof;
+/// The element types, at the crate root ([`crate::elements`]); here for the model's users.
+pub use crate::elements;
 
 pub use dof::Dof;
 pub use elements::Element;

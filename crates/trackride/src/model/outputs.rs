@@ -15,8 +15,8 @@
 use serde::Serialize;
 
 use super::Model;
-use super::dof::Dof;
-use super::elements::Element;
+use crate::dof::Dof;
+use crate::elements::Element;
 use crate::vehicle::Vehicle;
 
 /// Physical kind of an output (selects its unit and metrics at the edges).

@@ -28,8 +28,7 @@ use crate::vehicle::Vehicle;
 use channels::{BLOCK, Block, Recorder};
 use forces::Law;
 
-/// Fewest output samples per period of the highest undamped mode.
-pub const MIN_SAMPLES_PER_PERIOD: f64 = 10.0;
+pub use crate::modal::MIN_SAMPLES_PER_PERIOD;
 
 /// Smallest relative tolerance accepted (a few hundred ε).
 pub const MIN_RTOL: f64 = 1e-13;

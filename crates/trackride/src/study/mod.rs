@@ -39,11 +39,11 @@ use crate::dsp::DspError;
 use crate::loads::LoadsError;
 use crate::mobility::RideLimitError;
 use crate::modal::ModalError;
+use crate::physical::{self, Severity};
 use crate::sim::SimError;
 use crate::statics::StaticError;
 use crate::transmissibility::TransmissibilityError;
 use crate::vehicle::Vehicle;
-use crate::vehicle::physical::{self, Severity};
 
 pub use budget::{Estimate, recorded_channels};
 pub use frf::{FrfCurve, FrfPath};

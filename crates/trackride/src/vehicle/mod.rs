@@ -4,23 +4,25 @@
 //! [`Vehicle`] (SI units, every value checked once, rates resolved from
 //! geometry). A `Vehicle` can only be built by [`Vehicle::from_toml_str`] or
 //! [`Vehicle::from_file`], so it cannot be invalid. The `_checked` variants
-//! also run the [`physical`] checks (a mechanism, a wheel that lifts, a hull
+//! also run the [`crate::physical`] checks (a mechanism, a wheel that lifts, a hull
 //! that leans, a spring too soft for its load), which need the assembled
 //! model: every command of the tool loads its vehicle through them.
 
 pub mod derived;
+mod finding;
 mod listing;
-pub mod physical;
 pub(crate) mod raw;
 mod validate;
 
+pub use finding::{Finding, Severity, Subject};
+pub(crate) use validate::parse_checked;
+
 pub use listing::ParameterRow;
 
-use serde::Serialize;
 use std::path::Path;
 
+pub use crate::elements::SpringLaw;
 pub use crate::input::{InputError, Quantity};
-pub use crate::model::elements::SpringLaw;
 
 /// The embedded default vehicle: the paper's ICV BMP-II (Tables 1–3).
 pub const BMP2_TOML: &str = include_str!("../../../../vehicles/bmp2.toml");
@@ -28,24 +30,7 @@ pub const BMP2_TOML: &str = include_str!("../../../../vehicles/bmp2.toml");
 /// Name used in messages for the embedded default file.
 pub const BMP2_FILE_NAME: &str = "vehicles/bmp2.toml (embedded)";
 
-/// Vehicle side. Left is `y > 0` (z up, x forward).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
-pub enum Side {
-    /// Left track, `y > 0`.
-    Left,
-    /// Right track, `y < 0`.
-    Right,
-}
-
-impl Side {
-    /// `"left"` or `"right"`.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Side::Left => "left",
-            Side::Right => "right",
-        }
-    }
-}
+pub use crate::dof::Side;
 
 /// The sprung mass (hull plus turret).
 #[derive(Clone, Debug, PartialEq)]
@@ -358,28 +343,6 @@ impl Vehicle {
         validate::parse(text, file)
     }
 
-    /// [`Vehicle::from_toml_str`], then the [`physical`] checks: a vehicle
-    /// with a physical error is refused, naming the field the error is about
-    /// (the station, spring or pad) and its line; warnings come back with it.
-    ///
-    /// # Errors
-    /// As [`Vehicle::from_toml_str`], and [`VehicleError::Invalid`] for the
-    /// first physical error ([`physical::assess`]).
-    pub fn from_toml_str_checked(text: &str, file: &str) -> Result<CheckedVehicle, VehicleError> {
-        validate::parse_checked(text, file)
-    }
-
-    /// [`Vehicle::from_file`] with the [`physical`] checks of
-    /// [`Vehicle::from_toml_str_checked`].
-    ///
-    /// # Errors
-    /// [`VehicleError::Io`] when the file cannot be read, otherwise as
-    /// [`Vehicle::from_toml_str_checked`].
-    pub fn from_file_checked(path: &Path) -> Result<CheckedVehicle, VehicleError> {
-        let text = crate::input::read_text(path, crate::input::FileKind::Toml)?;
-        Self::from_toml_str_checked(&text, &path.display().to_string())
-    }
-
     /// Read, parse and validate a vehicle file.
     ///
     /// # Errors
@@ -429,7 +392,7 @@ impl Vehicle {
     }
 }
 
-/// A vehicle that passed the [`physical`] checks, with their warnings.
+/// A vehicle that passed the [`crate::physical`] checks, with their warnings.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CheckedVehicle {
     /// The vehicle.

@@ -7,11 +7,11 @@ use std::ops::Range;
 
 use toml::Spanned;
 
+use crate::elements::SpringCharacteristic;
+use crate::elements::hydropneumatic::{Hydropneumatic, MIN_VOLUME_FRACTION};
 use crate::input::FileCtx;
-use crate::model::elements::SpringCharacteristic;
-use crate::model::elements::hydropneumatic::{Hydropneumatic, MIN_VOLUME_FRACTION};
 
-use super::physical::{self, Severity, Subject};
+use super::finding::{Finding, Severity, Subject};
 use super::raw::{
     Num, RawDamper, RawDamperGeometry, RawGround, RawHydropneumatic, RawLinearDamping, RawSide,
     RawSpring, RawStation, RawSuspension, RawTorsionBar, RawTrackTensionModel, RawTravel,
@@ -33,7 +33,7 @@ const MIN_ABS_STATION_Y_M: f64 = 0.05;
 const SAME_POINT_M: f64 = 1e-3;
 /// Lower bound for any stiffness, N/m. The physical bound on the springs
 /// that carry weight is tighter and depends on the masses: a static
-/// deflection of at most 1 m ([`super::physical::MAX_STATIC_DEFLECTION_M`]).
+/// deflection of at most 1 m ([`crate::physical::MAX_STATIC_DEFLECTION_M`]).
 const MIN_STIFFNESS: f64 = 1.0;
 /// Upper bound for any stiffness, N/m.
 const MAX_STIFFNESS: f64 = 1e12;
@@ -50,15 +50,19 @@ pub(super) fn parse(text: &str, file: &str) -> Result<Vehicle, VehicleError> {
     Validator { ctx }.vehicle(&raw)
 }
 
-/// [`parse`], then the physical checks of [`physical::assess`]: the first
+/// [`parse`], then the physical checks of [`crate::physical::assess`]: the first
 /// error refuses the file, the warnings come back with the vehicle; both
 /// point at the field the finding is about.
-pub(super) fn parse_checked(text: &str, file: &str) -> Result<CheckedVehicle, VehicleError> {
+pub(crate) fn parse_checked(
+    text: &str,
+    file: &str,
+    assess: impl FnOnce(&Vehicle) -> Result<Vec<Finding>, String>,
+) -> Result<CheckedVehicle, VehicleError> {
     let ctx = FileCtx::new(file, text);
     let raw: RawVehicle = ctx.parse_toml()?;
     let vehicle = Validator { ctx }.vehicle(&raw)?;
     let ctx = FileCtx::new(file, text);
-    let findings = physical::assess(&vehicle).map_err(|e| {
+    let findings = assess(&vehicle).map_err(|e| {
         ctx.err(
             "(document)",
             0..0,

@@ -11,7 +11,7 @@
 //! holding up a vehicle whose wheels are all behind its CG.
 
 use super::{Couplings, Dof, ForceLaw, hull_point};
-use crate::vehicle::Side;
+use crate::dof::Side;
 
 /// One end of a span.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -98,3 +98,22 @@ pub fn dof_unit(dof: usize) -> &'static str {
         "m"
     }
 }
+
+/// Vehicle side. Left is `y > 0` (z up, x forward).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+pub enum Side {
+    /// Left track, `y > 0`.
+    Left,
+    /// Right track, `y < 0`.
+    Right,
+}
+
+impl Side {
+    /// `"left"` or `"right"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Side::Left => "left",
+            Side::Right => "right",
+        }
+    }
+}

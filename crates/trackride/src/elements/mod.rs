@@ -29,7 +29,7 @@ pub use suspension::{Stops, Suspension};
 
 use serde::Serialize;
 
-pub use super::dof::Dof;
+pub use crate::dof::Dof;
 use crate::linalg::Matrix;
 
 /// Most DOF couplings of any element: a suspension couples hull bounce,

@@ -30,7 +30,10 @@ use crate::modal::ModalError;
 use crate::model::{Model, dof};
 use crate::statics::{self, StaticError, StaticSolution};
 
-use super::Vehicle;
+pub use crate::vehicle::{Finding, Severity, Subject};
+use std::path::Path;
+
+use crate::vehicle::{CheckedVehicle, Vehicle, VehicleError};
 
 /// Largest static hull pitch or roll accepted, degrees.
 pub const MAX_STATIC_ANGLE_DEG: f64 = 5.0;
@@ -42,61 +45,6 @@ pub const WARN_STATIC_ANGLE_DEG: f64 = 2.0;
 /// spring, m: a spring that sags more under its share of the weight is too
 /// soft to carry it (the BMP-II's deflect 0.10–0.13 m, 0.06–0.09 m and 0.05 m).
 pub const MAX_STATIC_DEFLECTION_M: f64 = 1.0;
-
-/// Whether a finding refuses the vehicle.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Severity {
-    /// The vehicle is physically meaningless: refused.
-    Error,
-    /// The vehicle is computed, but the user should look at this.
-    Warning,
-}
-
-/// The part of the vehicle a finding is about (where the file is pointed at).
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub enum Subject {
-    /// The station layout as a whole.
-    Stations,
-    /// One station (0-based index in paper order).
-    Station(usize),
-    /// The suspension spring of a station's suspension type.
-    Spring(usize),
-    /// The track pad under a station.
-    Ground(usize),
-    /// The bump travel of a station's suspension type.
-    BumpTravel(usize),
-    /// The seat spring.
-    Seat,
-}
-
-/// One physical finding.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Finding {
-    /// Error or warning.
-    pub severity: Severity,
-    /// What it is about.
-    pub subject: Subject,
-    /// What is wrong, naming the station or motion, in the file's units.
-    pub message: String,
-}
-
-impl Finding {
-    fn error(subject: Subject, message: String) -> Self {
-        Self {
-            severity: Severity::Error,
-            subject,
-            message,
-        }
-    }
-
-    fn warning(subject: Subject, message: String) -> Self {
-        Self {
-            severity: Severity::Warning,
-            subject,
-            message,
-        }
-    }
-}
 
 /// Every physical finding of `vehicle`, errors first (module docs).
 ///
@@ -136,7 +84,7 @@ pub fn assess(vehicle: &Vehicle) -> Result<Vec<Finding>, ModalError> {
 }
 
 /// What each station's spring characteristic says about the static load
-/// it carries ([`SpringLaw::static_load_warning`](crate::model::elements::SpringLaw::static_load_warning), e.g. a hydropneumatic
+/// it carries ([`SpringLaw::static_load_warning`](crate::elements::SpringLaw::static_load_warning), e.g. a hydropneumatic
 /// unit charged for another load), once per suspension type.
 fn spring_characteristics(vehicle: &Vehicle, sol: &StaticSolution) -> Vec<Finding> {
     let mut out = Vec::new();
@@ -364,4 +312,28 @@ fn bump_travel(vehicle: &Vehicle, sol: &StaticSolution) -> Vec<Finding> {
         ));
     }
     out
+}
+
+impl Vehicle {
+    /// [`Vehicle::from_toml_str`], then the physical checks: a vehicle
+    /// with a physical error is refused, naming the field the error is about
+    /// (the station, spring or pad) and its line; warnings come back with it.
+    ///
+    /// # Errors
+    /// As [`Vehicle::from_toml_str`], and [`VehicleError::Invalid`] for the
+    /// first physical error ([`assess`]).
+    pub fn from_toml_str_checked(text: &str, file: &str) -> Result<CheckedVehicle, VehicleError> {
+        crate::vehicle::parse_checked(text, file, |v| assess(v).map_err(|e| e.to_string()))
+    }
+
+    /// [`Vehicle::from_file`] with the physical checks of
+    /// [`Vehicle::from_toml_str_checked`].
+    ///
+    /// # Errors
+    /// [`VehicleError::Io`] when the file cannot be read, otherwise as
+    /// [`Vehicle::from_toml_str_checked`].
+    pub fn from_file_checked(path: &Path) -> Result<CheckedVehicle, VehicleError> {
+        let text = crate::input::read_text(path, crate::input::FileKind::Toml)?;
+        Self::from_toml_str_checked(&text, &path.display().to_string())
+    }
 }
