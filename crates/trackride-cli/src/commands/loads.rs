@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use clap::Args;
-use serde_json::json;
+use serde::Serialize;
 use trackride::dsp::SignalStats as Stats;
 use trackride::input::{CsvColumn, InputError};
 use trackride::loads::{Eq10, LoadsError, StrainCalibration};
@@ -49,6 +49,77 @@ fn parse_calibration(s: &str) -> Result<StrainCalibration> {
         .map_err(|_| UsageError(format!("--calibrate {s}: `{e}` is not a number")))?;
     StrainCalibration::new(load, strain)
         .map_err(|err| UsageError(format!("--calibrate {s}: {err}")).into())
+}
+
+/// `trackride loads --json` (keys print in alphabetical order, see [`print_json`]).
+#[derive(Serialize)]
+struct LoadsJson<'a> {
+    vehicle: &'a str,
+    course: &'a str,
+    speed_kmh: f64,
+    solver: &'static str,
+    window: Window,
+    stations: Vec<StationLoadJson<'a>>,
+    hull_force_dyn: HullDynJson,
+    hull_force_total: HullTotalJson,
+    eq10: Eq10Json,
+    strain_calibration: CalibrationJson,
+    strain_record: Option<StrainRecordJson<'a>>,
+}
+
+/// A station's suspension force over the window, N.
+#[derive(Serialize)]
+struct StationLoadJson<'a> {
+    name: &'a str,
+    static_n: f64,
+    max_n: f64,
+    min_n: f64,
+    dynamic_rms_n: f64,
+}
+
+/// The dynamic hull force, N.
+#[derive(Serialize)]
+struct HullDynJson {
+    max_abs_n: f64,
+    rms_n: f64,
+    peak_to_peak_n: f64,
+}
+
+/// The total hull force, N.
+#[derive(Serialize)]
+struct HullTotalJson {
+    max_n: f64,
+    min_n: f64,
+}
+
+/// Eq. 10 on the course's sine.
+#[derive(Serialize)]
+struct Eq10Json {
+    amplitude_m: f64,
+    wavelength_m: f64,
+    omega_rad_per_s: f64,
+    corrected_n: f64,
+    as_printed_n: f64,
+    paper_printed_n: f64,
+}
+
+/// The strain-gauge calibration.
+#[derive(Serialize)]
+struct CalibrationJson {
+    load_n: f64,
+    strain_ue: f64,
+    n_per_ue: f64,
+    paper_example_92ue_n: f64,
+}
+
+/// A strain record's extremes.
+#[derive(Serialize)]
+struct StrainRecordJson<'a> {
+    file: String,
+    column: &'a str,
+    peak_strain_ue: f64,
+    peak_load_n: f64,
+    min_load_n: f64,
 }
 
 /// A strain record converted to load.
@@ -165,36 +236,60 @@ pub fn run(v: &Vehicle, a: &LoadsArgs) -> Result<()> {
 }
 
 impl Loads<'_> {
-    fn to_json(&self) -> serde_json::Value {
-        let (amp, lambda, _) = self.sine;
+    fn to_json(&self) -> LoadsJson<'_> {
+        let (amplitude_m, wavelength_m, _) = self.sine;
         let (eq10, cal, hull_dyn, hull_tot) =
             (&self.eq10, &self.cal, &self.hull_dyn, &self.hull_tot);
-        json!({
-            "vehicle": self.vehicle.name,
-            "course": self.course,
-            "speed_kmh": self.speed_kmh,
-            "solver": self.response.solver.name(),
-            "window": {"start_s": self.window.start_s, "end_s": self.window.end_s},
-            "stations": self.stations.iter().map(|(n, s0, mx, mn, sd)| json!({
-                "name": n, "static_n": s0, "max_n": mx, "min_n": mn, "dynamic_rms_n": sd,
-            })).collect::<Vec<_>>(),
-            "hull_force_dyn": {"max_abs_n": hull_dyn.max_abs, "rms_n": hull_dyn.rms, "peak_to_peak_n": hull_dyn.peak_to_peak},
-            "hull_force_total": {"max_n": hull_tot.max, "min_n": hull_tot.min},
-            "eq10": {
-                "amplitude_m": amp, "wavelength_m": lambda, "omega_rad_per_s": eq10.omega_rad_per_s,
-                "corrected_n": eq10.corrected_n(), "as_printed_n": eq10.as_printed_n(), "paper_printed_n": paper::EQ10_PRINTED_N,
+        LoadsJson {
+            vehicle: &self.vehicle.name,
+            course: self.course,
+            speed_kmh: self.speed_kmh,
+            solver: self.response.solver.name(),
+            window: self.window,
+            stations: self
+                .stations
+                .iter()
+                .map(
+                    |(name, static_n, max_n, min_n, dynamic_rms_n)| StationLoadJson {
+                        name,
+                        static_n: *static_n,
+                        max_n: *max_n,
+                        min_n: *min_n,
+                        dynamic_rms_n: *dynamic_rms_n,
+                    },
+                )
+                .collect(),
+            hull_force_dyn: HullDynJson {
+                max_abs_n: hull_dyn.max_abs,
+                rms_n: hull_dyn.rms,
+                peak_to_peak_n: hull_dyn.peak_to_peak,
             },
-            "strain_calibration": {
-                "load_n": cal.load_n, "strain_ue": cal.strain_ue, "n_per_ue": cal.n_per_ue(),
-                "paper_example_92ue_n": cal.load_for(92.0),
+            hull_force_total: HullTotalJson {
+                max_n: hull_tot.max,
+                min_n: hull_tot.min,
             },
-            "strain_record": self.strain.as_ref().map(|r| json!({
-                "file": r.path.display().to_string(), "column": r.column.name,
-                "peak_strain_ue": r.column.values.iter().cloned().fold(f64::MIN, f64::max),
-                "peak_load_n": r.load_n.iter().cloned().fold(f64::MIN, f64::max),
-                "min_load_n": r.load_n.iter().cloned().fold(f64::MAX, f64::min),
-            })),
-        })
+            eq10: Eq10Json {
+                amplitude_m,
+                wavelength_m,
+                omega_rad_per_s: eq10.omega_rad_per_s,
+                corrected_n: eq10.corrected_n(),
+                as_printed_n: eq10.as_printed_n(),
+                paper_printed_n: paper::EQ10_PRINTED_N,
+            },
+            strain_calibration: CalibrationJson {
+                load_n: cal.load_n,
+                strain_ue: cal.strain_ue,
+                n_per_ue: cal.n_per_ue(),
+                paper_example_92ue_n: cal.load_for(92.0),
+            },
+            strain_record: self.strain.as_ref().map(|r| StrainRecordJson {
+                file: r.path.display().to_string(),
+                column: &r.column.name,
+                peak_strain_ue: r.column.values.iter().cloned().fold(f64::MIN, f64::max),
+                peak_load_n: r.load_n.iter().cloned().fold(f64::MIN, f64::max),
+                min_load_n: r.load_n.iter().cloned().fold(f64::MAX, f64::min),
+            }),
+        }
     }
 
     fn print(&self) {

@@ -1,25 +1,40 @@
 //! `trackride matrices`: the assembled system matrices.
 
 use anyhow::Result;
-use serde_json::json;
+use serde::Serialize;
 use trackride::linalg::Matrix;
 use trackride::{Model, Vehicle};
 
 use super::print_json;
 
+/// `trackride matrices --json`: the equations of motion
+/// `M q̈ + C q̇ + K q = K_r r + C_r ṙ`, matrices as rows.
+#[allow(non_snake_case)]
+#[derive(Serialize)]
+struct MatricesJson<'a> {
+    vehicle: &'a str,
+    dofs: &'a [String],
+    stations: &'a [String],
+    M: Vec<Vec<f64>>,
+    C: Vec<Vec<f64>>,
+    K: Vec<Vec<f64>>,
+    K_r: Vec<Vec<f64>>,
+    C_r: Vec<Vec<f64>>,
+}
+
 pub fn run(v: &Vehicle, json: bool) -> Result<()> {
     let m = Model::from_vehicle(v);
     if json {
-        return print_json(&json!({
-            "vehicle": v.name,
-            "dofs": m.dof_ids,
-            "stations": m.station_names,
-            "M": m.M.to_rows(),
-            "C": m.C.to_rows(),
-            "K": m.K.to_rows(),
-            "K_r": m.K_r.to_rows(),
-            "C_r": m.C_r.to_rows(),
-        }));
+        return print_json(&MatricesJson {
+            vehicle: &v.name,
+            dofs: &m.dof_ids,
+            stations: &m.station_names,
+            M: m.M.to_rows(),
+            C: m.C.to_rows(),
+            K: m.K.to_rows(),
+            K_r: m.K_r.to_rows(),
+            C_r: m.C_r.to_rows(),
+        });
     }
     outln!(
         "{}: {} DOF, {} road inputs. Equations of motion M q̈ + C q̇ + K q = K_r r + C_r ṙ",

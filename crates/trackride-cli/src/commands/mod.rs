@@ -36,10 +36,21 @@ pub fn fnv1a_hex(bytes: &[u8]) -> String {
     format!("{h:016x}")
 }
 
-/// Print a JSON value, pretty.
-pub fn print_json(v: &serde_json::Value) -> anyhow::Result<()> {
-    outln!("{}", serde_json::to_string_pretty(v)?);
+/// Print a `--json` document, pretty, with every object's keys in
+/// alphabetical order (see [`pretty_json`]).
+pub fn print_json<T: serde::Serialize + ?Sized>(doc: &T) -> anyhow::Result<()> {
+    outln!("{}", pretty_json(doc)?);
     Ok(())
+}
+
+/// A document as pretty JSON with every object's keys in alphabetical order:
+/// it passes through [`serde_json::Value`], whose maps are sorted, so a
+/// derived struct prints the same whatever the order of its fields.
+///
+/// # Errors
+/// When the document cannot be serialised (a map with non-string keys).
+pub fn pretty_json<T: serde::Serialize + ?Sized>(doc: &T) -> serde_json::Result<String> {
+    serde_json::to_string_pretty(&serde_json::to_value(doc)?)
 }
 
 #[cfg(test)]

@@ -1,7 +1,7 @@
 //! `trackride modal`: undamped and damped modes beside the paper's Table 4.
 
 use anyhow::Result;
-use serde_json::json;
+use serde::Serialize;
 use trackride::modal::{DampedMode, UndampedMode};
 use trackride::{Model, Vehicle, modal};
 
@@ -42,6 +42,49 @@ pub fn run(v: &Vehicle, json: bool) -> Result<()> {
 /// Table 4 rows: paper label, paper frequency (Hz), matching undamped mode.
 type Table4Rows<'a> = [(&'a str, f64, Option<usize>)];
 
+/// An undamped mode of `--json` (the engine's [`UndampedMode`] without ω and the DOF index).
+#[derive(Serialize)]
+struct UndampedJson<'a> {
+    frequency_hz: f64,
+    name: &'a str,
+    energy_share: f64,
+    shape: &'a [f64],
+    energy_shares: &'a [f64],
+}
+
+/// A damped mode of `--json` (the engine's [`DampedMode`] without the DOF index and shares).
+#[derive(Serialize)]
+struct DampedJson<'a> {
+    frequency_hz: f64,
+    natural_frequency_hz: f64,
+    damping_ratio: f64,
+    oscillatory: bool,
+    /// `[re, im]`, 1/s.
+    eigenvalue: [f64; 2],
+    name: &'a str,
+    energy_share: f64,
+}
+
+/// A row of the paper's Table 4 beside the matching undamped mode.
+#[derive(Serialize)]
+struct Table4Json<'a> {
+    paper_mode: &'a str,
+    paper_frequency_hz: f64,
+    computed_mode: Option<&'a str>,
+    computed_frequency_hz: Option<f64>,
+}
+
+/// `trackride modal --json` (keys print in alphabetical order, see [`print_json`]).
+#[derive(Serialize)]
+struct ModesJson<'a> {
+    vehicle: &'a str,
+    dofs: &'a [String],
+    undamped: Vec<UndampedJson<'a>>,
+    damped: Vec<DampedJson<'a>>,
+    paper_table4: Vec<Table4Json<'a>>,
+    warnings: Vec<String>,
+}
+
 /// `--json`: the modes and the Table 4 match as one JSON document.
 fn modes_json(
     v: &Vehicle,
@@ -50,51 +93,45 @@ fn modes_json(
     dam: &[DampedMode],
     matches: &Table4Rows,
 ) -> Result<()> {
-    let undamped: Vec<_> = und
+    let undamped = und
         .iter()
-        .map(|m| {
-            json!({
-                "frequency_hz": m.frequency_hz,
-                "name": m.name,
-                "energy_share": m.energy_share,
-                "shape": m.shape,
-                "energy_shares": m.energy_shares,
-            })
+        .map(|m| UndampedJson {
+            frequency_hz: m.frequency_hz,
+            name: &m.name,
+            energy_share: m.energy_share,
+            shape: &m.shape,
+            energy_shares: &m.energy_shares,
         })
         .collect();
-    let damped: Vec<_> = dam
+    let damped = dam
         .iter()
-        .map(|m| {
-            json!({
-                "frequency_hz": m.frequency_hz,
-                "natural_frequency_hz": m.natural_frequency_hz,
-                "damping_ratio": m.damping_ratio,
-                "oscillatory": m.oscillatory,
-                "eigenvalue": [m.eigenvalue.re, m.eigenvalue.im],
-                "name": m.name,
-                "energy_share": m.energy_share,
-            })
+        .map(|m| DampedJson {
+            frequency_hz: m.frequency_hz,
+            natural_frequency_hz: m.natural_frequency_hz,
+            damping_ratio: m.damping_ratio,
+            oscillatory: m.oscillatory,
+            eigenvalue: [m.eigenvalue.re, m.eigenvalue.im],
+            name: &m.name,
+            energy_share: m.energy_share,
         })
         .collect();
-    let table4: Vec<_> = matches
+    let paper_table4 = matches
         .iter()
-        .map(|(label, paper_hz, idx)| {
-            json!({
-                "paper_mode": label,
-                "paper_frequency_hz": paper_hz,
-                "computed_mode": idx.map(|i| und[i].name.clone()),
-                "computed_frequency_hz": idx.map(|i| und[i].frequency_hz),
-            })
+        .map(|&(paper_mode, paper_frequency_hz, idx)| Table4Json {
+            paper_mode,
+            paper_frequency_hz,
+            computed_mode: idx.map(|i| und[i].name.as_str()),
+            computed_frequency_hz: idx.map(|i| und[i].frequency_hz),
         })
         .collect();
-    print_json(&json!({
-        "vehicle": v.name,
-        "dofs": model.dof_ids,
-        "undamped": undamped,
-        "damped": damped,
-        "paper_table4": table4,
-        "warnings": trackride::study::vehicle_warnings(v)?,
-    }))
+    print_json(&ModesJson {
+        vehicle: &v.name,
+        dofs: &model.dof_ids,
+        undamped,
+        damped,
+        paper_table4,
+        warnings: trackride::study::vehicle_warnings(v)?,
+    })
 }
 
 /// The undamped modes with their energy shares.

@@ -1,7 +1,9 @@
 //! `trackride params`: suspension rates from geometry (Eqs. 1–3) beside the values used.
 
 use anyhow::Result;
-use serde_json::{Value, json};
+use std::collections::BTreeMap;
+
+use serde::Serialize;
 use trackride::paper;
 use trackride::vehicle::{Damper, DamperGeometry, Spring, Station, TorsionBar, Vehicle};
 
@@ -259,88 +261,194 @@ fn notes(v: &Vehicle) -> Vec<String> {
     out
 }
 
-fn torsion_json(g: &TorsionBar) -> Value {
-    json!({
-        "bar_diameter_m": g.bar_diameter_m.value,
-        "bar_length_m": g.bar_length_m.value,
-        "shear_modulus_pa": g.shear_modulus_pa.value,
-        "arm_length_m": g.arm_length_m.value,
-        "arm_angle_deg": g.arm_angle_rad.value.to_degrees(),
-        "torsional_rate_n_m_per_rad": g.torsional_rate_n_m_per_rad(),
-        "wheel_rate_n_per_m": g.wheel_rate_n_per_m(),
-    })
+/// `--json`'s torsion-bar geometry (Eqs. 1–2).
+#[derive(Serialize)]
+struct TorsionJson {
+    bar_diameter_m: f64,
+    bar_length_m: f64,
+    shear_modulus_pa: f64,
+    arm_length_m: f64,
+    arm_angle_deg: f64,
+    torsional_rate_n_m_per_rad: f64,
+    wheel_rate_n_per_m: f64,
 }
 
-fn damper_geometry_json(g: &DamperGeometry) -> Value {
-    json!({
-        "coefficient_compression_n_s_per_m": g.coefficient_compression_n_s_per_m.value,
-        "coefficient_rebound_n_s_per_m": g.coefficient_rebound_n_s_per_m.as_ref().map(|c| c.value),
-        "lever_length_m": g.lever_length_m.value,
-        "damper_arm_angle_deg": g.damper_arm_angle_rad.value.to_degrees(),
-        "arm_length_m": g.arm_length_m.value,
-        "arm_angle_deg": g.arm_angle_rad.value.to_degrees(),
-        "suspension_ratio": g.suspension_ratio(),
-        "stated_suspension_ratio": g.stated_suspension_ratio.as_ref().map(|n| n.value),
-        "compression_wheel_rate_n_s_per_m": g.compression_wheel_rate_n_s_per_m(),
-        "compression_wheel_rate_from_stated_ratio_n_s_per_m": stated_ratio_rate(g),
-        "rebound_wheel_rate_n_s_per_m": g.rebound_wheel_rate_n_s_per_m(),
-    })
+impl TorsionJson {
+    fn of(g: &TorsionBar) -> Self {
+        Self {
+            bar_diameter_m: g.bar_diameter_m.value,
+            bar_length_m: g.bar_length_m.value,
+            shear_modulus_pa: g.shear_modulus_pa.value,
+            arm_length_m: g.arm_length_m.value,
+            arm_angle_deg: g.arm_angle_rad.value.to_degrees(),
+            torsional_rate_n_m_per_rad: g.torsional_rate_n_m_per_rad(),
+            wheel_rate_n_per_m: g.wheel_rate_n_per_m(),
+        }
+    }
 }
 
-/// A nonlinear spring characteristic's parameters by name (null for a linear spring).
-fn characteristic_json(s: &Spring) -> Value {
+/// `--json`'s damper geometry (Eq. 3).
+#[derive(Serialize)]
+struct DamperGeometryJson {
+    coefficient_compression_n_s_per_m: f64,
+    coefficient_rebound_n_s_per_m: Option<f64>,
+    lever_length_m: f64,
+    damper_arm_angle_deg: f64,
+    arm_length_m: f64,
+    arm_angle_deg: f64,
+    suspension_ratio: f64,
+    stated_suspension_ratio: Option<f64>,
+    compression_wheel_rate_n_s_per_m: f64,
+    compression_wheel_rate_from_stated_ratio_n_s_per_m: Option<f64>,
+    rebound_wheel_rate_n_s_per_m: Option<f64>,
+}
+
+impl DamperGeometryJson {
+    fn of(g: &DamperGeometry) -> Self {
+        Self {
+            coefficient_compression_n_s_per_m: g.coefficient_compression_n_s_per_m.value,
+            coefficient_rebound_n_s_per_m: g
+                .coefficient_rebound_n_s_per_m
+                .as_ref()
+                .map(|c| c.value),
+            lever_length_m: g.lever_length_m.value,
+            damper_arm_angle_deg: g.damper_arm_angle_rad.value.to_degrees(),
+            arm_length_m: g.arm_length_m.value,
+            arm_angle_deg: g.arm_angle_rad.value.to_degrees(),
+            suspension_ratio: g.suspension_ratio(),
+            stated_suspension_ratio: g.stated_suspension_ratio.as_ref().map(|n| n.value),
+            compression_wheel_rate_n_s_per_m: g.compression_wheel_rate_n_s_per_m(),
+            compression_wheel_rate_from_stated_ratio_n_s_per_m: stated_ratio_rate(g),
+            rebound_wheel_rate_n_s_per_m: g.rebound_wheel_rate_n_s_per_m(),
+        }
+    }
+}
+
+/// One parameter of a nonlinear spring characteristic.
+#[derive(Serialize)]
+struct CharacteristicParameter {
+    value: f64,
+    unit: &'static str,
+    source: Option<String>,
+}
+
+/// A nonlinear spring characteristic's parameters by name (`None`, printed
+/// as null, for a linear spring).
+fn characteristic(s: &Spring) -> Option<BTreeMap<String, CharacteristicParameter>> {
     let params = s.law.parameters();
     if params.is_empty() {
-        return Value::Null;
+        return None;
     }
-    params
-        .into_iter()
-        .map(|p| {
-            (
-                p.name,
-                json!({"value": p.value, "unit": p.unit, "source": p.source}),
-            )
-        })
-        .collect::<serde_json::Map<_, _>>()
-        .into()
+    Some(
+        params
+            .into_iter()
+            .map(|p| {
+                let row = CharacteristicParameter {
+                    value: p.value,
+                    unit: p.unit,
+                    source: p.source,
+                };
+                (p.name, row)
+            })
+            .collect(),
+    )
 }
 
-fn to_json(v: &Vehicle) -> Value {
-    let stations: Vec<Value> = v
-        .stations
-        .iter()
-        .map(|s| {
-            json!({
-                "name": s.name,
-                "number": s.number,
-                "side": s.side.as_str(),
-                "suspension_type": s.suspension_type,
-                "spring": {
-                    "wheel_rate_used_n_per_m": s.spring.wheel_rate_n_per_m.value,
-                    "origin": s.spring.origin.as_str(),
-                    "source": s.spring.wheel_rate_n_per_m.source,
-                    "geometry": s.spring.geometry.as_ref().map(torsion_json),
-                    "characteristic": characteristic_json(&s.spring),
-                },
-                "damper": s.damper.as_ref().map(|d| json!({
-                    "compression_used_n_s_per_m": d.compression_n_s_per_m.value,
-                    "rebound_used_n_s_per_m": d.rebound_n_s_per_m.value,
-                    "linear_used_n_s_per_m": v.linear_damping.pick(d),
-                    "origin": d.origin.as_str(),
-                    "source": d.compression_n_s_per_m.source,
-                    "geometry": d.geometry.as_ref().map(damper_geometry_json),
-                })),
-            })
-        })
-        .collect();
-    json!({
-        "vehicle": v.name,
-        "linear_damping": v.linear_damping.as_str(),
-        "stations": stations,
-        "notes": notes(v),
-        "paper": {
-            "stated_torsion_bar_wheel_rate_n_per_m": paper::STATED_TORSION_BAR_WHEEL_RATE_N_PER_M,
-            "table1_damper_rates_n_s_per_m": paper::TABLE1_DAMPER_RATES_N_S_PER_M.iter().map(|(w, c, t)| json!({"stations": w, "compression": c, "tension": t})).collect::<Vec<_>>(),
+#[derive(Serialize)]
+struct SpringJson<'a> {
+    wheel_rate_used_n_per_m: f64,
+    origin: &'static str,
+    source: &'a Option<String>,
+    geometry: Option<TorsionJson>,
+    characteristic: Option<BTreeMap<String, CharacteristicParameter>>,
+}
+
+#[derive(Serialize)]
+struct DamperJson<'a> {
+    compression_used_n_s_per_m: f64,
+    rebound_used_n_s_per_m: f64,
+    linear_used_n_s_per_m: f64,
+    origin: &'static str,
+    source: &'a Option<String>,
+    geometry: Option<DamperGeometryJson>,
+}
+
+#[derive(Serialize)]
+struct StationJson<'a> {
+    name: &'a str,
+    number: usize,
+    side: &'static str,
+    suspension_type: &'a str,
+    spring: SpringJson<'a>,
+    damper: Option<DamperJson<'a>>,
+}
+
+impl<'a> StationJson<'a> {
+    fn of(v: &Vehicle, s: &'a Station) -> Self {
+        Self {
+            name: &s.name,
+            number: s.number,
+            side: s.side.as_str(),
+            suspension_type: &s.suspension_type,
+            spring: SpringJson {
+                wheel_rate_used_n_per_m: s.spring.wheel_rate_n_per_m.value,
+                origin: s.spring.origin.as_str(),
+                source: &s.spring.wheel_rate_n_per_m.source,
+                geometry: s.spring.geometry.as_ref().map(TorsionJson::of),
+                characteristic: characteristic(&s.spring),
+            },
+            damper: s.damper.as_ref().map(|d| DamperJson {
+                compression_used_n_s_per_m: d.compression_n_s_per_m.value,
+                rebound_used_n_s_per_m: d.rebound_n_s_per_m.value,
+                linear_used_n_s_per_m: v.linear_damping.pick(d),
+                origin: d.origin.as_str(),
+                source: &d.compression_n_s_per_m.source,
+                geometry: d.geometry.as_ref().map(DamperGeometryJson::of),
+            }),
+        }
+    }
+}
+
+/// A row of the paper's Table 1 damper rates.
+#[derive(Serialize)]
+struct Table1Row {
+    stations: &'static str,
+    compression: f64,
+    tension: f64,
+}
+
+#[derive(Serialize)]
+struct PaperJson {
+    stated_torsion_bar_wheel_rate_n_per_m: f64,
+    table1_damper_rates_n_s_per_m: Vec<Table1Row>,
+}
+
+/// `trackride params --json` (keys print in alphabetical order, see [`print_json`]).
+#[derive(Serialize)]
+struct ParamsJson<'a> {
+    vehicle: &'a str,
+    linear_damping: &'static str,
+    stations: Vec<StationJson<'a>>,
+    notes: Vec<String>,
+    paper: PaperJson,
+}
+
+fn to_json(v: &Vehicle) -> ParamsJson<'_> {
+    ParamsJson {
+        vehicle: &v.name,
+        linear_damping: v.linear_damping.as_str(),
+        stations: v.stations.iter().map(|s| StationJson::of(v, s)).collect(),
+        notes: notes(v),
+        paper: PaperJson {
+            stated_torsion_bar_wheel_rate_n_per_m: paper::STATED_TORSION_BAR_WHEEL_RATE_N_PER_M,
+            table1_damper_rates_n_s_per_m: paper::TABLE1_DAMPER_RATES_N_S_PER_M
+                .iter()
+                .map(|&(stations, compression, tension)| Table1Row {
+                    stations,
+                    compression,
+                    tension,
+                })
+                .collect(),
         },
-    })
+    }
 }

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use clap::Args;
-use serde_json::{Value, json};
+use serde::Serialize;
 use trackride::mobility::obstacle::{self, ObstacleResult, ObstacleSettings};
 use trackride::mobility::ride_limit::{self, LevelResult, RideLimitError, RideLimitSettings};
 use trackride::mobility::{LimitSpeed, Progress, RoughnessLevel, SearchSettings};
@@ -545,89 +545,180 @@ fn print_table(
     }
 }
 
-fn outcome_json(o: &LimitSpeed) -> Value {
-    let mut j = match o {
-        LimitSpeed::Found {
-            speed_mps,
-            bracket_mps,
-            value,
-            evaluations,
-        } => json!({
-            "status": "found",
-            "speed_kmh": mps_to_kmh(*speed_mps),
-            "bracket_kmh": [mps_to_kmh(bracket_mps[0]), mps_to_kmh(bracket_mps[1])],
-            "value": value,
-            "evaluations": evaluations,
-        }),
-        LimitSpeed::BelowRange {
-            speed_mps, value, ..
-        } => json!({
-            "status": "below_range",
-            "speed_kmh": Value::Null,
-            "searched_from_kmh": mps_to_kmh(*speed_mps),
-            "value_at_min": value,
-        }),
-        LimitSpeed::BeyondRange {
-            speed_mps, value, ..
-        } => json!({
-            "status": "beyond_range",
-            "speed_kmh": Value::Null,
-            "searched_to_kmh": mps_to_kmh(*speed_mps),
-            "value_at_max": value,
-        }),
-    };
-    j["evaluations"] = json!(o.evaluations());
-    j
+/// A limit-speed outcome in km/h, tagged by `status`; `speed_kmh` is null
+/// when the limit lies outside the search range.
+#[derive(Serialize)]
+#[serde(tag = "status", rename_all = "snake_case")]
+enum OutcomeJson {
+    Found {
+        speed_kmh: f64,
+        bracket_kmh: [f64; 2],
+        value: f64,
+    },
+    BelowRange {
+        speed_kmh: Option<f64>,
+        searched_from_kmh: f64,
+        value_at_min: f64,
+    },
+    BeyondRange {
+        speed_kmh: Option<f64>,
+        searched_to_kmh: f64,
+        value_at_max: f64,
+    },
 }
 
-fn study_json(
-    v: &Vehicle,
+/// An outcome with the number of runs it took.
+#[derive(Serialize)]
+struct SearchJson {
+    #[serde(flatten)]
+    outcome: OutcomeJson,
+    evaluations: usize,
+}
+
+impl SearchJson {
+    fn of(o: &LimitSpeed) -> Self {
+        let outcome = match *o {
+            LimitSpeed::Found {
+                speed_mps,
+                bracket_mps,
+                value,
+                ..
+            } => OutcomeJson::Found {
+                speed_kmh: mps_to_kmh(speed_mps),
+                bracket_kmh: bracket_mps.map(mps_to_kmh),
+                value,
+            },
+            LimitSpeed::BelowRange {
+                speed_mps, value, ..
+            } => OutcomeJson::BelowRange {
+                speed_kmh: None,
+                searched_from_kmh: mps_to_kmh(speed_mps),
+                value_at_min: value,
+            },
+            LimitSpeed::BeyondRange {
+                speed_mps, value, ..
+            } => OutcomeJson::BeyondRange {
+                speed_kmh: None,
+                searched_to_kmh: mps_to_kmh(speed_mps),
+                value_at_max: value,
+            },
+        };
+        Self {
+            outcome,
+            evaluations: o.evaluations(),
+        }
+    }
+}
+
+/// A roughness level and its limit speed.
+#[derive(Serialize)]
+struct LevelJson {
+    #[serde(flatten)]
+    search: SearchJson,
+    class: Option<String>,
+    gd_n0_m3: f64,
+    rms_mm: f64,
+}
+
+/// The half-round obstacle and its limit speed.
+#[derive(Serialize)]
+struct ObstacleJson {
+    #[serde(flatten)]
+    search: SearchJson,
+    height_m: f64,
+    shape: &'static str,
+    envelope_m: f64,
+    measure: &'static str,
+    limit_mps2: f64,
+    limit_g: f64,
+}
+
+/// The ISO 8608 road of the study.
+#[derive(Serialize)]
+struct RoadJson {
+    standard: &'static str,
+    waviness: f64,
+    band_cycles_per_m: [f64; 2],
+    seed: u64,
+    tracks: String,
+    spacing_m: f64,
+    taper_m: f64,
+}
+
+/// The speed search, km/h.
+#[derive(Serialize)]
+struct SpeedSearchJson {
+    min_kmh: f64,
+    max_kmh: f64,
+    scan_points: usize,
+    tolerance_kmh: f64,
+}
+
+/// `trackride ride-limit --json` (keys print in alphabetical order, see [`print_json`]).
+#[derive(Serialize)]
+struct StudyJson<'a> {
+    vehicle: &'a str,
+    solver: &'static str,
+    measure: &'static str,
+    limit_w: f64,
+    road: RoadJson,
+    length_m: f64,
+    run_in_m: f64,
+    dt_s: f64,
+    search: SpeedSearchJson,
+    levels: Vec<LevelJson>,
+    obstacle: Option<ObstacleJson>,
+}
+
+fn study_json<'a>(
+    v: &'a Vehicle,
     s: &RideLimitSettings,
     levels: &[LevelResult],
     obstacle: Option<&ObstacleResult>,
-) -> Value {
+) -> StudyJson<'a> {
     let r = &s.road;
-    json!({
-        "vehicle": v.name,
-        "solver": solver_name(s.solver),
-        "measure": "absorbed power at the seat (TACOM), W",
-        "limit_w": s.limit_w,
-        "road": {
-            "standard": "ISO 8608",
-            "waviness": r.waviness,
-            "band_cycles_per_m": r.band_cycles_per_m,
-            "seed": r.seed,
-            "tracks": left_right_label(&r.left_right),
-            "spacing_m": r.spacing_m,
-            "taper_m": r.taper_m,
+    StudyJson {
+        vehicle: &v.name,
+        solver: solver_name(s.solver),
+        measure: "absorbed power at the seat (TACOM), W",
+        limit_w: s.limit_w,
+        road: RoadJson {
+            standard: "ISO 8608",
+            waviness: r.waviness,
+            band_cycles_per_m: r.band_cycles_per_m,
+            seed: r.seed,
+            tracks: left_right_label(&r.left_right),
+            spacing_m: r.spacing_m,
+            taper_m: r.taper_m,
         },
-        "length_m": s.length_m,
-        "run_in_m": s.run_in_m,
-        "dt_s": s.dt_s,
-        "search": {
-            "min_kmh": mps_to_kmh(s.search.min_speed_mps),
-            "max_kmh": mps_to_kmh(s.search.max_speed_mps),
-            "scan_points": s.search.scan_points,
-            "tolerance_kmh": mps_to_kmh(s.search.tolerance_mps),
+        length_m: s.length_m,
+        run_in_m: s.run_in_m,
+        dt_s: s.dt_s,
+        search: SpeedSearchJson {
+            min_kmh: mps_to_kmh(s.search.min_speed_mps),
+            max_kmh: mps_to_kmh(s.search.max_speed_mps),
+            scan_points: s.search.scan_points,
+            tolerance_kmh: mps_to_kmh(s.search.tolerance_mps),
         },
-        "levels": levels.iter().map(|l| {
-            let mut o = outcome_json(&l.outcome);
-            o["class"] = json!(l.level.class.map(String::from));
-            o["gd_n0_m3"] = json!(l.level.gd_n0_m3);
-            o["rms_mm"] = json!(1e3 * l.level.rms_m);
-            o
-        }).collect::<Vec<_>>(),
-        "obstacle": obstacle.map(|o| {
-            let mut j = outcome_json(&o.outcome);
-            j["height_m"] = json!(o.height_m);
-            j["shape"] = json!("half-round, chord twice the height, both tracks");
-            j["envelope_m"] = json!(o.envelope_m);
-            j["measure"] = json!("peak |seat acceleration|, m/s²");
-            j["limit_mps2"] = json!(o.limit_mps2);
-            j["limit_g"] = json!(o.limit_mps2 / STANDARD_GRAVITY_M_PER_S2);
-            j
+        levels: levels
+            .iter()
+            .map(|l| LevelJson {
+                search: SearchJson::of(&l.outcome),
+                class: l.level.class.map(String::from),
+                gd_n0_m3: l.level.gd_n0_m3,
+                rms_mm: 1e3 * l.level.rms_m,
+            })
+            .collect(),
+        obstacle: obstacle.map(|o| ObstacleJson {
+            search: SearchJson::of(&o.outcome),
+            height_m: o.height_m,
+            shape: "half-round, chord twice the height, both tracks",
+            envelope_m: o.envelope_m,
+            measure: "peak |seat acceleration|, m/s²",
+            limit_mps2: o.limit_mps2,
+            limit_g: o.limit_mps2 / STANDARD_GRAVITY_M_PER_S2,
         }),
-    })
+    }
 }
 
 #[cfg(test)]

@@ -1,8 +1,9 @@
 //! `trackride static`: equilibrium under gravity beside the paper's Table 6.
 
 use anyhow::Result;
-use serde_json::json;
+use serde::Serialize;
 use trackride::model::dof;
+use trackride::statics::StationStatic;
 use trackride::study::{table6, vehicle_warnings};
 use trackride::vehicle::Side;
 use trackride::{Model, Vehicle, paper, statics};
@@ -10,43 +11,57 @@ use trackride::{Model, Vehicle, paper, statics};
 use super::{grouped, pct, print_json};
 use crate::table::{Align, Table};
 
+/// A station of `--json`: the engine's static state and the paper's Table 6 load.
+#[derive(Serialize)]
+struct StationJson<'a> {
+    #[serde(flatten)]
+    station: &'a StationStatic,
+    paper_table6_load_n: Option<f64>,
+}
+
+/// `trackride static --json` (keys print in alphabetical order, see [`print_json`]).
+#[derive(Serialize)]
+struct StaticJson<'a> {
+    vehicle: &'a str,
+    gravity_m_per_s2: f64,
+    total_weight_n: f64,
+    sum_wheel_loads_n: f64,
+    hull_bounce_m: f64,
+    hull_pitch_rad: f64,
+    hull_roll_rad: f64,
+    seat_bounce_m: f64,
+    used_pseudo_inverse: bool,
+    warnings: Vec<String>,
+    stations: Vec<StationJson<'a>>,
+    paper_table6_sum_one_side_n: f64,
+}
+
 pub fn run(v: &Vehicle, json: bool) -> Result<()> {
     let model = Model::from_vehicle(v);
     let sol = statics::solve(v, &model)?;
     if json {
-        let warnings = vehicle_warnings(v)?;
-        let stations: Vec<_> = sol
-            .stations
-            .iter()
-            .enumerate()
-            .map(|(i, s)| {
-                json!({
-                    "name": s.name,
-                    "number": s.number,
-                    "side": s.side.as_str(),
-                    "wheel_load_n": s.wheel_load_n,
-                    "pad_load_n": s.pad_load_n,
-                    "suspension_force_n": s.suspension_force_n,
-                    "suspension_deflection_m": s.suspension_deflection_m,
-                    "ground_deflection_m": s.ground_deflection_m,
-                    "paper_table6_load_n": table6(v, i),
+        return print_json(&StaticJson {
+            vehicle: &v.name,
+            gravity_m_per_s2: model.gravity_m_per_s2,
+            total_weight_n: sol.total_weight_n,
+            sum_wheel_loads_n: sol.sum_wheel_loads_n,
+            hull_bounce_m: sol.q[dof::HULL_BOUNCE],
+            hull_pitch_rad: sol.q[dof::HULL_PITCH],
+            hull_roll_rad: sol.q[dof::HULL_ROLL],
+            seat_bounce_m: sol.q[dof::SEAT_BOUNCE],
+            used_pseudo_inverse: sol.used_pseudo_inverse,
+            warnings: vehicle_warnings(v)?,
+            stations: sol
+                .stations
+                .iter()
+                .enumerate()
+                .map(|(i, station)| StationJson {
+                    station,
+                    paper_table6_load_n: table6(v, i),
                 })
-            })
-            .collect();
-        return print_json(&json!({
-            "vehicle": v.name,
-            "gravity_m_per_s2": model.gravity_m_per_s2,
-            "total_weight_n": sol.total_weight_n,
-            "sum_wheel_loads_n": sol.sum_wheel_loads_n,
-            "hull_bounce_m": sol.q[dof::HULL_BOUNCE],
-            "hull_pitch_rad": sol.q[dof::HULL_PITCH],
-            "hull_roll_rad": sol.q[dof::HULL_ROLL],
-            "seat_bounce_m": sol.q[dof::SEAT_BOUNCE],
-            "used_pseudo_inverse": sol.used_pseudo_inverse,
-            "warnings": warnings,
-            "stations": stations,
-            "paper_table6_sum_one_side_n": paper::TABLE6_STATIC_WHEEL_LOADS_N.iter().sum::<f64>(),
-        }));
+                .collect(),
+            paper_table6_sum_one_side_n: paper::TABLE6_STATIC_WHEEL_LOADS_N.iter().sum(),
+        });
     }
     outln!(
         "Static equilibrium of {} under gravity g = {} m/s² (K q = −m g)\n",

@@ -30,6 +30,7 @@ pub const BMP2_FILE_NAME: &str = "vehicles/bmp2.toml (embedded)";
 
 /// Vehicle side. Left is `y > 0` (z up, x forward).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Side {
     /// Left track, `y > 0`.
     Left,
