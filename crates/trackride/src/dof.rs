@@ -101,6 +101,7 @@ pub fn dof_unit(dof: usize) -> &'static str {
 
 /// Vehicle side. Left is `y > 0` (z up, x forward).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Side {
     /// Left track, `y > 0`.
     Left,
