@@ -1,5 +1,7 @@
 //! Signal metrics per channel over a time window (MODEL.md §4.5): peak-to-peak,
-//! RMS, max |x|, crest factor, in SI and, for accelerations, in g.
+//! RMS, max |x|, crest factor, in SI (angular rates in rad/s) and, for
+//! accelerations, in g; [`ChannelMetrics::displayed`] gives them in the unit a
+//! user is shown.
 
 use crate::dsp::{self, DspError};
 use crate::sim::{ChannelKind, Response};
@@ -70,7 +72,7 @@ impl Window {
 pub struct ChannelMetrics {
     /// Channel name.
     pub name: String,
-    /// Unit of the values below.
+    /// Unit of the values below (SI, [`ChannelKind::unit`]).
     pub unit: &'static str,
     /// Kind.
     pub kind: ChannelKind,
@@ -83,6 +85,18 @@ impl ChannelMetrics {
     pub fn peak_to_peak_g(&self) -> Option<f64> {
         (self.kind == ChannelKind::Acceleration)
             .then(|| self.stats.peak_to_peak / STANDARD_GRAVITY_M_PER_S2)
+    }
+
+    /// The same metrics in [`ChannelKind::display_unit`] (an angular rate in
+    /// deg/s): statistics times [`ChannelKind::display_scale`], the crest
+    /// factor unchanged.
+    pub fn displayed(&self) -> Self {
+        Self {
+            name: self.name.clone(),
+            unit: self.kind.display_unit(),
+            kind: self.kind,
+            stats: self.stats.scaled(self.kind.display_scale()),
+        }
     }
 
     /// RMS in g, for accelerations.

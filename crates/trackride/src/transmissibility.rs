@@ -51,7 +51,7 @@ pub enum TransmissibilityError {
 /// A linear output in the frequency domain:
 /// `y = a_q·q + a_v·q̇ + a_a·q̈ + b_r·r + b_rd·ṙ`, the dynamic part of an
 /// [`Output`] with every element force replaced by its linear law
-/// `N = k (a·q + b r) + c (a·q̇ + b ṙ)` and the output's display scale applied.
+/// `N = k (a·q + b r) + c (a·q̇ + b ṙ)`, in SI units (an angular rate in rad/s).
 #[derive(Clone, Debug, PartialEq)]
 pub struct LinearOutput {
     /// Channel name (as in the time simulation).
@@ -88,19 +88,18 @@ impl LinearOutput {
             b_r: vec![0.0; m],
             b_rd: vec![0.0; m],
         };
-        let scale = output.kind.display_scale();
         for t in &output.terms {
             match *t {
-                Term::Q(j, a) => o.a_q[j.index()] += a * scale,
-                Term::Qd(j, a) => o.a_v[j.index()] += a * scale,
-                Term::Qdd(j, a) => o.a_a[j.index()] += a * scale,
-                Term::Road(s, b) => o.b_r[s] += b * scale,
+                Term::Q(j, a) => o.a_q[j.index()] += a,
+                Term::Qd(j, a) => o.a_v[j.index()] += a,
+                Term::Qdd(j, a) => o.a_a[j.index()] += a,
+                Term::Road(s, b) => o.b_r[s] += b,
                 Term::Force {
                     element, weight, ..
                 } => {
                     let e = &model.elements[element];
                     for (k, c) in e.linear_parts() {
-                        let (wk, wc) = (weight * scale * k, weight * scale * c);
+                        let (wk, wc) = (weight * k, weight * c);
                         for &(j, a) in e.couplings().as_slice() {
                             o.a_q[j.index()] += wk * a;
                             o.a_v[j.index()] += wc * a;
@@ -117,7 +116,7 @@ impl LinearOutput {
     }
 
     /// The output of the time-simulation channel `name`, where it is linear:
-    /// accelerations, rates (deg/s), displacements, road heights,
+    /// accelerations, rates (rad/s), displacements, road heights,
     /// suspension deflections, suspension and contact forces and the hull
     /// force sums (their dynamic parts, spring part plus damper part of the
     /// linear model).

@@ -18,6 +18,11 @@ pub fn rad_to_deg(rad: f64) -> f64 {
     rad.to_degrees()
 }
 
+/// deg → rad (also deg/s → rad/s).
+pub fn deg_to_rad(deg: f64) -> f64 {
+    deg.to_radians()
+}
+
 /// m/s² → g (standard gravity).
 pub fn mps2_to_g(accel_mps2: f64) -> f64 {
     accel_mps2 / STANDARD_GRAVITY_M_PER_S2

@@ -230,7 +230,7 @@ fn the_batched_linear_march_equals_the_plain_step() {
         disc.q_and_qd(&x, &r0, &mut q, &mut qd);
         want[0].push(q[dof::HULL_BOUNCE]);
         want[1].push(q[dof::SEAT_BOUNCE]);
-        want[2].push(qd[dof::HULL_PITCH].to_degrees());
+        want[2].push(qd[dof::HULL_PITCH]);
     }
     for (name, want) in names.iter().zip(&want) {
         let got = &r.channel(name).unwrap().data;

@@ -409,9 +409,10 @@ fn probes(v: &Vehicle, m: &Model) -> Vec<Probe> {
         ));
     }
     let mut pitch = Probe::zero("pitch_rate".into(), n);
-    pitch.b[dof::HULL_PITCH] = 180.0 / PI;
+    // Angular rates in rad/s, the engine's unit.
+    pitch.b[dof::HULL_PITCH] = 1.0;
     let mut roll = Probe::zero("roll_rate".into(), n);
-    roll.b[dof::HULL_ROLL] = 180.0 / PI;
+    roll.b[dof::HULL_ROLL] = 1.0;
     out.push(pitch);
     out.push(roll);
     out.push(disp("disp_hull_cg".into(), unit(dof::HULL_BOUNCE)));

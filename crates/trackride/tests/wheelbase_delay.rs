@@ -99,14 +99,15 @@ fn without_the_delay_a_symmetric_vehicle_does_not_pitch_on_an_in_phase_sine() {
     let pitch_delayed = peak_abs(&delayed, "pitch_rate");
     let pitch_undelayed = peak_abs(&undelayed, "pitch_rate");
     // 2.4 m wheelbase on a 7 m sine: the axles are 123° apart, a strong pitch input.
+    // Pitch rates are in rad/s: 5 deg/s.
     assert!(
-        pitch_delayed > 5.0,
-        "delayed pitch rate {pitch_delayed} deg/s"
+        pitch_delayed > 5f64.to_radians(),
+        "delayed pitch rate {pitch_delayed} rad/s"
     );
     // Round-off only: nothing excites pitch or roll without the delay.
     assert!(
         pitch_undelayed < 1e-9 * pitch_delayed,
-        "undelayed pitch rate {pitch_undelayed} deg/s"
+        "undelayed pitch rate {pitch_undelayed} rad/s"
     );
     assert!(peak_abs(&undelayed, "roll_rate") < 1e-9 * pitch_delayed);
     // Both wheels of a side carry the same road.

@@ -54,13 +54,18 @@ fn json_of(set: &MeasurementSet, c: &Comparison) -> Value {
         },
         "window_s": [c.window.start_s, c.window.end_s],
         "window_samples": c.time_s.len(),
-        "channels": c.channels.iter().map(|ch| json!({
+        "channels": c.channels.iter().map(|ch| {
+            // Values in the display unit (an angular rate in deg/s); ratios,
+            // gains and correlations have none.
+            let s = ch.kind.display_scale();
+            let (m, sim) = (ch.measured_stats.scaled(s), ch.simulated_stats.scaled(s));
+            json!({
             "name": ch.name,
             "location": ch.location,
-            "unit": ch.unit,
+            "unit": ch.kind.display_unit(),
             "file_unit": ch.file_unit,
-            "measured": {"peak_to_peak": ch.measured_stats.peak_to_peak, "rms": ch.measured_stats.rms, "dominant_hz": ch.measured_dominant_hz},
-            "simulated": {"peak_to_peak": ch.simulated_stats.peak_to_peak, "rms": ch.simulated_stats.rms, "dominant_hz": ch.simulated_dominant_hz},
+            "measured": {"peak_to_peak": m.peak_to_peak, "rms": m.rms, "dominant_hz": ch.measured_dominant_hz},
+            "simulated": {"peak_to_peak": sim.peak_to_peak, "rms": sim.rms, "dominant_hz": ch.simulated_dominant_hz},
             "pp_ratio_sim_over_meas": ch.pp_ratio(),
             "pp_error_pct": ch.pp_error_pct(),
             "rms_ratio_sim_over_meas": ch.rms_ratio(),
@@ -70,7 +75,7 @@ fn json_of(set: &MeasurementSet, c: &Comparison) -> Value {
             "psd_resolution_hz": ch.measured_psd.resolution_hz,
             "measured_flat": ch.measured_flat,
             "simulated_flat": ch.simulated_flat,
-        })).collect::<Vec<_>>(),
+        })}).collect::<Vec<_>>(),
         "transmissibility": c.transmissibility.iter().map(|t| json!({
             "path": t.label,
             "input": t.input,

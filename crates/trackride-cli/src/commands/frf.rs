@@ -73,8 +73,15 @@ pub fn run(v: &Vehicle, a: &FrfArgs) -> Result<()> {
         freqs.push(f_exc);
         freqs.sort_by(f64::total_cmp);
     }
-    let pts =
+    let mut pts =
         transmissibility::frequency_response(v, &model, &out, reference.as_ref(), input, &freqs)?;
+    // Shown in the display units (an angular rate in deg/s): H times the
+    // output's display scale, over the reference's for a ratio.
+    let scale =
+        out.kind.display_scale() / reference.as_ref().map_or(1.0, |r| r.kind.display_scale());
+    for p in &mut pts {
+        p.h *= scale;
+    }
     // A ratio to a reference that does not respond to this input (a road
     // channel of another station, a channel the input cannot move) is 0/0.
     if let (Some(f), Some(p)) = (&a.from, pts.iter().find(|p| !p.magnitude().is_finite())) {
@@ -88,7 +95,7 @@ pub fn run(v: &Vehicle, a: &FrfArgs) -> Result<()> {
     let response = Computed {
         unit: match &reference {
             Some(_) => "ratio".to_string(),
-            None => format!("{}/m", out.kind.unit()),
+            None => format!("{}/m", out.kind.display_unit()),
         },
         is_acc: reference.is_none() && out.kind == trackride::sim::ChannelKind::Acceleration,
         f_exc,

@@ -52,24 +52,28 @@ pub struct SpectraFiles {
 }
 
 /// Compute [`SpectraFiles`] for a response
-/// ([`trackride::study::spectra::channel_spectra`]).
+/// ([`trackride::study::spectra::channel_spectra`]), written in each
+/// channel's display unit (an angular rate's amplitude times the display
+/// scale `s`, its PSD times `s²`).
 pub fn spectra(r: &Response, window: Window) -> Result<SpectraFiles> {
     let chans = channel_spectra(r, window)?;
     let mut psd_csv = b"frequency [Hz]".to_vec();
     let mut spectrum_csv = b"frequency [Hz]".to_vec();
     for c in &chans {
-        psd_csv.extend_from_slice(format!(",{} [({})^2/Hz]", c.name, c.unit).as_bytes());
-        spectrum_csv.extend_from_slice(format!(",{} [{}]", c.name, c.unit).as_bytes());
+        let unit = c.kind.display_unit();
+        psd_csv.extend_from_slice(format!(",{} [({unit})^2/Hz]", c.name).as_bytes());
+        spectrum_csv.extend_from_slice(format!(",{} [{unit}]", c.name).as_bytes());
     }
+    let scale: Vec<f64> = chans.iter().map(|c| c.kind.display_scale()).collect();
     psd_csv.push(b'\n');
     spectrum_csv.push(b'\n');
     let mut buf = ryu::Buffer::new();
     if let Some(p0) = chans.first().map(|c| &c.psd) {
         for k in 0..p0.freq_hz.len() {
             psd_csv.extend_from_slice(buf.format(p0.freq_hz[k]).as_bytes());
-            for p in chans.iter().map(|c| &c.psd) {
+            for (p, s) in chans.iter().map(|c| &c.psd).zip(&scale) {
                 psd_csv.push(b',');
-                psd_csv.extend_from_slice(buf.format(p.density[k]).as_bytes());
+                psd_csv.extend_from_slice(buf.format(p.density[k] * (s * s)).as_bytes());
             }
             psd_csv.push(b'\n');
         }
@@ -77,9 +81,9 @@ pub fn spectra(r: &Response, window: Window) -> Result<SpectraFiles> {
     if let Some(a0) = chans.first().map(|c| &c.amplitude) {
         for k in 0..a0.freq_hz.len() {
             spectrum_csv.extend_from_slice(buf.format(a0.freq_hz[k]).as_bytes());
-            for a in chans.iter().map(|c| &c.amplitude) {
+            for (a, s) in chans.iter().map(|c| &c.amplitude).zip(&scale) {
                 spectrum_csv.push(b',');
-                spectrum_csv.extend_from_slice(buf.format(a.amplitude[k]).as_bytes());
+                spectrum_csv.extend_from_slice(buf.format(a.amplitude[k] * s).as_bytes());
             }
             spectrum_csv.push(b'\n');
         }
@@ -130,7 +134,9 @@ fn cross_pair(
     Ok((a.trim().to_string(), b.trim().to_string()))
 }
 
-/// Coherence and H1 between two recorded channels over the window, as CSV.
+/// Coherence and H1 between two recorded channels over the window, as CSV,
+/// of the signals as written (each in its display unit, so |H1| is in
+/// `out unit / in unit` of channels.csv).
 fn cross_csv(r: &Response, window: Window, a: &str, b: &str) -> Result<(String, Vec<u8>)> {
     let get = |n: &str| {
         r.channel(n)
@@ -138,9 +144,16 @@ fn cross_csv(r: &Response, window: Window, a: &str, b: &str) -> Result<(String, 
     };
     let (x, y) = (get(a)?, get(b)?);
     let (i0, i1) = window.indices(&r.time_s);
+    // The two signals as channels.csv writes them (angular rates in deg/s).
+    let shown = |c: &trackride::sim::Channel| -> Vec<f64> {
+        c.data[i0..i1]
+            .iter()
+            .map(|&v| c.kind.to_display(v))
+            .collect()
+    };
+    let (xs, ys) = (shown(x), shown(y));
     // H1 = S_xy / S_xx and the coherence are 0/0 for an input that does
     // not move over the window.
-    let xs = &x.data[i0..i1];
     let (lo, hi) = xs
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
@@ -152,18 +165,13 @@ fn cross_csv(r: &Response, window: Window, a: &str, b: &str) -> Result<(String, 
         );
     }
     let fs = 1.0 / (r.time_s[1] - r.time_s[0]);
-    let cs = dsp::cross_spectra(
-        &x.data[i0..i1],
-        &y.data[i0..i1],
-        fs,
-        &dsp::WelchConfig::default(),
-    )?;
+    let cs = dsp::cross_spectra(&xs, &ys, fs, &dsp::WelchConfig::default())?;
     let coh = cs.coherence();
     let h = cs.h1();
     let mut out = format!(
         "frequency [Hz],coherence [-],H1 magnitude [{}/{}],H1 phase [deg]\n",
-        y.unit(),
-        x.unit()
+        y.kind.display_unit(),
+        x.kind.display_unit()
     )
     .into_bytes();
     for k in 0..cs.freq_hz.len() {
@@ -225,6 +233,8 @@ pub fn run(
         .into()
     };
     let m = metrics::channel_metrics(&response, window).map_err(|e| too_short(e.into()))?;
+    // Shown and written in the display units (angular rates in deg/s).
+    let m: Vec<ChannelMetrics> = m.iter().map(ChannelMetrics::displayed).collect();
     let sp = spectra(&response, window).map_err(too_short)?;
     let mut cross_out = Vec::new();
     for (a, b) in &cross {
@@ -378,7 +388,7 @@ pub fn list_channels(vehicle: &Vehicle, json: bool) -> Result<()> {
     if json {
         return print_json(&json!(
             list.iter()
-                .map(|(n, d, k)| json!({"name": n, "unit": k.unit(), "description": d}))
+                .map(|(n, d, k)| json!({"name": n, "unit": k.display_unit(), "description": d}))
                 .collect::<Vec<_>>()
         ));
     }
@@ -387,19 +397,20 @@ pub fn list_channels(vehicle: &Vehicle, json: bool) -> Result<()> {
         &[Align::Left, Align::Left, Align::Left],
     );
     for (n, d, k) in &list {
-        t.row(vec![n.clone(), k.unit().to_string(), d.clone()]);
+        t.row(vec![n.clone(), k.display_unit().to_string(), d.clone()]);
     }
     outln!("{} channels of {}:\n", list.len(), vehicle.name);
     out!("{}", t.render());
     Ok(())
 }
 
-/// `time [s],name [unit],…` then one row per sample (shortest round-trip floats).
+/// `time [s],name [unit],…` then one row per sample (shortest round-trip
+/// floats), each channel in its display unit (angular rates in deg/s).
 pub fn channels_csv(r: &Response) -> Vec<u8> {
     let mut out = Vec::with_capacity(r.time_s.len() * (r.channels.len() + 1) * 12);
     out.extend_from_slice(b"time [s]");
     for c in &r.channels {
-        out.extend_from_slice(format!(",{} [{}]", c.name, c.unit()).as_bytes());
+        out.extend_from_slice(format!(",{} [{}]", c.name, c.kind.display_unit()).as_bytes());
     }
     out.push(b'\n');
     let mut buf = ryu::Buffer::new();
@@ -407,7 +418,7 @@ pub fn channels_csv(r: &Response) -> Vec<u8> {
         out.extend_from_slice(buf.format(*t).as_bytes());
         for c in &r.channels {
             out.push(b',');
-            let v = c.data[k];
+            let v = c.kind.to_display(c.data[k]);
             if v == 0.0 {
                 out.push(b'0');
             } else {
@@ -449,7 +460,8 @@ fn solver_json(s: &SolverReport) -> Value {
     }
 }
 
-/// JSON of one channel's metrics.
+/// JSON of one channel's metrics (as given: the caller passes
+/// [`ChannelMetrics::displayed`]).
 pub fn metrics_json(m: &ChannelMetrics) -> Value {
     json!({
         "name": m.name,
@@ -502,7 +514,7 @@ fn summary_json(
         "course_exit_time_s": r.course_exit_time_s,
         "window": { "start_s": window.start_s, "end_s": window.end_s },
         "warnings": r.warnings,
-        "channels": r.channels.iter().map(|c| json!({"name": c.name, "unit": c.unit(), "description": c.description})).collect::<Vec<_>>(),
+        "channels": r.channels.iter().map(|c| json!({"name": c.name, "unit": c.kind.display_unit(), "description": c.description})).collect::<Vec<_>>(),
         "metrics": m.iter().map(metrics_json).collect::<Vec<_>>(),
     })
 }

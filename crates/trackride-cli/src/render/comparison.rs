@@ -89,15 +89,18 @@ pub fn tables(c: &Comparison) -> Vec<TableData> {
 fn channel_table(c: &Comparison) -> TableData {
     let mut rows = Vec::new();
     for ch in &c.channels {
-        let d = decimals(ch.unit);
+        // Shown in the display unit (an angular rate in deg/s).
+        let (unit, s) = (ch.kind.display_unit(), ch.kind.display_scale());
+        let (m, sim) = (ch.measured_stats.scaled(s), ch.simulated_stats.scaled(s));
+        let d = decimals(unit);
         rows.push(vec![
             Val::Text(ch.name.clone()),
             Val::Text(ch.location.clone()),
-            Val::Text(ch.unit.into()),
-            Val::Num(ch.measured_stats.peak_to_peak, d),
-            Val::Num(ch.measured_stats.rms, d),
-            Val::Num(ch.simulated_stats.peak_to_peak, d),
-            Val::Num(ch.simulated_stats.rms, d),
+            Val::Text(unit.into()),
+            Val::Num(m.peak_to_peak, d),
+            Val::Num(m.rms, d),
+            Val::Num(sim.peak_to_peak, d),
+            Val::Num(sim.rms, d),
             Val::Num(ch.pp_ratio(), 3),
             Val::Pct(ch.pp_error_pct()),
             Val::Num(ch.rms_ratio(), 3),

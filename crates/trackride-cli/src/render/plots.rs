@@ -6,6 +6,8 @@ use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
+use trackride::sim::ChannelKind;
+
 use super::Source;
 use super::escape;
 
@@ -695,6 +697,17 @@ impl BarChart {
         }
         Ok(tag_svg(svg, &self.id, &self.title))
     }
+}
+
+/// [`decimate_minmax`] of samples in SI, shown in the display unit of
+/// `kind`: every value times [`ChannelKind::display_scale`] (an angular rate
+/// in deg/s).
+pub fn decimate_shown(t: &[f64], y: &[f64], kind: ChannelKind, buckets: usize) -> Vec<(f64, f64)> {
+    let mut pts = decimate_minmax(t, y, buckets);
+    for p in &mut pts {
+        p.1 = kind.to_display(p.1);
+    }
+    pts
 }
 
 /// Reduce a time history to at most `2 × buckets` points, keeping each

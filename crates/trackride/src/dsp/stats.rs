@@ -35,6 +35,24 @@ pub struct SignalStats {
     pub crest_factor: Option<f64>,
 }
 
+impl SignalStats {
+    /// The statistics of `s x` for a factor `s > 0` (a change of unit, e.g.
+    /// rad/s → deg/s): every value times `s`, the crest factor unchanged.
+    pub fn scaled(self, s: f64) -> Self {
+        Self {
+            n: self.n,
+            mean: s * self.mean,
+            rms: s * self.rms,
+            std_dev: s * self.std_dev,
+            min: s * self.min,
+            max: s * self.max,
+            peak_to_peak: s * self.peak_to_peak,
+            max_abs: s * self.max_abs,
+            crest_factor: self.crest_factor,
+        }
+    }
+}
+
 /// Statistics of `x` in one pass.
 ///
 /// The mean and standard deviation use Welford's update

@@ -119,7 +119,8 @@ pub struct ChannelComparison {
     pub location: String,
     /// Kind of the model channel.
     pub kind: ChannelKind,
-    /// Unit of the values (the model channel's: m/s², deg/s, N, m).
+    /// Unit of the values (the model channel's, SI: m/s², rad/s, N, m; shown
+    /// in [`ChannelKind::display_unit`]).
     pub unit: &'static str,
     /// Unit of the file.
     pub file_unit: &'static str,

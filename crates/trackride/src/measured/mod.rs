@@ -17,7 +17,7 @@
 //!   offset, and the comparison tables (Tables 7–12 layout, road loads).
 //!
 //! Inside, every value is in the model channel's unit: m/s² for
-//! accelerations, deg/s for angular rates (the simulation's rate unit), N
+//! accelerations, rad/s for angular rates (the simulation's SI unit), N
 //! for forces (strain through the calibration), m for displacements.
 
 pub mod compare;

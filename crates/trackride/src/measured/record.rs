@@ -6,7 +6,7 @@ use crate::loads::StrainCalibration;
 use crate::sim::ChannelKind;
 
 use super::limits::{MAX_DURATION_S, MAX_TIME_S};
-use super::unit::{MAX_ABS_STRAIN_UE, Unit, max_abs_model, quantity_name};
+use super::unit::{MAX_ABS_STRAIN_UE, Unit, max_abs_displayed, max_abs_model, quantity_name};
 
 /// Fewest samples a measured channel may have.
 pub const MIN_SAMPLES: usize = 64;
@@ -50,7 +50,7 @@ pub struct Record {
     pub column: String,
     /// Time of each sample on the record's own clock, s (strictly increasing).
     pub time_s: Vec<f64>,
-    /// Samples in the model channel's unit (m/s², deg/s, N, m).
+    /// Samples in the model channel's unit (SI: m/s², rad/s, N, m).
     pub values: Vec<f64>,
     /// Mean sample rate `(n − 1) / (t_last − t_first)`, Hz.
     pub fs_hz: f64,
@@ -192,17 +192,15 @@ pub(crate) fn num(v: f64) -> String {
 fn check_values(col: &CsvColumn, spec: &ReadSpec<'_>, file: &str) -> Result<(), InputError> {
     let bad = |line: usize, reason: String| column_error(file, &col.name, line, reason);
     let unit = spec.unit.name();
-    let model_unit = spec.kind.unit();
+    // The bound in the file's unit; named also in the shown unit when the
+    // file has another.
+    let shown_unit = spec.kind.display_unit();
     let (top, note) = match spec.unit.factor_to_model() {
-        Some(f) => {
-            let m = max_abs_model(spec.kind);
-            let note = if f == 1.0 {
-                String::new()
-            } else {
-                format!(" ({m:e} {model_unit})")
-            };
-            (m / f, note)
-        }
+        Some(_) if unit == shown_unit => (max_abs_displayed(spec.kind), String::new()),
+        Some(f) => (
+            max_abs_model(spec.kind) / f,
+            format!(" ({:e} {shown_unit})", max_abs_displayed(spec.kind)),
+        ),
         None => (MAX_ABS_STRAIN_UE, String::new()),
     };
     if let Some(k) = col.values.iter().position(|v| v.abs() > top) {

@@ -6,13 +6,14 @@
 //! | quantity | units | factor to the model's unit |
 //! |---|---|---|
 //! | acceleration (model: m/s²) | `m/s^2`, `m/s2`, `g` | 1, 1, g₀ = 9.80665 m/s² |
-//! | angular rate (model: deg/s) | `deg/s`, `rad/s` | 1, 180/π |
+//! | angular rate (model: rad/s) | `deg/s`, `rad/s` | π/180, 1 |
 //! | force (model: N) | `N`, `kN` | 1, 1000 |
 //! | strain (compared as force) | `ue`, `um/m` (µm/m) | the strain calibration, N per µm/m |
 //! | displacement (model: m) | `m`, `mm` | 1, 0.001 |
 //!
-//! The simulation's angular rates are in deg/s (its `pitch_rate`,
-//! `roll_rate` channels), so a record in rad/s is converted to deg/s.
+//! The simulation's angular rates are in rad/s (its `pitch_rate`,
+//! `roll_rate` channels, SI like every engine value), so a record in deg/s
+//! is converted to rad/s; comparisons are shown in deg/s at the edges.
 //!
 //! Plausible values ([`max_abs_model`], [`MAX_ABS_STRAIN_UE`]): a value beyond
 //! these is a unit or logging error, not a measurement of a vehicle's ride,
@@ -98,13 +99,13 @@ impl Unit {
         }
     }
 
-    /// Factor from this unit to the model channel's unit (`None` for strain,
-    /// which goes through the calibration instead).
+    /// Factor from this unit to the model channel's unit (SI; `None` for
+    /// strain, which goes through the calibration instead).
     pub fn factor_to_model(self) -> Option<f64> {
         match self {
-            Unit::MetrePerSecond2 | Unit::DegreePerSecond | Unit::Newton | Unit::Metre => Some(1.0),
+            Unit::MetrePerSecond2 | Unit::RadianPerSecond | Unit::Newton | Unit::Metre => Some(1.0),
             Unit::G => Some(STANDARD_GRAVITY_M_PER_S2),
-            Unit::RadianPerSecond => Some(180.0 / std::f64::consts::PI),
+            Unit::DegreePerSecond => Some(crate::units::deg_to_rad(1.0)),
             Unit::Kilonewton => Some(1000.0),
             Unit::Millimetre => Some(1e-3),
             Unit::Microstrain => None,
@@ -125,8 +126,9 @@ impl Unit {
 pub const MAX_ABS_STRAIN_UE: f64 = 1e5;
 
 /// Largest plausible |value| of a measured channel of kind `kind`, in the
-/// model channel's unit (m/s², deg/s, N, m; see the [module docs](self)).
-pub fn max_abs_model(kind: ChannelKind) -> f64 {
+/// unit it is shown in ([`ChannelKind::display_unit`]: m/s², deg/s, N, m; see
+/// the [module docs](self)).
+pub fn max_abs_displayed(kind: ChannelKind) -> f64 {
     match kind {
         ChannelKind::Acceleration => 1e4,
         ChannelKind::AngularRate => 1e4,
@@ -134,6 +136,11 @@ pub fn max_abs_model(kind: ChannelKind) -> f64 {
         ChannelKind::Displacement => 1e3,
         ChannelKind::State => 1.0,
     }
+}
+
+/// [`max_abs_displayed`] in the model channel's unit (SI: m/s², rad/s, N, m).
+pub fn max_abs_model(kind: ChannelKind) -> f64 {
+    max_abs_displayed(kind) / kind.display_scale()
 }
 
 /// Human name of a channel kind's quantity.
@@ -159,8 +166,11 @@ mod tests {
         }
         assert_eq!(Unit::parse("m/s²"), None);
         assert_eq!(Unit::G.factor_to_model(), Some(9.80665));
-        let r = Unit::RadianPerSecond.factor_to_model().unwrap();
-        assert!((r - 57.295_779_513).abs() < 1e-8);
+        assert_eq!(Unit::RadianPerSecond.factor_to_model(), Some(1.0));
+        let d = Unit::DegreePerSecond.factor_to_model().unwrap();
+        assert!((d - 0.017_453_292_519_943).abs() < 1e-15);
+        let top = max_abs_model(ChannelKind::AngularRate);
+        assert!((top - 174.532_925_199_43).abs() < 1e-10, "{top} rad/s");
         assert_eq!(
             Unit::spellings_for(ChannelKind::AngularRate),
             vec!["deg/s", "rad/s"]

@@ -7,10 +7,10 @@
 //! `y = s · (c₀ + Σ a_q q + Σ a_v q̇ + Σ a_a q̈ + Σ b r + Σ w N_e)`, with `N_e`
 //! an element's tension (its dynamic part, or static plus dynamic), summed
 //! term after term in order starting from the constant `c₀` (or from the
-//! first term when there is none); `s` is the display scale of its unit
-//! (1 except angular rates: the engine's coordinates are in rad/s, a channel
-//! is written in deg/s). An indicator output is 1 where that sum is not
-//! positive and 0 elsewhere (a lifted wheel).
+//! first term when there is none), in SI units (angular rates in rad/s).
+//! An indicator output is 1 where that sum is not positive and 0 elsewhere
+//! (a lifted wheel). What a user sees is [`ChannelKind::display_unit`]: the
+//! edges (files, tables, plots) multiply by [`ChannelKind::display_scale`].
 
 use serde::Serialize;
 
@@ -24,7 +24,8 @@ use crate::vehicle::Vehicle;
 pub enum ChannelKind {
     /// Vertical acceleration, m/s².
     Acceleration,
-    /// Angular rate: rad/s in the engine, written and shown in deg/s.
+    /// Angular rate: rad/s in the engine, written and shown in deg/s
+    /// ([`ChannelKind::display_unit`]).
     AngularRate,
     /// Displacement, m.
     Displacement,
@@ -35,32 +36,40 @@ pub enum ChannelKind {
 }
 
 impl ChannelKind {
-    /// Unit string of a written channel.
+    /// SI unit of the engine's values (samples, metrics, spectra, frequency
+    /// responses): m/s², rad/s, m, N.
     pub fn unit(self) -> &'static str {
         match self {
             ChannelKind::Acceleration => "m/s^2",
-            ChannelKind::AngularRate => "deg/s",
+            ChannelKind::AngularRate => "rad/s",
             ChannelKind::Displacement => "m",
             ChannelKind::Force => "N",
             ChannelKind::State => "-",
         }
     }
 
-    /// SI unit of the engine's value.
-    pub fn si_unit(self) -> &'static str {
+    /// Unit in which a value is shown to or written for a user: deg/s for an
+    /// angular rate, [`ChannelKind::unit`] otherwise.
+    pub fn display_unit(self) -> &'static str {
         match self {
-            ChannelKind::AngularRate => "rad/s",
+            ChannelKind::AngularRate => "deg/s",
             k => k.unit(),
         }
     }
 
-    /// Factor from the SI value to the written one ([`ChannelKind::unit`]):
-    /// `180/π` for an angular rate, 1 otherwise.
+    /// Factor `s` from the SI value to the shown one ([`ChannelKind::display_unit`]):
+    /// `180/π` for an angular rate, 1 otherwise. A spectral density scales by `s²`;
+    /// a ratio of two channels by `s_out / s_in`.
     pub fn display_scale(self) -> f64 {
         match self {
             ChannelKind::AngularRate => crate::units::rad_to_deg(1.0),
             _ => 1.0,
         }
+    }
+
+    /// `x` (SI) in [`ChannelKind::display_unit`]: `s x`.
+    pub fn to_display(self, x: f64) -> f64 {
+        x * self.display_scale()
     }
 }
 
@@ -323,9 +332,13 @@ mod tests {
             assert!(LinearOutput::by_name(&v, &m, name).is_ok(), "{name}");
         }
         assert!(LinearOutput::by_name(&v, &m, "lift_off_L1").is_err());
-        // Angular rates: rad/s in the engine, deg/s written.
+        // Angular rates: rad/s in the engine (θ̇ itself), deg/s shown.
         let pitch = LinearOutput::by_name(&v, &m, "pitch_rate").unwrap();
-        assert_eq!(pitch.a_v[Dof::HULL_PITCH.index()], 1f64.to_degrees());
-        assert_eq!(ChannelKind::AngularRate.si_unit(), "rad/s");
+        assert_eq!(pitch.a_v[Dof::HULL_PITCH.index()], 1.0);
+        assert_eq!(ChannelKind::AngularRate.unit(), "rad/s");
+        assert_eq!(ChannelKind::AngularRate.display_unit(), "deg/s");
+        assert_eq!(ChannelKind::AngularRate.to_display(1.0), 1f64.to_degrees());
+        assert_eq!(ChannelKind::Acceleration.display_unit(), "m/s^2");
+        assert_eq!(ChannelKind::Force.display_scale(), 1.0);
     }
 }

@@ -15,12 +15,14 @@ pub struct Channel {
     pub description: String,
     /// Kind (and so unit).
     pub kind: ChannelKind,
-    /// Samples on the output time grid.
+    /// Samples on the output time grid, in [`Channel::unit`] (SI: rad/s for
+    /// an angular rate).
     pub data: Vec<f64>,
 }
 
 impl Channel {
-    /// Unit string of the channel.
+    /// SI unit of the samples ([`ChannelKind::unit`]; shown in
+    /// [`ChannelKind::display_unit`]).
     pub fn unit(&self) -> &'static str {
         self.kind.unit()
     }
@@ -319,7 +321,7 @@ impl Recorder {
     }
 
     /// [`Recorder::flush`]'s body: every output's sum along time, term
-    /// after term, then its display scale and indicator.
+    /// after term, then its indicator.
     #[inline(always)]
     fn flush_body(&mut self, fm: &ForceModel, block: &mut Block) {
         let len = block.len;
@@ -357,12 +359,6 @@ impl Recorder {
                             }
                         }
                     }
-                }
-            }
-            let scale = o.kind.display_scale();
-            if scale != 1.0 {
-                for v in out.iter_mut() {
-                    *v *= scale;
                 }
             }
             if o.indicator {

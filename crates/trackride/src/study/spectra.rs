@@ -12,8 +12,11 @@ use crate::sim::{ChannelKind, Response};
 pub struct ChannelSpectra {
     /// Channel name.
     pub name: String,
-    /// Unit of the channel's values.
+    /// Unit of the channel's values (SI, [`ChannelKind::unit`]; the PSD is
+    /// in its square per Hz).
     pub unit: &'static str,
+    /// Kind of the channel (its display unit and scale).
+    pub kind: ChannelKind,
     /// Welch PSD ([`WelchConfig::default`]: Hann, 50 % overlap, linear detrend).
     pub psd: Psd,
     /// FFT amplitude spectrum of the whole window (Hann).
@@ -50,6 +53,7 @@ pub fn channel_spectra(r: &Response, window: Window) -> Result<Vec<ChannelSpectr
         out.push(ChannelSpectra {
             name: c.name.clone(),
             unit: c.unit(),
+            kind: c.kind,
             dominant_hz: dominant_frequency(&psd),
             psd,
             amplitude,

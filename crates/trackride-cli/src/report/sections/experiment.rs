@@ -12,7 +12,7 @@ use super::title;
 use crate::render::Source;
 use crate::render::comparison::{self, Val};
 use crate::render::escape;
-use crate::render::plots::{Scale, Series, XyPlot, decimate_minmax};
+use crate::render::plots::{Scale, Series, XyPlot, decimate_shown};
 use crate::report::html::{Cell, Figure, Page, Table};
 
 /// Buckets of the min/max decimation of a time history.
@@ -49,7 +49,10 @@ fn quantity(ch: &ChannelComparison) -> String {
         ChannelKind::Displacement => "displacement",
         ChannelKind::State => "state",
     };
-    format!("{what} [{}]", ch.unit.replace("m/s^2", "m/s²"))
+    format!(
+        "{what} [{}]",
+        ch.kind.display_unit().replace("m/s^2", "m/s²")
+    )
 }
 
 /// The source standing for the simulation: the solver's colour.
@@ -139,14 +142,17 @@ pub fn write(page: &mut Page, set: &MeasurementSet, c: &Comparison) -> Result<()
         );
         // Simulated first and wider, the measured record drawn over it.
         p.series.push(
-            Series::of(sim, decimate_minmax(&c.time_s, &ch.simulated, BUCKETS))
-                .label(sim_label.clone())
-                .width(2),
+            Series::of(
+                sim,
+                decimate_shown(&c.time_s, &ch.simulated, ch.kind, BUCKETS),
+            )
+            .label(sim_label.clone())
+            .width(2),
         );
         p.series.push(
             Series::of(
                 Source::Measured,
-                decimate_minmax(&c.time_s, &ch.measured, BUCKETS),
+                decimate_shown(&c.time_s, &ch.measured, ch.kind, BUCKETS),
             )
             .width(1),
         );
@@ -156,7 +162,7 @@ pub fn write(page: &mut Page, set: &MeasurementSet, c: &Comparison) -> Result<()
                 "Time history of {} (file unit {}, shown in {}), measured after conditioning and alignment (lag {:.4} s) and simulated; correlation {}.",
                 ch.name,
                 ch.file_unit,
-                ch.unit,
+                ch.kind.display_unit(),
                 c.lag.lag_s,
                 fixed(ch.correlation, 3)
             ),
@@ -166,7 +172,9 @@ pub fn write(page: &mut Page, set: &MeasurementSet, c: &Comparison) -> Result<()
 
     let mut figs = Vec::new();
     for ch in &c.channels {
-        let unit = ch.unit.replace("m/s^2", "m/s²");
+        let unit = ch.kind.display_unit().replace("m/s^2", "m/s²");
+        // A PSD in the display unit squared per Hz.
+        let s2 = ch.kind.display_scale().powi(2);
         let mut p = XyPlot::new(
             &format!("plot-experiment-psd-{}", ch.name),
             &format!("PSD, {} ({})", ch.name, ch.location),
@@ -185,7 +193,7 @@ pub fn write(page: &mut Page, set: &MeasurementSet, c: &Comparison) -> Result<()
                 .iter()
                 .zip(&psd.density)
                 .filter(|(f, d)| **f > 0.0 && **f <= PSD_MAX_HZ && **d > 0.0)
-                .map(|(f, d)| (*f, *d))
+                .map(|(f, d)| (*f, *d * s2))
                 .collect();
             top = pts.iter().fold(top, |m, p| m.max(p.1));
             let s = Series::of(src, pts);

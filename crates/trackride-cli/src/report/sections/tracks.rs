@@ -5,7 +5,7 @@
 use anyhow::Result;
 use trackride::dsp::{self, WelchConfig};
 use trackride::paper::{self, Rotation};
-use trackride::sim::SolverReport;
+use trackride::sim::{ChannelKind, SolverReport};
 use trackride::terrain::CourseKind;
 use trackride::units::STANDARD_GRAVITY_M_PER_S2;
 
@@ -13,7 +13,8 @@ use super::title;
 use crate::render::Source;
 use crate::render::grouped;
 use crate::render::plots::{
-    BarChart, BarGroup, HLine, Scale, Series, VLine, XyPlot, decimate_minmax, palette,
+    BarChart, BarGroup, HLine, Scale, Series, VLine, XyPlot, decimate_minmax, decimate_shown,
+    palette,
 };
 use crate::report::html::{Cell, Figure, Page, Table};
 use trackride::study::{
@@ -458,6 +459,8 @@ fn rate_table(page: &mut Page, t: &TrackStudy) {
         Some(Source::Undelayed),
         Some(Source::Undelayed),
     ]);
+    // The runs' rates (rad/s) shown in deg/s, the paper's unit as printed.
+    let shown = |x: Option<f64>| x.map(|x| ChannelKind::AngularRate.to_display(x));
     for r in rows {
         let (label, ch) = match r.rotation {
             Rotation::Roll => ("hull CG / rolling", "roll_rate"),
@@ -469,12 +472,12 @@ fn rate_table(page: &mut Page, t: &TrackStudy) {
             Cell::Num(r.experimental_rms_deg_s, 2),
             Cell::Num(r.simulated_pp_deg_s, 2),
             Cell::Num(r.simulated_rms_deg_s, 2),
-            Cell::opt(lin.pp(ch), 3),
-            Cell::opt(lin.rms(ch), 3),
-            Cell::opt(nl.pp(ch), 3),
-            Cell::opt(nl.rms(ch), 3),
-            Cell::opt(und.pp(ch), 3),
-            Cell::opt(und.rms(ch), 3),
+            Cell::opt(shown(lin.pp(ch)), 3),
+            Cell::opt(shown(lin.rms(ch)), 3),
+            Cell::opt(shown(nl.pp(ch)), 3),
+            Cell::opt(shown(nl.rms(ch)), 3),
+            Cell::opt(shown(und.pp(ch)), 3),
+            Cell::opt(shown(und.rms(ch)), 3),
         ]);
     }
     page.table(tr);
@@ -521,7 +524,7 @@ fn push_histories(p: &mut XyPlot, t: &TrackStudy, ch: &str) {
             p.series.push(
                 Series::of(
                     Source::from(r.kind),
-                    decimate_minmax(&r.response.time_s, &c.data, BUCKETS),
+                    decimate_shown(&r.response.time_s, &c.data, c.kind, BUCKETS),
                 )
                 .width(if Source::from(r.kind) == Source::Linear {
                     2

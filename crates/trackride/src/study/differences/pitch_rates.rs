@@ -25,11 +25,11 @@ pub enum RateUnit {
 }
 
 impl RateUnit {
-    /// The factor that turns the paper's number into deg/s.
-    pub fn to_deg_per_s(self) -> f64 {
+    /// The factor that turns the paper's number into rad/s (the model's unit).
+    pub fn to_rad_per_s(self) -> f64 {
         match self {
-            RateUnit::DegPerS => 1.0,
-            RateUnit::RadPerS => 1f64.to_degrees(),
+            RateUnit::DegPerS => crate::units::deg_to_rad(1.0),
+            RateUnit::RadPerS => 1.0,
         }
     }
 }
@@ -89,9 +89,9 @@ pub struct RateRow {
     pub experimental_pp_deg_s: f64,
     /// Paper, simulated, "deg/s".
     pub simulated_pp_deg_s: f64,
-    /// Linear run with the wheelbase delay, deg/s.
+    /// Linear run with the wheelbase delay, rad/s.
     pub delayed_pp: Option<f64>,
-    /// Linear run without it, deg/s.
+    /// Linear run without it, rad/s.
     pub undelayed_pp: Option<f64>,
 }
 
@@ -100,15 +100,15 @@ pub struct RateRow {
 pub struct PitchRow {
     /// The paper's row.
     pub paper: paper::RateRow,
-    /// Peak-to-peak pitch rate, linear with the delay, deg/s.
+    /// Peak-to-peak pitch rate, linear with the delay, rad/s.
     pub delayed_pp: f64,
-    /// Peak-to-peak pitch rate, nonlinear, deg/s.
+    /// Peak-to-peak pitch rate, nonlinear, rad/s.
     pub nonlinear_pp: f64,
-    /// Peak-to-peak pitch rate, undelayed, deg/s.
+    /// Peak-to-peak pitch rate, undelayed, rad/s.
     pub undelayed_pp: f64,
-    /// RMS pitch rate, linear with the delay, deg/s (NaN if missing).
+    /// RMS pitch rate, linear with the delay, rad/s (NaN if missing).
     pub delayed_rms: f64,
-    /// RMS pitch rate, nonlinear, deg/s (NaN if missing).
+    /// RMS pitch rate, nonlinear, rad/s (NaN if missing).
     pub nonlinear_rms: f64,
 }
 
@@ -143,7 +143,7 @@ pub struct PitchRates {
     pub pitch: Option<PitchRow>,
     /// The paper's pitch row.
     pub paper_pitch: Option<paper::RateRow>,
-    /// Peak-to-peak pitch rate of the delayed linear run, deg/s.
+    /// Peak-to-peak pitch rate of the delayed linear run, rad/s.
     pub delayed_pitch_pp: Option<f64>,
 }
 
@@ -154,7 +154,8 @@ fn rate_channel(rot: Rotation) -> &'static str {
     }
 }
 
-/// [`gm_factor`] between a run's rate and a rate table's four numbers scaled to deg/s.
+/// [`gm_factor`] between a run's rate (rad/s) and a rate table's four numbers
+/// scaled to rad/s.
 fn factor(run: &Run, rot: Rotation, scale: f64, rows: &[paper::RateRow]) -> Option<f64> {
     let r = rows.iter().find(|r| r.rotation == rot)?;
     let ch = rate_channel(rot);
@@ -173,7 +174,7 @@ fn readings(s: &Study) -> Vec<RateReading> {
     pitch_readings()
         .into_iter()
         .map(|(run, unit)| {
-            let scale = unit.to_deg_per_s();
+            let scale = unit.to_rad_per_s();
             RateReading {
                 run,
                 paper_read_as: unit,

@@ -4,13 +4,19 @@
 use anyhow::Result;
 use serde_json::json;
 use trackride::paper::{self, Location, Rotation};
+use trackride::sim::ChannelKind;
 use trackride::study::differences::{PitchRates, RateUnit};
 use trackride::study::{RunKind, Study, TrackKey};
 
 use super::{Diff, Rendered, Row};
 use crate::render::Source;
-use crate::render::plots::{HLine, Series, XyPlot, decimate_minmax};
+use crate::render::plots::{HLine, Series, XyPlot, decimate_shown};
 use crate::report::html::{Cell, Figure, Table};
+
+/// A rate of the engine (rad/s) in deg/s, as shown beside the paper's tables.
+fn deg_s(rad_s: f64) -> f64 {
+    ChannelKind::AngularRate.to_display(rad_s)
+}
 
 /// The words of a reading: (the model's road input, the paper's unit).
 fn reading_words(run: RunKind, unit: RateUnit) -> (&'static str, &'static str) {
@@ -73,7 +79,7 @@ fn diagnostic_table(p: &PitchRates) -> Table {
             Rotation::Roll => "p-p roll rate",
             Rotation::Pitch => "p-p pitch rate",
         };
-        let (d, u) = (r.delayed_pp, r.undelayed_pp);
+        let (d, u) = (r.delayed_pp.map(deg_s), r.undelayed_pp.map(deg_s));
         diag.row(vec![
             Cell::text(label),
             Cell::text("deg/s"),
@@ -165,7 +171,8 @@ fn explanation(p: &PitchRates) -> String {
 }
 
 fn evidence(s: &Study, p: &PitchRates) -> (Vec<String>, Vec<Row>) {
-    let deg_per_rad = 1f64.to_degrees();
+    // The paper's numbers read as rad/s, shown in deg/s.
+    let deg_per_rad = deg_s(1.0);
     let (wheelbase, lambda, phase_deg) = (p.wheelbase_m, p.wavelength_m, p.phase_deg);
     let pitch_mode_hz = p.pitch_mode_hz;
     let mut ev = vec![format!(
@@ -177,7 +184,11 @@ fn evidence(s: &Study, p: &PitchRates) -> (Vec<String>, Vec<Row>) {
     let mut rows = Vec::new();
     if let Some(x) = &p.pitch {
         let pr = &x.paper;
-        let (d, n, u) = (x.delayed_pp, x.nonlinear_pp, x.undelayed_pp);
+        let (d, n, u) = (
+            deg_s(x.delayed_pp),
+            deg_s(x.nonlinear_pp),
+            deg_s(x.undelayed_pp),
+        );
         ev.push(format!(
             "Pitch rate peak-to-peak: trackride with the delay {d:.2} deg/s linear and {n:.2} deg/s nonlinear ({:.0} times the paper's simulated {:.2} deg/s); \
              without the delay {u:.3} deg/s ({:.1} times); the paper measured {:.2}.",
@@ -193,8 +204,8 @@ fn evidence(s: &Study, p: &PitchRates) -> (Vec<String>, Vec<Row>) {
             pr.simulated_pp_deg_s * deg_per_rad,
             pr.experimental_rms_deg_s * deg_per_rad,
             pr.simulated_rms_deg_s * deg_per_rad,
-            x.delayed_rms,
-            x.nonlinear_rms
+            deg_s(x.delayed_rms),
+            deg_s(x.nonlinear_rms)
         ));
         rows.push(Row::new(
             "pitch rate, sine",
@@ -268,14 +279,14 @@ fn figures(s: &Study, p: &PitchRates) -> Result<Vec<Figure>> {
             plot.series.push(
                 Series::of(
                     Source::from(kind),
-                    decimate_minmax(&r.response.time_s, &c.data, 1400),
+                    decimate_shown(&r.response.time_s, &c.data, c.kind, 1400),
                 )
                 .width(if kind == RunKind::Linear { 2 } else { 1 }),
             );
         }
     }
     if let Some(pr) = &p.paper_pitch {
-        paper_bands(&mut plot, pr, 1f64.to_degrees(), "read as rad/s");
+        paper_bands(&mut plot, pr, deg_s(1.0), "read as rad/s");
     }
     let mut q = XyPlot::new(
         "plot-diagnostic-pitch-undelayed",
@@ -287,7 +298,7 @@ fn figures(s: &Study, p: &PitchRates) -> Result<Vec<Figure>> {
     if let Some(c) = und.response.channel("pitch_rate") {
         q.series.push(Series::of(
             Source::Undelayed,
-            decimate_minmax(&und.response.time_s, &c.data, 1400),
+            decimate_shown(&und.response.time_s, &c.data, c.kind, 1400),
         ));
     }
     if let Some(pr) = &p.paper_pitch {
@@ -324,7 +335,7 @@ pub(super) fn pitch_rates(s: &Study, p: &PitchRates) -> Result<Rendered> {
     let lambda = p.wavelength_m;
     let diff = Diff {
         id: "pitch_rates_sine",
-        title: match (&p.paper_pitch, p.delayed_pitch_pp) {
+        title: match (&p.paper_pitch, p.delayed_pitch_pp.map(deg_s)) {
             (Some(pr), Some(d)) => format!(
                 "Pitch rates on the {lambda} m sine: trackride {d:.0} deg/s peak-to-peak, the paper {:.2} \"deg/s\"",
                 pr.simulated_pp_deg_s
