@@ -431,3 +431,60 @@ fn channels_lists_every_recorded_channel() {
     let text = run(&["channels"]);
     assert!(String::from_utf8_lossy(&text.stdout).contains("95 channels of ICV BMP-II"));
 }
+
+/// channels.csv writes angular rates in deg/s (the engine holds rad/s):
+/// the header says `pitch_rate [deg/s]` and every value is the library's
+/// rad/s sample times 180/π.
+#[test]
+fn channels_csv_writes_the_pitch_rate_in_deg_per_s() {
+    use trackride::sim::{RunSettings, Solver, simulate};
+    use trackride::terrain::Course;
+    use trackride::{Model, Vehicle};
+    let out = tmp("deg-s");
+    let o = run(&[
+        "simulate",
+        "--course",
+        "sine-7m",
+        "--duration",
+        "12",
+        "--channels",
+        "pitch_rate",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(out.join("channels.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next().unwrap(), "time [s],pitch_rate [deg/s]");
+    let written: Vec<f64> = lines
+        .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
+        .collect();
+    let v = Vehicle::bmp2();
+    let m = Model::from_vehicle(&v);
+    let settings = RunSettings {
+        speed_mps: 15.0 / 3.6,
+        duration_s: 12.0,
+        dt_s: 1e-3,
+        solver: Solver::Linear,
+    };
+    let course = Course::builtin("sine-7m").unwrap();
+    let r = simulate(&v, &m, &course, &settings, &mut |_| {}).unwrap();
+    let rad_s = &r.channel("pitch_rate").unwrap().data;
+    assert_eq!(written.len(), rad_s.len());
+    let top = rad_s.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    assert!(top > 0.05, "the sine pitches the hull: {top} rad/s");
+    for (w, x) in written.iter().zip(rad_s) {
+        assert!(
+            (w - x.to_degrees()).abs() <= 1e-12 * top.to_degrees(),
+            "{w} deg/s written for {x} rad/s"
+        );
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let pitch = &summary["metrics"][0];
+    assert_eq!(
+        (pitch["name"].as_str(), pitch["unit"].as_str()),
+        (Some("pitch_rate"), Some("deg/s"))
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -151,3 +151,65 @@ fn anti_phase_tracks_excite_roll_far_more_than_in_phase_tracks() {
         "bounce in-phase {b_in} vs anti {b_anti}"
     );
 }
+
+/// A response's `pitch_rate` is θ̇ in rad/s, the engine's unit: its steady
+/// state on a sine has the amplitude and phase of `iω Θ(ω)`, with `Θ` the
+/// closed-form frequency response of the hull pitch angle `q_θ` (rad per m
+/// of road), and its frequency response is exactly `iω Θ`.
+#[test]
+fn a_responses_pitch_rate_is_the_pitch_angle_rate_in_rad_per_s() {
+    use trackride::model::dof;
+    use trackride::sim::ChannelKind;
+    let v = Vehicle::bmp2();
+    let m = Model::from_vehicle(&v);
+    let n = m.n_dofs();
+    let ns = m.n_stations();
+    let mut a_q = vec![0.0; n];
+    a_q[dof::HULL_PITCH] = 1.0;
+    let theta = LinearOutput {
+        name: "pitch_angle".into(),
+        kind: ChannelKind::Displacement,
+        a_q,
+        a_v: vec![0.0; n],
+        a_a: vec![0.0; n],
+        b_r: vec![0.0; ns],
+        b_rd: vec![0.0; ns],
+    };
+    let rate = LinearOutput::by_name(&v, &m, "pitch_rate").unwrap();
+    assert_eq!(rate.kind.unit(), "rad/s");
+    let speed = 15.0 / 3.6;
+    let omega = TAU * speed / 7.0;
+    let input = FrfInput::Road {
+        speed_mps: speed,
+        right_phase_rad: 0.0,
+    };
+    let f = [omega / TAU];
+    let h_theta = frequency_response(&v, &m, &theta, None, input, &f).unwrap()[0].h;
+    let h_rate = frequency_response(&v, &m, &rate, None, input, &f).unwrap()[0].h;
+    let want = h_theta * num_complex::Complex64::new(0.0, omega);
+    assert!(
+        (h_rate - want).norm() <= 1e-12 * want.norm(),
+        "{h_rate} vs iω Θ = {want}"
+    );
+    // The recorded channel: a 10 mm sine, steady window as in the test above.
+    let text = "name = \"fft\"\nlength_m = 266\nrun_in_m = 20\n[sine]\nwavelength_m = 7\namplitude_m = 0.01\nfade_m = 14\n";
+    let course = Course::from_toml_str(text, "t.toml", None).unwrap();
+    let settings = RunSettings {
+        speed_mps: speed,
+        duration_s: 62.0,
+        dt_s: 1e-3,
+        solver: Solver::Linear,
+    };
+    let r = simulate(&v, &m, &course, &settings, &mut |_| {}).unwrap();
+    let period = TAU / omega;
+    let (i0, i1) = (r.index_at(45.0), r.index_at(45.0 + 10.0 * period));
+    let c = r.channel("pitch_rate").unwrap();
+    assert_eq!(c.unit(), "rad/s");
+    let (amp, _) = fit(&r.time_s[i0..i1], &c.data[i0..i1], omega);
+    let want_amp = omega * h_theta.norm() * 0.01;
+    // A deg/s channel would be 57.3 times this.
+    assert!(
+        (amp / want_amp - 1.0).abs() < 5e-5,
+        "pitch_rate amplitude {amp} rad/s vs ω |Θ| Y = {want_amp} rad/s"
+    );
+}
