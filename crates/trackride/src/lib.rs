@@ -22,6 +22,7 @@ pub mod metrics;
 pub mod mobility;
 pub mod modal;
 pub mod model;
+pub mod output;
 pub mod paper;
 pub mod physical;
 pub mod sim;

@@ -8,7 +8,7 @@
 //! and `N = −N₀`.
 
 use super::{Couplings, Dof, ForceLaw, Law};
-use crate::model::outputs::{ChannelKind, Output, Term};
+use crate::output::{ChannelKind, Output, Term};
 
 /// A ground contact.
 #[derive(Clone, Debug, PartialEq)]

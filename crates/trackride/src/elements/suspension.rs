@@ -10,7 +10,7 @@
 //! [`SpringLaw`].
 
 use super::{Couplings, Dof, ForceLaw, Law, SpringCurve, SpringLaw, hull_point};
-use crate::model::outputs::{ChannelKind, Output, Term};
+use crate::output::{ChannelKind, Output, Term};
 
 /// Travel limits of a suspension unit, from the static position.
 #[derive(Clone, Copy, Debug, PartialEq)]
