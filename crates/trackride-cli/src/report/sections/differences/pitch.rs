@@ -158,7 +158,7 @@ fn explanation(p: &PitchRates) -> String {
     let best = p.best_pitch.map(|(i, _)| &p.readings[i]);
     match best.map(|r| (r.run, r.paper_read_as)) {
         Some((_, RateUnit::RadPerS)) => "A 7 m sine under a 3.5 m wheelbase is close to the worst case for pitch, and a model that delays the rear wheels' input by (x_front − x_i)/v, \
-                              as MODEL.md requires, pitches at tens of degrees per second. Taking the delay away does not bring it down to the paper's ~1 deg/s: the stations \
+                              as docs/model.md §4.3 requires, pitches at tens of degrees per second. Taking the delay away does not bring it down to the paper's ~1 deg/s: the stations \
                               are not symmetric about the CG, so bounce still drives pitch, and the hull accelerations grow. What fits all four of the paper's sine pitch numbers \
                               is reading them as rad/s: the rate gyro's pitch output was most likely tabulated in rad/s under a deg/s heading, as the acceleration tables \
                               carry m/s² under a g heading. trackride keeps the physical delay and prints the paper's numbers as published."
