@@ -84,7 +84,7 @@ pub enum Term {
     Road(usize, f64),
     /// `w (N₀ + N)` of model element `element` (`with_static`), or `w N`.
     Force {
-        /// Index into [`Model::elements`].
+        /// Index into [`crate::Model::elements`].
         element: usize,
         /// Weight w.
         weight: f64,
