@@ -100,17 +100,21 @@ impl RunArgs {
         if self.dt > self.duration {
             usage_bail!(
                 "--dt {} s is longer than --duration {} s",
-                self.dt,
-                self.duration
+                crate::render::compact(self.dt),
+                crate::render::compact(self.duration)
             );
         }
         let samples = (self.duration / self.dt).round() + 1.0;
         if samples > sim::MAX_SAMPLES as f64 {
             usage_bail!(
                 "--duration {} at --dt {}: {} output samples, above the limit of {} a run; shorten --duration or coarsen --dt",
-                self.duration,
-                self.dt,
-                crate::render::grouped(samples, 0),
+                crate::render::compact(self.duration),
+                crate::render::compact(self.dt),
+                if samples < 1e15 {
+                    crate::render::grouped(samples, 0)
+                } else {
+                    crate::render::compact(samples)
+                },
                 sim::MAX_SAMPLES
             );
         }

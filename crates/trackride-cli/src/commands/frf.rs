@@ -199,8 +199,12 @@ fn print_frf_table(v: &Vehicle, a: &FrfArgs, r: &Computed) {
     };
     let input_desc = if a.input == "road" {
         format!(
-            "sinusoidal road at {} km/h, tracks {:?}, every station with its delay x_i/v",
-            a.speed_kmh, a.tracks
+            "sinusoidal road at {} km/h, tracks {}, every station with its delay x_i/v",
+            a.speed_kmh,
+            match a.tracks {
+                Tracks::InPhase => "in-phase",
+                Tracks::AntiPhase => "anti-phase",
+            }
         )
     } else {
         format!("unit road displacement under station {} only", a.input)

@@ -26,6 +26,18 @@ pub fn escape(s: &str) -> String {
     out
 }
 
+/// A number as a user would write it: plain (`0.001`, `60`) between 1e-4 and
+/// 1e15, in exponent form (`1e-300`, `1e20`) outside, so that an extreme
+/// value echoed in a message stays readable.
+pub fn compact(value: f64) -> String {
+    let a = value.abs();
+    if a == 0.0 || !a.is_finite() || (1e-4..1e15).contains(&a) {
+        format!("{value}")
+    } else {
+        format!("{value:e}")
+    }
+}
+
 /// Format a number with a fixed number of decimals and thousands separators.
 pub fn grouped(value: f64, decimals: usize) -> String {
     let s = format!("{:.*}", decimals, value.abs());
