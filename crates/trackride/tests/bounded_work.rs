@@ -342,36 +342,6 @@ fn a_stiff_pad_on_light_wheels_is_refused_for_its_step() {
     }
 }
 
-/// `per_side` identical stations a side, 0.1 m apart, under a hull of
-/// `hull` (mass kg, pitch and roll inertia kg·m²) with a seat of `seat`
-/// (mass kg, stiffness N/m, damping N·s/m).
-fn stations_a_side(per_side: usize, hull: (f64, f64, f64), seat: (f64, f64, f64)) -> Vehicle {
-    let mut stations = Vec::new();
-    for left in [true, false] {
-        for i in 0..per_side {
-            stations.push(common::spec::St {
-                left,
-                x: 2.45 - 0.1 * i as f64,
-                y: if left { 1.275 } else { -1.275 },
-                wheel_mass: 145.0,
-                k: 75_530.0,
-                damper: Some((4_732.0, 690.93)),
-                ground: None,
-            });
-        }
-    }
-    common::spec::Spec {
-        gravity: 9.80665,
-        linear_damping: "compression",
-        hull,
-        seat: (seat.0, seat.1, seat.2, 1.9, 0.45),
-        ground: (75_530.0, 1_000.0),
-        track: common::spec::Track::Parallel(65_672.0),
-        stations,
-    }
-    .vehicle()
-}
-
 /// The default curve's settings and levels (classes A–H).
 fn curve(dt_s: f64) -> (RideLimitSettings, Vec<RoughnessLevel>) {
     let settings = RideLimitSettings {
@@ -391,7 +361,7 @@ fn curve(dt_s: f64) -> (RideLimitSettings, Vec<RoughnessLevel>) {
 /// the BMP-like hull stay below the budget, the BMP-II far below.
 #[test]
 fn a_ride_limit_study_beyond_the_work_budget_is_refused_before_any_run() {
-    let light = stations_a_side(50, (10.0, 40.0, 10.0), (1.0, 175.0, 6.36));
+    let light = common::spec::stations_a_side(50, (10.0, 40.0, 10.0), (1.0, 175.0, 6.36));
     let model = Model::from_vehicle(&light);
     let dt = StepLimit::of(&model)
         .unwrap()
@@ -413,7 +383,8 @@ fn a_ride_limit_study_beyond_the_work_budget_is_refused_before_any_run() {
     );
 
     let (settings, levels) = curve(ride_limit::DEFAULT_DT_S);
-    let fifty = stations_a_side(50, (30_000.0, 150_000.0, 30_000.0), (90.0, 17_500.0, 636.0));
+    let fifty =
+        common::spec::stations_a_side(50, (30_000.0, 150_000.0, 30_000.0), (90.0, 17_500.0, 636.0));
     for (vehicle, margin) in [(Vehicle::bmp2(), 10.0), (fifty, 1.0)] {
         let model = Model::from_vehicle(&vehicle);
         let w = ride_limit::check_work(&vehicle, &model, levels.len(), &settings, None).unwrap();
@@ -512,7 +483,8 @@ fn a_study_beyond_the_memory_budget_is_refused_before_any_run() {
 /// stations a side record at most 214 channels of 710.
 #[test]
 fn the_study_records_two_channels_a_station() {
-    let fifty = stations_a_side(50, (30_000.0, 150_000.0, 30_000.0), (90.0, 17_500.0, 636.0));
+    let fifty =
+        common::spec::stations_a_side(50, (30_000.0, 150_000.0, 30_000.0), (90.0, 17_500.0, 636.0));
     let names = study::recorded_channels(&fifty);
     assert!(trackride::sim::available_channels(&fifty).len() >= 7 * 100);
     let per_station = names

@@ -10,30 +10,7 @@ use trackride::{Model, Vehicle, modal};
 /// 50 identical stations a side, 0.1 m apart: clusters of dozens of equal
 /// wheel-hop eigenvalues.
 pub fn fifty_a_side() -> Vehicle {
-    let mut stations = Vec::new();
-    for left in [true, false] {
-        for i in 0..50 {
-            stations.push(spec::St {
-                left,
-                x: 2.45 - 0.1 * i as f64,
-                y: if left { 1.275 } else { -1.275 },
-                wheel_mass: 145.0,
-                k: 75_530.0,
-                damper: Some((4_732.0, 690.93)),
-                ground: None,
-            });
-        }
-    }
-    spec::Spec {
-        gravity: 9.80665,
-        linear_damping: "compression",
-        hull: (30_000.0, 150_000.0, 30_000.0),
-        seat: (90.0, 17_500.0, 636.0, 1.9, 0.45),
-        ground: (75_530.0, 1_000.0),
-        track: spec::Track::Parallel(65_672.0),
-        stations,
-    }
-    .vehicle()
+    spec::stations_a_side(50, (30_000.0, 150_000.0, 30_000.0), (90.0, 17_500.0, 636.0))
 }
 
 /// Shares of every mode finite, in [0, 1] and summing to 1; the named share

@@ -18,6 +18,16 @@ pub enum Tracks {
     AntiPhase,
 }
 
+impl Tracks {
+    /// The value as the user types it: `in-phase` or `anti-phase`.
+    fn as_str(self) -> &'static str {
+        match self {
+            Tracks::InPhase => "in-phase",
+            Tracks::AntiPhase => "anti-phase",
+        }
+    }
+}
+
 #[derive(Args, Debug)]
 pub struct FrfArgs {
     /// Output channel (e.g. accel_hull_cg, accel_seat, accel_hull_L1, pitch_rate, susp_force_L4).
@@ -163,7 +173,7 @@ fn print_frf_json(v: &Vehicle, a: &FrfArgs, r: &Computed) -> Result<()> {
         "to": a.to,
         "from": a.from,
         "input": a.input,
-        "tracks": format!("{:?}", a.tracks),
+        "tracks": a.tracks.as_str(),
         "speed_kmh": a.speed_kmh,
         "unit": unit,
         "excitation_frequency_hz": f_exc,
@@ -201,10 +211,7 @@ fn print_frf_table(v: &Vehicle, a: &FrfArgs, r: &Computed) {
         format!(
             "sinusoidal road at {} km/h, tracks {}, every station with its delay x_i/v",
             a.speed_kmh,
-            match a.tracks {
-                Tracks::InPhase => "in-phase",
-                Tracks::AntiPhase => "anti-phase",
-            }
+            a.tracks.as_str()
         )
     } else {
         format!("unit road displacement under station {} only", a.input)

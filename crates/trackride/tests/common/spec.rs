@@ -156,3 +156,35 @@ impl Spec {
         s
     }
 }
+
+/// `per_side` identical BMP-II-like stations a side, 0.1 m apart from
+/// x = 2.45 m, under a hull of `hull` (mass kg, pitch and roll inertia
+/// kg·m²) with a seat of `seat` (mass kg, stiffness N/m, damping N·s/m) at
+/// (1.9 m, 0.45 m): large vehicles with clusters of equal wheel-hop modes.
+#[allow(dead_code)] // not every test binary that includes `common` uses it
+pub fn stations_a_side(per_side: usize, hull: (f64, f64, f64), seat: (f64, f64, f64)) -> Vehicle {
+    let mut stations = Vec::new();
+    for left in [true, false] {
+        for i in 0..per_side {
+            stations.push(St {
+                left,
+                x: 2.45 - 0.1 * i as f64,
+                y: if left { 1.275 } else { -1.275 },
+                wheel_mass: 145.0,
+                k: 75_530.0,
+                damper: Some((4_732.0, 690.93)),
+                ground: None,
+            });
+        }
+    }
+    Spec {
+        gravity: 9.80665,
+        linear_damping: "compression",
+        hull,
+        seat: (seat.0, seat.1, seat.2, 1.9, 0.45),
+        ground: (75_530.0, 1_000.0),
+        track: Track::Parallel(65_672.0),
+        stations,
+    }
+    .vehicle()
+}
