@@ -10,7 +10,7 @@
 //! internal element) would push on the vehicle with a net moment, e.g.
 //! holding up a vehicle whose wheels are all behind its CG.
 
-use super::{Couplings, Dof, ForceLaw, hull_point};
+use super::{Couplings, Dof, LinearLaw, hull_point};
 use crate::dof::Side;
 
 /// One end of a span.
@@ -82,7 +82,10 @@ impl BeltSpan {
     }
 
     /// Linear spring of rate `T / L`.
-    pub fn force_law(&self) -> ForceLaw {
-        ForceLaw::linear(self.k_n_per_m(), 0.0)
+    pub fn force_law(&self) -> LinearLaw {
+        LinearLaw {
+            k: self.k_n_per_m(),
+            c: 0.0,
+        }
     }
 }

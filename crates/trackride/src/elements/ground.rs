@@ -7,7 +7,7 @@
 //! wherever the total tension `N₀ + N` would be positive the wheel lifts off
 //! and `N = −N₀`.
 
-use super::{Couplings, Dof, ForceLaw, Law};
+use super::{Acting, Couplings, Dof, ForceLaw, Law, NonlinearOptions, Switch};
 use crate::output::{ChannelKind, Output, Term};
 
 /// A ground contact.
@@ -75,7 +75,7 @@ impl GroundContact {
     }
 
     /// Unilateral linear contact of stiffness `k_pad + k_tt` and damping `c_pad`.
-    pub fn force_law(&self) -> ForceLaw {
+    pub fn force_law(&self) -> ContactLaw {
         let k = match self.track_tension_k_n_per_m {
             Some(k_tt) => self.pad_k_n_per_m + k_tt,
             None => self.pad_k_n_per_m,
@@ -84,10 +84,7 @@ impl GroundContact {
             Some(_) => self.pad_c_n_s_per_m + 0.0,
             None => self.pad_c_n_s_per_m,
         };
-        ForceLaw {
-            unilateral: true,
-            ..ForceLaw::linear(k, c)
-        }
+        ContactLaw { k, c }
     }
 
     /// `ground contact stiffness (pad and track tension) of station L1`, ….
@@ -131,6 +128,67 @@ impl GroundContact {
             kind: ChannelKind::State,
             indicator: true,
             ..self.force_output(element)
+        }
+    }
+}
+
+/// The law of a ground contact: `N = k δ + c δ̇` while the wheel is on the
+/// ground; the contact cannot pull, so with lift-off on, wherever the total
+/// tension `N₀ + N` would be positive the wheel lifts and `N = −N₀` (total
+/// tension zero).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactLaw {
+    /// Stiffness (pad and parallel track tension), N/m.
+    pub k: f64,
+    /// Damping (pad), N·s/m.
+    pub c: f64,
+}
+
+impl ForceLaw for ContactLaw {
+    fn linear(&self) -> (f64, f64) {
+        (self.k, self.c)
+    }
+
+    #[inline(always)]
+    fn tension(&self, opts: NonlinearOptions, d: f64, dd: f64, n0: f64) -> f64 {
+        let n = self.k * d + self.c * dd;
+        if opts.lift_off && n0 + n > 0.0 {
+            // The contact cannot pull: total tension is clamped at zero.
+            -n0
+        } else {
+            n
+        }
+    }
+
+    /// Lift-off.
+    fn switches(&self) -> impl Iterator<Item = Switch> {
+        std::iter::once(Law::LiftOff)
+    }
+
+    fn n_switches(&self) -> usize {
+        1
+    }
+
+    /// The would-be total tension `N₀ + k δ + c δ̇` (−1 with lift-off off).
+    fn switching(&self, opts: NonlinearOptions, d: f64, dd: f64, n0: f64, out: &mut [f64]) {
+        out[0] = if opts.lift_off {
+            n0 + self.k * d + self.c * dd
+        } else {
+            -1.0
+        };
+    }
+
+    fn nominal(&self) -> (f64, f64) {
+        (self.k, self.c)
+    }
+
+    fn acting(&self, opts: NonlinearOptions, d: f64, dd: f64, n0: f64) -> Acting {
+        let lifted = opts.lift_off && n0 + self.k * d + self.c * dd > 0.0;
+        let (k, c) = if lifted { (0.0, 0.0) } else { (self.k, self.c) };
+        Acting {
+            k_n_per_m: k,
+            c_n_s_per_m: c,
+            stop: None,
         }
     }
 }

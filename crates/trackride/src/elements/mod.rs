@@ -8,10 +8,12 @@
 //! most [`MAX_COUPLINGS`] DOF couplings (an invariant checked when it is
 //! built). An element file owns its parameters, its couplings, its linear
 //! stiffness and damping (assembly: `K += k a aᵀ`, `C += c a aᵀ`,
-//! `K_r[:, s] -= k b a`, `C_r[:, s] -= c b a`), its nonlinear force law as a
-//! setting of [`ForceLaw`] (the one law the time simulation's packed loop
-//! evaluates, so that loop has no per-type dispatch), its switching functions
-//! and its named outputs. [`Element`] is the enum over them (static dispatch).
+//! `K_r[:, s] -= k b a`, `C_r[:, s] -= c b a`), its nonlinear force law and
+//! switching functions (a [`ForceLaw`] implementor: [`SuspensionLaw`],
+//! [`ContactLaw`], or the [`LinearLaw`] of the seat mount and belt spans)
+//! and its named outputs. [`Element`] is the enum over the element types and
+//! [`ElementLaw`] over their laws (static dispatch); the time simulation's
+//! force loop runs one loop per law type, so it has no dispatch at all.
 //!
 //! Spring characteristics other than the linear rate (a suspension unit's
 //! [`SpringLaw`]) are registered once in the `spring_characteristics!`
@@ -23,9 +25,9 @@ pub mod seat;
 pub mod suspension;
 
 pub use belt::BeltSpan;
-pub use ground::GroundContact;
+pub use ground::{ContactLaw, GroundContact};
 pub use seat::SeatMount;
-pub use suspension::{Stops, Suspension};
+pub use suspension::{Stops, Suspension, SuspensionLaw};
 
 use serde::Serialize;
 
@@ -161,152 +163,164 @@ impl Law {
     }
 }
 
-/// An element's force law in the time simulation, as plain numbers (no stop:
-/// limits at infinity and zero stiffness), deviations from static
-/// equilibrium: tension
-/// `N = S(δ) + c(δ̇) δ̇ − k_s max(0, −δ − bump) + k_s max(0, δ − rebound)`,
-/// with `S(δ) = k δ` for a linear spring, `c(δ̇)` the compression rate when
-/// `δ̇ < 0` and the rebound rate otherwise, and, for a unilateral contact,
-/// `N = −N₀` (total tension zero) wherever `N₀ + N > 0`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ForceLaw {
-    /// Linear (tangent) stiffness k, N/m: the value in K.
-    pub k: f64,
-    /// Linear damping c, N·s/m: the value in C.
-    pub c: f64,
-    /// Damping when compressing (δ̇ < 0), N·s/m.
-    pub c_comp: f64,
-    /// Damping when extending, N·s/m.
-    pub c_reb: f64,
-    /// Compression from static to the bump stop, m (infinite: no stop).
-    pub bump_m: f64,
-    /// Extension from static to the rebound stop, m (infinite: no stop).
-    pub rebound_m: f64,
-    /// Stop stiffness, N/m (0: no stop).
-    pub k_stop: f64,
-    /// Whether the element is a contact that cannot pull (lift-off).
-    pub unilateral: bool,
-    /// The spring characteristic `S(δ)`.
-    pub spring: SpringCurve,
-}
-
 /// A switching function of an element (a sign change marks a change of its
 /// force law; see [`ForceLaw::switching`]).
 pub type Switch = Law;
 
-impl ForceLaw {
-    /// A linear spring–damper: no stops, symmetric damping, bilateral.
-    pub fn linear(k: f64, c: f64) -> Self {
-        Self {
-            k,
-            c,
-            c_comp: c,
-            c_reb: c,
-            bump_m: f64::INFINITY,
-            rebound_m: f64::INFINITY,
-            k_stop: 0.0,
-            unilateral: false,
-            spring: SpringCurve::Linear,
-        }
-    }
+/// The stiffness and damping an element's law applies in one state (see
+/// [`ForceLaw::acting`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Acting {
+    /// Stiffness acting, N/m (the local `dN/dδ`, stops included).
+    pub k_n_per_m: f64,
+    /// Damping acting, N·s/m.
+    pub c_n_s_per_m: f64,
+    /// The stop that is engaged, if one is.
+    pub stop: Option<Law>,
+}
 
-    /// Whether the element has stops.
-    pub fn has_stops(&self) -> bool {
-        self.k_stop != 0.0 || self.bump_m.is_finite() || self.rebound_m.is_finite()
-    }
+/// The force law of one element type in the time simulation, written in the
+/// element's own file: the dynamic tension `N(δ, δ̇)` (a deviation from the
+/// static tension `N₀`), its linear part (the values in K and C), and the
+/// switching functions whose sign changes mark a change of law (for event
+/// location). Implementors are small `Copy` structs of plain numbers, so the
+/// time simulation's force loop, one loop per law type, has no dispatch.
+pub trait ForceLaw: Copy + std::fmt::Debug {
+    /// The linear stiffness and damping `(k N/m, c N·s/m)`: the values in K
+    /// and C, and the law when every nonlinearity is off.
+    fn linear(&self) -> (f64, f64);
 
     /// Dynamic tension N at stretch `d` (m) and rate `dd` (m/s) under the
-    /// laws `opts` turns on, with static tension `n0` (N); the spring term
-    /// is `k d` unless `CURVED`, when it is [`SpringCurve::tension_n`].
-    #[inline(always)]
-    pub fn tension<const CURVED: bool>(
-        &self,
-        opts: NonlinearOptions,
-        d: f64,
-        dd: f64,
-        n0: f64,
-    ) -> f64 {
-        let c = if opts.asymmetric_damping {
-            // δ = u − z for a suspension: δ̇ < 0 is compression.
-            if dd < 0.0 { self.c_comp } else { self.c_reb }
-        } else {
-            self.c
-        };
-        let spring = if CURVED {
-            self.spring.tension_n(self.k, d)
-        } else {
-            self.k * d
-        };
-        let mut n = spring + c * dd;
-        if opts.bump_stops {
-            let over_bump = -d - self.bump_m;
-            let over_rebound = d - self.rebound_m;
-            if over_bump > 0.0 {
-                n -= self.k_stop * over_bump;
-            } else if over_rebound > 0.0 {
-                n += self.k_stop * over_rebound;
-            }
-        }
-        if opts.lift_off && self.unilateral && n0 + n > 0.0 {
-            // The contact cannot pull: total tension is clamped at zero.
-            n = -n0;
-        }
-        n
-    }
+    /// laws `opts` turns on, with static tension `n0` (N). With
+    /// [`NonlinearOptions::NONE`] it is `k d + c δ̇` for a linear spring.
+    fn tension(&self, opts: NonlinearOptions, d: f64, dd: f64, n0: f64) -> f64;
 
     /// The switching functions of the law, in the order
-    /// [`ForceLaw::switching`] writes them: lift-off of a contact, damper
-    /// direction where compression and rebound rates differ, bump and
-    /// rebound stop where there are stops.
-    pub fn switches(&self) -> impl Iterator<Item = Switch> {
-        let lift = self.unilateral.then_some(Law::LiftOff);
-        let damper = (self.c_comp != self.c_reb).then_some(Law::DamperDirection);
-        let stops = self.has_stops();
-        lift.into_iter()
-            .chain(damper)
-            .chain(stops.then_some(Law::BumpStop))
-            .chain(stops.then_some(Law::ReboundStop))
-    }
+    /// [`ForceLaw::switching`] writes them.
+    fn switches(&self) -> impl Iterator<Item = Switch>;
 
     /// Number of switching functions.
-    pub fn n_switches(&self) -> usize {
-        usize::from(self.unilateral)
-            + usize::from(self.c_comp != self.c_reb)
-            + 2 * usize::from(self.has_stops())
+    fn n_switches(&self) -> usize {
+        self.switches().count()
     }
 
     /// Write the switching functions at `(d, dd)` to `out` (length
-    /// [`ForceLaw::n_switches`]): the would-be total tension of a contact,
-    /// δ̇ for the damper direction, `−δ − bump` and `δ − rebound` for the
-    /// stops; a switch whose nonlinearity `opts` turns off stays at a
-    /// constant sign.
-    #[inline]
-    pub fn switching(&self, opts: NonlinearOptions, d: f64, dd: f64, n0: f64, out: &mut [f64]) {
-        let mut k = 0;
-        if self.unilateral {
-            out[k] = if opts.lift_off {
-                n0 + self.k * d + self.c * dd
-            } else {
-                -1.0
-            };
-            k += 1;
+    /// [`ForceLaw::n_switches`]); a switch whose nonlinearity `opts` turns
+    /// off stays at a constant sign.
+    fn switching(&self, opts: NonlinearOptions, d: f64, dd: f64, n0: f64, out: &mut [f64]);
+
+    /// Stiffness and damping that act all the time: springs, dampers at the
+    /// larger of their rates, contacts in contact (no stop).
+    fn nominal(&self) -> (f64, f64);
+
+    /// Stiffness and damping acting at `(d, dd)` under `opts`: a lifted
+    /// contact has none, a damper its current direction's rate, a nonlinear
+    /// spring its local stiffness, an engaged stop adds its stiffness.
+    fn acting(&self, opts: NonlinearOptions, d: f64, dd: f64, n0: f64) -> Acting;
+}
+
+/// The law of a linear spring–damper in every model (the seat mount, a belt
+/// span): `N = k δ + c δ̇`, no switching.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinearLaw {
+    /// Stiffness k, N/m.
+    pub k: f64,
+    /// Damping c, N·s/m.
+    pub c: f64,
+}
+
+impl ForceLaw for LinearLaw {
+    fn linear(&self) -> (f64, f64) {
+        (self.k, self.c)
+    }
+
+    #[inline(always)]
+    fn tension(&self, _opts: NonlinearOptions, d: f64, dd: f64, _n0: f64) -> f64 {
+        self.k * d + self.c * dd
+    }
+
+    fn switches(&self) -> impl Iterator<Item = Switch> {
+        std::iter::empty()
+    }
+
+    fn n_switches(&self) -> usize {
+        0
+    }
+
+    fn switching(&self, _: NonlinearOptions, _: f64, _: f64, _: f64, out: &mut [f64]) {
+        debug_assert!(out.is_empty());
+    }
+
+    fn nominal(&self) -> (f64, f64) {
+        (self.k, self.c)
+    }
+
+    fn acting(&self, _: NonlinearOptions, _: f64, _: f64, _: f64) -> Acting {
+        Acting {
+            k_n_per_m: self.k,
+            c_n_s_per_m: self.c,
+            stop: None,
         }
-        if self.c_comp != self.c_reb {
-            out[k] = if opts.asymmetric_damping { dd } else { 1.0 };
-            k += 1;
+    }
+}
+
+/// The force law of any element: the law of its type (static dispatch).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ElementLaw {
+    /// A linear spring–damper (seat mount, belt span).
+    Linear(LinearLaw),
+    /// A suspension unit: spring curve, asymmetric damper, stops.
+    Suspension(SuspensionLaw),
+    /// A ground contact: linear, but it cannot pull (lift-off).
+    Contact(ContactLaw),
+}
+
+/// `ElementLaw::$method(args)` forwarded to the law of the variant.
+macro_rules! each_law {
+    ($self:ident, $l:ident => $e:expr) => {
+        match $self {
+            ElementLaw::Linear($l) => $e,
+            ElementLaw::Suspension($l) => $e,
+            ElementLaw::Contact($l) => $e,
         }
-        if self.has_stops() {
-            out[k] = if opts.bump_stops {
-                -d - self.bump_m
-            } else {
-                -1.0
-            };
-            out[k + 1] = if opts.bump_stops {
-                d - self.rebound_m
-            } else {
-                -1.0
-            };
-        }
+    };
+}
+
+impl ForceLaw for ElementLaw {
+    fn linear(&self) -> (f64, f64) {
+        each_law!(self, l => l.linear())
+    }
+
+    fn tension(&self, opts: NonlinearOptions, d: f64, dd: f64, n0: f64) -> f64 {
+        each_law!(self, l => l.tension(opts, d, dd, n0))
+    }
+
+    fn switches(&self) -> impl Iterator<Item = Switch> {
+        let mut out = [Law::Spring; 4];
+        let mut n = 0;
+        each_law!(self, l => {
+            for s in l.switches() {
+                out[n] = s;
+                n += 1;
+            }
+        });
+        out.into_iter().take(n)
+    }
+
+    fn n_switches(&self) -> usize {
+        each_law!(self, l => l.n_switches())
+    }
+
+    fn switching(&self, opts: NonlinearOptions, d: f64, dd: f64, n0: f64, out: &mut [f64]) {
+        each_law!(self, l => l.switching(opts, d, dd, n0, out))
+    }
+
+    fn nominal(&self) -> (f64, f64) {
+        each_law!(self, l => l.nominal())
+    }
+
+    fn acting(&self, opts: NonlinearOptions, d: f64, dd: f64, n0: f64) -> Acting {
+        each_law!(self, l => l.acting(opts, d, dd, n0))
     }
 }
 
@@ -560,12 +574,12 @@ impl Element {
     }
 
     /// The force law of the element in the time simulation.
-    pub fn force_law(&self) -> ForceLaw {
+    pub fn force_law(&self) -> ElementLaw {
         match self {
-            Element::Suspension(e) => e.force_law(),
-            Element::Ground(e) => e.force_law(),
-            Element::Seat(e) => e.force_law(),
-            Element::Belt(e) => e.force_law(),
+            Element::Suspension(e) => ElementLaw::Suspension(e.force_law()),
+            Element::Ground(e) => ElementLaw::Contact(e.force_law()),
+            Element::Seat(e) => ElementLaw::Linear(e.force_law()),
+            Element::Belt(e) => ElementLaw::Linear(e.force_law()),
         }
     }
 

@@ -3,7 +3,7 @@
 //!
 //! Relative coordinate `δ = Z_s − u(x_s, y_s)`; `N = k_s δ + c_s δ̇`.
 
-use super::{Couplings, Dof, ForceLaw, hull_point};
+use super::{Couplings, Dof, LinearLaw, hull_point};
 
 /// The seat mount.
 #[derive(Clone, Debug, PartialEq)]
@@ -32,7 +32,10 @@ impl SeatMount {
     }
 
     /// Linear spring–damper.
-    pub fn force_law(&self) -> ForceLaw {
-        ForceLaw::linear(self.k_n_per_m, self.c_n_s_per_m)
+    pub fn force_law(&self) -> LinearLaw {
+        LinearLaw {
+            k: self.k_n_per_m,
+            c: self.c_n_s_per_m,
+        }
     }
 }

@@ -9,7 +9,10 @@
 //! `rebound` of extension from the static position; the spring curve of its
 //! [`SpringLaw`].
 
-use super::{Couplings, Dof, ForceLaw, Law, SpringCurve, SpringLaw, hull_point};
+use super::{
+    Acting, Couplings, Dof, ForceLaw, Law, NonlinearOptions, SpringCurve, SpringLaw, Switch,
+    hull_point,
+};
 use crate::output::{ChannelKind, Output, Term};
 
 /// Travel limits of a suspension unit, from the static position.
@@ -92,20 +95,21 @@ impl Suspension {
         }
     }
 
-    /// Asymmetric damping, stops and the spring curve.
-    pub fn force_law(&self) -> ForceLaw {
+    /// The unit's law: asymmetric damping, stops and the spring curve.
+    pub fn force_law(&self) -> SuspensionLaw {
         let (bump_m, rebound_m, k_stop) =
             self.stops.map_or((f64::INFINITY, f64::INFINITY, 0.0), |s| {
                 (s.bump_m, s.rebound_m, s.stiffness_n_per_m)
             });
-        ForceLaw {
+        SuspensionLaw {
+            k: self.k_n_per_m,
+            c: self.c_linear_n_s_per_m,
             c_comp: self.c_compression_n_s_per_m,
             c_reb: self.c_rebound_n_s_per_m,
             bump_m,
             rebound_m,
             k_stop,
             spring: self.spring,
-            ..ForceLaw::linear(self.k_n_per_m, self.c_linear_n_s_per_m)
         }
     }
 
@@ -150,5 +154,148 @@ impl Suspension {
                 with_static: true,
             }],
         )
+    }
+}
+
+/// The law of a suspension unit, as plain numbers (no stop: limits at
+/// infinity and zero stiffness), deviations from static equilibrium:
+/// `N = S(δ) + c(δ̇) δ̇ − k_s max(0, −δ − bump) + k_s max(0, δ − rebound)`,
+/// with `S(δ) = k δ` for a linear spring and `c(δ̇)` the compression rate
+/// when `δ̇ < 0` (δ = u − z: compressing), the rebound rate otherwise.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SuspensionLaw {
+    /// Wheel rate (tangent rate of a nonlinear spring), N/m: the value in K.
+    pub k: f64,
+    /// Damper rate of the linear model, N·s/m: the value in C.
+    pub c: f64,
+    /// Damping when compressing (δ̇ < 0), N·s/m.
+    pub c_comp: f64,
+    /// Damping when extending, N·s/m.
+    pub c_reb: f64,
+    /// Compression from static to the bump stop, m (infinite: no stop).
+    pub bump_m: f64,
+    /// Extension from static to the rebound stop, m (infinite: no stop).
+    pub rebound_m: f64,
+    /// Stop stiffness, N/m (0: no stop).
+    pub k_stop: f64,
+    /// The spring characteristic `S(δ)`.
+    pub spring: SpringCurve,
+}
+
+impl SuspensionLaw {
+    /// Whether the unit has stops.
+    pub fn has_stops(&self) -> bool {
+        self.k_stop != 0.0 || self.bump_m.is_finite() || self.rebound_m.is_finite()
+    }
+
+    /// Whether the damper has two rates (a direction switch).
+    fn asymmetric(&self) -> bool {
+        self.c_comp != self.c_reb
+    }
+
+    /// [`ForceLaw::tension`] with the spring term `k δ` unless `CURVED`,
+    /// when it is [`SpringCurve::tension_n`] (the time simulation's loop
+    /// takes `CURVED = false` when every spring of the model is linear).
+    #[inline(always)]
+    pub fn tension_with<const CURVED: bool>(&self, opts: NonlinearOptions, d: f64, dd: f64) -> f64 {
+        let c = if opts.asymmetric_damping {
+            if dd < 0.0 { self.c_comp } else { self.c_reb }
+        } else {
+            self.c
+        };
+        let spring = if CURVED {
+            self.spring.tension_n(self.k, d)
+        } else {
+            self.k * d
+        };
+        let mut n = spring + c * dd;
+        if opts.bump_stops {
+            let over_bump = -d - self.bump_m;
+            let over_rebound = d - self.rebound_m;
+            if over_bump > 0.0 {
+                n -= self.k_stop * over_bump;
+            } else if over_rebound > 0.0 {
+                n += self.k_stop * over_rebound;
+            }
+        }
+        n
+    }
+}
+
+impl ForceLaw for SuspensionLaw {
+    fn linear(&self) -> (f64, f64) {
+        (self.k, self.c)
+    }
+
+    #[inline(always)]
+    fn tension(&self, opts: NonlinearOptions, d: f64, dd: f64, _n0: f64) -> f64 {
+        if opts.any() {
+            self.tension_with::<true>(opts, d, dd)
+        } else {
+            self.k * d + self.c * dd
+        }
+    }
+
+    /// Damper direction where the rates differ, then bump and rebound stop
+    /// where there are stops.
+    fn switches(&self) -> impl Iterator<Item = Switch> {
+        let stops = self.has_stops();
+        (self.asymmetric().then_some(Law::DamperDirection))
+            .into_iter()
+            .chain(stops.then_some(Law::BumpStop))
+            .chain(stops.then_some(Law::ReboundStop))
+    }
+
+    fn n_switches(&self) -> usize {
+        usize::from(self.asymmetric()) + 2 * usize::from(self.has_stops())
+    }
+
+    /// δ̇ for the damper direction, `−δ − bump` and `δ − rebound` for the stops.
+    fn switching(&self, opts: NonlinearOptions, d: f64, dd: f64, _n0: f64, out: &mut [f64]) {
+        let mut k = 0;
+        if self.asymmetric() {
+            out[k] = if opts.asymmetric_damping { dd } else { 1.0 };
+            k += 1;
+        }
+        if self.has_stops() {
+            out[k] = if opts.bump_stops {
+                -d - self.bump_m
+            } else {
+                -1.0
+            };
+            out[k + 1] = if opts.bump_stops {
+                d - self.rebound_m
+            } else {
+                -1.0
+            };
+        }
+    }
+
+    fn nominal(&self) -> (f64, f64) {
+        (self.k, self.c_comp.max(self.c_reb).max(self.c))
+    }
+
+    fn acting(&self, opts: NonlinearOptions, d: f64, dd: f64, _n0: f64) -> Acting {
+        let c = match (opts.asymmetric_damping, dd < 0.0) {
+            (false, _) => self.c,
+            (true, true) => self.c_comp,
+            (true, false) => self.c_reb,
+        };
+        let mut k = self.spring.stiffness_n_per_m(self.k, d);
+        let mut stop = None;
+        if opts.bump_stops && self.has_stops() {
+            if -d > self.bump_m {
+                k += self.k_stop;
+                stop = Some(Law::BumpStop);
+            } else if d > self.rebound_m {
+                k += self.k_stop;
+                stop = Some(Law::ReboundStop);
+            }
+        }
+        Acting {
+            k_n_per_m: k,
+            c_n_s_per_m: c,
+            stop,
+        }
     }
 }

@@ -1,6 +1,7 @@
 //! Output channels (names and units) recorded from the simulated state.
 
 use super::forces::ForceModel;
+use crate::model::elements::ForceLaw;
 use crate::model::outputs::{Output, Term};
 use serde::Serialize;
 
@@ -156,7 +157,7 @@ impl Block {
         let (d, dd) = (&mut d[..len], &mut dd[..len]);
         for &ei in elements {
             let e = &fm.elements[ei];
-            let law = &fm.packed[ei].law;
+            let (k, c) = fm.laws[ei].linear();
             d.fill(0.0);
             dd.fill(0.0);
             let cpl = e.couplings().as_slice();
@@ -170,7 +171,7 @@ impl Block {
             }
             let t = &mut self.tension[ei * BLOCK..ei * BLOCK + len];
             for ((t, &x), &xd) in t.iter_mut().zip(d.iter()).zip(dd.iter()) {
-                *t = law.k * x + law.c * xd;
+                *t = k * x + c * xd;
             }
             for &(j, a) in cpl {
                 let j = j.index();
@@ -320,54 +321,150 @@ impl Recorder {
         flush_dispatch(self, fm, block);
     }
 
-    /// [`Recorder::flush`]'s body: every output's sum along time, term
-    /// after term, then its indicator.
+    /// [`Recorder::flush`]'s body: every output's sum along time, then its
+    /// indicator. An output of up to four DOF or road terms (and a starting
+    /// constant), or of one force term, is summed in one pass
+    /// ([`one_pass`]); any other term after term, the same sums in the same
+    /// order.
     #[inline(always)]
     fn flush_body(&mut self, fm: &ForceModel, block: &mut Block) {
         let len = block.len;
         for (ch, o) in self.channels.iter_mut().zip(&self.outputs) {
             let start = ch.data.len();
-            ch.data.resize(start + len, o.constant.unwrap_or(0.0));
-            let out = &mut ch.data[start..];
-            for (k, t) in o.terms.iter().enumerate() {
-                let first = k == 0 && o.constant.is_none();
-                match *t {
-                    Term::Q(j, a) => term(first, a, Block::var(&block.q, j.index(), len), out),
-                    Term::Qd(j, a) => term(first, a, Block::var(&block.qd, j.index(), len), out),
-                    Term::Qdd(j, a) => {
-                        term(first, a, Block::var(&block.qdd, j.index(), len), out);
-                    }
-                    Term::Road(s, b) => term(first, b, Block::var(&block.r, s, len), out),
-                    Term::Force {
-                        element,
-                        weight,
-                        with_static,
-                    } => {
-                        let n0 = if with_static {
-                            fm.packed[element].n0
-                        } else {
-                            0.0
-                        };
-                        let t = Block::var(&block.tension, element, len);
-                        if first {
-                            for (o, &t) in out.iter_mut().zip(t) {
-                                *o = weight * (n0 + t);
+            if !one_pass(o, fm, block, &mut ch.data) {
+                ch.data.resize(start + len, o.constant.unwrap_or(0.0));
+                let out = &mut ch.data[start..];
+                for (k, t) in o.terms.iter().enumerate() {
+                    let first = k == 0 && o.constant.is_none();
+                    match *t {
+                        Term::Force {
+                            element,
+                            weight,
+                            with_static,
+                        } => {
+                            let n0 = if with_static { fm.n0[element] } else { 0.0 };
+                            let t = Block::var(&block.tension, element, len);
+                            if first {
+                                for (o, &t) in out.iter_mut().zip(t) {
+                                    *o = weight * (n0 + t);
+                                }
+                            } else {
+                                for (o, &t) in out.iter_mut().zip(t) {
+                                    *o += weight * (n0 + t);
+                                }
                             }
-                        } else {
-                            for (o, &t) in out.iter_mut().zip(t) {
-                                *o += weight * (n0 + t);
-                            }
+                        }
+                        _ => {
+                            let (a, x) = plain_term(t, block).expect("not a force term");
+                            term(first, a, x, out);
                         }
                     }
                 }
             }
             if o.indicator {
-                for v in out.iter_mut() {
+                for v in &mut ch.data[start..] {
                     *v = f64::from(u8::from(*v <= 0.0));
                 }
             }
         }
         block.len = 0;
+    }
+}
+
+/// A DOF or road term as `(a, x)` over the block's samples (`None` for a
+/// force term).
+#[inline(always)]
+fn plain_term<'b>(t: &Term, block: &'b Block) -> Option<(f64, &'b [f64])> {
+    let len = block.len;
+    Some(match *t {
+        Term::Q(j, a) => (a, Block::var(&block.q, j.index(), len)),
+        Term::Qd(j, a) => (a, Block::var(&block.qd, j.index(), len)),
+        Term::Qdd(j, a) => (a, Block::var(&block.qdd, j.index(), len)),
+        Term::Road(s, b) => (b, Block::var(&block.r, s, len)),
+        Term::Force { .. } => return None,
+    })
+}
+
+/// Append output `o` over the block to `data` in one pass along time when
+/// it is up to four DOF or road terms (from its constant, if any) or one
+/// force term; `false` (nothing appended) otherwise. The sum runs term
+/// after term in order, as the term-by-term loops do.
+#[inline(always)]
+fn one_pass(o: &Output, fm: &ForceModel, block: &Block, data: &mut Vec<f64>) -> bool {
+    let len = block.len;
+    if let (
+        None,
+        [
+            Term::Force {
+                element,
+                weight,
+                with_static,
+            },
+        ],
+    ) = (o.constant, o.terms.as_slice())
+    {
+        let n0 = if *with_static { fm.n0[*element] } else { 0.0 };
+        let w = *weight;
+        let t = Block::var(&block.tension, *element, len);
+        data.extend(t.iter().map(|&t| w * (n0 + t)));
+        return true;
+    }
+    let mut terms: [(f64, &[f64]); 4] = [(0.0, &[]); 4];
+    if o.terms.is_empty() || o.terms.len() > terms.len() {
+        return false;
+    }
+    for (slot, t) in terms.iter_mut().zip(&o.terms) {
+        match plain_term(t, block) {
+            Some(p) => *slot = p,
+            None => return false,
+        }
+    }
+    match o.terms.len() {
+        1 => sum_terms::<1>(o.constant, &terms, len, data),
+        2 => sum_terms::<2>(o.constant, &terms, len, data),
+        3 => sum_terms::<3>(o.constant, &terms, len, data),
+        _ => sum_terms::<4>(o.constant, &terms, len, data),
+    }
+    true
+}
+
+/// Append `c + Σ_k a_k x_k` (or without `c`), summed left to right, for
+/// the first `N` of `terms` over `len` samples (one zipped pass along time,
+/// which the compiler vectorises).
+#[inline(always)]
+fn sum_terms<const N: usize>(
+    constant: Option<f64>,
+    terms: &[(f64, &[f64]); 4],
+    len: usize,
+    data: &mut Vec<f64>,
+) {
+    let [(a0, x0), (a1, x1), (a2, x2), (a3, x3)] = terms.map(|(a, x)| (a, &x[..x.len().min(len)]));
+    // One zipped pass per shape; `$head` is the first term (plus the
+    // constant), kept out of the loop's branches so the pass vectorises.
+    macro_rules! pass {
+        ($v0:ident => $head:expr) => {
+            match N {
+                1 => data.extend(x0.iter().map(|&$v0| $head)),
+                2 => data.extend(x0.iter().zip(x1).map(|(&$v0, &v1)| $head + a1 * v1)),
+                3 => data.extend(
+                    x0.iter()
+                        .zip(x1)
+                        .zip(x2)
+                        .map(|((&$v0, &v1), &v2)| $head + a1 * v1 + a2 * v2),
+                ),
+                _ => data.extend(
+                    x0.iter()
+                        .zip(x1)
+                        .zip(x2)
+                        .zip(x3)
+                        .map(|(((&$v0, &v1), &v2), &v3)| $head + a1 * v1 + a2 * v2 + a3 * v3),
+                ),
+            }
+        };
+    }
+    match constant {
+        Some(c) => pass!(v0 => c + a0 * v0),
+        None => pass!(v0 => a0 * v0),
     }
 }
 

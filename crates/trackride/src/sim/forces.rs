@@ -7,7 +7,9 @@
 //! `N = k δ + c δ̇`, generalized force on DOF j is `−a_j N`.
 
 use crate::model::Model;
-use crate::model::elements::{Element, ForceLaw, MAX_COUPLINGS};
+use crate::model::elements::{
+    ContactLaw, Element, ElementLaw, ForceLaw, LinearLaw, MAX_COUPLINGS, SuspensionLaw,
+};
 use crate::statics::StaticSolution;
 
 pub(crate) use crate::model::elements::Law;
@@ -41,34 +43,128 @@ pub(crate) fn fastest_rate(k: f64, c: f64, w: f64) -> f64 {
     }
 }
 
-/// An element padded to exactly [`MAX_COUPLINGS`] couplings and one road
-/// term (padding: coefficient 0 on index 0), with its [`ForceLaw`] and static
-/// tension, for a branch-light loop.
+/// An element padded to exactly `N` couplings and one road term (padding:
+/// coefficient 0 on index 0), with its law `L`, its static tension and its
+/// index in the model, for a branch-light loop over one element type.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Packed {
-    pub j: [usize; MAX_COUPLINGS],
-    pub a: [f64; MAX_COUPLINGS],
+pub(crate) struct Packed<L, const N: usize> {
+    pub j: [usize; N],
+    pub a: [f64; N],
     pub s: usize,
     pub b: f64,
-    pub law: ForceLaw,
+    pub law: L,
     /// Static tension N₀ (negative = compressed), N.
     pub n0: f64,
+    /// Index of the element in the model (and in a tension buffer).
+    pub element: usize,
 }
 
-impl Packed {
-    /// Stretch and rate `(δ, δ̇)` over the padded couplings.
+impl<L: ForceLaw, const N: usize> Packed<L, N> {
+    /// Element `element` of the model, `e`, with law `law` and static
+    /// tension `n0`.
+    ///
+    /// # Panics
+    /// When `e` has more than `N` couplings (each element type is built with
+    /// a fixed most).
+    fn new(e: &Element, law: L, n0: f64, element: usize) -> Self {
+        let cpl = e.couplings().as_slice();
+        assert!(
+            cpl.len() <= N,
+            "{} has {} couplings, its loop takes {N}",
+            e.label(),
+            cpl.len()
+        );
+        let mut j = [0; N];
+        let mut a = [0.0; N];
+        for (k, &(dof, coef)) in cpl.iter().enumerate() {
+            j[k] = dof.index();
+            a[k] = coef;
+        }
+        let (s, b) = e.road().unwrap_or((0, 0.0));
+        Self {
+            j,
+            a,
+            s,
+            b,
+            law,
+            n0,
+            element,
+        }
+    }
+
+    /// Stretch and rate `(δ, δ̇)` over the padded couplings, with the road
+    /// term when `ROAD`.
     #[inline(always)]
-    pub fn stretch(&self, q: &[f64], qd: &[f64], r: &[f64], rd: &[f64]) -> (f64, f64) {
+    fn stretch<const ROAD: bool>(&self, s: &Sliced<'_>) -> (f64, f64) {
         let mut d = 0.0;
         let mut dd = 0.0;
-        for k in 0..MAX_COUPLINGS {
-            d += self.a[k] * q[self.j[k]];
-            dd += self.a[k] * qd[self.j[k]];
+        for k in 0..N {
+            d += self.a[k] * s.q[self.j[k]];
+            dd += self.a[k] * s.qd[self.j[k]];
         }
-        d += self.b * r[self.s];
-        dd += self.b * rd[self.s];
+        if ROAD {
+            d += self.b * s.r[self.s];
+            dd += self.b * s.rd[self.s];
+        }
         (d, dd)
     }
+}
+
+/// [`Kinematics`] with the DOF slices cut to one length and the road slices
+/// to another, so that one bounds check per coupling covers q, q̇ and q̈.
+struct Sliced<'a> {
+    q: &'a [f64],
+    qd: &'a [f64],
+    r: &'a [f64],
+    rd: &'a [f64],
+}
+
+/// One element type's loop: stretch, `N = law(p, δ, δ̇)`, `tension[element]
+/// = N`, `q̈_j −= a_j N` over the couplings.
+#[inline(always)]
+fn run_group<L: ForceLaw, const N: usize, const ROAD: bool>(
+    group: &[Packed<L, N>],
+    s: &Sliced<'_>,
+    tension: &mut [f64],
+    qdd: &mut [f64],
+    law: impl Fn(&Packed<L, N>, f64, f64) -> f64,
+) {
+    for p in group {
+        let (d, dd) = p.stretch::<ROAD>(s);
+        let n_now = law(p, d, dd);
+        tension[p.element] = n_now;
+        for k in 0..N {
+            qdd[p.j[k]] -= p.a[k] * n_now;
+        }
+    }
+}
+
+/// One element type's switching functions into `out`, each element's at
+/// its offset in `offsets` (by model index).
+#[inline(always)]
+fn switch_group<L: ForceLaw, const N: usize, const ROAD: bool>(
+    group: &[Packed<L, N>],
+    s: &Sliced<'_>,
+    opts: NonlinearOptions,
+    offsets: &[usize],
+    out: &mut [f64],
+) {
+    for p in group {
+        let n = p.law.n_switches();
+        if n == 0 {
+            continue;
+        }
+        let k0 = offsets[p.element];
+        let (d, dd) = p.stretch::<ROAD>(s);
+        p.law.switching(opts, d, dd, p.n0, &mut out[k0..k0 + n]);
+    }
+}
+
+/// `k δ + c δ̇` with the law's linear rates.
+#[inline(always)]
+fn linear_tension<L: ForceLaw, const N: usize>(p: &Packed<L, N>, d: f64, dd: f64) -> f64 {
+    let (k, c) = p.law.linear();
+    k * d + c * dd
 }
 
 super::targets::multiversioned! {
@@ -89,13 +185,24 @@ fn eval_dispatch(
 }
 }
 
-/// The vehicle's elements ready for the time simulation.
+/// The vehicle's elements ready for the time simulation: the model's
+/// elements with their laws, and one packed loop per element type.
 #[derive(Clone, Debug)]
 pub struct ForceModel {
-    /// The model's elements (couplings, laws, names for messages).
+    /// The model's elements (couplings, names for messages).
     pub(crate) elements: Vec<Element>,
-    /// Each element packed for the force loop.
-    pub(crate) packed: Vec<Packed>,
+    /// Each element's law, by model index.
+    pub(crate) laws: Vec<ElementLaw>,
+    /// Each element's static tension N₀, N, by model index.
+    pub(crate) n0: Vec<f64>,
+    /// The seat mount (linear; none in a model without one).
+    seats: Vec<Packed<LinearLaw, MAX_COUPLINGS>>,
+    /// The suspension units.
+    suspensions: Vec<Packed<SuspensionLaw, MAX_COUPLINGS>>,
+    /// The ground contacts (each couples its wheel only, and the road).
+    contacts: Vec<Packed<ContactLaw, 1>>,
+    /// The belt spans (linear).
+    belts: Vec<Packed<LinearLaw, MAX_COUPLINGS>>,
     pub(crate) inv_mass: Vec<f64>,
     /// Inverse effective mass of each element, `w = Σ_j a_j² / m_j`, 1/kg
     /// (1/(kg m²) terms times the lever arms squared): `k w` and `c w` are
@@ -118,50 +225,56 @@ impl ForceModel {
     /// from).
     pub fn new(model: &Model, statics: &StaticSolution) -> Self {
         let n_st = model.n_stations();
-        let mut suspension_of = vec![usize::MAX; n_st];
-        let inv_mass: Vec<f64> = model.mass_diag.iter().map(|m| 1.0 / m).collect();
-        let mut packed = Vec::with_capacity(model.elements.len());
-        let mut inv_mass_eff = Vec::with_capacity(model.elements.len());
-        let mut switch_offsets = Vec::with_capacity(model.elements.len() + 1);
-        let mut n_switch = 0;
+        let n_el = model.elements.len();
+        let mut fm = Self {
+            elements: model.elements.clone(),
+            laws: Vec::with_capacity(n_el),
+            n0: Vec::with_capacity(n_el),
+            seats: Vec::new(),
+            suspensions: Vec::with_capacity(n_st),
+            contacts: Vec::with_capacity(n_st),
+            belts: Vec::new(),
+            inv_mass: model.mass_diag.iter().map(|m| 1.0 / m).collect(),
+            inv_mass_eff: Vec::with_capacity(n_el),
+            suspension_of: vec![usize::MAX; n_st],
+            switch_offsets: Vec::with_capacity(n_el + 1),
+            n_switch: 0,
+            curved: false,
+        };
         for (i, e) in model.elements.iter().enumerate() {
-            match e {
-                Element::Suspension(s) => suspension_of[s.station] = i,
-                Element::Ground(_) | Element::Seat(_) | Element::Belt(_) => {}
-            }
-            let (j, a) = e.couplings().padded();
-            let (s, b) = e.road().unwrap_or((0, 0.0));
             let law = e.force_law();
-            switch_offsets.push(n_switch);
-            n_switch += law.n_switches();
-            inv_mass_eff.push(
+            let n0 = e.static_tension_n(&statics.q);
+            match (e, law) {
+                (Element::Suspension(s), ElementLaw::Suspension(l)) => {
+                    fm.suspension_of[s.station] = i;
+                    fm.curved |= !l.spring.is_linear();
+                    fm.suspensions.push(Packed::new(e, l, n0, i));
+                }
+                (Element::Ground(_), ElementLaw::Contact(l)) => {
+                    fm.contacts.push(Packed::new(e, l, n0, i));
+                }
+                (Element::Seat(_), ElementLaw::Linear(l)) => {
+                    fm.seats.push(Packed::new(e, l, n0, i));
+                }
+                (Element::Belt(_), ElementLaw::Linear(l)) => {
+                    fm.belts.push(Packed::new(e, l, n0, i));
+                }
+                _ => unreachable!("Element::force_law gives each type its own law"),
+            }
+            fm.switch_offsets.push(fm.n_switch);
+            fm.n_switch += law.n_switches();
+            fm.inv_mass_eff.push(
                 e.couplings()
                     .as_slice()
                     .iter()
-                    .map(|&(j, a)| a * a * inv_mass[j.index()])
+                    .map(|&(j, a)| a * a * fm.inv_mass[j.index()])
                     .sum(),
             );
-            packed.push(Packed {
-                j,
-                a,
-                s,
-                b,
-                law,
-                n0: e.static_tension_n(&statics.q),
-            });
+            fm.laws.push(law);
+            fm.n0.push(n0);
         }
-        switch_offsets.push(n_switch);
-        let curved = packed.iter().any(|p| !p.law.spring.is_linear());
-        Self {
-            elements: model.elements.clone(),
-            packed,
-            inv_mass,
-            inv_mass_eff,
-            suspension_of,
-            switch_offsets,
-            n_switch,
-            curved,
-        }
+        fm.switch_offsets.push(fm.n_switch);
+        fm
     }
 
     /// Number of DOFs.
@@ -171,7 +284,7 @@ impl ForceModel {
 
     /// Number of elements (the length of a tension buffer).
     pub fn n_elements(&self) -> usize {
-        self.packed.len()
+        self.laws.len()
     }
 
     /// Element `i`'s stretch and its rate `(δ, δ̇)` over its own couplings.
@@ -206,8 +319,10 @@ impl ForceModel {
     }
 
     /// [`ForceModel::eval`]'s body, compiled per instruction set by
-    /// [`eval_dispatch`] (fused multiply-adds where the machine has them);
-    /// `CURVED` when some spring is not linear.
+    /// [`eval_dispatch`] (fused multiply-adds where the machine has them):
+    /// one loop per element type, in the model's order of types (seat,
+    /// suspensions, contacts, belts), so each DOF sums its forces in the
+    /// model's element order; `CURVED` when some spring is not linear.
     #[inline(always)]
     fn eval_body<const CURVED: bool>(
         &self,
@@ -216,28 +331,35 @@ impl ForceModel {
         tension: &mut [f64],
         qdd: &mut [f64],
     ) {
-        let Kinematics { q, qd, r, rd } = s;
-        // Cut the DOF slices to one length, and the road slices to another, so
-        // that one bounds check per coupling covers q, q̇ and q̈ alike.
         let n = qdd.len();
-        let (q, qd) = (&q[..n], &qd[..n]);
-        let rd = &rd[..r.len()];
-        let r = &r[..rd.len()];
-        let tension = &mut tension[..self.packed.len()];
+        let m = s.rd.len();
+        let s = Sliced {
+            q: &s.q[..n],
+            qd: &s.qd[..n],
+            r: &s.r[..m],
+            rd: &s.rd[..m],
+        };
+        let tension = &mut tension[..self.laws.len()];
         qdd.fill(0.0);
-        let nonlinear = opts.any();
-        for (p, t) in self.packed.iter().zip(tension.iter_mut()) {
-            let (d, dd) = p.stretch(q, qd, r, rd);
-            let n_now = if nonlinear {
-                p.law.tension::<CURVED>(opts, d, dd, p.n0)
-            } else {
-                p.law.k * d + p.law.c * dd
-            };
-            *t = n_now;
-            for k in 0..MAX_COUPLINGS {
-                qdd[p.j[k]] -= p.a[k] * n_now;
-            }
+        run_group::<_, MAX_COUPLINGS, false>(&self.seats, &s, tension, qdd, linear_tension);
+        if opts.any() {
+            run_group::<_, MAX_COUPLINGS, false>(&self.suspensions, &s, tension, qdd, |p, d, dd| {
+                p.law.tension_with::<CURVED>(opts, d, dd)
+            });
+            run_group::<_, 1, true>(&self.contacts, &s, tension, qdd, |p, d, dd| {
+                p.law.tension(opts, d, dd, p.n0)
+            });
+        } else {
+            run_group::<_, MAX_COUPLINGS, false>(
+                &self.suspensions,
+                &s,
+                tension,
+                qdd,
+                linear_tension,
+            );
+            run_group::<_, 1, true>(&self.contacts, &s, tension, qdd, linear_tension);
         }
+        run_group::<_, MAX_COUPLINGS, false>(&self.belts, &s, tension, qdd, linear_tension);
         let inv_mass = &self.inv_mass[..n];
         for (v, w) in qdd.iter_mut().zip(inv_mass) {
             *v *= w;
@@ -250,62 +372,43 @@ impl ForceModel {
     /// explicit solver's step cannot much exceed 3.3 / rate (the real-axis
     /// stability limit of Dormand–Prince 5(4)).
     ///
-    /// With `state = None`, the laws that act all the time: springs, dampers
-    /// at the larger of their compression and rebound rates, contacts in
-    /// contact (stops, which act only beyond the travel, are left out). With
-    /// a state, the laws acting in it under `opts`: a lifted contact has no
-    /// stiffness, a damper its current direction's rate, a nonlinear spring
-    /// its local stiffness, and an engaged stop adds its stiffness to the
-    /// spring.
+    /// With `state = None`, the laws that act all the time
+    /// ([`ForceLaw::nominal`]); with a state, the laws acting in it under
+    /// `opts` ([`ForceLaw::acting`]).
     pub(crate) fn fastest_law(
         &self,
         opts: NonlinearOptions,
         state: Option<Kinematics>,
     ) -> Option<(usize, Law, f64)> {
         let mut best: Option<(usize, Law, f64)> = None;
-        let mut consider = |i: usize, law: Law, rate: f64| {
-            if rate.is_finite() && best.is_none_or(|b| rate > b.2) {
-                best = Some((i, law, rate));
-            }
-        };
-        for (i, p) in self.packed.iter().enumerate() {
-            let e = &p.law;
+        for (i, law) in self.laws.iter().enumerate() {
             let w = self.inv_mass_eff[i];
-            let (mut k, mut c) = (e.k, e.c_comp.max(e.c_reb).max(e.c));
-            let mut stop_law = None;
-            if let Some(s) = state {
-                let (d, dd) = self.stretch(i, s);
-                if opts.asymmetric_damping {
-                    c = if dd < 0.0 { e.c_comp } else { e.c_reb };
-                } else {
-                    c = e.c;
+            let (k_nominal, _) = law.nominal();
+            let (k, c, stop_law) = match state {
+                None => {
+                    let (k, c) = law.nominal();
+                    (k, c, None)
                 }
-                k = e.spring.stiffness_n_per_m(e.k, d);
-                if opts.bump_stops && e.has_stops() {
-                    if -d > e.bump_m {
-                        k += e.k_stop;
-                        stop_law = Some(Law::BumpStop);
-                    } else if d > e.rebound_m {
-                        k += e.k_stop;
-                        stop_law = Some(Law::ReboundStop);
-                    }
+                Some(s) => {
+                    let (d, dd) = self.stretch(i, s);
+                    let a = law.acting(opts, d, dd, self.n0[i]);
+                    (a.k_n_per_m, a.c_n_s_per_m, a.stop)
                 }
-                if opts.lift_off && e.unilateral && p.n0 + e.k * d + e.c * dd > 0.0 {
-                    (k, c) = (0.0, 0.0);
-                }
-            }
+            };
             let rate = fastest_rate(k, c, w);
             // Name the law that makes the rate: damping when overdamped, the
             // stiffness (an engaged stop if it is most of it) otherwise.
-            let law = if (c * w) * (c * w) >= 4.0 * k * w {
+            let named = if (c * w) * (c * w) >= 4.0 * k * w {
                 Law::Damper
             } else {
                 match stop_law {
-                    Some(l) if k > 2.0 * e.k => l,
+                    Some(l) if k > 2.0 * k_nominal => l,
                     _ => Law::Spring,
                 }
             };
-            consider(i, law, rate);
+            if rate.is_finite() && best.is_none_or(|b| rate > b.2) {
+                best = Some((i, named, rate));
+            }
         }
         best
     }
@@ -318,8 +421,7 @@ impl ForceModel {
             .partition_point(|&o| o <= index)
             .saturating_sub(1);
         let k = index - self.switch_offsets[i];
-        let law = self.packed[i]
-            .law
+        let law = self.laws[i]
             .switches()
             .nth(k)
             .expect("a switching function of the element");
@@ -344,15 +446,19 @@ impl ForceModel {
         rd: &[f64],
         out: &mut [f64],
     ) {
-        let s = Kinematics { q, qd, r, rd };
-        for (i, p) in self.packed.iter().enumerate() {
-            let (k0, k1) = (self.switch_offsets[i], self.switch_offsets[i + 1]);
-            if k0 == k1 {
-                continue;
-            }
-            let (d, dd) = self.stretch(i, s);
-            p.law.switching(opts, d, dd, p.n0, &mut out[k0..k1]);
-        }
+        let n = self.n_dofs();
+        let m = rd.len();
+        let s = Sliced {
+            q: &q[..n],
+            qd: &qd[..n],
+            r: &r[..m],
+            rd: &rd[..m],
+        };
+        let offsets = &self.switch_offsets;
+        switch_group::<_, MAX_COUPLINGS, false>(&self.seats, &s, opts, offsets, out);
+        switch_group::<_, MAX_COUPLINGS, false>(&self.suspensions, &s, opts, offsets, out);
+        switch_group::<_, 1, true>(&self.contacts, &s, opts, offsets, out);
+        switch_group::<_, MAX_COUPLINGS, false>(&self.belts, &s, opts, offsets, out);
     }
 }
 
@@ -384,17 +490,19 @@ mod tests {
             );
             seen.push((i, law));
         }
-        for (i, p) in fm.packed.iter().enumerate() {
-            let e = &p.law;
+        for (i, law) in fm.laws.iter().enumerate() {
             let mut want = Vec::new();
-            if e.unilateral {
-                want.push(Law::LiftOff);
-            }
-            if e.c_comp != e.c_reb {
-                want.push(Law::DamperDirection);
-            }
-            if e.has_stops() {
-                want.extend([Law::BumpStop, Law::ReboundStop]);
+            match law {
+                ElementLaw::Contact(_) => want.push(Law::LiftOff),
+                ElementLaw::Suspension(e) => {
+                    if e.c_comp != e.c_reb {
+                        want.push(Law::DamperDirection);
+                    }
+                    if e.has_stops() {
+                        want.extend([Law::BumpStop, Law::ReboundStop]);
+                    }
+                }
+                ElementLaw::Linear(_) => {}
             }
             let got: Vec<Law> = seen.iter().filter(|s| s.0 == i).map(|s| s.1).collect();
             assert_eq!(got, want, "element {i} ({})", fm.elements[i].label());
