@@ -2,187 +2,31 @@
 //! `VehicleError::Invalid` naming the file, the field path and the line, and
 //! nothing panics.
 //!
-//! Most bad files are rows of [`CASES`]: the BMP-II parsed into a
-//! `toml::Table` ([`Doc`]), edited by field path (set, remove, rename, push),
-//! written back as TOML with the line of every key recorded, and checked for
-//! the error path, line and reason words; a new check is one row. The tests
-//! that remain below need more than one row can say (columns, positive
-//! cases, sorting, syntax errors, every key in turn) and still edit the
-//! embedded text; their helpers assert that the edit happened and find the
-//! expected line in the edited text (never hard-coded), so a test cannot
-//! pass by accident.
-
-use std::ops::Range;
+//! How a case is written. The BMP-II file is parsed into a `toml::Table`
+//! ([`Doc`]) and edited by field path (`hull.mass_kg`, `stations[3].x_m`,
+//! `suspensions.undamped.travel.bump_m`) with an [`Op`]: set a field to TOML
+//! text written verbatim (so it may be of the wrong type, or not TOML at
+//! all), remove it, rename its key, push an item onto an array of tables, or
+//! keep chosen items of an array in a chosen order. [`Doc::write`] writes the
+//! document in a layout of its own and records the line of every field and
+//! section header, so an expected line is looked up, never hard-coded.
+//!
+//! - A bad file is one row of [`CASES`]: the edits, then the expected error
+//!   path, where it points ([`At`]) and words its reason must contain.
+//! - A valid variant is a test: the edits ([`valid`]), then the validated
+//!   values.
+//! - What a table cannot hold (TOML syntax errors, columns within a line) is
+//!   one textual change of the *written* document ([`Written::with_line`]),
+//!   or a small text of its own.
+//!
+//! Only the document round trip and the paper-numbering test read the
+//! embedded `vehicles/bmp2.toml` as text: editing its comments, key order or
+//! whitespace cannot break a test here.
 
 use trackride::vehicle::{BMP2_TOML, RateOrigin, Side, TrackTension};
 use trackride::{Vehicle, VehicleError};
 
 const FILE: &str = "bad.toml";
-
-// ---------------------------------------------------------------------------
-// Text-edit helpers
-// ---------------------------------------------------------------------------
-
-/// Byte ranges of the lines of `text`, without their `\n`.
-fn lines(text: &str) -> Vec<Range<usize>> {
-    let mut out = Vec::new();
-    let mut start = 0;
-    for (i, b) in text.bytes().enumerate() {
-        if b == b'\n' {
-            out.push(start..i);
-            start = i + 1;
-        }
-    }
-    if start < text.len() {
-        out.push(start..text.len());
-    }
-    out
-}
-
-/// 1-based line number of byte `offset`.
-fn line_at(text: &str, offset: usize) -> usize {
-    text[..offset].matches('\n').count() + 1
-}
-
-/// Is `line` the header `header` (optionally followed by a comment)?
-fn is_header(line: &str, header: &str) -> bool {
-    let line = line.trim_end();
-    line == header
-        || line
-            .strip_prefix(header)
-            .is_some_and(|rest| rest.trim_start().starts_with('#'))
-}
-
-/// Byte range of the `nth` (0-based) section headed `header` (`[hull]`,
-/// `[[stations]]`, …): from the header line to the next header line or EOF.
-fn section(text: &str, header: &str, nth: usize) -> Range<usize> {
-    let ls = lines(text);
-    let starts: Vec<usize> = ls
-        .iter()
-        .enumerate()
-        .filter(|(_, r)| is_header(&text[(*r).clone()], header))
-        .map(|(i, _)| i)
-        .collect();
-    assert!(
-        nth < starts.len(),
-        "section {header} #{nth} not found ({} present)",
-        starts.len()
-    );
-    let first = starts[nth];
-    let end = ls[first + 1..]
-        .iter()
-        .find(|r| text[(*r).clone()].starts_with('['))
-        .map_or(text.len(), |r| r.start);
-    ls[first].start..end
-}
-
-/// Byte range (without `\n`) of the line `key = …` in the given section.
-/// Panics unless exactly one such line exists there.
-fn key_line(text: &str, header: &str, nth: usize, key: &str) -> Range<usize> {
-    let sec = section(text, header, nth);
-    let prefix = format!("{key} =");
-    let found: Vec<Range<usize>> = lines(text)
-        .into_iter()
-        .filter(|r| r.start >= sec.start && r.end <= sec.end)
-        .filter(|r| text[r.clone()].starts_with(&prefix))
-        .collect();
-    assert_eq!(
-        found.len(),
-        1,
-        "expected exactly one `{key} =` line in {header} #{nth}"
-    );
-    found[0].clone()
-}
-
-/// 1-based line number of `key = …` in the given section.
-fn line_of_key(text: &str, header: &str, nth: usize, key: &str) -> usize {
-    line_at(text, key_line(text, header, nth, key).start)
-}
-
-/// 1-based line number of the `nth` header line `header`.
-fn line_of_header(text: &str, header: &str, nth: usize) -> usize {
-    line_at(text, section(text, header, nth).start)
-}
-
-/// 1-based line number of the only line that starts with `start`.
-fn line_starting(text: &str, start: &str) -> usize {
-    let found: Vec<Range<usize>> = lines(text)
-        .into_iter()
-        .filter(|r| text[r.clone()].starts_with(start))
-        .collect();
-    assert_eq!(
-        found.len(),
-        1,
-        "expected exactly one line starting {start:?}"
-    );
-    line_at(text, found[0].start)
-}
-
-/// Replace the line `key = …` of a section by `key = value`.
-fn set(text: &str, header: &str, nth: usize, key: &str, value: &str) -> String {
-    let r = key_line(text, header, nth, key);
-    let out = format!("{}{key} = {value}{}", &text[..r.start], &text[r.end..]);
-    assert_ne!(out, text, "set {header}.{key} changed nothing");
-    out
-}
-
-/// Remove the line `key = …` of a section.
-fn remove(text: &str, header: &str, nth: usize, key: &str) -> String {
-    let r = key_line(text, header, nth, key);
-    let end = (r.end + 1).min(text.len());
-    format!("{}{}", &text[..r.start], &text[end..])
-}
-
-/// Rename the key of the line `key = …` of a section.
-fn rename(text: &str, header: &str, nth: usize, key: &str, new_key: &str) -> String {
-    let r = key_line(text, header, nth, key);
-    let rest = &text[r.start + key.len()..];
-    format!("{}{new_key}{rest}", &text[..r.start])
-}
-
-/// Replace `from` by `to` inside the line `key = …` of a section; `from` must
-/// occur exactly once in that line.
-fn edit_in_key(text: &str, header: &str, nth: usize, key: &str, from: &str, to: &str) -> String {
-    let r = key_line(text, header, nth, key);
-    let line = &text[r.clone()];
-    assert_eq!(
-        line.matches(from).count(),
-        1,
-        "{from:?} not once in {line:?}"
-    );
-    format!(
-        "{}{}{}",
-        &text[..r.start],
-        line.replacen(from, to, 1),
-        &text[r.end..]
-    )
-}
-
-/// Insert `new_line` just after the header line of a section.
-fn insert_after_header(text: &str, header: &str, nth: usize, new_line: &str) -> String {
-    let sec = section(text, header, nth);
-    let eol = sec.start + text[sec.start..].find('\n').expect("header line ends") + 1;
-    format!("{}{new_line}\n{}", &text[..eol], &text[eol..])
-}
-
-/// Insert `new_line` after the only top-level line starting with `after`.
-fn insert_after_line(text: &str, after: &str, new_line: &str) -> String {
-    let n = line_starting(text, after);
-    let r = lines(text)[n - 1].clone();
-    format!("{}\n{new_line}{}", &text[..r.end], &text[r.end..])
-}
-
-/// Remove a whole section (header line and its keys).
-fn remove_section(text: &str, header: &str, nth: usize) -> String {
-    let sec = section(text, header, nth);
-    format!("{}{}", &text[..sec.start], &text[sec.end..])
-}
-
-/// Replace the only occurrence of `from` in the whole text.
-fn replace_unique(text: &str, from: &str, to: &str) -> String {
-    assert_eq!(text.matches(from).count(), 1, "{from:?} not unique");
-    text.replacen(from, to, 1)
-}
 
 // ---------------------------------------------------------------------------
 // Error assertions
@@ -240,14 +84,6 @@ fn assert_invalid(text: &str, path: &str, line: usize, words: &[&str]) -> Invali
     e
 }
 
-fn bmp2() -> String {
-    BMP2_TOML.to_string()
-}
-
-const ST: &str = "[[stations]]";
-const FRONT: &str = "[suspensions.front_damped]";
-const UNDAMPED: &str = "[suspensions.undamped]";
-
 // ---------------------------------------------------------------------------
 // The vehicle document: BMP-II parsed into a `toml::Table`, edited by field
 // path, written back as TOML with the line of every key recorded
@@ -293,6 +129,9 @@ enum Op {
     Rename(&'static str),
     /// Append this inline table to the array of tables at the path.
     Push(&'static str),
+    /// Keep only these items of the array at the path, in this order (none:
+    /// an empty array).
+    Items(&'static [usize]),
 }
 
 /// The BMP-II vehicle document.
@@ -302,11 +141,13 @@ struct Doc {
 }
 
 /// A written document: its text, the line of every field path (nested
-/// fields of an inline value share its line) and of every section header.
+/// fields of an inline value share its line) and of every section header,
+/// and the `key = value` lines in order as (field path, key as written).
 struct Written {
     text: String,
     keys: std::collections::HashMap<String, usize>,
     headers: std::collections::HashMap<String, usize>,
+    key_lines: Vec<(String, String)>,
 }
 
 impl Written {
@@ -332,6 +173,25 @@ impl Written {
             .headers
             .get(path)
             .unwrap_or_else(|| panic!("no section {path} in the document"))
+    }
+
+    /// The text of line `n` (1-based).
+    fn line_text(&self, n: usize) -> &str {
+        self.text
+            .lines()
+            .nth(n - 1)
+            .unwrap_or_else(|| panic!("no line {n} in the document"))
+    }
+
+    /// The written text with line `n` (1-based) replaced by `change` of it:
+    /// the one textual change of a test that a document cannot hold.
+    fn with_line(&self, n: usize, change: impl FnOnce(&str) -> String) -> String {
+        let mut lines: Vec<String> = self.text.lines().map(str::to_string).collect();
+        let new = change(&lines[n - 1]);
+        lines[n - 1] = new;
+        let out = lines.join("\n") + "\n";
+        assert_ne!(out, self.text, "line {n} unchanged");
+        out
     }
 }
 
@@ -397,8 +257,23 @@ impl Doc {
                     .unwrap_or_else(|| panic!("rename {path}: not there"));
                 table.insert(new_key.to_string(), v);
             }
+            Op::Items(keep) => {
+                let a = table
+                    .get_mut(&key)
+                    .and_then(toml::Value::as_array_mut)
+                    .unwrap_or_else(|| panic!("items of {path}: not an array"));
+                let kept: Vec<toml::Value> = keep.iter().map(|&i| a[i].clone()).collect();
+                *a = kept;
+            }
         }
         self
+    }
+
+    /// Every edit in turn.
+    fn edits(self, edits: &[(&str, Op)]) -> Self {
+        edits
+            .iter()
+            .fold(self, |doc, &(path, op)| doc.edit(path, op))
     }
 
     fn write(&self) -> Written {
@@ -406,6 +281,7 @@ impl Doc {
             text: String::new(),
             keys: Default::default(),
             headers: Default::default(),
+            key_lines: Vec::new(),
         };
         let mut sections: Vec<(String, String, &toml::Table)> = Vec::new();
         let mut top = Vec::new();
@@ -461,6 +337,7 @@ impl Written {
     /// Write `key = value` and record the line of `path` and of everything in `value`.
     fn line(&mut self, key: &str, path: &str, v: &toml::Value) {
         self.text.push_str(&format!("{key} = {}\n", inline(v)));
+        self.key_lines.push((path.to_string(), key.to_string()));
         let n = self.text.lines().count();
         self.record(path, v, n);
     }
@@ -530,21 +407,31 @@ macro_rules! bad {
     };
 }
 
-/// Apply `case` to the BMP-II document and check the error.
+/// Apply `case` to the BMP-II document and check the error; no reason
+/// leaks an internal name (a Rust type, a serde marker).
 #[track_caller]
 fn check(case: &Case) -> Invalid {
-    let mut doc = Doc::bmp2();
-    for &(path, op) in case.edits {
-        doc = doc.edit(path, op);
-    }
-    let w = doc.write();
+    let w = Doc::bmp2().edits(case.edits).write();
     let line = match case.at {
         At::Key(p) => w.key(p),
         At::Header(p) => w.header(p),
         At::Line(n) => n,
         At::First(p) => w.first(p),
     };
-    assert_invalid(&w.text, case.path, line, case.words)
+    let e = assert_invalid(&w.text, case.path, line, case.words);
+    assert!(
+        !e.reason.contains("Raw") && !e.reason.contains("$__"),
+        "leaks an internal name: {e:?}"
+    );
+    e
+}
+
+/// Apply `edits` to the BMP-II document and validate the written text.
+#[track_caller]
+fn valid(edits: &[(&str, Op)]) -> Vehicle {
+    let w = Doc::bmp2().edits(edits).write();
+    Vehicle::from_toml_str(&w.text, FILE)
+        .unwrap_or_else(|e| panic!("the edited document should validate: {e}\n{}", w.text))
 }
 
 /// The edits that make the BMP-II's track tension a belt (sprocket 2.4 m,
@@ -561,11 +448,26 @@ macro_rules! belt_keeping_stiffness {
     };
 }
 
+/// The BMP-II's track tension made a belt (sprocket 2.4 m, idler −2.3 m,
+/// 30 kN), then `more` edits.
+macro_rules! belt {
+    ($($more:expr),*) => {
+        belt_keeping_stiffness!(("track_tension.stiffness_n_per_m", Op::Remove) $(, $more)*)
+    };
+}
+
 const GEOMETRY_CHECK_FRONT_SPRING: &str = "{ bar_diameter_m = 0.038, bar_length_m = 2.075, shear_modulus_pa = 84e9, arm_length_m = 0.325, arm_angle_deg = 30 }";
 const GEOMETRY_CHECK_FRONT_DAMPER: &str = "{ coefficient_compression_n_s_per_m = 70000, lever_length_m = 0.125, damper_arm_angle_deg = 36, arm_length_m = 0.325, arm_angle_deg = 30, stated_suspension_ratio = 0.26 }";
 
 /// Every bad document that is one row: (edits, error path, where, words).
 const CASES: &[Case] = &[
+    // TOML syntax (the others are textual changes of the written document).
+    Case {
+        edits: &[("stations[4].suspension", Op::Set("\"undamped"))],
+        path: "(document)",
+        at: At::Key("stations[4].suspension"),
+        words: &["string"],
+    },
     // Missing fields.
     Case {
         edits: &[("hull", Op::Remove)],
@@ -639,6 +541,29 @@ const CASES: &[Case] = &[
     bad!("name", "5", ["invalid type", "string"]),
     bad!("ground.damping_n_s_per_m", "true", ["invalid type"]),
     bad!("seat.mass_kg", "[90]", ["invalid type", "number"]),
+    // An array for a table, of the wrong length or of the right one: never
+    // read by position.
+    bad!(
+        "suspensions.undamped.travel",
+        "[0.15, 0.10]",
+        ["invalid type", "table"]
+    ),
+    bad!(
+        "suspensions.undamped.travel",
+        "[0.15, 0.10, 1.0e6]",
+        ["invalid type", "table"]
+    ),
+    bad!(
+        "hull",
+        "[10250, 29261.40, 7659.46]",
+        ["invalid type", "table"]
+    ),
+    // A number for a table.
+    bad!(
+        "suspensions.front_damped.travel",
+        "0.15",
+        ["invalid type", "table"]
+    ),
     // Non-finite values.
     Case {
         edits: &[("hull.mass_kg.value", Op::Set("nan"))],
@@ -790,6 +715,34 @@ const CASES: &[Case] = &[
         words: &["allowed"],
     },
     bad!("name", "\"  \"", ["empty"]),
+    // Stations as a set.
+    Case {
+        edits: &[("stations", Op::Items(&[]))],
+        path: "stations",
+        at: At::Key("stations"),
+        words: &["no station"],
+    },
+    Case {
+        edits: &[("stations", Op::Items(&[0, 1, 2, 3, 4, 5]))],
+        path: "stations",
+        at: At::Header("stations[0]"),
+        words: &["right side"],
+    },
+    Case {
+        edits: &[("stations", Op::Items(&[6, 7, 8, 9, 10, 11]))],
+        path: "stations",
+        at: At::Header("stations[0]"),
+        words: &["left side"],
+    },
+    // Station 2 (file index 1) moved onto station 1.
+    bad!("stations[1].x_m", "1.575", ["same point", "stations[0]"]),
+    // Right side, listed out of order: the later one in the file is reported.
+    Case {
+        edits: &[("stations[6].x_m", Op::Set("-1.795"))],
+        path: "stations[11].x_m",
+        at: At::Key("stations[11].x_m"),
+        words: &["same point", "stations[6]"],
+    },
     // Enumerated strings.
     bad!(
         "stations[2].suspension",
@@ -947,39 +900,27 @@ const CASES: &[Case] = &[
         words: &["not used", "none"],
     },
     Case {
-        edits: belt_keeping_stiffness!(
-            ("track_tension.stiffness_n_per_m", Op::Remove),
-            ("track_tension.tension_n", Op::Remove)
-        ),
+        edits: belt!(("track_tension.tension_n", Op::Remove)),
         path: "track_tension",
         at: At::Header("track_tension"),
         words: &["missing field", "tension_n", "belt"],
     },
     // Sprocket behind L1 (x = 1.575 m).
     Case {
-        edits: belt_keeping_stiffness!(
-            ("track_tension.stiffness_n_per_m", Op::Remove),
-            ("track_tension.sprocket_x_m", Op::Set("1.0"))
-        ),
+        edits: belt!(("track_tension.sprocket_x_m", Op::Set("1.0"))),
         path: "track_tension",
         at: At::Header("track_tension"),
         words: &["L1", "between"],
     },
     // Idler ahead of L6 (x = -1.885 m) but behind R6 (x = -1.795 m).
     Case {
-        edits: belt_keeping_stiffness!(
-            ("track_tension.stiffness_n_per_m", Op::Remove),
-            ("track_tension.idler_x_m", Op::Set("-1.85"))
-        ),
+        edits: belt!(("track_tension.idler_x_m", Op::Set("-1.85"))),
         path: "track_tension",
         at: At::Header("track_tension"),
         words: &["L6", "between"],
     },
     Case {
-        edits: belt_keeping_stiffness!(
-            ("track_tension.stiffness_n_per_m", Op::Remove),
-            ("track_tension.tension_n", Op::Set("0"))
-        ),
+        edits: belt!(("track_tension.tension_n", Op::Set("0"))),
         path: "track_tension.tension_n",
         at: At::Key("track_tension.tension_n"),
         words: &["positive"],
@@ -1014,6 +955,10 @@ fn every_case_is_rejected_at_its_field() {
     }
 }
 
+// ---------------------------------------------------------------------------
+// The document itself
+// ---------------------------------------------------------------------------
+
 /// The document round trip: BMP-II parsed and written back is the same
 /// vehicle, and each edit changes what it names.
 #[test]
@@ -1039,30 +984,64 @@ fn the_document_writes_the_bmp2_back() {
     assert!(!no_hull.text.contains("[hull]"));
 }
 
-// ---------------------------------------------------------------------------
-// The edit helpers themselves
-// ---------------------------------------------------------------------------
-
+/// Each [`Op`] and [`Written::with_line`] change what they name and nothing
+/// else, so a case cannot pass because its edit missed.
 #[test]
-fn edit_helpers_find_the_right_lines() {
-    let t = bmp2();
-    let n = line_of_key(&t, "[hull]", 0, "mass_kg");
-    let ls: Vec<&str> = t.lines().collect();
-    assert!(ls[n - 1].starts_with("mass_kg = { value = 10250"));
-    assert_eq!(ls[line_of_header(&t, "[hull]", 0) - 1], "[hull]");
-    assert!(ls[line_of_key(&t, ST, 3, "x_m") - 1].contains("a4 = 0.4 m"));
-    assert!(ls[line_of_key(&t, ST, 11, "x_m") - 1].contains("a12 = 1.795 m"));
-    let edited = set(&t, "[hull]", 0, "mass_kg", "1");
-    assert_eq!(edited.lines().nth(n - 1), Some("mass_kg = 1"));
-    assert_eq!(edited.lines().count(), t.lines().count());
+fn every_op_changes_what_it_names() {
+    let w = Doc::bmp2().write();
+    let n = w.text.lines().count();
+    let set = Doc::bmp2().edit("stations[3].x_m", Op::Set("1")).write();
+    assert_eq!(set.line_text(w.key("stations[3].x_m")), "x_m = 1");
+    assert_eq!(set.text.lines().count(), n);
+    let removed = Doc::bmp2().edit("seat.x_m", Op::Remove).write();
+    assert!(!removed.keys.contains_key("seat.x_m"));
+    assert_eq!(removed.text.lines().count(), n - 1);
+    let renamed = Doc::bmp2().edit("seat.x_m", Op::Rename("x_mm")).write();
+    assert!(!renamed.keys.contains_key("seat.x_m"));
+    let line = renamed.line_text(renamed.key("seat.x_mm"));
     assert_eq!(
-        remove(&t, "[hull]", 0, "mass_kg").lines().count(),
-        t.lines().count() - 1
+        line,
+        w.line_text(w.key("seat.x_m")).replacen("x_m", "x_mm", 1)
     );
+    assert_eq!(renamed.text.lines().count(), n);
+    let pushed = Doc::bmp2()
+        .edit(
+            "sensors",
+            Op::Push("{ name = \"a\", x_m = 0.0, y_m = 0.0 }"),
+        )
+        .write();
+    assert_eq!(pushed.line_text(pushed.header("sensors[1]")), "[[sensors]]");
+    assert_eq!(
+        pushed.line_text(pushed.key("sensors[1].name")),
+        "name = \"a\""
+    );
+    let items = Doc::bmp2().edit("stations", Op::Items(&[11, 0])).write();
+    assert!(
+        items
+            .line_text(items.key("stations[0].x_m"))
+            .contains("value = -1.795")
+    );
+    assert!(
+        items
+            .line_text(items.key("stations[1].x_m"))
+            .contains("value = 1.575")
+    );
+    assert!(!items.headers.contains_key("stations[2]"));
+    let none = Doc::bmp2().edit("stations", Op::Items(&[])).write();
+    assert_eq!(none.line_text(none.key("stations")), "stations = []");
+    assert!(!none.text.contains("[[stations]]"));
+    let t = w.with_line(w.header("hull"), |l| format!("{l} # note"));
+    let changed: Vec<(&str, &str)> = t
+        .lines()
+        .zip(w.text.lines())
+        .filter(|(a, b)| a != b)
+        .collect();
+    assert_eq!(changed, [("[hull] # note", "[hull]")]);
+    assert_eq!(t.lines().count(), n);
 }
 
 // ---------------------------------------------------------------------------
-// Positive cases
+// Valid files
 // ---------------------------------------------------------------------------
 
 #[test]
@@ -1114,12 +1093,29 @@ fn eq2_wheel_rate(d: f64, l: f64, g: f64, r: f64, phi_deg: f64) -> f64 {
 
 #[test]
 fn spring_from_torsion_bar_geometry_gets_the_eq2_rate() {
-    let mut t = bmp2();
-    for header in [FRONT, UNDAMPED, "[suspensions.rear_damped]"] {
-        t = remove(&t, header, 0, "spring.wheel_rate_n_per_m");
-        t = rename(&t, header, 0, "spring.geometry_check", "spring.torsion_bar");
-    }
-    let v = Vehicle::from_toml_str(&t, FILE).expect("torsion_bar springs are valid");
+    let v = valid(&[
+        (
+            "suspensions.front_damped.spring.wheel_rate_n_per_m",
+            Op::Remove,
+        ),
+        (
+            "suspensions.front_damped.spring.geometry_check",
+            Op::Rename("torsion_bar"),
+        ),
+        ("suspensions.undamped.spring.wheel_rate_n_per_m", Op::Remove),
+        (
+            "suspensions.undamped.spring.geometry_check",
+            Op::Rename("torsion_bar"),
+        ),
+        (
+            "suspensions.rear_damped.spring.wheel_rate_n_per_m",
+            Op::Remove,
+        ),
+        (
+            "suspensions.rear_damped.spring.geometry_check",
+            Op::Rename("torsion_bar"),
+        ),
+    ]);
     let expected = eq2_wheel_rate(0.038, 2.075, 84e9, 0.325, 30.0);
     assert!((expected - 104_609.0).abs() < 1.0, "{expected}");
     for s in &v.stations {
@@ -1136,11 +1132,20 @@ fn spring_from_torsion_bar_geometry_gets_the_eq2_rate() {
 
 #[test]
 fn damper_from_geometry_gets_c_c_n_squared() {
-    let mut t = bmp2();
-    t = remove(&t, FRONT, 0, "damper.compression_n_s_per_m");
-    t = remove(&t, FRONT, 0, "damper.rebound_n_s_per_m");
-    t = rename(&t, FRONT, 0, "damper.geometry_check", "damper.geometry");
-    let v = Vehicle::from_toml_str(&t, FILE).expect("damper geometry is valid");
+    let v = valid(&[
+        (
+            "suspensions.front_damped.damper.compression_n_s_per_m",
+            Op::Remove,
+        ),
+        (
+            "suspensions.front_damped.damper.rebound_n_s_per_m",
+            Op::Remove,
+        ),
+        (
+            "suspensions.front_damped.damper.geometry_check",
+            Op::Rename("geometry"),
+        ),
+    ]);
     // N = a sin α / (R cos θ), c = c_c N² (Table 1, Eq. 3).
     let n = 0.125 * 36f64.to_radians().sin() / (0.325 * 30f64.to_radians().cos());
     let c = 70000.0 * n * n;
@@ -1162,24 +1167,12 @@ fn damper_from_geometry_gets_c_c_n_squared() {
 
 #[test]
 fn shuffled_stations_are_sorted_the_same_way() {
-    let t = bmp2();
-    let first = section(&t, ST, 0).start;
-    let mut blocks: Vec<String> = (0..12)
-        .map(|i| {
-            let b = t[section(&t, ST, i)].to_string();
-            if b.ends_with('\n') { b } else { b + "\n" }
-        })
-        .collect();
     // A fixed permutation that mixes sides and reverses front/rear.
-    let order = [11, 3, 6, 0, 9, 5, 1, 10, 2, 8, 4, 7];
-    let shuffled: String = t[..first].to_string()
-        + &order
-            .iter()
-            .map(|&i| std::mem::take(&mut blocks[i]))
-            .collect::<String>();
-    assert_ne!(shuffled, t);
-    let a = Vehicle::from_toml_str(&t, FILE).unwrap();
-    let b = Vehicle::from_toml_str(&shuffled, FILE).unwrap();
+    let order: &'static [usize] = &[11, 3, 6, 0, 9, 5, 1, 10, 2, 8, 4, 7];
+    let shuffled = Doc::bmp2().edit("stations", Op::Items(order)).write();
+    assert_ne!(shuffled.text, Doc::bmp2().write().text);
+    let a = valid(&[]);
+    let b = Vehicle::from_toml_str(&shuffled.text, FILE).unwrap();
     assert_eq!(a.stations.len(), b.stations.len());
     for (sa, sb) in a.stations.iter().zip(&b.stations) {
         assert_eq!(sa.name, sb.name);
@@ -1196,27 +1189,9 @@ fn shuffled_stations_are_sorted_the_same_way() {
     }
 }
 
-fn belt(t: &str, sprocket_x_m: &str, idler_x_m: &str) -> String {
-    let t = set(t, "[track_tension]", 0, "model", "\"belt\"");
-    let t = remove(&t, "[track_tension]", 0, "stiffness_n_per_m");
-    let t = insert_after_header(&t, "[track_tension]", 0, "tension_n = 30000");
-    let t = insert_after_header(
-        &t,
-        "[track_tension]",
-        0,
-        &format!("sprocket_x_m = {sprocket_x_m}"),
-    );
-    insert_after_header(
-        &t,
-        "[track_tension]",
-        0,
-        &format!("idler_x_m = {idler_x_m}"),
-    )
-}
-
 #[test]
 fn belt_track_tension_validates() {
-    let v = Vehicle::from_toml_str(&belt(&bmp2(), "2.4", "-2.3"), FILE).expect("belt is valid");
+    let v = valid(belt!());
     match v.track_tension {
         TrackTension::Belt {
             tension_n,
@@ -1230,15 +1205,20 @@ fn belt_track_tension_validates() {
         other => panic!("expected a belt, got {other:?}"),
     }
     // Sprocket at the rear is fine too.
-    Vehicle::from_toml_str(&belt(&bmp2(), "-2.3", "2.4"), FILE).expect("rear sprocket is valid");
+    let v = valid(belt!(
+        ("track_tension.sprocket_x_m", Op::Set("-2.3")),
+        ("track_tension.idler_x_m", Op::Set("2.4"))
+    ));
+    assert!(matches!(
+        v.track_tension,
+        TrackTension::Belt { sprocket_x_m, .. } if sprocket_x_m.value == -2.3
+    ));
 }
 
 #[test]
 fn bare_number_and_value_source_table_give_the_same_value() {
-    let t = bmp2();
-    let bare = set(&t, "[hull]", 0, "mass_kg", "10250");
-    let a = Vehicle::from_toml_str(&t, FILE).unwrap();
-    let b = Vehicle::from_toml_str(&bare, FILE).unwrap();
+    let a = valid(&[]);
+    let b = valid(&[("hull.mass_kg", Op::Set("10250"))]);
     assert_eq!(a.hull.mass_kg.value, 10250.0);
     assert_eq!(b.hull.mass_kg.value, a.hull.mass_kg.value);
     assert_eq!(
@@ -1247,14 +1227,10 @@ fn bare_number_and_value_source_table_give_the_same_value() {
     );
     assert_eq!(b.hull.mass_kg.source, None);
     // Integer and float spellings, bare and in a table, agree.
-    let float_table = set(
-        &t,
-        "[hull]",
-        0,
-        "mass_kg",
-        "{ value = 10250.0, source = \"s\" }",
-    );
-    let c = Vehicle::from_toml_str(&float_table, FILE).unwrap();
+    let c = valid(&[(
+        "hull.mass_kg",
+        Op::Set("{ value = 10250.0, source = \"s\" }"),
+    )]);
     assert_eq!(c.hull.mass_kg.value, 10250.0);
     assert_eq!(c.hull.mass_kg.source.as_deref(), Some("s"));
     // Sources survive deep inside a station too.
@@ -1265,23 +1241,97 @@ fn bare_number_and_value_source_table_give_the_same_value() {
 }
 
 #[test]
+fn zero_damping_is_allowed() {
+    let v = valid(&[("seat.damping_n_s_per_m", Op::Set("0"))]);
+    assert_eq!(v.seat.damping_n_s_per_m.value, 0.0);
+}
+
+/// The seat just lighter than the hull is accepted (rows of [`CASES`]
+/// reject 1000 kg and 1500 kg on a 1000 kg hull).
+#[test]
+fn seat_just_lighter_than_the_hull_is_valid() {
+    let v = valid(&[
+        ("hull.mass_kg", Op::Set("1000")),
+        ("seat.mass_kg", Op::Set("999")),
+    ]);
+    assert_eq!(v.seat.mass_kg.value, 999.0);
+}
+
+/// Two stations at the same x on opposite sides are fine (on one side they
+/// are rows of [`CASES`]).
+#[test]
+fn same_x_on_opposite_sides_is_valid() {
+    let v = valid(&[("stations[6].x_m", Op::Set("1.575"))]);
+    let r1 = v.stations.iter().find(|s| s.name == "R1").unwrap();
+    assert_eq!(r1.x_m.value, 1.575);
+    assert_eq!(r1.x_m.value, v.stations[0].x_m.value);
+}
+
+#[test]
+fn other_linear_damping_choices_are_valid() {
+    for (word, value, c_l1) in [
+        ("rebound", "\"rebound\"", 690.93),
+        ("mean", "\"mean\"", 0.5 * (4732.0 + 690.93)),
+    ] {
+        let v = valid(&[("linear_damping", Op::Set(value))]);
+        assert_eq!(v.linear_damping.as_str(), word);
+        let d = v.stations[0].damper.as_ref().unwrap();
+        assert!((v.linear_damping.pick(d) - c_l1).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn no_track_tension_is_valid() {
+    let v = valid(&[("track_tension", Op::Remove)]);
+    assert_eq!(v.track_tension, TrackTension::None);
+    let v = valid(&[
+        ("track_tension.stiffness_n_per_m", Op::Remove),
+        ("track_tension.model", Op::Set("\"none\"")),
+    ]);
+    assert_eq!(v.track_tension, TrackTension::None);
+}
+
+/// A second sensor with a distinct name is fine (a repeated name is a row of
+/// [`CASES`]).
+#[test]
+fn a_second_sensor_with_its_own_name_is_valid() {
+    let v = valid(&[(
+        "sensors",
+        Op::Push("{ name = \"engine_deck\", x_m = -1.0, y_m = 0.5 }"),
+    )]);
+    assert_eq!(v.sensors.len(), 2);
+    assert_eq!(v.sensors[1].name, "engine_deck");
+}
+
+// ---------------------------------------------------------------------------
+// Files
+// ---------------------------------------------------------------------------
+
+#[test]
 fn from_file_reads_and_names_the_file() {
     let dir = std::env::temp_dir();
     let path = dir.join(format!("trackride-validation-{}.toml", std::process::id()));
-    std::fs::write(&path, set(&bmp2(), "[hull]", 0, "mass_kg", "0")).unwrap();
+    let bad = Doc::bmp2().edit("hull.mass_kg", Op::Set("0")).write();
+    std::fs::write(&path, &bad.text).unwrap();
     let got = Vehicle::from_file(&path);
     let good_path = dir.join(format!(
         "trackride-validation-ok-{}.toml",
         std::process::id()
     ));
-    std::fs::write(&good_path, BMP2_TOML).unwrap();
+    std::fs::write(&good_path, Doc::bmp2().write().text).unwrap();
     let good = Vehicle::from_file(&good_path);
     std::fs::remove_file(&path).unwrap();
     std::fs::remove_file(&good_path).unwrap();
     match got {
-        Err(VehicleError::Invalid { file, path: p, .. }) => {
+        Err(VehicleError::Invalid {
+            file,
+            path: p,
+            line,
+            ..
+        }) => {
             assert_eq!(file, path.display().to_string());
             assert_eq!(p, "hull.mass_kg");
+            assert_eq!(line, bad.key("hull.mass_kg"));
         }
         other => panic!("expected Invalid, got {other:?}"),
     }
@@ -1312,254 +1362,32 @@ fn from_file_on_a_missing_path_is_an_io_error_naming_it() {
 }
 
 // ---------------------------------------------------------------------------
-// TOML syntax
+// TOML syntax: one textual change of the written document
 // ---------------------------------------------------------------------------
 
 #[test]
 fn syntax_error_unclosed_header() {
-    let t = replace_unique(&bmp2(), "\n[seat]\n", "\n[seat\n");
-    let line = line_starting(&t, "[seat");
+    let w = Doc::bmp2().write();
+    let line = w.header("seat");
+    let t = w.with_line(line, |l| {
+        assert_eq!(l, "[seat]");
+        "[seat".to_string()
+    });
     assert_invalid(&t, "(document)", line, &["expected"]);
 }
 
 #[test]
-fn syntax_error_unterminated_string() {
-    let t = set(&bmp2(), ST, 4, "suspension", "\"undamped");
-    let line = line_of_key(&t, ST, 4, "suspension");
-    assert_invalid(&t, "(document)", line, &["string"]);
-}
-
-#[test]
 fn syntax_error_duplicate_key() {
-    let t = insert_after_header(&bmp2(), "[seat]", 0, "x_m = 1.0");
-    // The original `x_m` line, one further down after the insertion.
-    let second = line_of_key(&bmp2(), "[seat]", 0, "x_m") + 1;
-    assert!(
-        t.lines()
-            .nth(second - 1)
-            .unwrap()
-            .starts_with("x_m = { value = 1.9")
+    let w = Doc::bmp2().write();
+    let t = w.with_line(w.header("seat"), |l| format!("{l}\nx_m = 1.0"));
+    // The document's own `x_m` line, one further down after the insertion.
+    let second = w.key("seat.x_m") + 1;
+    assert_eq!(
+        t.lines().nth(second - 1).unwrap(),
+        w.line_text(w.key("seat.x_m"))
     );
+    assert!(w.line_text(w.key("seat.x_m")).contains("value = 1.9"));
     assert_invalid(&t, "(document)", second, &["duplicate key"]);
-}
-
-// ---------------------------------------------------------------------------
-// Missing fields
-// ---------------------------------------------------------------------------
-
-// ---------------------------------------------------------------------------
-// Unknown fields
-// ---------------------------------------------------------------------------
-
-#[test]
-fn unknown_field_in_a_value_source_table() {
-    let t = edit_in_key(
-        &bmp2(),
-        "[hull]",
-        0,
-        "pitch_inertia_kg_m2",
-        "source",
-        "sorce",
-    );
-    let line = line_of_key(&t, "[hull]", 0, "pitch_inertia_kg_m2");
-    let e = assert_invalid(
-        &t,
-        "hull.pitch_inertia_kg_m2.sorce",
-        line,
-        &["unknown field", "sorce", "value", "source"],
-    );
-    // The column points at the misspelt key.
-    let text_line = t.lines().nth(line - 1).unwrap();
-    assert_eq!(e.column, text_line.find("sorce").unwrap() + 1, "{e:?}");
-}
-
-// ---------------------------------------------------------------------------
-// Wrong types
-// ---------------------------------------------------------------------------
-
-#[test]
-fn array_for_a_table_is_rejected() {
-    // An array of the wrong length.
-    let t = set(&bmp2(), UNDAMPED, 0, "travel", "[0.15, 0.10]");
-    let line = line_of_key(&t, UNDAMPED, 0, "travel");
-    let e = assert_invalid(
-        &t,
-        "suspensions.undamped.travel",
-        line,
-        &["invalid type", "table"],
-    );
-    assert!(!e.reason.contains("Raw"), "leaks a Rust type name: {e:?}");
-    // An array of the right length must not be read by position either.
-    let t = set(&bmp2(), UNDAMPED, 0, "travel", "[0.15, 0.10, 1.0e6]");
-    assert_invalid(
-        &t,
-        "suspensions.undamped.travel",
-        line,
-        &["invalid type", "table"],
-    );
-    // Same for a top-level table.
-    let t = remove_section(&bmp2(), "[hull]", 0);
-    let t = insert_after_line(&t, "linear_damping =", "hull = [10250, 29261.40, 7659.46]");
-    let line = line_starting(&t, "hull = [");
-    assert_invalid(&t, "hull", line, &["invalid type", "table"]);
-}
-
-#[test]
-fn number_for_a_table() {
-    let t = set(&bmp2(), FRONT, 0, "travel", "0.15");
-    let line = line_of_key(&t, FRONT, 0, "travel");
-    let e = assert_invalid(
-        &t,
-        "suspensions.front_damped.travel",
-        line,
-        &["invalid type", "table"],
-    );
-    assert!(!e.reason.contains("Raw"), "leaks a Rust type name: {e:?}");
-}
-
-// ---------------------------------------------------------------------------
-// Non-finite values
-// ---------------------------------------------------------------------------
-
-// ---------------------------------------------------------------------------
-// Values out of range
-// ---------------------------------------------------------------------------
-
-#[test]
-fn zero_damping_is_allowed() {
-    let t = set(&bmp2(), "[seat]", 0, "damping_n_s_per_m", "0");
-    let v = Vehicle::from_toml_str(&t, FILE).expect("an undamped seat is valid");
-    assert_eq!(v.seat.damping_n_s_per_m.value, 0.0);
-}
-
-/// The seat just lighter than the hull is accepted (the rows above reject
-/// 1000 kg and 1500 kg on a 1000 kg hull).
-#[test]
-fn seat_just_lighter_than_the_hull_is_valid() {
-    let w = Doc::bmp2()
-        .edit("hull.mass_kg", Op::Set("1000"))
-        .edit("seat.mass_kg", Op::Set("999"))
-        .write();
-    Vehicle::from_toml_str(&w.text, FILE).expect("seat lighter than hull is valid");
-}
-
-// ---------------------------------------------------------------------------
-// Stations as a set
-// ---------------------------------------------------------------------------
-
-/// The text with the given `[[stations]]` blocks removed.
-fn without_stations(text: &str, which: &[usize]) -> String {
-    let mut t = text.to_string();
-    let mut which = which.to_vec();
-    which.sort_unstable();
-    for &i in which.iter().rev() {
-        t = remove_section(&t, ST, i);
-    }
-    t
-}
-
-#[test]
-fn empty_stations() {
-    let t = without_stations(&bmp2(), &(0..12).collect::<Vec<_>>());
-    assert!(!t.contains(ST));
-    let t = insert_after_line(&t, "linear_damping =", "stations = []");
-    let line = line_starting(&t, "stations = []");
-    assert_invalid(&t, "stations", line, &["no station"]);
-}
-
-#[test]
-fn no_station_on_one_side() {
-    let t = without_stations(&bmp2(), &[6, 7, 8, 9, 10, 11]);
-    let line = line_of_header(&t, ST, 0);
-    assert_invalid(&t, "stations", line, &["right side"]);
-    let t = without_stations(&bmp2(), &[0, 1, 2, 3, 4, 5]);
-    let line = line_of_header(&t, ST, 0);
-    assert_invalid(&t, "stations", line, &["left side"]);
-}
-
-#[test]
-fn two_stations_at_the_same_point() {
-    // Station 2 (file index 1) moved onto station 1.
-    let t = set(&bmp2(), ST, 1, "x_m", "1.575");
-    let line = line_of_key(&t, ST, 1, "x_m");
-    let e = assert_invalid(&t, "stations[1].x_m", line, &["same point", "stations[0]"]);
-    let ls: Vec<&str> = t.lines().collect();
-    assert_eq!(ls[e.line - 1], "x_m = 1.575");
-    // Right side, listed out of order: the later one in the file is reported.
-    let t = set(&bmp2(), ST, 6, "x_m", "-1.795");
-    let line = line_of_key(&t, ST, 6, "x_m");
-    assert_invalid(
-        &t,
-        "stations[11].x_m",
-        line_of_key(&t, ST, 11, "x_m"),
-        &["same point", "stations[6]"],
-    );
-    assert_ne!(line, line_of_key(&t, ST, 11, "x_m"));
-    // Same x on opposite sides is fine.
-    let t = set(&bmp2(), ST, 6, "x_m", "1.575");
-    Vehicle::from_toml_str(&t, FILE).expect("opposite sides may share x");
-}
-
-// ---------------------------------------------------------------------------
-// Springs and dampers given twice or not at all
-// ---------------------------------------------------------------------------
-
-// ---------------------------------------------------------------------------
-// Enumerated strings
-// ---------------------------------------------------------------------------
-
-#[test]
-fn other_linear_damping_choices_are_valid() {
-    for (word, c_l1) in [("rebound", 690.93), ("mean", 0.5 * (4732.0 + 690.93))] {
-        let t = replace_unique(
-            &bmp2(),
-            "linear_damping = \"compression\"",
-            &format!("linear_damping = \"{word}\""),
-        );
-        let v = Vehicle::from_toml_str(&t, FILE).unwrap();
-        assert_eq!(v.linear_damping.as_str(), word);
-        let d = v.stations[0].damper.as_ref().unwrap();
-        assert!((v.linear_damping.pick(d) - c_l1).abs() < 1e-9);
-    }
-}
-
-// ---------------------------------------------------------------------------
-// Track tension
-// ---------------------------------------------------------------------------
-
-const TT: &str = "[track_tension]";
-
-#[test]
-fn no_track_tension_is_valid() {
-    let v = Vehicle::from_toml_str(&remove_section(&bmp2(), TT, 0), FILE).unwrap();
-    assert_eq!(v.track_tension, TrackTension::None);
-    let t = set(
-        &remove(&bmp2(), TT, 0, "stiffness_n_per_m"),
-        TT,
-        0,
-        "model",
-        "\"none\"",
-    );
-    let v = Vehicle::from_toml_str(&t, FILE).unwrap();
-    assert_eq!(v.track_tension, TrackTension::None);
-}
-
-// ---------------------------------------------------------------------------
-// Sensors
-// ---------------------------------------------------------------------------
-
-/// A second sensor with a distinct name is fine (a repeated name is a row of
-/// `CASES`).
-#[test]
-fn a_second_sensor_with_its_own_name_is_valid() {
-    let w = Doc::bmp2()
-        .edit(
-            "sensors",
-            Op::Push("{ name = \"engine_deck\", x_m = -1.0, y_m = 0.5 }"),
-        )
-        .write();
-    let v = Vehicle::from_toml_str(&w.text, FILE).unwrap();
-    assert_eq!(v.sensors.len(), 2);
 }
 
 // ---------------------------------------------------------------------------
@@ -1567,26 +1395,39 @@ fn a_second_sensor_with_its_own_name_is_valid() {
 // ---------------------------------------------------------------------------
 
 #[test]
+fn unknown_field_in_a_value_source_table() {
+    let w = Doc::bmp2()
+        .edit("hull.pitch_inertia_kg_m2.source", Op::Rename("sorce"))
+        .write();
+    let line = w.key("hull.pitch_inertia_kg_m2");
+    let e = assert_invalid(
+        &w.text,
+        "hull.pitch_inertia_kg_m2.sorce",
+        line,
+        &["unknown field", "sorce", "value", "source"],
+    );
+    // The column points at the misspelt key.
+    assert_eq!(
+        e.column,
+        w.line_text(line).find("sorce").unwrap() + 1,
+        "{e:?}"
+    );
+}
+
+#[test]
 fn column_counts_characters_not_bytes() {
     // A multi-byte source note before the bad value on the same line.
-    let t = edit_in_key(
-        &bmp2(),
-        UNDAMPED,
-        0,
-        "travel",
-        "rebound_m = { value = 0.10, source = \"assumed\" }",
-        "rebound_m = nan",
-    );
-    let t = edit_in_key(
-        &t,
-        UNDAMPED,
-        0,
-        "travel",
-        "bump_m = { value = 0.15, source = \"assumed\" }",
-        "bump_m = { value = 0.15, source = \"assumed → ϕ ≈ 30°\" }",
-    );
-    let line = line_of_key(&t, UNDAMPED, 0, "travel");
-    let text_line = t.lines().nth(line - 1).unwrap();
+    let w = Doc::bmp2()
+        .edit(
+            "suspensions.undamped.travel",
+            Op::Set(
+                "{ bump_m = { value = 0.15, source = \"assumed → ϕ ≈ 30°\" }, \
+                 rebound_m = nan, stop_stiffness_n_per_m = 1.0e6 }",
+            ),
+        )
+        .write();
+    let line = w.key("suspensions.undamped.travel");
+    let text_line = w.line_text(line);
     let byte = text_line.find("nan").unwrap();
     let chars = text_line[..byte].chars().count();
     assert!(
@@ -1594,7 +1435,7 @@ fn column_counts_characters_not_bytes() {
         "the edit must put multi-byte characters before the error"
     );
     let e = assert_invalid(
-        &t,
+        &w.text,
         "suspensions.undamped.travel.rebound_m",
         line,
         &["finite"],
@@ -1604,9 +1445,12 @@ fn column_counts_characters_not_bytes() {
 
 #[test]
 fn column_of_a_simple_error() {
-    let t = set(&bmp2(), ST, 5, "wheel_mass_kg", "0");
-    let e = invalid(&t);
+    let w = Doc::bmp2()
+        .edit("stations[5].wheel_mass_kg", Op::Set("0"))
+        .write();
+    let e = invalid(&w.text);
     assert_eq!(e.path, "stations[5].wheel_mass_kg");
+    assert_eq!(e.line, w.key("stations[5].wheel_mass_kg"));
     assert_eq!(e.column, "wheel_mass_kg = ".len() + 1);
 }
 
@@ -1636,7 +1480,12 @@ fn empty_and_garbage_inputs_give_errors_not_panics() {
 
 #[test]
 fn inserting_odd_characters_anywhere_never_panics() {
-    let t = bmp2();
+    // The written document, with a comment line and a commented header so
+    // the insertions land in comments too.
+    let w = Doc::bmp2().write();
+    let t = w.with_line(w.header("hull"), |l| {
+        format!("# the hull, ϕ ≈ 30°\n{l}  # sprung mass")
+    });
     for ins in [
         "é", "😀", "\"", "[", "=", "{", "\u{0}", "\r", "\"é", "\n\"ϕ",
     ] {
@@ -1649,47 +1498,20 @@ fn inserting_odd_characters_anywhere_never_panics() {
     }
 }
 
-/// Every `key = value` line of the BMP-II file, in turn, given a value of a
-/// type no key accepts: the error names that key and that line, and no
+/// Every `key = value` line of the BMP-II document, in turn, given a value
+/// of a type no key accepts: the error names that key and that line, and no
 /// internal name (Rust type, serde marker) leaks into the message.
 #[test]
 fn every_key_with_a_wrong_type_is_reported_at_its_line() {
-    let t = bmp2();
-    let mut section_path = String::new();
-    let mut station = None::<usize>;
-    let mut sensor = None::<usize>;
+    let w = Doc::bmp2().write();
     let mut checked = 0;
-    for (k, r) in lines(&t).into_iter().enumerate() {
-        let line = &t[r.clone()];
-        if line.starts_with("[[stations]]") {
-            station = Some(station.map_or(0, |i| i + 1));
-            section_path = format!("stations[{}]", station.unwrap());
-            continue;
-        }
-        if line.starts_with("[[sensors]]") {
-            sensor = Some(sensor.map_or(0, |i| i + 1));
-            section_path = format!("sensors[{}]", sensor.unwrap());
-            continue;
-        }
-        if let Some(h) = line.strip_prefix('[') {
-            section_path = h.trim_end().trim_end_matches(']').to_string();
-            continue;
-        }
-        let Some((key, _)) = line.split_once(" = ") else {
-            continue;
-        };
-        if key.starts_with('#') || key.is_empty() {
-            continue;
-        }
-        let edited = format!("{}{key} = [true]{}", &t[..r.start], &t[r.end..]);
-        let e = invalid(&edited);
-        let path = if section_path.is_empty() {
-            key.to_string()
-        } else {
-            format!("{section_path}.{key}")
-        };
-        assert_eq!(e.path, path, "line {}: {e:?}", k + 1);
-        assert_eq!(e.line, k + 1, "{e:?}");
+    for (path, key) in &w.key_lines {
+        let edited = Doc::bmp2().edit(path, Op::Set("[true]")).write();
+        let line = edited.key(path);
+        assert_eq!(edited.line_text(line), format!("{key} = [true]"));
+        let e = invalid(&edited.text);
+        assert_eq!(e.path, *path, "line {line}: {e:?}");
+        assert_eq!(e.line, line, "{e:?}");
         assert_eq!(e.column, key.len() + 4, "{e:?}");
         // toml words the enum case (`side`) its own way.
         assert!(
