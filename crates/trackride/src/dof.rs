@@ -1,13 +1,20 @@
 //! Degrees of freedom of the 2N + 4 model (docs/model.md §1), in their fixed order
 //! `q = [Z_h, θ, φ, Z_s, z_1 … z_2N]`.
 //!
-//! [`Dof`] names a coordinate in the public API of the model (element
-//! couplings, outputs); the `usize` constants are the same coordinates as
-//! indices into `q` and the rows of the matrices.
+//! [`Dof`] names a coordinate everywhere in the public API (element
+//! couplings, outputs, modes, paper targets). Vectors over the DOFs (`q`,
+//! mode shapes, energy shares) and the rows of M, C, K stay plain slices,
+//! indexed by [`Dof::index`]; [`crate::Model::dofs`] lists a model's DOFs.
 
 use serde::Serialize;
 
+/// Number of hull and seat DOFs before the first road wheel in `q`.
+const FIRST_WHEEL: usize = 4;
+
 /// One coordinate of `q`: a hull motion, the seat, or a road wheel.
+///
+/// Serialises as its index in `q` (a JSON number); its machine name needs the
+/// station names ([`Dof::id`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
 pub struct Dof(usize);
 
@@ -21,7 +28,7 @@ impl Dof {
     /// Driver seat bounce Z_s, m, up positive.
     pub const SEAT_BOUNCE: Dof = Dof(3);
 
-    /// Road wheel `station` (0-based, paper order).
+    /// Road wheel `station` (0-based, paper order): index `4 + station` of `q`.
     pub const fn wheel(station: usize) -> Dof {
         Dof(FIRST_WHEEL + station)
     }
@@ -29,6 +36,12 @@ impl Dof {
     /// The coordinate at index `index` of `q`.
     pub const fn from_index(index: usize) -> Dof {
         Dof(index)
+    }
+
+    /// Number of DOFs of a model with `n_stations` road-wheel stations:
+    /// `n_stations + 4` (2N + 4 for N stations a side).
+    pub const fn count(n_stations: usize) -> usize {
+        FIRST_WHEEL + n_stations
     }
 
     /// Index of the coordinate in `q` (and row of M, C, K).
@@ -45,57 +58,50 @@ impl Dof {
         }
     }
 
+    /// Whether the coordinate is a road wheel's bounce.
+    pub const fn is_wheel(self) -> bool {
+        self.0 >= FIRST_WHEEL
+    }
+
     /// Whether the coordinate is an angle (rad) rather than a length (m).
     pub const fn is_rotation(self) -> bool {
-        self.0 == HULL_PITCH || self.0 == HULL_ROLL
+        self.0 == Dof::HULL_PITCH.0 || self.0 == Dof::HULL_ROLL.0
     }
-}
 
-/// Index of [`Dof::HULL_BOUNCE`] in `q`.
-pub const HULL_BOUNCE: usize = Dof::HULL_BOUNCE.index();
-/// Index of [`Dof::HULL_PITCH`] in `q`.
-pub const HULL_PITCH: usize = Dof::HULL_PITCH.index();
-/// Index of [`Dof::HULL_ROLL`] in `q`.
-pub const HULL_ROLL: usize = Dof::HULL_ROLL.index();
-/// Index of [`Dof::SEAT_BOUNCE`] in `q`.
-pub const SEAT_BOUNCE: usize = Dof::SEAT_BOUNCE.index();
-/// Index of the first road-wheel DOF; wheel `i` (0-based station index) is `FIRST_WHEEL + i`.
-pub const FIRST_WHEEL: usize = 4;
-
-/// Index in `q` of road wheel `station` (0-based, paper order): [`Dof::wheel`].
-pub const fn wheel(station: usize) -> usize {
-    FIRST_WHEEL + station
-}
-
-/// Machine name of a DOF: `hull_bounce`, `hull_pitch`, `hull_roll`,
-/// `seat_bounce`, `wheel_L1` … (`station_names` in paper order).
-pub fn dof_id(dof: usize, station_names: &[String]) -> String {
-    match dof {
-        HULL_BOUNCE => "hull_bounce".into(),
-        HULL_PITCH => "hull_pitch".into(),
-        HULL_ROLL => "hull_roll".into(),
-        SEAT_BOUNCE => "seat_bounce".into(),
-        d => format!("wheel_{}", station_names[d - FIRST_WHEEL]),
+    /// Machine name: `hull_bounce`, `hull_pitch`, `hull_roll`,
+    /// `seat_bounce`, `wheel_L1` … (`station_names` in paper order, as
+    /// [`crate::Model::station_names`]).
+    ///
+    /// # Panics
+    /// For a wheel of a station beyond `station_names`.
+    pub fn id(self, station_names: &[String]) -> String {
+        match self {
+            Dof::HULL_BOUNCE => "hull_bounce".into(),
+            Dof::HULL_PITCH => "hull_pitch".into(),
+            Dof::HULL_ROLL => "hull_roll".into(),
+            Dof::SEAT_BOUNCE => "seat_bounce".into(),
+            Dof(d) => format!("wheel_{}", station_names[d - FIRST_WHEEL]),
+        }
     }
-}
 
-/// Human name of the motion of a DOF: `hull bounce`, `wheel L3 bounce`, ….
-pub fn dof_motion_name(dof: usize, station_names: &[String]) -> String {
-    match dof {
-        HULL_BOUNCE => "hull bounce".into(),
-        HULL_PITCH => "hull pitch".into(),
-        HULL_ROLL => "hull roll".into(),
-        SEAT_BOUNCE => "seat bounce".into(),
-        d => format!("wheel {} bounce", station_names[d - FIRST_WHEEL]),
+    /// Human name of the motion: `hull bounce`, `seat bounce`, `wheel L3
+    /// bounce`, … (`station_names` as for [`Dof::id`]).
+    ///
+    /// # Panics
+    /// For a wheel of a station beyond `station_names`.
+    pub fn motion_name(self, station_names: &[String]) -> String {
+        match self {
+            Dof::HULL_BOUNCE => "hull bounce".into(),
+            Dof::HULL_PITCH => "hull pitch".into(),
+            Dof::HULL_ROLL => "hull roll".into(),
+            Dof::SEAT_BOUNCE => "seat bounce".into(),
+            Dof(d) => format!("wheel {} bounce", station_names[d - FIRST_WHEEL]),
+        }
     }
-}
 
-/// Unit of a DOF coordinate: `m` or `rad`.
-pub fn dof_unit(dof: usize) -> &'static str {
-    if Dof::from_index(dof).is_rotation() {
-        "rad"
-    } else {
-        "m"
+    /// SI unit of the coordinate: `rad` for pitch and roll, `m` otherwise.
+    pub const fn unit(self) -> &'static str {
+        if self.is_rotation() { "rad" } else { "m" }
     }
 }
 
@@ -116,5 +122,64 @@ impl Side {
             Side::Left => "left",
             Side::Right => "right",
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names() -> Vec<String> {
+        ["L1", "L2", "R1", "R2"].map(String::from).to_vec()
+    }
+
+    #[test]
+    fn ids_motion_names_and_units_follow_the_order_of_q() {
+        let st = names();
+        let all: Vec<Dof> = (0..Dof::count(st.len())).map(Dof::from_index).collect();
+        let ids: Vec<String> = all.iter().map(|d| d.id(&st)).collect();
+        assert_eq!(
+            ids,
+            [
+                "hull_bounce",
+                "hull_pitch",
+                "hull_roll",
+                "seat_bounce",
+                "wheel_L1",
+                "wheel_L2",
+                "wheel_R1",
+                "wheel_R2"
+            ]
+        );
+        assert_eq!(Dof::HULL_ROLL.motion_name(&st), "hull roll");
+        assert_eq!(Dof::wheel(2).motion_name(&st), "wheel R1 bounce");
+        let units: Vec<&str> = all.iter().map(|d| d.unit()).collect();
+        assert_eq!(units, ["m", "rad", "rad", "m", "m", "m", "m", "m"]);
+    }
+
+    #[test]
+    fn a_wheel_knows_its_station_and_hull_and_seat_have_none() {
+        for i in 0..5 {
+            let w = Dof::wheel(i);
+            assert_eq!(w.station(), Some(i));
+            assert!(w.is_wheel() && !w.is_rotation());
+            assert_eq!(Dof::from_index(w.index()), w);
+        }
+        for d in [
+            Dof::HULL_BOUNCE,
+            Dof::HULL_PITCH,
+            Dof::HULL_ROLL,
+            Dof::SEAT_BOUNCE,
+        ] {
+            assert_eq!(d.station(), None);
+            assert!(!d.is_wheel());
+        }
+        assert_eq!(Dof::count(12), 16);
+    }
+
+    #[test]
+    fn serialises_as_its_index_in_q() {
+        assert_eq!(serde_json::to_string(&Dof::wheel(2)).unwrap(), "6");
+        assert_eq!(serde_json::to_string(&Dof::HULL_PITCH).unwrap(), "1");
     }
 }

@@ -8,7 +8,7 @@ use num_complex::Complex64;
 use thiserror::Error;
 
 use crate::linalg::{self, LinalgError, Matrix};
-use crate::model::{Model, dof};
+use crate::model::{Dof, Model};
 
 /// Errors of the modal analysis.
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -40,8 +40,8 @@ pub struct UndampedMode {
     /// the wheels together hold more energy than the dominant hull or seat
     /// DOF.
     pub name: String,
-    /// Index of the DOF with the largest share.
-    pub dominant_dof: usize,
+    /// The DOF with the largest share (serialised as its index in `q`).
+    pub dominant_dof: Dof,
     /// Kinetic-energy share of what `name` names (the dominant DOF, or all
     /// wheels together), 0–1.
     pub energy_share: f64,
@@ -67,8 +67,8 @@ pub struct DampedMode {
     /// Name after the dominant DOF by kinetic-energy share of the
     /// displacement part, as [`UndampedMode::name`].
     pub name: String,
-    /// Index of the DOF with the largest share.
-    pub dominant_dof: usize,
+    /// The DOF with the largest share (serialised as its index in `q`).
+    pub dominant_dof: Dof,
     /// Energy share of what `name` names, 0–1.
     pub energy_share: f64,
     /// Energy share of every DOF (sums to 1).
@@ -336,13 +336,13 @@ fn shape_by_inverse_iteration(
 /// wheel modes of a vehicle with many stations, where each wheel holds a few
 /// per cent), `wheel hop (k wheels) with hull bounce` and the wheels' total
 /// share, k counting the wheels that hold at least 1 % of it.
-fn mode_name(shares: &[f64], dominant_dof: usize, station_names: &[String]) -> (String, f64) {
-    let own = shares[dominant_dof];
-    let motion = dof::dof_motion_name(dominant_dof, station_names);
-    if dominant_dof >= dof::FIRST_WHEEL {
+fn mode_name(shares: &[f64], dominant_dof: Dof, station_names: &[String]) -> (String, f64) {
+    let own = shares[dominant_dof.index()];
+    let motion = dominant_dof.motion_name(station_names);
+    if dominant_dof.is_wheel() {
         return (motion, own);
     }
-    let wheels = &shares[dof::FIRST_WHEEL.min(shares.len())..];
+    let wheels = &shares[Dof::wheel(0).index().min(shares.len())..];
     let total: f64 = wheels.iter().sum();
     if total <= own {
         return (motion, own);
@@ -352,8 +352,8 @@ fn mode_name(shares: &[f64], dominant_dof: usize, station_names: &[String]) -> (
     (format!("wheel hop ({k} {plural}) with {motion}"), total)
 }
 
-/// Normalise shares to sum 1 and pick the largest.
-fn dominant(mut shares: Vec<f64>) -> (usize, f64, Vec<f64>) {
+/// Normalise shares (indexed by [`Dof::index`]) to sum 1 and pick the largest.
+fn dominant(mut shares: Vec<f64>) -> (Dof, f64, Vec<f64>) {
     let total: f64 = shares.iter().sum();
     if total > 0.0 {
         for s in &mut shares {
@@ -366,18 +366,21 @@ fn dominant(mut shares: Vec<f64>) -> (usize, f64, Vec<f64>) {
             best = j;
         }
     }
-    (best, shares[best], shares)
+    (Dof::from_index(best), shares[best], shares)
 }
 
 /// Pair each requested DOF with a distinct mode: greedily by the largest
-/// energy share of that DOF in a mode. `shares[m][d]` is the share of DOF d in
-/// mode m. Returns, per requested DOF, the mode index (or `None` when there
-/// are fewer modes than requests).
-pub fn assign_modes_to_dofs(shares: &[&[f64]], dofs: &[usize]) -> Vec<Option<usize>> {
+/// energy share of that DOF in a mode. `shares[m][d.index()]` is the share of
+/// DOF d in mode m. Returns, per requested DOF, the mode index (or `None` when
+/// there are fewer modes than requests).
+///
+/// # Panics
+/// When a requested DOF is beyond a mode's shares.
+pub fn assign_modes_to_dofs(shares: &[&[f64]], dofs: &[Dof]) -> Vec<Option<usize>> {
     let mut cand: Vec<(f64, usize, usize)> = Vec::new();
     for (r, &d) in dofs.iter().enumerate() {
         for (m, s) in shares.iter().enumerate() {
-            cand.push((s[d], r, m));
+            cand.push((s[d.index()], r, m));
         }
     }
     cand.sort_by(|a, b| b.0.total_cmp(&a.0));

@@ -4,24 +4,24 @@
 //! results: the tool prints them beside its own numbers and never uses them
 //! as inputs.
 
-use crate::model::dof;
+use crate::model::Dof;
 use serde::Serialize;
 
 /// What a Table 4 row describes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Table4Target {
-    /// A hull or seat DOF (`dof::HULL_BOUNCE` …).
-    Body(usize),
+    /// A hull or seat DOF ([`Dof::HULL_BOUNCE`] …).
+    Body(Dof),
     /// Wheel station in paper numbering (1..12: left 1–6, right 7–12).
     WheelStation(usize),
 }
 
 impl Table4Target {
     /// The model DOF this row names, given the number of stations.
-    pub fn dof(self, n_stations: usize) -> Option<usize> {
+    pub fn dof(self, n_stations: usize) -> Option<Dof> {
         match self {
             Table4Target::Body(d) => Some(d),
-            Table4Target::WheelStation(k) if k >= 1 && k <= n_stations => Some(dof::wheel(k - 1)),
+            Table4Target::WheelStation(k) if k >= 1 && k <= n_stations => Some(Dof::wheel(k - 1)),
             Table4Target::WheelStation(_) => None,
         }
     }
@@ -31,18 +31,18 @@ impl Table4Target {
 pub const TABLE4_NATURAL_FREQUENCIES: [(&str, Table4Target, f64); 16] = [
     (
         "sprung mass bounce",
-        Table4Target::Body(dof::HULL_BOUNCE),
+        Table4Target::Body(Dof::HULL_BOUNCE),
         2.38,
     ),
     (
         "sprung mass pitch",
-        Table4Target::Body(dof::HULL_PITCH),
+        Table4Target::Body(Dof::HULL_PITCH),
         1.42,
     ),
-    ("sprung mass roll", Table4Target::Body(dof::HULL_ROLL), 0.82),
+    ("sprung mass roll", Table4Target::Body(Dof::HULL_ROLL), 0.82),
     (
         "driver seat bounce",
-        Table4Target::Body(dof::SEAT_BOUNCE),
+        Table4Target::Body(Dof::SEAT_BOUNCE),
         2.25,
     ),
     (

@@ -27,7 +27,7 @@
 //!   position, the wheel rests on its bump stop).
 
 use crate::modal::ModalError;
-use crate::model::{Model, dof};
+use crate::model::{Dof, Model};
 use crate::statics::{self, StaticError, StaticSolution};
 
 pub use crate::vehicle::{Finding, Severity, Subject};
@@ -128,7 +128,7 @@ fn mechanism(vehicle: &Vehicle, modes: &[crate::modal::UndampedMode]) -> Finding
         motions.join(", "),
         statics::MIN_SUPPORTED_FREQUENCY_HZ
     );
-    if modes.iter().any(|m| m.dominant_dof == dof::HULL_PITCH) {
+    if modes.iter().any(|m| m.dominant_dof == Dof::HULL_PITCH) {
         let (lo, hi) = x_range(vehicle);
         if hi - lo < 0.05 {
             let at = if lo == hi {
@@ -192,10 +192,10 @@ fn wheel_lift(vehicle: &Vehicle, sol: &StaticSolution) -> Option<Finding> {
 /// Static pitch and roll against [`MAX_STATIC_ANGLE_DEG`] and [`WARN_STATIC_ANGLE_DEG`].
 fn attitude(sol: &StaticSolution, out: &mut Vec<Finding>) {
     for (d, what, pos, neg) in [
-        (dof::HULL_PITCH, "pitch", "nose up", "nose down"),
-        (dof::HULL_ROLL, "roll", "left side up", "left side down"),
+        (Dof::HULL_PITCH, "pitch", "nose up", "nose down"),
+        (Dof::HULL_ROLL, "roll", "left side up", "left side down"),
     ] {
-        let deg = sol.q[d].to_degrees();
+        let deg = sol.q[d.index()].to_degrees();
         let sense = if deg >= 0.0 { pos } else { neg };
         if deg.abs() > MAX_STATIC_ANGLE_DEG {
             out.push(Finding::error(

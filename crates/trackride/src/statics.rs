@@ -6,7 +6,7 @@ use thiserror::Error;
 
 use crate::linalg::{self, LinalgError};
 use crate::modal::{self, ModalError, UndampedMode};
-use crate::model::{Element, Model, dof};
+use crate::model::{Element, Model};
 use crate::vehicle::{Side, Vehicle};
 
 /// Lowest natural frequency of a supported motion, Hz.
@@ -150,11 +150,11 @@ pub fn solve(vehicle: &Vehicle, model: &Model) -> Result<StaticSolution, StaticE
         }
     }
     let total_weight_n = model.gravity_m_per_s2
-        * model.mass_diag.iter().enumerate().fold(0.0, |s, (d, m)| {
-            if d == dof::HULL_PITCH || d == dof::HULL_ROLL {
+        * model.dofs().fold(0.0, |s, d| {
+            if d.is_rotation() {
                 s
             } else {
-                s + m
+                s + model.mass_diag[d.index()]
             }
         });
     let sum_wheel_loads_n = stations.iter().map(|s| s.wheel_load_n).sum();

@@ -11,7 +11,7 @@
 use std::f64::consts::{PI, TAU};
 
 use trackride::linalg::{self, Matrix};
-use trackride::model::dof;
+use trackride::model::Dof;
 use trackride::{Model, Vehicle, modal, statics};
 
 mod common;
@@ -126,18 +126,22 @@ fn quarter_car_roll_and_bounce_blocks_are_exact() {
         );
         // The shape lives in its block only.
         let sh = &m.shape;
-        let (zl, zr) = (sh[dof::wheel(0)], sh[dof::wheel(1)]);
+        let (zl, zr) = (sh[Dof::wheel(0).index()], sh[Dof::wheel(1).index()]);
         let big = sh.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
         let off = match block {
-            "roll" => [sh[dof::HULL_BOUNCE], sh[dof::SEAT_BOUNCE], zl + zr]
-                .iter()
-                .fold(0.0_f64, |a, v| a.max(v.abs())),
-            _ => [sh[dof::HULL_ROLL], zl - zr]
+            "roll" => [
+                sh[Dof::HULL_BOUNCE.index()],
+                sh[Dof::SEAT_BOUNCE.index()],
+                zl + zr,
+            ]
+            .iter()
+            .fold(0.0_f64, |a, v| a.max(v.abs())),
+            _ => [sh[Dof::HULL_ROLL.index()], zl - zr]
                 .iter()
                 .fold(0.0_f64, |a, v| a.max(v.abs())),
         };
         assert!(off <= 1e-10 * big, "{block} mode leaks out of its block");
-        assert!(sh[dof::HULL_PITCH].abs() <= 1e-10 * big);
+        assert!(sh[Dof::HULL_PITCH.index()].abs() <= 1e-10 * big);
     }
 }
 
@@ -219,7 +223,10 @@ fn bounce_pitch_on_rigid_ground_matches_the_two_dof_model() {
 
     let hull_modes: Vec<_> = modes
         .iter()
-        .filter(|m| m.energy_shares[dof::HULL_BOUNCE] + m.energy_shares[dof::HULL_PITCH] > 0.5)
+        .filter(|m| {
+            m.energy_shares[Dof::HULL_BOUNCE.index()] + m.energy_shares[Dof::HULL_PITCH.index()]
+                > 0.5
+        })
         .collect();
     assert_eq!(
         hull_modes.len(),

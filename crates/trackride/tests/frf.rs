@@ -158,14 +158,14 @@ fn anti_phase_tracks_excite_roll_far_more_than_in_phase_tracks() {
 /// of road), and its frequency response is exactly `iω Θ`.
 #[test]
 fn a_responses_pitch_rate_is_the_pitch_angle_rate_in_rad_per_s() {
-    use trackride::model::dof;
+    use trackride::model::Dof;
     use trackride::sim::ChannelKind;
     let v = Vehicle::bmp2();
     let m = Model::from_vehicle(&v);
     let n = m.n_dofs();
     let ns = m.n_stations();
     let mut a_q = vec![0.0; n];
-    a_q[dof::HULL_PITCH] = 1.0;
+    a_q[Dof::HULL_PITCH.index()] = 1.0;
     let theta = LinearOutput {
         name: "pitch_angle".into(),
         kind: ChannelKind::Displacement,

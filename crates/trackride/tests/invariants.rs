@@ -15,7 +15,7 @@ use std::f64::consts::SQRT_2;
 
 use proptest::prelude::*;
 use trackride::linalg::Matrix;
-use trackride::model::dof;
+use trackride::model::Dof;
 use trackride::vehicle::BMP2_TOML;
 
 mod common;
@@ -293,15 +293,15 @@ fn check_rigid_motions(spec: &Spec, v: &Vehicle, m: &Model) {
         let u = |x: f64, y: f64| rigid[0] + x * rigid[1] + y * rigid[2];
         let mut q = vec![0.0; n];
         q[..3].copy_from_slice(&rigid);
-        q[dof::SEAT_BOUNCE] = u(spec.seat.3, spec.seat.4);
+        q[Dof::SEAT_BOUNCE.index()] = u(spec.seat.3, spec.seat.4);
         for (i, st) in spec.stations.iter().enumerate() {
-            q[dof::wheel(i)] = u(st.x, st.y);
+            q[Dof::wheel(i).index()] = u(st.x, st.y);
         }
         let f = m.K.mul_vec(&q);
         let mut want = vec![0.0; n];
         for (i, st) in spec.stations.iter().enumerate() {
             let k_g = st.ground.map_or(spec.ground.0, |g| g.0);
-            want[dof::wheel(i)] = (k_g + k_tt) * q[dof::wheel(i)];
+            want[Dof::wheel(i).index()] = (k_g + k_tt) * q[Dof::wheel(i).index()];
         }
         let tol = 64.0 * n as f64 * EPS * m.K.max_abs() * max_abs(q.iter().copied());
         for d in 0..n {
@@ -398,18 +398,22 @@ fn check_mirror(m: &Model, modes: &[modal::UndampedMode]) -> (usize, usize) {
     let n_side = m.n_stations() / 2;
     // Orthogonal change of basis: columns are the new coordinates.
     let mut t = Matrix::zeros(n, n);
-    let mut sym = vec![dof::HULL_BOUNCE, dof::HULL_PITCH, dof::SEAT_BOUNCE];
-    let mut anti = vec![dof::HULL_ROLL];
+    let mut sym = vec![
+        Dof::HULL_BOUNCE.index(),
+        Dof::HULL_PITCH.index(),
+        Dof::SEAT_BOUNCE.index(),
+    ];
+    let mut anti = vec![Dof::HULL_ROLL.index()];
     for d in [
-        dof::HULL_BOUNCE,
-        dof::HULL_PITCH,
-        dof::HULL_ROLL,
-        dof::SEAT_BOUNCE,
+        Dof::HULL_BOUNCE.index(),
+        Dof::HULL_PITCH.index(),
+        Dof::HULL_ROLL.index(),
+        Dof::SEAT_BOUNCE.index(),
     ] {
         t[(d, d)] = 1.0;
     }
     for i in 0..n_side {
-        let (l, r) = (dof::wheel(i), dof::wheel(n_side + i));
+        let (l, r) = (Dof::wheel(i).index(), Dof::wheel(n_side + i).index());
         assert_eq!(m.mass_diag[l], m.mass_diag[r]);
         t[(l, l)] = 1.0 / SQRT_2;
         t[(r, l)] = 1.0 / SQRT_2;
@@ -621,7 +625,7 @@ fn belt_spans_exert_no_net_moment_on_the_vehicle() {
     let s = statics::solve(&v, &m).unwrap();
     assert!(s.stations[1].wheel_load_n < 0.0, "rear wheels pull");
     // The spans are there: T/L couples adjacent wheels (L = 0.15 m).
-    let (l1, l2) = (dof::wheel(0), dof::wheel(1));
+    let (l1, l2) = (Dof::wheel(0).index(), Dof::wheel(1).index());
     assert!((m.K[(l1, l2)] + 1000.0 / 0.15).abs() < 1e-9);
     let none = Spec {
         track: Track::None,

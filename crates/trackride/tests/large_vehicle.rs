@@ -4,7 +4,7 @@
 mod common;
 use common::spec;
 
-use trackride::model::dof;
+use trackride::model::Dof;
 use trackride::{Model, Vehicle, modal};
 
 /// 50 identical stations a side, 0.1 m apart: clusters of dozens of equal
@@ -53,7 +53,7 @@ fn fifty_stations_a_side_have_finite_shares_and_wheel_names() {
     let damped = modal::damped(&m).unwrap();
     assert_eq!(undamped.len(), 104);
     assert_eq!(damped.len(), 104, "all oscillatory: one per conjugate pair");
-    let wheel_total = |shares: &[f64]| shares[dof::FIRST_WHEEL..].iter().sum::<f64>();
+    let wheel_total = |shares: &[f64]| shares[Dof::wheel(0).index()..].iter().sum::<f64>();
     for (what, list) in [
         (
             "undamped",
@@ -205,9 +205,9 @@ fn the_batched_linear_march_equals_the_plain_step() {
         std::mem::swap(&mut x, &mut x_next);
         std::mem::swap(&mut r0, &mut r1);
         disc.q_and_qd(&x, &r0, &mut q, &mut qd);
-        want[0].push(q[dof::HULL_BOUNCE]);
-        want[1].push(q[dof::SEAT_BOUNCE]);
-        want[2].push(qd[dof::HULL_PITCH]);
+        want[0].push(q[Dof::HULL_BOUNCE.index()]);
+        want[1].push(q[Dof::SEAT_BOUNCE.index()]);
+        want[2].push(qd[Dof::HULL_PITCH.index()]);
     }
     for (name, want) in names.iter().zip(&want) {
         let got = &r.channel(name).unwrap().data;

@@ -129,7 +129,12 @@ fn bmp2_passes_every_physical_check_with_no_warning() {
         );
         assert!(st.suspension_deflection_m < 0.14 && st.wheel_load_n > 5e3);
     }
-    assert!(s.q[trackride::model::dof::HULL_PITCH].to_degrees().abs() < 1.0);
+    assert!(
+        s.q[trackride::model::Dof::HULL_PITCH.index()]
+            .to_degrees()
+            .abs()
+            < 1.0
+    );
     assert!(
         statics::unsupported_modes(&m).unwrap().is_empty(),
         "lowest mode {} Hz",

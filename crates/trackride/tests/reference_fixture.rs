@@ -104,6 +104,21 @@ fn matrices_equal_the_independent_equations_of_motion() {
     let fx = fixture();
     let m = Model::from_vehicle(&vehicle(&fx));
     assert_eq!(m.dof_ids, strings(&fx["dofs"]));
+    let ids: Vec<String> = m.dofs().map(|d| d.id(&m.station_names)).collect();
+    assert_eq!(ids, strings(&fx["dofs"]));
+    // Pitch and roll are angles (rad); every other DOF is a length (m).
+    let units: Vec<&str> = m.dofs().map(|d| d.unit()).collect();
+    let rotations: Vec<&str> = strings(&fx["dofs"])
+        .iter()
+        .map(|id| {
+            if id == "hull_pitch" || id == "hull_roll" {
+                "rad"
+            } else {
+                "m"
+            }
+        })
+        .collect();
+    assert_eq!(units, rotations);
     assert_eq!(m.station_names, strings(&fx["stations"]));
     assert_matrix_close("M", &m.M, &matrix(&fx["M"]));
     assert_matrix_close("K", &m.K, &matrix(&fx["K"]));

@@ -41,7 +41,7 @@ use common::{
 };
 use num_complex::Complex64;
 use trackride::linalg::Matrix;
-use trackride::model::{Element, dof};
+use trackride::model::{Dof, Element};
 use trackride::sim::{
     self, ChannelKind, LinearDiscretization, NonlinearOptions, Response, RoadInput, RunSettings,
     SimError, Solver, SolverReport, StepStats, Tolerances,
@@ -347,9 +347,9 @@ fn probes(v: &Vehicle, m: &Model) -> Vec<Probe> {
     };
     let hull_point = |x: f64, y: f64| {
         let mut c = vec![0.0; n];
-        c[dof::HULL_BOUNCE] = 1.0;
-        c[dof::HULL_PITCH] = x;
-        c[dof::HULL_ROLL] = y;
+        c[Dof::HULL_BOUNCE.index()] = 1.0;
+        c[Dof::HULL_PITCH.index()] = x;
+        c[Dof::HULL_ROLL.index()] = y;
         c
     };
     // y = c·q̈ = c·M⁻¹(K_r r + C_r ṙ − K q − C q̇).
@@ -387,7 +387,10 @@ fn probes(v: &Vehicle, m: &Model) -> Vec<Probe> {
     };
 
     let mut out = Vec::new();
-    out.push(accel("accel_hull_cg".into(), &unit(dof::HULL_BOUNCE)));
+    out.push(accel(
+        "accel_hull_cg".into(),
+        &unit(Dof::HULL_BOUNCE.index()),
+    ));
     for s in &v.stations {
         out.push(accel(
             format!("accel_hull_{}", s.name),
@@ -401,23 +404,23 @@ fn probes(v: &Vehicle, m: &Model) -> Vec<Probe> {
         ));
     }
     let seat_floor = hull_point(v.seat.x_m.value, v.seat.y_m.value);
-    out.push(accel("accel_seat".into(), &unit(dof::SEAT_BOUNCE)));
+    out.push(accel("accel_seat".into(), &unit(Dof::SEAT_BOUNCE.index())));
     out.push(accel("accel_seat_floor".into(), &seat_floor));
     for (i, s) in v.stations.iter().enumerate() {
         out.push(accel(
             format!("accel_wheel_{}", s.name),
-            &unit(dof::wheel(i)),
+            &unit(Dof::wheel(i).index()),
         ));
     }
     let mut pitch = Probe::zero("pitch_rate".into(), n);
     // Angular rates in rad/s, the engine's unit.
-    pitch.b[dof::HULL_PITCH] = 1.0;
+    pitch.b[Dof::HULL_PITCH.index()] = 1.0;
     let mut roll = Probe::zero("roll_rate".into(), n);
-    roll.b[dof::HULL_ROLL] = 1.0;
+    roll.b[Dof::HULL_ROLL.index()] = 1.0;
     out.push(pitch);
     out.push(roll);
-    out.push(disp("disp_hull_cg".into(), unit(dof::HULL_BOUNCE)));
-    out.push(disp("disp_seat".into(), unit(dof::SEAT_BOUNCE)));
+    out.push(disp("disp_hull_cg".into(), unit(Dof::HULL_BOUNCE.index())));
+    out.push(disp("disp_seat".into(), unit(Dof::SEAT_BOUNCE.index())));
     out.push(disp("disp_seat_floor".into(), seat_floor));
     for (i, s) in v.stations.iter().enumerate() {
         let mut p = Probe::zero(format!("road_{}", s.name), n);
@@ -649,7 +652,7 @@ fn single_dof_model(m: f64, k: f64, c: f64) -> Model {
         mm[(d, d)] = mass_diag[d];
         kk[(d, d)] = stiff;
     }
-    let w = dof::wheel(0);
+    let w = Dof::wheel(0).index();
     kk[(w, w)] = k;
     cc[(w, w)] = c;
     let mut k_r = Matrix::zeros(n, 1);
@@ -658,7 +661,9 @@ fn single_dof_model(m: f64, k: f64, c: f64) -> Model {
     c_r[(w, 0)] = c;
     let station_names = vec!["W1".to_string()];
     Model {
-        dof_ids: (0..n).map(|d| dof::dof_id(d, &station_names)).collect(),
+        dof_ids: (0..n)
+            .map(|d| Dof::from_index(d).id(&station_names))
+            .collect(),
         station_names,
         mass_diag,
         M: mm,
@@ -723,7 +728,7 @@ fn single_dof_base_excitation_matches_the_closed_form() {
     let model = single_dof_model(m, k, c);
     let (y_amp, dt) = (0.05, 1e-4);
     let disc = LinearDiscretization::new(&model, dt).unwrap();
-    let w = dof::wheel(0);
+    let w = Dof::wheel(0).index();
     for omega in [TAU * 2.0, omega_n, TAU * 9.0] {
         let n_steps = (10.0 / dt) as usize;
         let mut x = vec![0.0; 10];

@@ -6,7 +6,7 @@
 use std::path::PathBuf;
 
 use serde_json::Value;
-use trackride::model::dof;
+use trackride::model::Dof;
 use trackride::paper::{self, Location};
 use trackride::study::differences::Differences;
 use trackride::study::{
@@ -93,17 +93,17 @@ fn table4_matching_agrees_with_the_fixture() {
         .collect();
     let matches = match_table4(&model, &und, &dam);
     assert_eq!(matches.len(), paper::TABLE4_NATURAL_FREQUENCIES.len());
-    let hz = |d: usize| {
+    let hz = |d: Dof| {
         let m = matches.iter().find(|m| m.dof == d).expect("row of the DOF");
         und[m.undamped.expect("matched")].frequency_hz
     };
     // The fixture's lowest four modes, in frequency order: pitch, bounce, roll, seat.
-    assert!(rel(hz(dof::HULL_PITCH), f_fixture[0]) < 1e-9);
-    assert!(rel(hz(dof::HULL_BOUNCE), f_fixture[1]) < 1e-9);
-    assert!(rel(hz(dof::HULL_ROLL), f_fixture[2]) < 1e-9);
-    assert!(rel(hz(dof::SEAT_BOUNCE), f_fixture[3]) < 1e-9);
+    assert!(rel(hz(Dof::HULL_PITCH), f_fixture[0]) < 1e-9);
+    assert!(rel(hz(Dof::HULL_BOUNCE), f_fixture[1]) < 1e-9);
+    assert!(rel(hz(Dof::HULL_ROLL), f_fixture[2]) < 1e-9);
+    assert!(rel(hz(Dof::SEAT_BOUNCE), f_fixture[3]) < 1e-9);
     // The seat row is the one Table 4 gets right (2.25 Hz).
-    assert!((hz(dof::SEAT_BOUNCE) - 2.25).abs() < 0.01);
+    assert!((hz(Dof::SEAT_BOUNCE) - 2.25).abs() < 0.01);
     // Each mode is used once.
     let mut used: Vec<usize> = matches.iter().filter_map(|m| m.undamped).collect();
     used.sort_unstable();

@@ -3,6 +3,7 @@
 use anyhow::Result;
 use serde::Serialize;
 use trackride::modal::{DampedMode, UndampedMode};
+use trackride::model::Dof;
 use trackride::{Model, Vehicle, modal};
 
 use super::{pct, print_json};
@@ -230,18 +231,18 @@ fn table4_table(matches: &Table4Rows, und: &[UndampedMode]) -> Table {
 }
 
 /// The second-largest energy share, as "name share".
-fn second(model: &Model, shares: &[f64], dominant: usize) -> String {
-    let mut best: Option<usize> = None;
-    for (j, &s) in shares.iter().enumerate() {
-        if j != dominant && best.is_none_or(|b| s > shares[b]) {
+fn second(model: &Model, shares: &[f64], dominant: Dof) -> String {
+    let mut best: Option<Dof> = None;
+    for j in model.dofs() {
+        if j != dominant && best.is_none_or(|b| shares[j.index()] > shares[b.index()]) {
             best = Some(j);
         }
     }
     match best {
-        Some(j) if shares[j] >= 0.005 => format!(
+        Some(j) if shares[j.index()] >= 0.005 => format!(
             "{} {:.1} %",
-            trackride::model::dof::dof_motion_name(j, &model.station_names),
-            100.0 * shares[j]
+            j.motion_name(&model.station_names),
+            100.0 * shares[j.index()]
         ),
         _ => String::new(),
     }

@@ -2,7 +2,7 @@
 
 use anyhow::Result;
 use serde::Serialize;
-use trackride::model::dof;
+use trackride::model::Dof;
 use trackride::statics::StationStatic;
 use trackride::study::{table6, vehicle_warnings};
 use trackride::vehicle::Side;
@@ -45,10 +45,10 @@ pub fn run(v: &Vehicle, json: bool) -> Result<()> {
             gravity_m_per_s2: model.gravity_m_per_s2,
             total_weight_n: sol.total_weight_n,
             sum_wheel_loads_n: sol.sum_wheel_loads_n,
-            hull_bounce_m: sol.q[dof::HULL_BOUNCE],
-            hull_pitch_rad: sol.q[dof::HULL_PITCH],
-            hull_roll_rad: sol.q[dof::HULL_ROLL],
-            seat_bounce_m: sol.q[dof::SEAT_BOUNCE],
+            hull_bounce_m: sol.q[Dof::HULL_BOUNCE.index()],
+            hull_pitch_rad: sol.q[Dof::HULL_PITCH.index()],
+            hull_roll_rad: sol.q[Dof::HULL_ROLL.index()],
+            seat_bounce_m: sol.q[Dof::SEAT_BOUNCE.index()],
             used_pseudo_inverse: sol.used_pseudo_inverse,
             warnings: vehicle_warnings(v)?,
             stations: sol
@@ -131,10 +131,10 @@ pub fn run(v: &Vehicle, json: bool) -> Result<()> {
     );
     outln!(
         "hull                Z_h = {:.2} mm, pitch θ = {:.4}°, roll φ = {:.4}°; seat Z_s = {:.2} mm",
-        1e3 * sol.q[dof::HULL_BOUNCE],
-        sol.q[dof::HULL_PITCH].to_degrees(),
-        sol.q[dof::HULL_ROLL].to_degrees(),
-        1e3 * sol.q[dof::SEAT_BOUNCE]
+        1e3 * sol.q[Dof::HULL_BOUNCE.index()],
+        sol.q[Dof::HULL_PITCH.index()].to_degrees(),
+        sol.q[Dof::HULL_ROLL.index()].to_degrees(),
+        1e3 * sol.q[Dof::SEAT_BOUNCE.index()]
     );
     outln!(
         "note: with equal wheel rates the linear model spreads the weight by station position only; \

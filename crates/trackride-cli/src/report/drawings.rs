@@ -8,7 +8,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use trackride::Vehicle;
 use trackride::modal::UndampedMode;
-use trackride::model::dof;
+use trackride::model::Dof;
 use trackride::vehicle::Side;
 
 use crate::render::plots::{palette, pe, tag_svg};
@@ -441,7 +441,7 @@ pub fn top_view(v: &Vehicle) -> Result<String> {
 
 /// Whether a mode is drawn in rear view (roll-dominated) or side view.
 pub fn is_roll_mode(m: &UndampedMode) -> bool {
-    m.dominant_dof == dof::HULL_ROLL
+    m.dominant_dof == Dof::HULL_ROLL
 }
 
 /// A mode shape: side view (hull bounce and pitch, seat, wheels of both
@@ -464,9 +464,9 @@ pub fn mode_shape(v: &Vehicle, k: usize, m: &UndampedMode) -> Result<String> {
 /// A roll mode from the rear: the hull's roll about its bounce, the mean
 /// wheel displacement of each side, the seat; untagged SVG.
 fn rear_view_mode(v: &Vehicle, phi: &[f64], title: &str) -> Result<String> {
-    let zh = phi[dof::HULL_BOUNCE];
-    let ph = phi[dof::HULL_ROLL];
-    let zs = phi[dof::SEAT_BOUNCE];
+    let zh = phi[Dof::HULL_BOUNCE.index()];
+    let ph = phi[Dof::HULL_ROLL.index()];
+    let zs = phi[Dof::SEAT_BOUNCE.index()];
     let mut svg = String::new();
     // Rear view: horizontal coordinate h = −y (the vehicle's left on the left).
     let w = hull_half_width(v);
@@ -475,7 +475,7 @@ fn rear_view_mode(v: &Vehicle, phi: &[f64], title: &str) -> Result<String> {
         let (mut sum, mut n) = (0.0, 0);
         for (i, s) in v.stations.iter().enumerate() {
             if s.side == side {
-                sum += phi[dof::wheel(i)];
+                sum += phi[Dof::wheel(i).index()];
                 n += 1;
             }
         }
@@ -552,9 +552,9 @@ fn rear_view_mode(v: &Vehicle, phi: &[f64], title: &str) -> Result<String> {
 /// A bounce/pitch/wheel mode from the left side: the hull's bounce and pitch,
 /// every wheel (right ones dashed), the seat; untagged SVG.
 fn side_view_mode(v: &Vehicle, phi: &[f64], title: &str) -> Result<String> {
-    let zh = phi[dof::HULL_BOUNCE];
-    let th = phi[dof::HULL_PITCH];
-    let zs = phi[dof::SEAT_BOUNCE];
+    let zh = phi[Dof::HULL_BOUNCE.index()];
+    let th = phi[Dof::HULL_PITCH.index()];
+    let zs = phi[Dof::SEAT_BOUNCE.index()];
     let mut svg = String::new();
     let (xr, xf) = hull_x(v);
     let u = |x: f64| zh + x * th;
@@ -562,7 +562,7 @@ fn side_view_mode(v: &Vehicle, phi: &[f64], title: &str) -> Result<String> {
         .iter()
         .fold(0.0f64, |a, x| a.max(x.abs()));
     for i in 0..v.stations.len() {
-        peak = peak.max(phi[dof::wheel(i)].abs());
+        peak = peak.max(phi[Dof::wheel(i).index()].abs());
     }
     let s = if peak > 0.0 { 0.35 / peak } else { 0.0 };
     let x_range = (xr - 0.3, xf + 0.3);
@@ -583,7 +583,7 @@ fn side_view_mode(v: &Vehicle, phi: &[f64], title: &str) -> Result<String> {
         polygon(&mut c, moved, palette::HULL, palette::INK)?;
         for (i, st) in v.stations.iter().enumerate() {
             let x = st.x_m.value;
-            let zw = WHEEL_R + s * phi[dof::wheel(i)];
+            let zw = WHEEL_R + s * phi[Dof::wheel(i).index()];
             dashed(&mut c, circle(x, WHEEL_R, WHEEL_R), palette::GHOST, 1)?;
             if st.side == Side::Left {
                 polygon(

@@ -1,7 +1,7 @@
 //! Element-by-element assembly of the system matrices.
 
 use super::Model;
-use crate::dof::{self, FIRST_WHEEL, HULL_BOUNCE, HULL_PITCH, HULL_ROLL, SEAT_BOUNCE};
+use crate::dof::Dof;
 use crate::elements::belt::SpanEnd;
 use crate::elements::suspension::DamperRates;
 use crate::elements::{
@@ -111,16 +111,16 @@ fn belt_spans(
 
 pub(super) fn assemble(v: &Vehicle) -> Model {
     let n_st = v.stations.len();
-    let n = FIRST_WHEEL + n_st;
+    let n = Dof::count(n_st);
     let station_names: Vec<String> = v.stations.iter().map(|s| s.name.clone()).collect();
 
     let mut mass_diag = vec![0.0; n];
-    mass_diag[HULL_BOUNCE] = v.hull.mass_kg.value;
-    mass_diag[HULL_PITCH] = v.hull.pitch_inertia_kg_m2.value;
-    mass_diag[HULL_ROLL] = v.hull.roll_inertia_kg_m2.value;
-    mass_diag[SEAT_BOUNCE] = v.seat.mass_kg.value;
+    mass_diag[Dof::HULL_BOUNCE.index()] = v.hull.mass_kg.value;
+    mass_diag[Dof::HULL_PITCH.index()] = v.hull.pitch_inertia_kg_m2.value;
+    mass_diag[Dof::HULL_ROLL.index()] = v.hull.roll_inertia_kg_m2.value;
+    mass_diag[Dof::SEAT_BOUNCE.index()] = v.seat.mass_kg.value;
     for (i, s) in v.stations.iter().enumerate() {
-        mass_diag[dof::wheel(i)] = s.wheel_mass_kg.value;
+        mass_diag[Dof::wheel(i).index()] = s.wheel_mass_kg.value;
     }
     let elements = elements(v);
 
@@ -143,7 +143,9 @@ pub(super) fn assemble(v: &Vehicle) -> Model {
     }
 
     Model {
-        dof_ids: (0..n).map(|d| dof::dof_id(d, &station_names)).collect(),
+        dof_ids: (0..n)
+            .map(|d| Dof::from_index(d).id(&station_names))
+            .collect(),
         station_names,
         mass_diag,
         M,

@@ -62,6 +62,13 @@ impl Model {
         self.mass_diag.len()
     }
 
+    /// Every DOF of the model in the order of `q` (and of the rows of the
+    /// matrices): hull bounce, pitch, roll, seat bounce, then the road
+    /// wheels in the order of [`Model::station_names`].
+    pub fn dofs(&self) -> impl Iterator<Item = Dof> + use<> {
+        (0..self.n_dofs()).map(Dof::from_index)
+    }
+
     /// Number of road-wheel stations (2N).
     pub fn n_stations(&self) -> usize {
         self.station_names.len()
@@ -71,9 +78,9 @@ impl Model {
     /// (the hull CG is the origin), N.
     pub fn gravity_load(&self) -> Vec<f64> {
         let mut f = vec![0.0; self.n_dofs()];
-        for (d, fd) in f.iter_mut().enumerate() {
-            if d != dof::HULL_PITCH && d != dof::HULL_ROLL {
-                *fd = -self.mass_diag[d] * self.gravity_m_per_s2;
+        for d in self.dofs() {
+            if !d.is_rotation() {
+                f[d.index()] = -self.mass_diag[d.index()] * self.gravity_m_per_s2;
             }
         }
         f

@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 use crate::modal::{self, DampedMode, UndampedMode};
-use crate::model::Model;
+use crate::model::{Dof, Model};
 use crate::paper;
 use crate::vehicle::Vehicle;
 
@@ -15,8 +15,8 @@ pub struct Table4Match {
     pub label: &'static str,
     /// Paper frequency, Hz.
     pub paper_hz: f64,
-    /// The DOF the row names.
-    pub dof: usize,
+    /// The DOF the row names (serialised as its index in `q`).
+    pub dof: Dof,
     /// Index into the undamped modes.
     pub undamped: Option<usize>,
     /// Index into the damped modes.
@@ -32,7 +32,7 @@ pub fn match_table4(model: &Model, und: &[UndampedMode], dam: &[DampedMode]) -> 
         .iter()
         .filter_map(|(label, target, hz)| target.dof(model.n_stations()).map(|d| (*label, *hz, d)))
         .collect();
-    let dofs: Vec<usize> = rows.iter().map(|r| r.2).collect();
+    let dofs: Vec<Dof> = rows.iter().map(|r| r.2).collect();
     let us: Vec<&[f64]> = und.iter().map(|m| m.energy_shares.as_slice()).collect();
     let osc: Vec<usize> = (0..dam.len()).filter(|&i| dam[i].oscillatory).collect();
     let ds: Vec<&[f64]> = osc

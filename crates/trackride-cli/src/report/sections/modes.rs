@@ -2,8 +2,7 @@
 //! drawings of the first mode shapes.
 
 use anyhow::Result;
-use trackride::model::Model;
-use trackride::model::dof;
+use trackride::model::{Dof, Model};
 
 use super::title;
 use crate::render::Source;
@@ -16,32 +15,32 @@ use trackride::study::{Study, Table4Match, match_table4};
 /// Number of mode shapes drawn.
 const DRAWN_MODES: usize = 6;
 
-fn second(model: &Model, shares: &[f64], dominant: usize) -> String {
-    let mut best: Option<usize> = None;
-    for (j, &s) in shares.iter().enumerate() {
-        if j != dominant && best.is_none_or(|b| s > shares[b]) {
+fn second(model: &Model, shares: &[f64], dominant: Dof) -> String {
+    let mut best: Option<Dof> = None;
+    for j in model.dofs() {
+        if j != dominant && best.is_none_or(|b| shares[j.index()] > shares[b.index()]) {
             best = Some(j);
         }
     }
     match best {
-        Some(j) if shares[j] >= 0.005 => format!(
+        Some(j) if shares[j.index()] >= 0.005 => format!(
             "{} {:.1} %",
-            dof::dof_motion_name(j, &model.station_names),
-            100.0 * shares[j]
+            j.motion_name(&model.station_names),
+            100.0 * shares[j.index()]
         ),
         _ => String::new(),
     }
 }
 
-fn short(label: &str, d: usize, model: &Model) -> String {
+fn short(label: &str, d: Dof, model: &Model) -> String {
     match d {
-        dof::HULL_BOUNCE => "bounce".into(),
-        dof::HULL_PITCH => "pitch".into(),
-        dof::HULL_ROLL => "roll".into(),
-        dof::SEAT_BOUNCE => "seat".into(),
-        w => model
-            .station_names
-            .get(w - dof::FIRST_WHEEL)
+        Dof::HULL_BOUNCE => "bounce".into(),
+        Dof::HULL_PITCH => "pitch".into(),
+        Dof::HULL_ROLL => "roll".into(),
+        Dof::SEAT_BOUNCE => "seat".into(),
+        w => w
+            .station()
+            .and_then(|i| model.station_names.get(i))
             .cloned()
             .unwrap_or_else(|| label.to_string()),
     }

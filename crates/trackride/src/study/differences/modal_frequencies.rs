@@ -5,7 +5,7 @@ use std::f64::consts::TAU;
 
 use serde::Serialize;
 
-use crate::model::dof;
+use crate::model::Dof;
 use crate::vehicle::TrackTension;
 
 use super::super::paper_study::Study;
@@ -82,7 +82,7 @@ impl ModalFrequencies {
     pub fn of(s: &Study) -> Self {
         let v = s.vehicle;
         let matches = match_table4(&s.model, &s.undamped, &s.damped);
-        let f_of = |d: usize| {
+        let f_of = |d: Dof| {
             matches
                 .iter()
                 .find(|m| m.dof == d)
@@ -106,9 +106,9 @@ impl ModalFrequencies {
             sum_y2 += y * y;
         }
         let hull = [
-            (dof::HULL_BOUNCE, "bounce"),
-            (dof::HULL_PITCH, "pitch"),
-            (dof::HULL_ROLL, "roll"),
+            (Dof::HULL_BOUNCE, "bounce"),
+            (Dof::HULL_PITCH, "pitch"),
+            (Dof::HULL_ROLL, "roll"),
         ]
         .into_iter()
         .filter_map(|(d, motion)| {
@@ -134,12 +134,12 @@ impl ModalFrequencies {
         let wheel_modes: Vec<f64> = s
             .undamped
             .iter()
-            .filter(|m| m.dominant_dof >= dof::FIRST_WHEEL)
+            .filter(|m| m.dominant_dof.is_wheel())
             .map(|m| m.frequency_hz)
             .collect();
         let paper_wheels: Vec<f64> = matches
             .iter()
-            .filter(|m| m.dof >= dof::FIRST_WHEEL)
+            .filter(|m| m.dof.is_wheel())
             .map(|m| m.paper_hz)
             .collect();
         let range = |x: &[f64]| {

@@ -4,7 +4,7 @@
 
 use serde::Serialize;
 
-use crate::model::dof;
+use crate::model::Dof;
 use crate::paper::{self, Location, Rotation};
 use crate::terrain::Surface;
 use crate::vehicle::Side;
@@ -294,7 +294,7 @@ impl PitchRates {
             pitch_mode_hz: s
                 .undamped
                 .iter()
-                .find(|m| m.dominant_dof == dof::HULL_PITCH)
+                .find(|m| m.dominant_dof == Dof::HULL_PITCH)
                 .map_or(0.0, |m| m.frequency_hz),
             acceleration_factor_delayed: gm_factor(&pairs(|r| r.delayed_pp)),
             acceleration_factor_undelayed: gm_factor(&pairs(|r| r.undelayed_pp)),

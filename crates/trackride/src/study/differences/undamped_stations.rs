@@ -6,7 +6,7 @@ use std::f64::consts::TAU;
 use serde::Serialize;
 
 use crate::modal::{self, DampedMode};
-use crate::model::{Model, dof};
+use crate::model::Model;
 
 use super::super::StudyError;
 use super::super::paper_study::Study;
@@ -55,10 +55,9 @@ impl UndampedStations {
         let with = modal::damped(&s.model)?;
         let without = modal::damped(&no_pad)?;
         let is_undamped_wheel = |m: &DampedMode| {
-            m.dominant_dof >= dof::FIRST_WHEEL
-                && v.stations[m.dominant_dof - dof::FIRST_WHEEL]
-                    .damper
-                    .is_none()
+            m.dominant_dof
+                .station()
+                .is_some_and(|i| v.stations[i].damper.is_none())
         };
         let least = |ms: &[DampedMode]| {
             ms.iter()
