@@ -7,8 +7,74 @@ use std::path::{Path, PathBuf};
 
 use trackride::InputError;
 use trackride::Vehicle;
+use trackride::measured::manifest::model_channel_kind;
 use trackride::measured::synthetic::{self, SyntheticSpec};
 use trackride::measured::{self, MeasuredError};
+use trackride::model::{ChannelKind, Model, outputs};
+
+/// A record can name every linear output of the one output definition, with
+/// its kind, and nothing else: not an indicator, not an unknown name. The
+/// names of the former hand-written list keep their kinds.
+#[test]
+fn locations_are_the_linear_outputs_with_their_kinds() {
+    let hydro = include_str!("../../../vehicles/bmp2-hydropneumatic.toml");
+    for v in [
+        Vehicle::bmp2(),
+        Vehicle::from_toml_str(hydro, "hydro.toml").unwrap(),
+    ] {
+        let m = Model::from_vehicle(&v);
+        let all = outputs::all(&v, &m);
+        for o in &all {
+            let want = o.is_linear().then_some(o.kind);
+            assert_eq!(model_channel_kind(&v, &o.name), want, "{}", o.name);
+        }
+        assert!(
+            all.iter().any(|o| !o.is_linear()),
+            "lift-off indicators exist"
+        );
+        use ChannelKind::{Acceleration, AngularRate, Displacement, Force};
+        let mut named = vec![
+            ("accel_hull_cg".to_string(), Acceleration),
+            ("accel_seat".into(), Acceleration),
+            ("accel_seat_floor".into(), Acceleration),
+            ("pitch_rate".into(), AngularRate),
+            ("roll_rate".into(), AngularRate),
+            ("disp_hull_cg".into(), Displacement),
+            ("disp_seat".into(), Displacement),
+            ("disp_seat_floor".into(), Displacement),
+            ("hull_force_total".into(), Force),
+            ("hull_force_dyn".into(), Force),
+        ];
+        for s in &v.stations {
+            for (prefix, kind) in [
+                ("accel_hull_", Acceleration),
+                ("accel_wheel_", Acceleration),
+                ("road_", Displacement),
+                ("susp_defl_", Displacement),
+                ("susp_force_", Force),
+                ("contact_force_", Force),
+            ] {
+                named.push((format!("{prefix}{}", s.name), kind));
+            }
+        }
+        assert!(!v.sensors.is_empty());
+        for s in &v.sensors {
+            named.push((format!("accel_sensor_{}", s.name), Acceleration));
+        }
+        for (name, kind) in &named {
+            assert_eq!(model_channel_kind(&v, name), Some(*kind), "{name}");
+        }
+        for name in [
+            "lift_off_L1",
+            "accel_turret",
+            "accel_hull_",
+            "",
+            "ACCEL_SEAT",
+        ] {
+            assert_eq!(model_channel_kind(&v, name), None, "{name}");
+        }
+    }
+}
 
 /// A fresh folder under the system temp dir.
 fn temp_dir(tag: &str) -> PathBuf {
@@ -288,6 +354,18 @@ fn bad_manifests_name_file_field_and_line() {
             }),
             "channels[0].location",
             "not a channel of the simulation",
+        ),
+        (
+            "indicator-location",
+            Box::new(|t: &str| {
+                t.replacen(
+                    "location = \"accel_hull_cg\"",
+                    "location = \"lift_off_L1\"",
+                    1,
+                )
+            }),
+            "channels[0].location",
+            "`lift_off_L1` is not a channel of the simulation of",
         ),
         (
             "missing-file",

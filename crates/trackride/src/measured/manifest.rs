@@ -11,7 +11,7 @@ use toml::Spanned;
 
 use crate::input::{FileCtx, FileKind, InputError, Num, read_text};
 use crate::loads::StrainCalibration;
-use crate::model::Model;
+use crate::model::{Model, Output, outputs};
 use crate::sim::{self, ChannelKind, NonlinearOptions, RunSettings, SimError, Solver, Tolerances};
 use crate::terrain::Course;
 use crate::units::kmh_to_mps;
@@ -269,45 +269,17 @@ impl MeasurementSet {
 }
 
 /// Kind of the model channel called `name` for `vehicle`, if the simulation
-/// produces it (the names of [`crate::sim::Response`]: `accel_hull_cg`,
-/// `accel_hull_L1`, `accel_seat`, `pitch_rate`, `susp_force_L4`, …).
+/// produces it as a signal a record can be compared with: a linear output of
+/// the one output definition, [`crate::model::outputs::all`] (the channels of
+/// [`crate::sim::Response`]: `accel_hull_cg`, `accel_hull_L1`, `accel_seat`,
+/// `pitch_rate`, `susp_force_L4`, …). The 0/1 indicators (`lift_off_L1`)
+/// measure no quantity and give `None`, as an unknown name does.
 pub fn model_channel_kind(vehicle: &Vehicle, name: &str) -> Option<ChannelKind> {
-    let fixed = [
-        ("accel_hull_cg", ChannelKind::Acceleration),
-        ("accel_seat", ChannelKind::Acceleration),
-        ("accel_seat_floor", ChannelKind::Acceleration),
-        ("pitch_rate", ChannelKind::AngularRate),
-        ("roll_rate", ChannelKind::AngularRate),
-        ("disp_hull_cg", ChannelKind::Displacement),
-        ("disp_seat", ChannelKind::Displacement),
-        ("disp_seat_floor", ChannelKind::Displacement),
-        ("hull_force_total", ChannelKind::Force),
-        ("hull_force_dyn", ChannelKind::Force),
-    ];
-    if let Some(&(_, k)) = fixed.iter().find(|(n, _)| *n == name) {
-        return Some(k);
-    }
-    let per_station = [
-        ("accel_hull_", ChannelKind::Acceleration),
-        ("accel_wheel_", ChannelKind::Acceleration),
-        ("road_", ChannelKind::Displacement),
-        ("susp_defl_", ChannelKind::Displacement),
-        ("susp_force_", ChannelKind::Force),
-        ("contact_force_", ChannelKind::Force),
-    ];
-    for s in &vehicle.stations {
-        for (p, k) in per_station {
-            if name.strip_prefix(p) == Some(s.name.as_str()) {
-                return Some(k);
-            }
-        }
-    }
-    for s in &vehicle.sensors {
-        if name.strip_prefix("accel_sensor_") == Some(s.name.as_str()) {
-            return Some(ChannelKind::Acceleration);
-        }
-    }
-    None
+    outputs::all(vehicle, &Model::from_vehicle(vehicle))
+        .into_iter()
+        .find(|o| o.name == name)
+        .filter(Output::is_linear)
+        .map(|o| o.kind)
 }
 
 fn parse_calibration(
