@@ -600,7 +600,7 @@ fn channel_kind_and_unit(
             ),
         ));
     };
-    if unit.kind() != kind || kind == ChannelKind::State {
+    if unit.kind() != kind {
         return Err(ctx.err(
             &p("unit"),
             ch.unit.span(),
