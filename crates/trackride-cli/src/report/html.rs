@@ -4,7 +4,7 @@
 
 use std::fmt::Write as _;
 
-use serde_json::{Value, json};
+use serde::{Serialize, Serializer};
 
 use crate::render::grouped;
 use crate::render::{Source, escape};
@@ -67,13 +67,16 @@ impl Cell {
             Cell::Blank => String::new(),
         }
     }
+}
 
-    fn json(&self) -> Value {
+/// A cell in summary.json: its text, its full value (a percentage in
+/// percent), or `null` when blank.
+impl Serialize for Cell {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         match self {
-            Cell::Text(s) => json!(s),
-            Cell::Num(v, _) | Cell::Sig(v) => json!(v),
-            Cell::Pct(p) => json!(p),
-            Cell::Blank => Value::Null,
+            Cell::Text(t) => s.serialize_str(t),
+            Cell::Num(v, _) | Cell::Sig(v) | Cell::Pct(v) => s.serialize_f64(*v),
+            Cell::Blank => s.serialize_none(),
         }
     }
 }
@@ -100,6 +103,18 @@ pub fn csv_quote(s: &str) -> String {
     } else {
         s.to_string()
     }
+}
+
+/// A table in summary.json.
+#[derive(Serialize)]
+pub struct TableJson<'a> {
+    id: &'a str,
+    caption: &'a str,
+    /// `tables/<id>.csv`.
+    file: String,
+    columns: &'a [String],
+    rows: &'a [Vec<Cell>],
+    notes: &'a [String],
 }
 
 /// A table of the report; written to `tables/<id>.csv` as well.
@@ -167,16 +182,16 @@ impl Table {
         out
     }
 
-    /// JSON: `{id, caption, file, columns, rows}`.
-    pub fn to_json(&self) -> Value {
-        json!({
-            "id": self.id,
-            "caption": self.caption,
-            "file": format!("tables/{}.csv", self.id),
-            "columns": self.header,
-            "rows": self.rows.iter().map(|r| r.iter().map(Cell::json).collect::<Vec<_>>()).collect::<Vec<_>>(),
-            "notes": self.notes,
-        })
+    /// JSON: `{id, caption, file, columns, rows, notes}`.
+    pub fn to_json(&self) -> TableJson<'_> {
+        TableJson {
+            id: &self.id,
+            caption: &self.caption,
+            file: format!("tables/{}.csv", self.id),
+            columns: &self.header,
+            rows: &self.rows,
+            notes: &self.notes,
+        }
     }
 
     /// HTML `<table>` with caption, source-coloured headers and notes.
@@ -485,6 +500,28 @@ mod tests {
         assert_eq!(significant(0.45), "0.45");
         assert_eq!(significant(75530.0), "75,530");
         assert_eq!(significant(1.0e6), "1,000,000");
+    }
+
+    #[test]
+    fn table_json_carries_full_values_and_null_for_blank() {
+        let mut t = Table::new("t", "caption", &["name", "value [N]", "diff", "sig"]);
+        t.row(vec![
+            Cell::text("a"),
+            Cell::Num(1234.5678, 1),
+            Cell::Pct(-2.5),
+            Cell::Sig(0.125),
+        ]);
+        t.row(vec![
+            Cell::text("b"),
+            Cell::Blank,
+            Cell::Num(f64::NAN, 2),
+            Cell::Blank,
+        ]);
+        t.note("n");
+        assert_eq!(
+            serde_json::to_string(&t.to_json()).unwrap(),
+            r#"{"id":"t","caption":"caption","file":"tables/t.csv","columns":["name","value [N]","diff","sig"],"rows":[["a",1234.5678,-2.5,0.125],["b",null,null,null]],"notes":["n"]}"#
+        );
     }
 
     #[test]
