@@ -150,6 +150,7 @@ pub const WHEEL_TO_HULL_TRANSMISSIBILITY_QUOTED: f64 = 0.6;
 
 /// Where a row of Tables 7 and 9 was measured.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Location {
     /// On the hull at the wheel-arm pivot of wheel station k (1..6; the
     /// paper's accelerometers sat on the hull, not on the wheels).
@@ -308,6 +309,7 @@ pub const TABLE9_APG_ACCELERATIONS: [AccelerationRow; 8] = [
 
 /// Hull rotation of a rate table row.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Rotation {
     /// Roll, about x.
     Roll,
@@ -355,6 +357,7 @@ pub const TABLE10_APG_RATES: [RateRow; 2] = [
 
 /// Test track of a transmissibility row.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Track {
     /// The 7 m / 0.1 m sinusoidal track.
     Sinusoidal,
@@ -364,6 +367,7 @@ pub enum Track {
 
 /// Source of a published value.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Source {
     /// Measured on the vehicle.
     Experimental,
