@@ -12,6 +12,7 @@
 mod drawings;
 mod html;
 mod sections;
+mod summary;
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -20,13 +21,12 @@ use std::time::Instant;
 
 use anyhow::Result;
 use clap::Args;
-use serde_json::json;
 use trackride::Vehicle;
 use trackride::study::{self, RunKind, Stage, Study, TrackKey};
 
-use crate::commands::fnv1a_hex;
+use crate::commands::{fnv1a_hex, pretty_json};
 use crate::output::OutputDir;
-use crate::render::Source;
+use summary::Summary;
 
 /// Options of `trackride report`.
 #[derive(Args, Debug)]
@@ -182,55 +182,19 @@ pub fn run(
             .collect();
         files.push(("report.html", built.html.as_bytes()));
         out.write_all(&files)?;
-        let mut timings: Vec<_> = study
-            .timings
-            .iter()
-            .map(|t| json!({"stage": t.stage, "seconds": t.seconds}))
-            .collect();
-        timings.push(json!({"stage": "tables, plots and page", "seconds": t_pages}));
-        let summary = json!({
-            "tool": format!("trackride {}", env!("CARGO_PKG_VERSION")),
-            "report": "report.html",
-            "vehicle": {
-                "name": vehicle.name,
-                "file": vehicle_label,
-                "fnv1a64": fnv1a_hex(vehicle_text.as_bytes()),
-                "warnings": study::vehicle_warnings(vehicle)?,
+        let summary = Summary::new(
+            vehicle,
+            &study,
+            &built,
+            summary::Inputs {
+                vehicle_text,
+                vehicle_label,
+                measured: measured.as_ref(),
+                pages_s: t_pages,
+                elapsed_s: t_start.elapsed().as_secs_f64(),
             },
-            "settings": {
-                "speed_kmh": study.speed_kmh,
-                "speed_mps": study.speed_mps,
-                "duration_s": study::DURATION_S,
-                "dt_s": study.steps.tracks_s,
-                "ride_limit_dt_s": study.steps.ride_limit_s,
-                "courses": study.tracks.iter().map(|t| t.course.name.clone()).collect::<Vec<_>>(),
-                "runs": study.tracks.iter().flat_map(|t| t.runs.iter().map(move |r| json!({
-                    "course": t.course.name,
-                    "source": Source::from(r.kind).label(),
-                    "solver": r.response.solver.name(),
-                    "window_s": [r.window.start_s, r.window.end_s],
-                    "elapsed_s": r.elapsed_s,
-                    "warnings": r.response.warnings,
-                }))).collect::<Vec<_>>(),
-            },
-            "figures": built.figure_count,
-            "tables": built.tables.iter().map(|t| t.to_json()).collect::<Vec<_>>(),
-            "differences": built.differences,
-            "measured": measured.as_ref().map(|(set, c)| json!({
-                "manifest": set.manifest_file,
-                "synthetic": set.synthetic,
-                "lag_s": c.lag.lag_s,
-                "lag_doubtful": c.lag.suspect,
-                "channels": c.channels.len(),
-                "warnings": c.warnings,
-            })),
-            "timings": timings,
-            "elapsed_s_before_summary": t_start.elapsed().as_secs_f64(),
-        });
-        out.write(
-            "summary.json",
-            serde_json::to_string_pretty(&summary)?.as_bytes(),
         )?;
+        out.write("summary.json", pretty_json(&summary)?.as_bytes())?;
         let kept = out.finish()?;
         progress.inc(20);
         progress.finish();

@@ -14,7 +14,6 @@ mod vehicle;
 use std::fmt::Write as _;
 
 use anyhow::Result;
-use serde_json::Value;
 use trackride::measured::{Comparison, MeasurementSet};
 use trackride::study::comfort::ComfortEvaluation;
 use trackride::study::differences::Differences;
@@ -24,6 +23,7 @@ use super::Progress;
 use super::html::{Page, Table};
 use crate::render::Source;
 use crate::render::escape;
+pub use differences::Diff;
 use trackride::study::{self, Study};
 
 /// Where the inputs came from, for the page header.
@@ -45,7 +45,7 @@ pub struct Computed {
 }
 
 /// The finished page and what went into it.
-pub struct Built {
+pub struct Built<'a> {
     /// report.html.
     pub html: String,
     /// Every table, for tables/*.csv and the summary.
@@ -54,8 +54,8 @@ pub struct Built {
     pub figure_count: usize,
     /// Number of top-level sections.
     pub section_count: usize,
-    /// The differences from the paper, as JSON.
-    pub differences: Value,
+    /// The differences from the paper, for summary.json.
+    pub differences: Vec<Diff<'a>>,
 }
 
 /// Top-level sections: (anchor, title). The test checks every one is there.
@@ -94,13 +94,13 @@ fn title(id: &str) -> &'static str {
 ///
 /// # Errors
 /// When a plot cannot be drawn.
-pub fn build(
+pub fn build<'a>(
     s: &Study,
-    c: &Computed,
+    c: &'a Computed,
     input: &InputInfo,
     measured: Option<&(MeasurementSet, Comparison)>,
     progress: &Progress,
-) -> Result<Built> {
+) -> Result<Built<'a>> {
     let mut page = Page::new(
         &format!("trackride report — {}", s.vehicle.name),
         header(s, input),

@@ -1,17 +1,15 @@
 //! Differences in the vehicle's parameters: natural frequencies, static
 //! loads, the stations without a damper and the assumed seat.
 
-use serde_json::{Map, Value, json};
 use trackride::study::DURATION_S;
 use trackride::study::differences::{ModalFrequencies, SeatAssumed, StaticLoads, UndampedStations};
 
-use super::{Diff, Rendered, Row, pct};
+use super::{Diff, Rendered, Row, Values, pct};
 use crate::render::grouped;
 
 /// Natural frequencies against Table 4.
-pub(super) fn modal_frequencies(m: &ModalFrequencies) -> Rendered {
+pub(super) fn modal_frequencies(m: &ModalFrequencies) -> Rendered<'_> {
     let mut evidence = Vec::new();
-    let mut values = Map::new();
     let mut rows = Vec::new();
     for h in &m.hull {
         let (name, f, p) = (h.motion, h.trackride_hz, h.paper_hz);
@@ -19,7 +17,6 @@ pub(super) fn modal_frequencies(m: &ModalFrequencies) -> Rendered {
             "Hull {name}: trackride {f:.3} Hz, Table 4 {p:.2} Hz ({}).",
             pct(f, p)
         ));
-        values.insert(format!("{name}_hz"), json!({"trackride": f, "paper": p}));
         rows.push(Row::new(
             "natural frequencies",
             format!("hull {name}"),
@@ -64,15 +61,7 @@ pub(super) fn modal_frequencies(m: &ModalFrequencies) -> Rendered {
             2,
             "Hz",
         ));
-        values.insert(
-            "wheel_hop_hz".into(),
-            json!({"trackride": [w0, w1], "paper": [p0, p1]}),
-        );
     }
-    values.insert(
-        "uncoupled_hz".into(),
-        json!({"bounce": r.bounce_uncoupled_hz, "pitch": r.pitch_uncoupled_hz, "roll": r.roll_uncoupled_hz}),
-    );
     let diff = Diff {
         id: "modal_frequencies",
         title: "Natural frequencies: Table 4 does not follow from Tables 2–3".into(),
@@ -81,13 +70,13 @@ pub(super) fn modal_frequencies(m: &ModalFrequencies) -> Rendered {
                       (roll cannot lie below pitch with these inertias and a track width larger than the pitch radius of the stations), and its wheel hop needs \
                       several times the stated stiffness or a fraction of the stated wheel mass. trackride reports what the tables give."
             .into(),
-        values: Value::Object(values),
+        values: Values::ModalFrequencies(m),
     };
     Rendered::new(diff, rows)
 }
 
 /// Static loads against Table 6.
-pub(super) fn static_loads(l: &StaticLoads) -> Rendered {
+pub(super) fn static_loads(l: &StaticLoads) -> Rendered<'_> {
     let mut evidence = vec![format!(
         "The weighbridge loads sum to {} N for one side; half the weight of the parameters given is {} N ({}), and the model's left side carries {} N.",
         grouped(l.paper_one_side_n, 0),
@@ -95,8 +84,6 @@ pub(super) fn static_loads(l: &StaticLoads) -> Rendered {
         pct(l.paper_one_side_n, l.half_weight_n),
         grouped(l.model_left_n, 0)
     )];
-    let mut values =
-        json!({"paper_one_side_n": l.paper_one_side_n, "half_weight_n": l.half_weight_n});
     if let Some(y) = &l.layout {
         let x_c = y.paper_load_centre_x_m;
         evidence.push(format!(
@@ -110,7 +97,6 @@ pub(super) fn static_loads(l: &StaticLoads) -> Rendered {
             1e3 * x_c.abs(),
             if x_c < 0.0 { "behind" } else { "ahead of" }
         ));
-        values["paper_load_centre_x_m"] = json!(x_c);
     }
     let diff = Diff {
         id: "static_loads",
@@ -120,7 +106,7 @@ pub(super) fn static_loads(l: &StaticLoads) -> Rendered {
                       vehicle's torsion-bar preloads and CG, which Tables 2–3 do not give, and their sum is below half the weight those tables imply \
                       (the sequential weighing, one wheel set at a time on the bridge, also tilts the vehicle)."
             .into(),
-        values,
+        values: Values::StaticLoads(l),
     };
     let rows = vec![Row::new(
         "static loads",
@@ -134,7 +120,7 @@ pub(super) fn static_loads(l: &StaticLoads) -> Rendered {
 }
 
 /// The stations without a damper.
-pub(super) fn undamped_stations(u: &UndampedStations) -> Rendered {
+pub(super) fn undamped_stations(u: &UndampedStations) -> Rendered<'_> {
     let names = u.stations.join(", ");
     let (z_with, f_with) = (u.min_zeta_with_pad, u.frequency_with_pad_hz);
     let (z_without, f_without) = (u.min_zeta_without_pad, u.frequency_without_pad_hz);
@@ -165,13 +151,13 @@ pub(super) fn undamped_stations(u: &UndampedStations) -> Rendered {
                       in a linear model their hop modes are undamped and a run-in transient never dies out. The default vehicle adds a small, labelled, \
                       assumed track-pad damping."
             .into(),
-        values: json!({"stations": u.stations, "min_zeta_with_pad": z_with, "min_zeta_without_pad": z_without}),
+        values: Values::UndampedStations(u),
     };
     Rendered::new(diff, Vec::new())
 }
 
 /// The assumed seat and Table 12.
-pub(super) fn seat(a: &SeatAssumed) -> Rendered {
+pub(super) fn seat(a: &SeatAssumed) -> Rendered<'_> {
     let (m, zeta, fs) = (a.mass_kg, a.zeta, a.uncoupled_hz);
     let n_assumed = a.assumed_values;
     let mut evidence = vec![format!(
@@ -213,7 +199,7 @@ pub(super) fn seat(a: &SeatAssumed) -> Rendered {
         explanation: "The paper gives no seat mass, stiffness, damping or position. The default seat is tuned to the paper's 2.25 Hz and placed where a BMP-II driver sits, \
                       front left; there the hull's pitch dominates the seat's input, so the seat-to-CG ratio says more about pitch and seat position than about the cushion."
             .into(),
-        values: json!({"zeta": zeta, "uncoupled_hz": fs}),
+        values: Values::Seat(a),
     };
     Rendered::new(diff, rows)
 }

@@ -1,7 +1,7 @@
 //! Section 9: every difference from the paper, rendered from
 //! [`trackride::study::differences`]: the summary table, one block per
-//! difference (evidence, explanation, its tables and figures) and the JSON
-//! of summary.json's `differences`.
+//! difference (evidence, explanation, its tables and figures) and
+//! summary.json's `differences`, whose `values` are the engine's structs.
 
 mod hull;
 mod pitch;
@@ -11,21 +11,47 @@ mod runs;
 use std::fmt::Write as _;
 
 use anyhow::Result;
-use serde_json::{Value, json};
+use serde::Serialize;
 use trackride::study::Study;
-use trackride::study::differences::Differences;
+use trackride::study::differences::{
+    AccelerationUnits, ApgStandIn, DamperRate, Differences, Eq10Difference, LinearVsNonlinear,
+    ModalFrequencies, PaperInternal, PitchRates, SeatAssumed, StaticLoads, StrainVsEq10,
+    UndampedStations, WheelRate,
+};
 
 use super::title;
 use crate::render::{Source, escape};
 use crate::report::html::{Cell, Figure, Page, Table};
 
-/// One difference: what, the evidence, why, the numbers for summary.json.
-struct Diff {
+/// The numbers one difference rests on: the engine's struct for it, as
+/// [`trackride::study::differences`] computed it (SI units, its field names).
+#[derive(Serialize)]
+#[serde(untagged)]
+pub enum Values<'a> {
+    WheelRate(&'a WheelRate),
+    DamperRates(&'a [DamperRate]),
+    ModalFrequencies(&'a ModalFrequencies),
+    StaticLoads(&'a StaticLoads),
+    AccelerationUnits(&'a AccelerationUnits),
+    Eq10(&'a Eq10Difference),
+    UndampedStations(&'a UndampedStations),
+    ApgStandIn(&'a ApgStandIn),
+    PitchRates(&'a PitchRates),
+    Seat(&'a SeatAssumed),
+    PaperInternal(&'a PaperInternal),
+    LinearVsNonlinear(&'a LinearVsNonlinear),
+    Strain(&'a StrainVsEq10),
+}
+
+/// One difference: what, the evidence, why, and the engine's numbers; an
+/// entry of summary.json's `differences`.
+#[derive(Serialize)]
+pub struct Diff<'a> {
     id: &'static str,
     title: String,
     evidence: Vec<String>,
     explanation: String,
-    values: Value,
+    values: Values<'a>,
 }
 
 /// A row of the summary table.
@@ -59,15 +85,15 @@ impl Row {
 }
 
 /// A difference as the page shows it.
-struct Rendered {
-    diff: Diff,
+struct Rendered<'a> {
+    diff: Diff<'a>,
     rows: Vec<Row>,
     tables: Vec<Table>,
     figures: Vec<Figure>,
 }
 
-impl Rendered {
-    fn new(diff: Diff, rows: Vec<Row>) -> Self {
+impl<'a> Rendered<'a> {
+    fn new(diff: Diff<'a>, rows: Vec<Row>) -> Self {
         Self {
             diff,
             rows,
@@ -83,7 +109,7 @@ fn pct(a: f64, b: f64) -> String {
 }
 
 /// Every difference, in the page's order (those that apply to this vehicle).
-fn render_all(s: &Study, d: &Differences) -> Result<Vec<Rendered>> {
+fn render_all<'a>(s: &Study, d: &'a Differences) -> Result<Vec<Rendered<'a>>> {
     let mut out = Vec::new();
     if let Some(w) = &d.wheel_rate {
         out.push(rates::wheel_rate(w));
@@ -152,7 +178,7 @@ fn summary_table(items: &[Rendered]) -> Table {
 ///
 /// # Errors
 /// When a figure cannot be drawn.
-pub fn write(page: &mut Page, s: &Study, d: &Differences) -> Result<Value> {
+pub fn write<'a>(page: &mut Page, s: &Study, d: &'a Differences) -> Result<Vec<Diff<'a>>> {
     page.section("differences", title("differences"));
     page.p(
         "Each item states a discrepancy between the paper and this run, the evidence (numbers computed now, from the vehicle file, the courses and the simulations) \
@@ -162,7 +188,7 @@ pub fn write(page: &mut Page, s: &Study, d: &Differences) -> Result<Value> {
     page.table(summary_table(&items));
     let mut out = Vec::new();
     for (k, item) in items.into_iter().enumerate() {
-        let d = &item.diff;
+        let d = item.diff;
         let mut h = String::new();
         let _ = writeln!(
             h,
@@ -189,7 +215,7 @@ pub fn write(page: &mut Page, s: &Study, d: &Differences) -> Result<Value> {
             page.figures(item.figures, 2);
         }
         page.raw("</div>");
-        out.push(json!({"id": d.id, "title": d.title, "evidence": d.evidence, "explanation": d.explanation, "values": d.values}));
+        out.push(d);
     }
-    Ok(json!(out))
+    Ok(out)
 }

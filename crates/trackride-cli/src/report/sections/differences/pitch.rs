@@ -2,13 +2,12 @@
 //! paper's rate tables, with the diagnostic tables and figures.
 
 use anyhow::Result;
-use serde_json::json;
 use trackride::paper::{self, Location, Rotation};
 use trackride::sim::ChannelKind;
 use trackride::study::differences::{PitchRates, RateUnit};
 use trackride::study::{RunKind, Study, TrackKey};
 
-use super::{Diff, Rendered, Row};
+use super::{Diff, Rendered, Row, Values};
 use crate::render::Source;
 use crate::render::plots::{HLine, Series, XyPlot, decimate_shown};
 use crate::report::html::{Cell, Figure, Table};
@@ -320,18 +319,9 @@ fn figures(s: &Study, p: &PitchRates) -> Result<Vec<Figure>> {
 ///
 /// # Errors
 /// When a figure cannot be drawn.
-pub(super) fn pitch_rates(s: &Study, p: &PitchRates) -> Result<Rendered> {
+pub(super) fn pitch_rates<'a>(s: &Study, p: &'a PitchRates) -> Result<Rendered<'a>> {
     let (mut ev, rows) = evidence(s, p);
-    let verdict = verdict(p);
-    ev.push(verdict.clone());
-    let hypotheses: Vec<_> = p
-        .readings
-        .iter()
-        .map(|r| {
-            let (input, unit) = reading_words(r.run, r.paper_read_as);
-            json!({"input": input, "paper_unit": unit, "sine_pitch": r.sine_pitch, "sine_roll": r.sine_roll, "apg_pitch": r.apg_pitch, "apg_roll": r.apg_roll})
-        })
-        .collect();
+    ev.push(verdict(p));
     let lambda = p.wavelength_m;
     let diff = Diff {
         id: "pitch_rates_sine",
@@ -344,7 +334,7 @@ pub(super) fn pitch_rates(s: &Study, p: &PitchRates) -> Result<Rendered> {
         },
         evidence: ev,
         explanation: explanation(p),
-        values: json!({"wheelbase_m": p.wheelbase_m, "phase_deg": p.phase_deg, "hypotheses": hypotheses, "verdict": verdict}),
+        values: Values::PitchRates(p),
     };
     Ok(Rendered {
         diff,

@@ -1,15 +1,14 @@
 //! Differences in the paper's rates and loads: the torsion-bar wheel rate,
 //! the damper rates, Eq. 10 and the strain calibration.
 
-use serde_json::json;
 use trackride::paper;
 use trackride::study::differences::{DamperRate, Eq10Difference, StrainVsEq10, WheelRate};
 
-use super::{Diff, Rendered, Row, pct};
+use super::{Diff, Rendered, Row, Values, pct};
 use crate::render::grouped;
 
 /// Eq. 2 against the stated torsion-bar wheel rate.
-pub(super) fn wheel_rate(w: &WheelRate) -> Rendered {
+pub(super) fn wheel_rate(w: &WheelRate) -> Rendered<'_> {
     let evidence = vec![
         format!(
             "{}: Eq. 1 with d = {} mm, l = {} m, G = {} GPa gives k_θ = {} N·m/rad; Eq. 2 with R = {} m, ϕ = {}° gives k = {} N/m. \
@@ -47,15 +46,7 @@ pub(super) fn wheel_rate(w: &WheelRate) -> Rendered {
         explanation: "The paper's stated rate does not follow from its own Eq. 1–2 and geometry; one of its inputs (most likely the active bar length, or the bar diameter) \
                       differs from the vehicle's. The default vehicle uses the stated 75,530 N/m, as the paper's model did, and keeps the geometry as a comparison-only record."
             .into(),
-        values: json!([{
-            "suspension_type": w.suspension_type,
-            "k_theta_n_m_per_rad": w.k_theta_n_m_per_rad,
-            "k_eq2_n_per_m": w.k_eq2_n_per_m,
-            "k_used_n_per_m": w.k_used_n_per_m,
-            "paper_stated_n_per_m": w.paper_stated_n_per_m,
-            "bar_length_for_stated_m": w.bar_length_for_stated_m,
-            "bar_diameter_for_stated_m": w.bar_diameter_for_stated_m,
-        }]),
+        values: Values::WheelRate(w),
     };
     let rows = vec![Row::new(
         "torsion-bar wheel rate",
@@ -69,10 +60,9 @@ pub(super) fn wheel_rate(w: &WheelRate) -> Rendered {
 }
 
 /// Damper wheel rates from the geometric against the rounded ratio.
-pub(super) fn damper_rates(list: &[DamperRate]) -> Rendered {
+pub(super) fn damper_rates(list: &[DamperRate]) -> Rendered<'_> {
     let mut evidence = Vec::new();
     let mut rows = Vec::new();
-    let mut values = Vec::new();
     for d in list {
         evidence.push(format!(
             "{}: N = a sin α / (R cos θ) = {:.4} from the geometry gives c = {} N·s/m; the paper's rounded N = {} gives {} N·s/m, \
@@ -84,13 +74,6 @@ pub(super) fn damper_rates(list: &[DamperRate]) -> Rendered {
             grouped(d.c_stated_ratio_n_s_per_m, 2),
             grouped(d.c_used_n_s_per_m, 2)
         ));
-        values.push(json!({
-            "suspension_type": d.suspension_type,
-            "ratio_geometry": d.ratio_geometry,
-            "ratio_stated": d.ratio_stated,
-            "c_geometry_n_s_per_m": d.c_geometry_n_s_per_m,
-            "c_stated_ratio_n_s_per_m": d.c_stated_ratio_n_s_per_m,
-        }));
         rows.push(Row::new(
             "damper wheel rate",
             format!(
@@ -110,13 +93,13 @@ pub(super) fn damper_rates(list: &[DamperRate]) -> Rendered {
         explanation: "Eq. 3 squares the ratio, so rounding N to two or three figures moves c by up to 1 %. Table 1's rates are reproduced exactly with the rounded ratios; \
                       the model uses Table 1's values."
             .into(),
-        values: json!(values),
+        values: Values::DamperRates(list),
     };
     Rendered::new(diff, rows)
 }
 
 /// Eq. 10 as printed and corrected.
-pub(super) fn eq10(d: &Eq10Difference) -> Rendered {
+pub(super) fn eq10(d: &Eq10Difference) -> Rendered<'_> {
     let e = &d.eq10.eq10;
     let (c, p, printed) = (d.corrected_n, d.as_printed_n, d.paper_n);
     let closer = if d.corrected_is_closer {
@@ -142,7 +125,7 @@ pub(super) fn eq10(d: &Eq10Difference) -> Rendered {
         explanation: "Dimensionally the damping term must be ω² c² Y² (a force squared); the printed Y is a typesetting slip. \
                       The remaining gap to 26,647.52 N is within the rounding of the paper's inputs."
             .into(),
-        values: json!({"corrected_n": c, "as_printed_n": p, "paper_n": printed}),
+        values: Values::Eq10(d),
     };
     let rows = vec![
         Row::new("Eq. 10", "F_T corrected (Y²)", c, printed, 2, "N"),
@@ -152,7 +135,7 @@ pub(super) fn eq10(d: &Eq10Difference) -> Rendered {
 }
 
 /// The strain-gauge force against Eq. 10.
-pub(super) fn strain(x: &StrainVsEq10) -> Rendered {
+pub(super) fn strain(x: &StrainVsEq10) -> Rendered<'_> {
     let n4 = &x.station;
     let diff = Diff {
         id: "strain_vs_eq10",
@@ -177,12 +160,7 @@ pub(super) fn strain(x: &StrainVsEq10) -> Rendered {
             grouped(x.paper_eq10_n, 0),
             grouped(x.eq10_corrected_n, 0)
         ),
-        values: json!({
-            "paper_peak_n": x.paper_peak_n,
-            "paper_static_n": x.paper_static_n,
-            "model_station4_static_n": x.model_static_n,
-            "model_station4_peak_n": x.model_peak_n,
-        }),
+        values: Values::Strain(x),
     };
     let rows = vec![Row::new(
         "strain calibration",

@@ -2,7 +2,6 @@
 //! acceleration tables, the APG stand-in, the tables against each other,
 //! linear against nonlinear.
 
-use serde_json::{Map, Value, json};
 use trackride::paper::{self, Track};
 use trackride::study::differences::{
     AccelerationUnits, ApgStandIn, LinearVsNonlinear, PaperInternal,
@@ -10,14 +9,13 @@ use trackride::study::differences::{
 use trackride::study::{Study, TrackKey};
 use trackride::units::STANDARD_GRAVITY_M_PER_S2;
 
-use super::{Diff, Rendered, pct};
+use super::{Diff, Rendered, Values, pct};
 use crate::render::grouped;
 
 /// The unit of the acceleration tables.
-pub(super) fn acceleration_units(s: &Study, u: &AccelerationUnits) -> Rendered {
+pub(super) fn acceleration_units<'a>(s: &Study, u: &'a AccelerationUnits) -> Rendered<'a> {
     let g = STANDARD_GRAVITY_M_PER_S2;
     let mut evidence = Vec::new();
-    let mut values = Map::new();
     if let Some(road) = &u.road {
         let a = road.road_accel_amplitude_m_s2;
         if let Some(cg) = &road.hull_cg {
@@ -46,7 +44,6 @@ pub(super) fn acceleration_units(s: &Study, u: &AccelerationUnits) -> Rendered {
                 cg.table_over_road_as_m_s2[1]
             ));
         }
-        values.insert("road_accel_amplitude_m_s2".into(), json!(a));
     }
     for t in &u.tables {
         let num = t.table;
@@ -59,10 +56,6 @@ pub(super) fn acceleration_units(s: &Study, u: &AccelerationUnits) -> Rendered {
              over the stations and at the seat also carry the model's pitch response, which differs from the paper's for reasons of its own.",
             if t.track == TrackKey::Apg { " (stand-in course)" } else { "" }
         ));
-        values.insert(
-            format!("table{num}_factor"),
-            json!({"all_rows_read_as_m_s2": fm, "all_rows_read_as_g": fg, "hull_cg_read_as_m_s2": cm, "hull_cg_read_as_g": cgf}),
-        );
     }
     let verdict = u.read_as_m_s2;
     let diff = Diff {
@@ -81,13 +74,13 @@ pub(super) fn acceleration_units(s: &Study, u: &AccelerationUnits) -> Rendered {
         } else {
             "The physical bound and the hull CG comparison do not agree on one unit for this vehicle file; trackride shows both units side by side.".into()
         },
-        values: Value::Object(values),
+        values: Values::AccelerationUnits(u),
     };
     Rendered::new(diff, Vec::new())
 }
 
 /// The APG course is a stand-in.
-pub(super) fn apg_standin(a: &ApgStandIn) -> Rendered {
+pub(super) fn apg_standin(a: &ApgStandIn) -> Rendered<'_> {
     let mut evidence = vec![format!(
         "The course {} has {} bumps over {} m ({}).",
         a.course,
@@ -116,15 +109,14 @@ pub(super) fn apg_standin(a: &ApgStandIn) -> Rendered {
         explanation: "The paper's APG geometry (its appendix figure) was lost with the figures; only \"bumps of different heights arranged in a random manner\" survives. \
                       The seeded course has a plausible range of bump heights and spacings, so its numbers are of the right order but cannot match Tables 9–12 row by row."
             .into(),
-        values: json!({"course": a.course, "bumps": a.bumps}),
+        values: Values::ApgStandIn(a),
     };
     Rendered::new(diff, Vec::new())
 }
 
 /// The paper's tables against each other.
-pub(super) fn paper_internal(p: &PaperInternal) -> Rendered {
+pub(super) fn paper_internal(p: &PaperInternal) -> Rendered<'_> {
     let mut evidence = Vec::new();
-    let mut values = Vec::new();
     for r in &p.rows {
         let name = if r.track == Track::Sinusoidal {
             "sinusoidal"
@@ -142,7 +134,6 @@ pub(super) fn paper_internal(p: &PaperInternal) -> Rendered {
              the driver seat is {:.2} in Table {num} and {:.2} in Table 12.",
             r.hull_cg[0], r.hull_cg[1], r.hull_cg[2], r.station1[0], r.station1[1], r.seat[0], r.seat[1]
         ));
-        values.push(json!({"track": name, "source": src_name, "hull_cg": r.hull_cg, "station1": r.station1, "seat": r.seat}));
     }
     evidence.push("Table 9 labels two rows \"wheel station 3\" (the fourth is station 4).".into());
     let diff = Diff {
@@ -153,15 +144,14 @@ pub(super) fn paper_internal(p: &PaperInternal) -> Rendered {
                       (Table 12's sinusoidal hull CG, 3.13, is Table 7's seat value, and its seat value, 2.58, is Table 11's hull CG). \
                       The comparisons on this page take each table as printed."
             .into(),
-        values: json!(values),
+        values: Values::PaperInternal(p),
     };
     Rendered::new(diff, Vec::new())
 }
 
 /// Linear against nonlinear.
-pub(super) fn linear_vs_nonlinear(l: &LinearVsNonlinear) -> Rendered {
+pub(super) fn linear_vs_nonlinear(l: &LinearVsNonlinear) -> Rendered<'_> {
     let mut evidence = Vec::new();
-    let mut values = Vec::new();
     for t in &l.tracks {
         let (a, b) = (t.hull_cg_pp_linear, t.hull_cg_pp_nonlinear);
         evidence.push(format!(
@@ -174,7 +164,6 @@ pub(super) fn linear_vs_nonlinear(l: &LinearVsNonlinear) -> Rendered {
             a,
             pct(b, a)
         ));
-        values.push(json!({"course": t.course, "lift_off_share_nonlinear": t.lift_off_share_nonlinear, "lift_off_share_linear": t.lift_off_share_linear, "hull_cg_pp_linear": a, "hull_cg_pp_nonlinear": b}));
     }
     let diff = Diff {
         id: "linear_vs_nonlinear",
@@ -189,7 +178,7 @@ pub(super) fn linear_vs_nonlinear(l: &LinearVsNonlinear) -> Rendered {
                 .collect::<Vec<_>>()
                 .join(" and ")
         ),
-        values: json!(values),
+        values: Values::LinearVsNonlinear(l),
     };
     Rendered::new(diff, Vec::new())
 }
