@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
-use serde_json::{Value, json};
+use serde::Serialize;
 use trackride::comfort::{
     self, ComfortError, ComfortMetrics, Weighting, WeightingFilter, absorbed_power,
 };
@@ -179,16 +179,15 @@ fn run_simulation(v: &Vehicle, a: &ComfortArgs, weighting: Weighting) -> Result<
         window.start_s,
         window.end_s
     );
-    let source_json = json!({
-        "kind": "simulation",
-        "vehicle": v.name,
-        "course": loaded.course.name,
-        "speed_kmh": a.run.speed_kmh,
-        "duration_s": a.run.duration,
-        "solver": response.solver.name(),
-        "window": {"start_s": window.start_s, "end_s": window.end_s},
-        "warnings": response.warnings,
-    });
+    let source_json = SourceJson::Simulation {
+        vehicle: &v.name,
+        course: &loaded.course.name,
+        speed_kmh: a.run.speed_kmh,
+        duration_s: a.run.duration,
+        solver: response.solver.name(),
+        window,
+        warnings: &response.warnings,
+    };
     for w in &response.warnings {
         eprintln!("warning: {w}");
     }
@@ -320,13 +319,16 @@ fn run_signal(path: &Path, a: &ComfortArgs, weighting: Weighting) -> Result<()> 
         hz(fs_hz),
         n as f64 / fs_hz
     );
-    let source_json = json!({
-        "kind": "signal",
-        "file": file,
-        "column": col.name,
-        "samples": n,
-        "sample_rate_from": if a.rate.is_some() { "--rate" } else { "time column" },
-    });
+    let source_json = SourceJson::Signal {
+        file: &file,
+        column: &col.name,
+        samples: n,
+        sample_rate_from: if a.rate.is_some() {
+            "--rate"
+        } else {
+            "time column"
+        },
+    };
     report(a, &filter, fs_hz, &source, source_json, &[e])
 }
 
@@ -339,35 +341,132 @@ fn opt(v: Option<f64>, decimals: usize) -> String {
     v.map_or("—".into(), |x| format!("{x:.decimals$}"))
 }
 
-fn channel_json(e: &Evaluated, limit_w: f64) -> Value {
-    let m = &e.metrics;
-    json!({
-        "name": e.name,
-        "samples": m.n_samples,
-        "duration_s": m.duration_s,
-        "unweighted_rms_m_per_s2": m.unweighted_rms,
-        "a_w_m_per_s2": m.a_w,
-        "peak_m_per_s2": m.peak,
-        "crest_factor": m.additional.crest_factor,
-        "mtvv_m_per_s2": m.mtvv,
-        "mtvv_at_s": e.mtvv_time_s,
-        "mtvv_ratio": m.additional.mtvv_ratio,
-        "vdv_m_per_s1_75": m.vdv,
-        "vdv_ratio": m.additional.vdv_ratio,
-        "additional_evaluation": {
-            "required": m.additional.required(),
-            "reasons": m.additional.reasons(),
-        },
-        "comfort": {
-            "label": m.comfort.label(),
-            "classes": m.comfort.classes.iter().map(|c| c.label()).collect::<Vec<_>>(),
-        },
-        "absorbed_power_w": e.absorbed.as_ref().map(|p| json!({
-            "filter": p.filter_w,
-            "psd": p.psd_w,
-            "exceeds_limit": p.filter_w > limit_w,
-        })),
-    })
+/// What was evaluated, in `--json`.
+#[derive(Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+enum SourceJson<'a> {
+    /// A run of the vehicle over a course.
+    Simulation {
+        vehicle: &'a str,
+        course: &'a str,
+        speed_kmh: f64,
+        duration_s: f64,
+        solver: &'static str,
+        /// The metrics window.
+        window: Window,
+        warnings: &'a [String],
+    },
+    /// A column of a measured record.
+    Signal {
+        file: &'a str,
+        column: &'a str,
+        samples: usize,
+        /// `--rate` or `time column`.
+        sample_rate_from: &'static str,
+    },
+}
+
+/// `trackride comfort --json` (keys print in alphabetical order, see [`print_json`]).
+#[derive(Serialize)]
+struct ComfortJson<'a> {
+    source: SourceJson<'a>,
+    sample_rate_hz: f64,
+    weighting: WeightingJson,
+    absorbed_power_limit_w: f64,
+    channels: Vec<ChannelJson<'a>>,
+}
+
+/// The frequency weighting and its digital filter.
+#[derive(Serialize)]
+struct WeightingJson {
+    name: &'static str,
+    description: &'static str,
+    filter: FilterJson,
+}
+
+/// How closely the digital filter follows W(f).
+#[derive(Serialize)]
+struct FilterJson {
+    accuracy_band_hz: [f64; 2],
+    max_magnitude_error: f64,
+    max_phase_error_deg: f64,
+    prewarp_hz: [Option<f64>; 4],
+}
+
+/// One evaluated record.
+#[derive(Serialize)]
+struct ChannelJson<'a> {
+    name: &'a str,
+    samples: usize,
+    duration_s: f64,
+    unweighted_rms_m_per_s2: f64,
+    a_w_m_per_s2: f64,
+    peak_m_per_s2: f64,
+    crest_factor: Option<f64>,
+    mtvv_m_per_s2: f64,
+    /// On the record's own clock.
+    mtvv_at_s: f64,
+    mtvv_ratio: Option<f64>,
+    vdv_m_per_s1_75: f64,
+    vdv_ratio: Option<f64>,
+    additional_evaluation: AdditionalJson,
+    comfort: ReactionJson,
+    absorbed_power_w: Option<AbsorbedJson>,
+}
+
+/// Whether ISO 2631-1 asks for MTVV and VDV too, and why.
+#[derive(Serialize)]
+struct AdditionalJson {
+    required: bool,
+    reasons: Vec<String>,
+}
+
+/// The Annex C comfort reaction.
+#[derive(Serialize)]
+struct ReactionJson {
+    label: String,
+    classes: Vec<&'static str>,
+}
+
+/// Absorbed power by both methods, W.
+#[derive(Serialize)]
+struct AbsorbedJson {
+    filter: f64,
+    psd: f64,
+    exceeds_limit: bool,
+}
+
+impl<'a> ChannelJson<'a> {
+    fn of(e: &'a Evaluated, limit_w: f64) -> Self {
+        let m = &e.metrics;
+        Self {
+            name: &e.name,
+            samples: m.n_samples,
+            duration_s: m.duration_s,
+            unweighted_rms_m_per_s2: m.unweighted_rms,
+            a_w_m_per_s2: m.a_w,
+            peak_m_per_s2: m.peak,
+            crest_factor: m.additional.crest_factor,
+            mtvv_m_per_s2: m.mtvv,
+            mtvv_at_s: e.mtvv_time_s,
+            mtvv_ratio: m.additional.mtvv_ratio,
+            vdv_m_per_s1_75: m.vdv,
+            vdv_ratio: m.additional.vdv_ratio,
+            additional_evaluation: AdditionalJson {
+                required: m.additional.required(),
+                reasons: m.additional.reasons(),
+            },
+            comfort: ReactionJson {
+                label: m.comfort.label(),
+                classes: m.comfort.classes.iter().map(|c| c.label()).collect(),
+            },
+            absorbed_power_w: e.absorbed.as_ref().map(|p| AbsorbedJson {
+                filter: p.filter_w,
+                psd: p.psd_w,
+                exceeds_limit: p.filter_w > limit_w,
+            }),
+        }
+    }
 }
 
 fn report(
@@ -375,28 +474,31 @@ fn report(
     filter: &WeightingFilter,
     fs_hz: f64,
     source: &str,
-    source_json: Value,
+    source_json: SourceJson<'_>,
     results: &[Evaluated],
 ) -> Result<()> {
     let w = filter.weighting();
     let (lo, hi) = filter.accuracy_band_hz();
     if a.json {
-        return print_json(&json!({
-            "source": source_json,
-            "sample_rate_hz": fs_hz,
-            "weighting": {
-                "name": w.name(),
-                "description": w.description(),
-                "filter": {
-                    "accuracy_band_hz": [lo, hi],
-                    "max_magnitude_error": filter.max_magnitude_error(),
-                    "max_phase_error_deg": filter.max_phase_error_deg(),
-                    "prewarp_hz": filter.prewarp_hz(),
+        return print_json(&ComfortJson {
+            source: source_json,
+            sample_rate_hz: fs_hz,
+            weighting: WeightingJson {
+                name: w.name(),
+                description: w.description(),
+                filter: FilterJson {
+                    accuracy_band_hz: [lo, hi],
+                    max_magnitude_error: filter.max_magnitude_error(),
+                    max_phase_error_deg: filter.max_phase_error_deg(),
+                    prewarp_hz: filter.prewarp_hz(),
                 },
             },
-            "absorbed_power_limit_w": a.limit_w,
-            "channels": results.iter().map(|e| channel_json(e, a.limit_w)).collect::<Vec<_>>(),
-        }));
+            absorbed_power_limit_w: a.limit_w,
+            channels: results
+                .iter()
+                .map(|e| ChannelJson::of(e, a.limit_w))
+                .collect(),
+        });
     }
     outln!("Ride comfort (ISO 2631-1) of {source}");
     outln!(

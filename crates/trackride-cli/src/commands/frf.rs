@@ -2,7 +2,7 @@
 
 use anyhow::Result;
 use clap::{Args, ValueEnum};
-use serde_json::json;
+use serde::Serialize;
 use trackride::transmissibility::{self, FrfInput, FrfPoint, LinearOutput};
 use trackride::{Model, Vehicle, units};
 
@@ -159,34 +159,58 @@ fn frf_input(v: &Vehicle, a: &FrfArgs, speed_mps: f64) -> Result<FrfInput> {
     Ok(input)
 }
 
+/// `trackride frf --json` (keys print in alphabetical order, see [`print_json`]).
+#[derive(Serialize)]
+struct FrfJson<'a> {
+    vehicle: &'a str,
+    to: &'a str,
+    from: Option<&'a str>,
+    input: &'a str,
+    /// [`Tracks::as_str`].
+    tracks: &'static str,
+    speed_kmh: f64,
+    /// Unit of `magnitude`.
+    unit: &'a str,
+    excitation_frequency_hz: f64,
+    points: Vec<FrfPointJson>,
+}
+
+/// One frequency of `--json`.
+#[derive(Serialize)]
+struct FrfPointJson {
+    frequency_hz: f64,
+    magnitude: f64,
+    phase_deg: f64,
+    /// `|H| / ω²` for an acceleration per road displacement.
+    acceleration_transmissibility: Option<f64>,
+}
+
 /// `--json`: every point.
 fn print_frf_json(v: &Vehicle, a: &FrfArgs, r: &Computed) -> Result<()> {
-    let Computed {
-        unit,
-        is_acc,
-        f_exc,
-        pts,
-    } = r;
-    let (is_acc, f_exc) = (*is_acc, *f_exc);
-    print_json(&json!({
-        "vehicle": v.name,
-        "to": a.to,
-        "from": a.from,
-        "input": a.input,
-        "tracks": a.tracks.as_str(),
-        "speed_kmh": a.speed_kmh,
-        "unit": unit,
-        "excitation_frequency_hz": f_exc,
-        "points": pts.iter().map(|p| {
+    let points = r
+        .pts
+        .iter()
+        .map(|p| {
             let w = std::f64::consts::TAU * p.frequency_hz;
-            json!({
-                "frequency_hz": p.frequency_hz,
-                "magnitude": p.magnitude(),
-                "phase_deg": p.phase_deg(),
-                "acceleration_transmissibility": if is_acc { Some(p.magnitude() / (w * w)) } else { None },
-            })
-        }).collect::<Vec<_>>(),
-    }))
+            FrfPointJson {
+                frequency_hz: p.frequency_hz,
+                magnitude: p.magnitude(),
+                phase_deg: p.phase_deg(),
+                acceleration_transmissibility: r.is_acc.then(|| p.magnitude() / (w * w)),
+            }
+        })
+        .collect();
+    print_json(&FrfJson {
+        vehicle: &v.name,
+        to: &a.to,
+        from: a.from.as_deref(),
+        input: &a.input,
+        tracks: a.tracks.as_str(),
+        speed_kmh: a.speed_kmh,
+        unit: &r.unit,
+        excitation_frequency_hz: r.f_exc,
+        points,
+    })
 }
 
 /// The table: about 25 rows, the excitation frequency marked, then the peak.

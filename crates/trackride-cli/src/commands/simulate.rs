@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::Args;
-use serde_json::{Value, json};
+use serde::Serialize;
 use trackride::dsp;
 use trackride::metrics::{self, ChannelMetrics, Window};
 use trackride::sim::{self, ChannelKind, Response, RunSettings, SolverReport};
@@ -13,7 +13,7 @@ use trackride::study::spectra::channel_spectra;
 use trackride::transmissibility::{self, PeakRatio};
 use trackride::{Model, Vehicle, units};
 
-use super::{UsageError, fnv1a_hex, print_json};
+use super::{UsageError, fnv1a_hex, pretty_json, print_json};
 use crate::output::OutputDir;
 use crate::simulation::{RunArgs, load_course, run_channels_with_progress};
 use crate::table::{Align, Table};
@@ -250,40 +250,21 @@ pub fn run(
         out.write(name, bytes)?;
         cross_files.push(name.clone());
     }
-    let mut summary = summary_json(
+    let ratios = peak_ratios(&response, window);
+    let summary = SummaryJson::new(SummaryInput {
         vehicle,
         vehicle_text,
         vehicle_label,
-        &loaded,
-        &settings,
-        &response,
+        course: &loaded,
+        settings: &settings,
+        response: &response,
         window,
-        &m,
-    );
-    summary["vehicle"]["warnings"] = json!(trackride::study::vehicle_warnings(vehicle)?);
-    summary["spectra"] = json!({
-        "psd_file": "psd.csv",
-        "spectrum_file": "spectrum.csv",
-        "method": "Welch, Hann window, 50 % overlap, linear detrend per segment, one-sided density",
-        "segment_len": sp.segment_len,
-        "resolution_hz": sp.resolution_hz,
-        "dominant_frequency_hz": sp.dominant_hz.iter().map(|(n, f)| json!({"name": n, "frequency_hz": f})).collect::<Vec<_>>(),
-        "cross_files": cross_files,
-    });
-    let ratios = peak_ratios(&response, window);
-    summary["transmissibility"] = json!(
-        ratios
-            .iter()
-            .map(|(label, o, i, pr)| json!({
-                "label": label, "output": o, "input": i,
-                "input_pp": pr.input_pp, "output_pp": pr.output_pp, "ratio": pr.ratio,
-            }))
-            .collect::<Vec<_>>()
-    );
-    out.write(
-        "summary.json",
-        serde_json::to_string_pretty(&summary)?.as_bytes(),
-    )?;
+        metrics: &m,
+        spectra: &sp,
+        cross_files: &cross_files,
+        ratios: &ratios,
+    })?;
+    out.write("summary.json", pretty_json(&summary)?.as_bytes())?;
     for k in out.finish()? {
         eprintln!("warning: {k}");
     }
@@ -386,11 +367,15 @@ fn print_spectra_and_ratios(sp: &SpectraFiles, ratios: &[Ratio]) {
 pub fn list_channels(vehicle: &Vehicle, json: bool) -> Result<()> {
     let list = sim::available_channels(vehicle);
     if json {
-        return print_json(&json!(
-            list.iter()
-                .map(|(n, d, k)| json!({"name": n, "unit": k.display_unit(), "description": d}))
-                .collect::<Vec<_>>()
-        ));
+        let channels: Vec<ChannelJson<'_>> = list
+            .iter()
+            .map(|(name, description, kind)| ChannelJson {
+                name,
+                unit: kind.display_unit(),
+                description,
+            })
+            .collect();
+        return print_json(&channels);
     }
     let mut t = Table::new(
         &["channel", "unit", "description"],
@@ -430,93 +415,282 @@ pub fn channels_csv(r: &Response) -> Vec<u8> {
     out
 }
 
-fn solver_json(s: &SolverReport) -> Value {
-    match s {
-        SolverReport::Linear { dt_s } => json!({
-            "name": "linear",
-            "method": "exact discretisation, first-order hold on the road input",
-            "dt_s": dt_s,
-        }),
-        SolverReport::Nonlinear {
-            options,
-            tolerances,
-            stats,
-        } => json!({
-            "name": "nonlinear",
-            "method": "Dormand-Prince 5(4), adaptive, dense output, force-law switch location",
-            "asymmetric_damping": options.asymmetric_damping,
-            "lift_off": options.lift_off,
-            "bump_stops": options.bump_stops,
-            "rtol": tolerances.rtol,
-            "atol": tolerances.atol,
-            "h_max_s": tolerances.h_max_s,
-            "accepted_steps": stats.accepted,
-            "rejected_steps": stats.rejected,
-            "switch_events": stats.events,
-            "rhs_evaluations": stats.rhs_evals,
-            "h_min_s": stats.h_min_s,
-            "h_max_used_s": stats.h_max_s,
-        }),
+/// `trackride simulate`'s summary.json, also its `--json` (keys print in
+/// alphabetical order, see [`print_json`]).
+#[derive(Serialize)]
+struct SummaryJson<'a> {
+    tool: String,
+    vehicle: VehicleJson<'a>,
+    course: CourseJson<'a>,
+    settings: SettingsJson,
+    solver: SolverJson,
+    linear_damping: &'static str,
+    course_entry_time_s: f64,
+    course_exit_time_s: f64,
+    /// The metrics window.
+    window: Window,
+    warnings: &'a [String],
+    channels: Vec<ChannelJson<'a>>,
+    metrics: Vec<MetricsJson<'a>>,
+    spectra: SpectraJson<'a>,
+    transmissibility: Vec<RatioJson>,
+}
+
+/// The vehicle file.
+#[derive(Serialize)]
+struct VehicleJson<'a> {
+    name: &'a str,
+    file: &'a str,
+    fnv1a64: String,
+    /// [`trackride::study::vehicle_warnings`].
+    warnings: Vec<String>,
+}
+
+/// The course file.
+#[derive(Serialize)]
+struct CourseJson<'a> {
+    name: &'a str,
+    kind: &'static str,
+    file: &'a str,
+    fnv1a64: String,
+    length_m: f64,
+    run_in_m: f64,
+    envelope_length_m: Option<f64>,
+}
+
+/// The run's settings.
+#[derive(Serialize)]
+struct SettingsJson {
+    speed_kmh: f64,
+    speed_mps: f64,
+    duration_s: f64,
+    dt_s: f64,
+    samples: usize,
+}
+
+/// The solver and what it did.
+#[derive(Serialize)]
+#[serde(tag = "name", rename_all = "snake_case")]
+enum SolverJson {
+    Linear {
+        method: &'static str,
+        dt_s: f64,
+    },
+    Nonlinear {
+        method: &'static str,
+        asymmetric_damping: bool,
+        lift_off: bool,
+        bump_stops: bool,
+        rtol: f64,
+        atol: f64,
+        h_max_s: f64,
+        accepted_steps: usize,
+        rejected_steps: usize,
+        switch_events: usize,
+        rhs_evaluations: usize,
+        h_min_s: f64,
+        h_max_used_s: f64,
+    },
+}
+
+impl SolverJson {
+    fn of(s: &SolverReport) -> Self {
+        match s {
+            SolverReport::Linear { dt_s } => SolverJson::Linear {
+                method: "exact discretisation, first-order hold on the road input",
+                dt_s: *dt_s,
+            },
+            SolverReport::Nonlinear {
+                options,
+                tolerances,
+                stats,
+            } => SolverJson::Nonlinear {
+                method: "Dormand-Prince 5(4), adaptive, dense output, force-law switch location",
+                asymmetric_damping: options.asymmetric_damping,
+                lift_off: options.lift_off,
+                bump_stops: options.bump_stops,
+                rtol: tolerances.rtol,
+                atol: tolerances.atol,
+                h_max_s: tolerances.h_max_s,
+                accepted_steps: stats.accepted,
+                rejected_steps: stats.rejected,
+                switch_events: stats.events,
+                rhs_evaluations: stats.rhs_evals,
+                h_min_s: stats.h_min_s,
+                h_max_used_s: stats.h_max_s,
+            },
+        }
     }
 }
 
-/// JSON of one channel's metrics (as given: the caller passes
-/// [`ChannelMetrics::displayed`]).
-pub fn metrics_json(m: &ChannelMetrics) -> Value {
-    json!({
-        "name": m.name,
-        "unit": m.unit,
-        "peak_to_peak": m.stats.peak_to_peak,
-        "rms": m.stats.rms,
-        "max_abs": m.stats.max_abs,
-        "crest_factor": m.stats.crest_factor,
-        "mean": m.stats.mean,
-        "min": m.stats.min,
-        "max": m.stats.max,
-        "peak_to_peak_g": m.peak_to_peak_g(),
-        "rms_g": m.rms_g(),
-    })
+/// A recorded channel (also `trackride channels --json`).
+#[derive(Serialize)]
+struct ChannelJson<'a> {
+    name: &'a str,
+    /// Display unit (an angular rate in deg/s), as in channels.csv.
+    unit: &'static str,
+    description: &'a str,
 }
 
-#[allow(clippy::too_many_arguments)]
-fn summary_json(
-    vehicle: &Vehicle,
-    vehicle_text: &str,
-    vehicle_label: &str,
-    course: &LoadedCourse,
-    settings: &RunSettings,
-    r: &Response,
+/// One channel's metrics over the window (as given: the caller passes
+/// [`ChannelMetrics::displayed`]).
+#[derive(Serialize)]
+struct MetricsJson<'a> {
+    name: &'a str,
+    unit: &'static str,
+    peak_to_peak: f64,
+    rms: f64,
+    max_abs: f64,
+    crest_factor: Option<f64>,
+    mean: f64,
+    min: f64,
+    max: f64,
+    peak_to_peak_g: Option<f64>,
+    rms_g: Option<f64>,
+}
+
+impl<'a> MetricsJson<'a> {
+    fn of(m: &'a ChannelMetrics) -> Self {
+        Self {
+            name: &m.name,
+            unit: m.unit,
+            peak_to_peak: m.stats.peak_to_peak,
+            rms: m.stats.rms,
+            max_abs: m.stats.max_abs,
+            crest_factor: m.stats.crest_factor,
+            mean: m.stats.mean,
+            min: m.stats.min,
+            max: m.stats.max,
+            peak_to_peak_g: m.peak_to_peak_g(),
+            rms_g: m.rms_g(),
+        }
+    }
+}
+
+/// The spectra files and each channel's dominant frequency.
+#[derive(Serialize)]
+struct SpectraJson<'a> {
+    psd_file: &'static str,
+    spectrum_file: &'static str,
+    method: &'static str,
+    segment_len: usize,
+    resolution_hz: f64,
+    dominant_frequency_hz: Vec<DominantJson<'a>>,
+    /// The `--cross` files.
+    cross_files: &'a [String],
+}
+
+/// A channel's dominant PSD frequency.
+#[derive(Serialize)]
+struct DominantJson<'a> {
+    name: &'a str,
+    frequency_hz: f64,
+}
+
+/// One of the paper's peak-to-peak ratios.
+#[derive(Serialize)]
+struct RatioJson {
+    label: &'static str,
+    output: &'static str,
+    input: &'static str,
+    input_pp: f64,
+    output_pp: f64,
+    ratio: f64,
+}
+
+/// What a run's summary is made from.
+struct SummaryInput<'a> {
+    vehicle: &'a Vehicle,
+    vehicle_text: &'a str,
+    vehicle_label: &'a str,
+    course: &'a LoadedCourse,
+    settings: &'a RunSettings,
+    response: &'a Response,
     window: Window,
-    m: &[ChannelMetrics],
-) -> Value {
-    json!({
-        "tool": format!("trackride {}", env!("CARGO_PKG_VERSION")),
-        "vehicle": { "name": vehicle.name, "file": vehicle_label, "fnv1a64": fnv1a_hex(vehicle_text.as_bytes()) },
-        "course": {
-            "name": course.course.name,
-            "kind": course.course.kind.label(),
-            "file": course.label,
-            "fnv1a64": fnv1a_hex(course.text.as_bytes()),
-            "length_m": course.course.length_m,
-            "run_in_m": course.course.run_in_m,
-            "envelope_length_m": course.course.envelope_length_m,
-        },
-        "settings": {
-            "speed_kmh": units::mps_to_kmh(settings.speed_mps),
-            "speed_mps": settings.speed_mps,
-            "duration_s": settings.duration_s,
-            "dt_s": settings.dt_s,
-            "samples": r.time_s.len(),
-        },
-        "solver": solver_json(&r.solver),
-        "linear_damping": vehicle.linear_damping.as_str(),
-        "course_entry_time_s": r.course_entry_time_s,
-        "course_exit_time_s": r.course_exit_time_s,
-        "window": { "start_s": window.start_s, "end_s": window.end_s },
-        "warnings": r.warnings,
-        "channels": r.channels.iter().map(|c| json!({"name": c.name, "unit": c.kind.display_unit(), "description": c.description})).collect::<Vec<_>>(),
-        "metrics": m.iter().map(metrics_json).collect::<Vec<_>>(),
-    })
+    /// Metrics in the display units.
+    metrics: &'a [ChannelMetrics],
+    spectra: &'a SpectraFiles,
+    cross_files: &'a [String],
+    ratios: &'a [Ratio],
+}
+
+impl<'a> SummaryJson<'a> {
+    /// The summary of a finished run.
+    ///
+    /// # Errors
+    /// When the vehicle's warnings cannot be computed (a modal analysis fails).
+    fn new(i: SummaryInput<'a>) -> Result<Self> {
+        let (course, r, sp) = (i.course, i.response, i.spectra);
+        Ok(Self {
+            tool: format!("trackride {}", env!("CARGO_PKG_VERSION")),
+            vehicle: VehicleJson {
+                name: &i.vehicle.name,
+                file: i.vehicle_label,
+                fnv1a64: fnv1a_hex(i.vehicle_text.as_bytes()),
+                warnings: trackride::study::vehicle_warnings(i.vehicle)?,
+            },
+            course: CourseJson {
+                name: &course.course.name,
+                kind: course.course.kind.label(),
+                file: &course.label,
+                fnv1a64: fnv1a_hex(course.text.as_bytes()),
+                length_m: course.course.length_m,
+                run_in_m: course.course.run_in_m,
+                envelope_length_m: course.course.envelope_length_m,
+            },
+            settings: SettingsJson {
+                speed_kmh: units::mps_to_kmh(i.settings.speed_mps),
+                speed_mps: i.settings.speed_mps,
+                duration_s: i.settings.duration_s,
+                dt_s: i.settings.dt_s,
+                samples: r.time_s.len(),
+            },
+            solver: SolverJson::of(&r.solver),
+            linear_damping: i.vehicle.linear_damping.as_str(),
+            course_entry_time_s: r.course_entry_time_s,
+            course_exit_time_s: r.course_exit_time_s,
+            window: i.window,
+            warnings: &r.warnings,
+            channels: r
+                .channels
+                .iter()
+                .map(|c| ChannelJson {
+                    name: &c.name,
+                    unit: c.kind.display_unit(),
+                    description: &c.description,
+                })
+                .collect(),
+            metrics: i.metrics.iter().map(MetricsJson::of).collect(),
+            spectra: SpectraJson {
+                psd_file: "psd.csv",
+                spectrum_file: "spectrum.csv",
+                method: "Welch, Hann window, 50 % overlap, linear detrend per segment, one-sided density",
+                segment_len: sp.segment_len,
+                resolution_hz: sp.resolution_hz,
+                dominant_frequency_hz: sp
+                    .dominant_hz
+                    .iter()
+                    .map(|(name, f)| DominantJson {
+                        name,
+                        frequency_hz: *f,
+                    })
+                    .collect(),
+                cross_files: i.cross_files,
+            },
+            transmissibility: i
+                .ratios
+                .iter()
+                .map(|&(label, output, input, pr)| RatioJson {
+                    label,
+                    output,
+                    input,
+                    input_pp: pr.input_pp,
+                    output_pp: pr.output_pp,
+                    ratio: pr.ratio,
+                })
+                .collect(),
+        })
+    }
 }
 
 fn print_summary(
