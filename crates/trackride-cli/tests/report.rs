@@ -248,6 +248,43 @@ fn check_report(dir: &Path) {
     }
 }
 
+/// summary.json's `values` of a difference is the engine's struct for it,
+/// serialised: those that need only the default vehicle or the paper,
+/// recomputed here, and the field names of the others.
+fn differences_values_are_the_engine_structs(dir: &Path) {
+    use trackride::study::differences::{DamperRate, PaperInternal, WheelRate};
+    let summary: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let values = |id: &str| {
+        summary["differences"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|d| d["id"] == id)
+            .unwrap_or_else(|| panic!("difference {id} missing"))["values"]
+            .clone()
+    };
+    // Through JSON text and the same parser as summary.json's numbers.
+    fn engine<T: serde::Serialize>(x: &T) -> Value {
+        serde_json::from_str(&serde_json::to_string(x).unwrap()).unwrap()
+    }
+    let v = trackride::Vehicle::bmp2();
+    assert_eq!(values("wheel_rate"), engine(&WheelRate::of(&v)));
+    assert_eq!(values("damper_rates"), engine(&DamperRate::all(&v)));
+    assert_eq!(values("paper_internal"), engine(&PaperInternal::of()));
+    assert_eq!(values("paper_internal")["rows"][0]["track"], "sinusoidal");
+    let pitch = values("pitch_rates_sine");
+    assert_eq!(pitch["readings"].as_array().unwrap().len(), 4);
+    assert_eq!(pitch["readings"][0]["run"], "linear");
+    assert_eq!(pitch["readings"][2]["paper_read_as"], "rad_per_s");
+    let modal = values("modal_frequencies");
+    assert_eq!(modal["hull"][0]["motion"], "bounce");
+    assert!(modal["roll_vs_pitch"]["stiffness_ratio"].as_f64().unwrap() > 1.0);
+    let eq10 = values("eq10");
+    assert!(eq10["corrected_is_closer"].as_bool().unwrap());
+    assert!(eq10["eq10"]["eq10"]["sum_k2"].as_f64().unwrap() > 0.0);
+}
+
 #[test]
 fn report_on_the_defaults_writes_every_section_table_and_plot() {
     let tmp = TempDir::new("defaults");
@@ -256,6 +293,7 @@ fn report_on_the_defaults_writes_every_section_table_and_plot() {
     let stdout = run_ok(&["report", "--out", out_s]);
     assert!(stdout.contains("wrote report.html"), "{stdout}");
     check_report(&out);
+    differences_values_are_the_engine_structs(&out);
 
     // The paper's numbers are on the page beside trackride's.
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
