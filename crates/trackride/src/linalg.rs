@@ -488,3 +488,65 @@ mod tests {
         assert!((x[0] - 0.8).abs() < 1e-14 && (x[1] - 1.4).abs() < 1e-14);
     }
 }
+
+/// A read-only `f64` buffer whose first element sits on a 64-byte boundary
+/// (a cache line), so the vector loads of a column-major matrix's columns
+/// never straddle two lines wherever the allocator put it. A clone is
+/// aligned again.
+#[derive(Debug)]
+pub(crate) struct CacheAligned {
+    buf: Vec<f64>,
+    start: usize,
+    len: usize,
+}
+
+/// `f64`s per cache line.
+const LINE: usize = 8;
+
+impl CacheAligned {
+    /// A cache-aligned copy of `data`.
+    pub(crate) fn new(data: &[f64]) -> Self {
+        let mut buf = vec![0.0; data.len() + LINE - 1];
+        // An f64 allocation is 8-byte aligned: count the misalignment in f64s.
+        let misaligned = (buf.as_ptr() as usize / std::mem::size_of::<f64>()) % LINE;
+        let start = (LINE - misaligned) % LINE;
+        buf[start..start + data.len()].copy_from_slice(data);
+        Self {
+            buf,
+            start,
+            len: data.len(),
+        }
+    }
+
+    /// The data.
+    #[inline]
+    pub(crate) fn as_slice(&self) -> &[f64] {
+        &self.buf[self.start..self.start + self.len]
+    }
+}
+
+impl Clone for CacheAligned {
+    fn clone(&self) -> Self {
+        Self::new(self.as_slice())
+    }
+}
+
+#[cfg(test)]
+mod cache_aligned_tests {
+    use super::CacheAligned;
+
+    /// The copy holds the data, starts on a 64-byte boundary, and so does a
+    /// clone.
+    #[test]
+    fn copies_start_on_a_cache_line() {
+        for len in [0, 1, 7, 8, 33, 1792] {
+            let data: Vec<f64> = (0..len).map(|i| i as f64 * 0.5 - 3.0).collect();
+            let a = CacheAligned::new(&data);
+            let b = a.clone();
+            for c in [&a, &b] {
+                assert_eq!(c.as_slice(), &data[..]);
+                assert_eq!(c.as_slice().as_ptr() as usize % 64, 0, "{len}");
+            }
+        }
+    }
+}

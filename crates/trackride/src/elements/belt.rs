@@ -12,6 +12,7 @@
 
 use super::{Couplings, Dof, LinearLaw, hull_point};
 use crate::dof::Side;
+use crate::output::{ChannelKind, Output, Term};
 
 /// One end of a span.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -39,6 +40,8 @@ pub struct BeltSpan {
     pub length_m: f64,
     /// Static belt tension T, N.
     pub tension_n: f64,
+    /// Names of the front and rear ends (`L2`, `front hub`).
+    pub ends: (String, String),
 }
 
 impl BeltSpan {
@@ -66,7 +69,34 @@ impl BeltSpan {
             couplings,
             length_m,
             tension_n,
+            ends: (front.name.to_string(), rear.name.to_string()),
         }
+    }
+
+    /// `belt_force_left_L2_L3` (`belt_force_left_front_hub_L1`): the
+    /// transverse force `(T / L) δ` of model element `element` (this span),
+    /// N, positive when the span is stretched (its front end travels more
+    /// than its rear), the static equilibrium's stretch included.
+    pub fn force_output(&self, element: usize) -> Output {
+        let id = |name: &str| name.replace(' ', "_");
+        Output::new(
+            format!(
+                "belt_force_{}_{}_{}",
+                self.side.as_str(),
+                id(&self.ends.0),
+                id(&self.ends.1)
+            ),
+            format!(
+                "transverse force of the {} (T/L times the difference of the end travels)",
+                self.label
+            ),
+            ChannelKind::Force,
+            vec![Term::Force {
+                element,
+                weight: 1.0,
+                with_static: true,
+            }],
+        )
     }
 
     /// Suspension travel `z_i − u(x_i, y_i)` of wheel `station` at `end`.

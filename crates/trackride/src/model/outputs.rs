@@ -18,10 +18,11 @@ fn hull_point(make: fn(Dof, f64) -> Term, x_m: f64, y_m: f64) -> Vec<Term> {
 }
 
 /// Every output of `vehicle` assembled as `model`, in channel order:
-/// accelerations (hull CG, hull at each station, sensors, seat, seat floor,
-/// wheels), pitch and roll rates, displacements, road heights, then the
+/// accelerations (hull CG, hull at each station, sensors, seat and seat
+/// floor from the seat mount, wheels), pitch and roll rates, displacements, road heights, then the
 /// elements' outputs (suspension deflections and forces, contact forces),
-/// the hull force sums and the lift-off states.
+/// the hull force sums, the lift-off states and, with the `belt`
+/// track-tension model, the belt spans' forces.
 pub fn all(vehicle: &Vehicle, model: &Model) -> Vec<Output> {
     use ChannelKind::{Acceleration, AngularRate, Displacement, Force};
     let mut list = Vec::new();
@@ -50,19 +51,13 @@ pub fn all(vehicle: &Vehicle, model: &Model) -> Vec<Output> {
             hull_point(Term::Qdd, s.x_m.value, s.y_m.value),
         ));
     }
-    let (seat_x, seat_y) = (vehicle.seat.x_m.value, vehicle.seat.y_m.value);
-    list.push(Output::new(
-        "accel_seat".into(),
-        "vertical acceleration of the driver seat".into(),
-        Acceleration,
-        vec![Term::Qdd(Dof::SEAT_BOUNCE, 1.0)],
-    ));
-    list.push(Output::new(
-        "accel_seat_floor".into(),
-        "vertical acceleration of the hull floor under the seat".into(),
-        Acceleration,
-        hull_point(Term::Qdd, seat_x, seat_y),
-    ));
+    let seat = model.elements.iter().find_map(|e| match e {
+        Element::Seat(s) => Some(s),
+        _ => None,
+    });
+    if let Some(seat) = seat {
+        list.extend(seat.acceleration_outputs());
+    }
     for (i, s) in vehicle.stations.iter().enumerate() {
         list.push(Output::new(
             format!("accel_wheel_{}", s.name),
@@ -89,18 +84,9 @@ pub fn all(vehicle: &Vehicle, model: &Model) -> Vec<Output> {
         Displacement,
         vec![Term::Q(Dof::HULL_BOUNCE, 1.0)],
     ));
-    list.push(Output::new(
-        "disp_seat".into(),
-        "seat vertical displacement from static".into(),
-        Displacement,
-        vec![Term::Q(Dof::SEAT_BOUNCE, 1.0)],
-    ));
-    list.push(Output::new(
-        "disp_seat_floor".into(),
-        "hull floor under the seat, vertical displacement from static".into(),
-        Displacement,
-        hull_point(Term::Q, seat_x, seat_y),
-    ));
+    if let Some(seat) = seat {
+        list.extend(seat.displacement_outputs());
+    }
     for (i, s) in vehicle.stations.iter().enumerate() {
         list.push(Output::new(
             format!("road_{}", s.name),
@@ -139,6 +125,11 @@ pub fn all(vehicle: &Vehicle, model: &Model) -> Vec<Output> {
     for (i, e) in model.elements.iter().enumerate() {
         if let Element::Ground(g) = e {
             list.push(g.lift_off_output(i));
+        }
+    }
+    for (i, e) in model.elements.iter().enumerate() {
+        if let Element::Belt(b) = e {
+            list.push(b.force_output(i));
         }
     }
     list

@@ -343,9 +343,13 @@ impl ForceModel {
         qdd.fill(0.0);
         run_group::<_, MAX_COUPLINGS, false>(&self.seats, &s, tension, qdd, linear_tension);
         if opts.any() {
-            run_group::<_, MAX_COUPLINGS, false>(&self.suspensions, &s, tension, qdd, |p, d, dd| {
-                p.law.tension_with::<CURVED>(opts, d, dd)
-            });
+            run_group::<_, MAX_COUPLINGS, false>(
+                &self.suspensions,
+                &s,
+                tension,
+                qdd,
+                |p, d, dd| p.law.tension_with::<CURVED>(opts, d, dd),
+            );
             run_group::<_, 1, true>(&self.contacts, &s, tension, qdd, |p, d, dd| {
                 p.law.tension(opts, d, dd, p.n0)
             });

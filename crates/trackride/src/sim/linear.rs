@@ -16,7 +16,7 @@
 
 #![allow(non_snake_case)]
 
-use crate::linalg::{self, LinalgError, Matrix};
+use crate::linalg::{self, CacheAligned, LinalgError, Matrix};
 use crate::model::Model;
 
 /// The discrete-time linear system for one step size.
@@ -24,8 +24,8 @@ use crate::model::Model;
 pub struct LinearDiscretization {
     n: usize,
     m: usize,
-    /// `[Φ | Γ₁ − Γ₂ | Γ₂]`, column-major, 2n rows.
-    step_matrix: Vec<f64>,
+    /// `[Φ | Γ₁ − Γ₂ | Γ₂]`, column-major, 2n rows, on a cache-line boundary.
+    step_matrix: CacheAligned,
     /// Non-zero entries `(dof, station, value)` of `M⁻¹ C_r` (recovers
     /// q̇ = p + M⁻¹ C_r r); C_r has one entry per damped ground contact.
     minv_cr: Vec<(usize, usize, f64)>,
@@ -102,7 +102,7 @@ impl LinearDiscretization {
         Ok(Self {
             n,
             m,
-            step_matrix,
+            step_matrix: CacheAligned::new(&step_matrix),
             minv_cr: sparse,
             dt_s,
         })
@@ -120,7 +120,7 @@ impl LinearDiscretization {
         work[..ns].copy_from_slice(x);
         work[ns..ns + self.m].copy_from_slice(r0);
         work[ns + self.m..].copy_from_slice(r1);
-        gemv_col_major(&self.step_matrix, work, &mut x_next[..ns]);
+        gemv_col_major(self.step_matrix.as_slice(), work, &mut x_next[..ns]);
         flush_tiny(&mut x_next[..ns]);
     }
 
@@ -143,7 +143,7 @@ impl LinearDiscretization {
     pub(crate) fn road_terms(&self, roads: &[f64], count: usize, out: &mut [f64]) {
         let ns = 2 * self.n;
         road_terms_kernel(
-            &self.step_matrix[ns * ns..],
+            &self.step_matrix.as_slice()[ns * ns..],
             ns,
             self.m,
             &roads[..(count + 1) * self.m],
@@ -156,7 +156,7 @@ impl LinearDiscretization {
     pub(crate) fn step_with(&self, x: &[f64], u: &[f64], x_next: &mut [f64]) {
         let ns = 2 * self.n;
         let x_next = &mut x_next[..ns];
-        gemv_col_major(&self.step_matrix[..ns * ns], &x[..ns], x_next);
+        gemv_col_major(&self.step_matrix.as_slice()[..ns * ns], &x[..ns], x_next);
         for (v, &ui) in x_next.iter_mut().zip(&u[..ns]) {
             *v += ui;
         }

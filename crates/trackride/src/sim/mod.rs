@@ -164,7 +164,7 @@ pub enum SimError {
     /// The nonlinear solver could not finish: its step fell below the time
     /// resolution (tolerances unreachable) or the step budget ran out.
     #[error(
-        "the nonlinear solver stopped at t = {t_reached_s:.4} s after {samples} of {wanted} samples: the error tolerance cannot be met (loosen --rtol/--atol)"
+        "the nonlinear solver stopped at t = {t_reached_s:.4} s after {samples} of {wanted} samples: the error tolerance cannot be met (loosen the relative and absolute tolerances)"
     )]
     Incomplete {
         /// Last output time reached, s.
