@@ -11,6 +11,7 @@
 pub mod derived;
 mod finding;
 mod listing;
+pub mod paths;
 pub(crate) mod raw;
 mod validate;
 
@@ -18,6 +19,7 @@ pub use finding::{Finding, Severity, Subject};
 pub(crate) use validate::parse_checked;
 
 pub use listing::ParameterRow;
+pub use paths::{PathError, VehicleDocument};
 
 use std::path::Path;
 
