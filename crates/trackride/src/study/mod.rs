@@ -20,6 +20,7 @@
 pub mod budget;
 pub mod comfort;
 pub mod course;
+pub mod design;
 pub mod differences;
 pub mod frf;
 pub mod measured;
