@@ -124,26 +124,7 @@ fn resolve(
                 format!("there is a number (its path ends at `{found}`), so no `{seg}`"),
             ));
         }
-        Value::Table(t) => {
-            for (k, child) in t {
-                if glob(seg, k) {
-                    if let Some(m) = resolve(child, rest, &join(k), out) {
-                        miss.get_or_insert(m);
-                    }
-                }
-            }
-            if out.len() == before && miss.is_none() {
-                let keys: Vec<&str> = t.keys().map(String::as_str).collect();
-                return Some((
-                    if found.is_empty() {
-                        "the top level".into()
-                    } else {
-                        found.into()
-                    },
-                    format!("there is no `{seg}`; the keys are {}", keys.join(", ")),
-                ));
-            }
-        }
+        Value::Table(t) => return resolve_table(t, segments, found, out),
         Value::Array(items) => {
             for (i, child) in items.iter().enumerate() {
                 if glob(seg, &i.to_string()) {
@@ -173,7 +154,59 @@ fn resolve(
     if out.len() == before { miss } else { None }
 }
 
+/// [`resolve`] for a table that is a section (not a `{ value, source }`
+/// number); `segments` is not empty.
+fn resolve_table(
+    t: &Table,
+    segments: &[&str],
+    found: &str,
+    out: &mut Vec<String>,
+) -> Option<(String, String)> {
+    let (seg, rest) = segments.split_first().expect("a segment to match");
+    let before = out.len();
+    let mut miss = None;
+    for (k, child) in t {
+        if glob(seg, k) {
+            let path = if found.is_empty() {
+                k.clone()
+            } else {
+                format!("{found}.{k}")
+            };
+            if let Some(m) = resolve(child, rest, &path, out) {
+                miss.get_or_insert(m);
+            }
+        }
+    }
+    if out.len() == before && miss.is_none() {
+        let keys: Vec<&str> = t.keys().map(String::as_str).collect();
+        return Some((
+            if found.is_empty() {
+                "the top level".into()
+            } else {
+                found.into()
+            },
+            format!("there is no `{seg}`; the keys are {}", keys.join(", ")),
+        ));
+    }
+    if out.len() == before { miss } else { None }
+}
+
 /// The value at concrete path `path` (segments known to exist).
+fn at<'a>(root: &'a Table, path: &str) -> &'a Value {
+    let mut segs = path.split('.');
+    let first = segs.next().expect("a concrete path has a segment");
+    let mut v = &root[first];
+    for s in segs {
+        v = match v {
+            Value::Table(t) => &t[s],
+            Value::Array(a) => &a[s.parse::<usize>().expect("resolved index")],
+            _ => unreachable!("resolved paths run through tables and arrays"),
+        };
+    }
+    v
+}
+
+/// [`at`], mutable.
 fn at_mut<'a>(root: &'a mut Table, path: &str) -> &'a mut Value {
     let mut segs = path.split('.');
     let first = segs.next().expect("a concrete path has a segment");
@@ -223,7 +256,7 @@ impl VehicleDocument {
             return Err(PathError::Malformed { path: path.into() });
         }
         let mut out = Vec::new();
-        let miss = resolve(&Value::Table(self.root.clone()), &segments, "", &mut out);
+        let miss = resolve_table(&self.root, &segments, "", &mut out);
         if out.is_empty() {
             let (at, reason) =
                 miss.unwrap_or_else(|| ("the top level".into(), "nothing matches".into()));
@@ -233,14 +266,11 @@ impl VehicleDocument {
                 reason,
             });
         }
-        let mut doc = self.root.clone();
-        for field in &out {
-            if number(at_mut(&mut doc, field)).is_none() {
-                return Err(PathError::NotNumeric {
-                    path: path.into(),
-                    field: field.clone(),
-                });
-            }
+        if let Some(field) = out.iter().find(|f| number(at(&self.root, f)).is_none()) {
+            return Err(PathError::NotNumeric {
+                path: path.into(),
+                field: field.clone(),
+            });
         }
         Ok(out)
     }
@@ -251,14 +281,14 @@ impl VehicleDocument {
     /// # Errors
     /// As [`VehicleDocument::fields`].
     pub fn get(&self, path: &str) -> Result<Vec<(String, f64)>, PathError> {
-        let mut doc = self.root.clone();
-        self.fields(path)?
+        Ok(self
+            .fields(path)?
             .into_iter()
             .map(|f| {
-                let x = number(at_mut(&mut doc, &f)).expect("checked numeric");
-                Ok((f, x))
+                let x = number(at(&self.root, &f)).expect("checked numeric");
+                (f, x)
             })
-            .collect()
+            .collect())
     }
 
     /// A new document with every field each `(path, value)` matches set to
