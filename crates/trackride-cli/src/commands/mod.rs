@@ -36,6 +36,38 @@ pub fn fnv1a_hex(bytes: &[u8]) -> String {
     format!("{h:016x}")
 }
 
+/// The vehicle file as the JSON documents (simulate's and the report's
+/// `summary.json`) name it.
+#[derive(serde::Serialize)]
+pub struct VehicleJson<'a> {
+    name: &'a str,
+    /// As named on the command line (or the embedded default).
+    file: &'a str,
+    /// [`fnv1a_hex`] of the file's text.
+    fnv1a64: String,
+    /// [`trackride::study::vehicle_warnings`].
+    warnings: Vec<String>,
+}
+
+impl<'a> VehicleJson<'a> {
+    /// `vehicle`, read from `text` named `file`.
+    ///
+    /// # Errors
+    /// When the modal analysis behind the warnings fails.
+    pub fn new(
+        vehicle: &'a trackride::Vehicle,
+        file: &'a str,
+        text: &str,
+    ) -> Result<Self, trackride::modal::ModalError> {
+        Ok(Self {
+            name: &vehicle.name,
+            file,
+            fnv1a64: fnv1a_hex(text.as_bytes()),
+            warnings: trackride::study::vehicle_warnings(vehicle)?,
+        })
+    }
+}
+
 /// Print a `--json` document, pretty, with every object's keys in
 /// alphabetical order (see [`pretty_json`]).
 pub fn print_json<T: serde::Serialize + ?Sized>(doc: &T) -> anyhow::Result<()> {

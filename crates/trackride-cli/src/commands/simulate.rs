@@ -13,7 +13,7 @@ use trackride::study::spectra::channel_spectra;
 use trackride::transmissibility::{self, PeakRatio};
 use trackride::{Model, Vehicle, units};
 
-use super::{UsageError, fnv1a_hex, pretty_json, print_json};
+use super::{UsageError, VehicleJson, fnv1a_hex, pretty_json, print_json};
 use crate::output::OutputDir;
 use crate::simulation::{RunArgs, load_course, run_channels_with_progress};
 use crate::table::{Align, Table};
@@ -436,16 +436,6 @@ struct SummaryJson<'a> {
     transmissibility: Vec<RatioJson>,
 }
 
-/// The vehicle file.
-#[derive(Serialize)]
-struct VehicleJson<'a> {
-    name: &'a str,
-    file: &'a str,
-    fnv1a64: String,
-    /// [`trackride::study::vehicle_warnings`].
-    warnings: Vec<String>,
-}
-
 /// The course file.
 #[derive(Serialize)]
 struct CourseJson<'a> {
@@ -623,12 +613,7 @@ impl<'a> SummaryJson<'a> {
         let (course, r, sp) = (i.course, i.response, i.spectra);
         Ok(Self {
             tool: format!("trackride {}", env!("CARGO_PKG_VERSION")),
-            vehicle: VehicleJson {
-                name: &i.vehicle.name,
-                file: i.vehicle_label,
-                fnv1a64: fnv1a_hex(i.vehicle_text.as_bytes()),
-                warnings: trackride::study::vehicle_warnings(i.vehicle)?,
-            },
+            vehicle: VehicleJson::new(i.vehicle, i.vehicle_label, i.vehicle_text)?,
             course: CourseJson {
                 name: &course.course.name,
                 kind: course.course.kind.label(),

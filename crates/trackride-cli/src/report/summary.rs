@@ -10,20 +10,8 @@ use trackride::study::{self, Study, Timing};
 
 use super::html::TableJson;
 use super::sections::{Built, Diff};
-use crate::commands::fnv1a_hex;
+use crate::commands::VehicleJson;
 use crate::render::Source;
-
-/// The vehicle file.
-#[derive(Serialize)]
-struct VehicleJson<'a> {
-    name: &'a str,
-    /// As named on the command line (or the embedded default).
-    file: &'a str,
-    /// [`fnv1a_hex`] of the file's text.
-    fnv1a64: String,
-    /// [`study::vehicle_warnings`].
-    warnings: Vec<String>,
-}
 
 /// One of the study's runs.
 #[derive(Serialize)]
@@ -131,12 +119,7 @@ impl<'a> Summary<'a> {
         Ok(Self {
             tool: format!("trackride {}", env!("CARGO_PKG_VERSION")),
             report: "report.html",
-            vehicle: VehicleJson {
-                name: &vehicle.name,
-                file: inputs.vehicle_label,
-                fnv1a64: fnv1a_hex(inputs.vehicle_text.as_bytes()),
-                warnings: study::vehicle_warnings(vehicle)?,
-            },
+            vehicle: VehicleJson::new(vehicle, inputs.vehicle_label, inputs.vehicle_text)?,
             settings: SettingsJson {
                 speed_kmh: study.speed_kmh,
                 speed_mps: study.speed_mps,
