@@ -99,6 +99,27 @@ impl Dof {
         }
     }
 
+    /// The coordinate a user names by its motion (`hull pitch`, `wheel L3
+    /// bounce`, as [`Dof::motion_name`]) or its machine name (`hull_pitch`,
+    /// `wheel_L3`, as [`Dof::id`]); ASCII case and runs of spaces or
+    /// underscores are not significant. `None` when no coordinate of a model
+    /// with these `station_names` has that name.
+    pub fn parse(name: &str, station_names: &[String]) -> Option<Dof> {
+        let key = |s: &str| {
+            s.split(|c: char| c.is_whitespace() || c == '_')
+                .filter(|w| !w.is_empty())
+                .map(str::to_ascii_lowercase)
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
+        let wanted = key(name);
+        (0..Dof::count(station_names.len()))
+            .map(Dof::from_index)
+            .find(|d| {
+                key(&d.motion_name(station_names)) == wanted || key(&d.id(station_names)) == wanted
+            })
+    }
+
     /// SI unit of the coordinate: `rad` for pitch and roll, `m` otherwise.
     pub const fn unit(self) -> &'static str {
         if self.is_rotation() { "rad" } else { "m" }
@@ -131,6 +152,19 @@ mod tests {
 
     fn names() -> Vec<String> {
         ["L1", "L2", "R1", "R2"].map(String::from).to_vec()
+    }
+
+    #[test]
+    fn parse_reads_motion_and_machine_names() {
+        let st = names();
+        assert_eq!(Dof::parse("hull pitch", &st), Some(Dof::HULL_PITCH));
+        assert_eq!(Dof::parse("Hull_Pitch", &st), Some(Dof::HULL_PITCH));
+        assert_eq!(Dof::parse("  seat   bounce ", &st), Some(Dof::SEAT_BOUNCE));
+        assert_eq!(Dof::parse("wheel R2 bounce", &st), Some(Dof::wheel(3)));
+        assert_eq!(Dof::parse("wheel_L1", &st), Some(Dof::wheel(0)));
+        assert_eq!(Dof::parse("wheel L3 bounce", &st), None);
+        assert_eq!(Dof::parse("hull yaw", &st), None);
+        assert_eq!(Dof::parse("", &st), None);
     }
 
     #[test]

@@ -4,4 +4,6 @@
 //! each coordinate onto its parameter's range and sets the value through
 //! [`crate::vehicle::VehicleDocument::with_values`].
 
+pub mod parameters;
 pub mod sampling;
+pub mod source;
