@@ -1,9 +1,19 @@
-//! Design studies: the points of the parameter space a study evaluates.
+//! Design studies: many variants of one vehicle, each evaluated on the same
+//! objectives and constraints.
 //!
-//! [`sampling`] places the points on the unit cube `[0, 1]^d`; a study maps
-//! each coordinate onto its parameter's range and sets the value through
-//! [`crate::vehicle::VehicleDocument::with_values`].
+//! - [`spec`]: the study file (vehicle, parameters, sampling, objectives,
+//!   constraints), validated with errors at file, line and field.
+//! - [`parameters`]: numeric fields of the vehicle file by path, and the
+//!   values (range, list or scale) each may take.
+//! - [`sampling`]: the points of the unit cube `[0, 1]^d` a plan evaluates.
+//! - [`metric`]: the metric menu; [`evaluate`]: the value of every
+//!   criterion for one variant, each run shared by the metrics that read it.
+//! - [`source`]: the vehicle a study file names.
 
+pub mod evaluate;
+pub mod execute;
+pub mod metric;
 pub mod parameters;
 pub mod sampling;
 pub mod source;
+pub mod spec;
