@@ -4,4 +4,5 @@
 //! each coordinate onto its parameter's range and sets the value through
 //! [`crate::vehicle::VehicleDocument::with_values`].
 
+pub mod optimize;
 pub mod sampling;
