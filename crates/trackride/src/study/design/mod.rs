@@ -13,6 +13,7 @@
 pub mod evaluate;
 pub mod execute;
 pub mod metric;
+pub mod optimize;
 pub mod parameters;
 pub mod sampling;
 pub mod source;
