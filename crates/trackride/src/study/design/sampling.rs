@@ -8,7 +8,7 @@
 //!   the `n` strata `[j/n, (j+1)/n)` holds exactly one point (McKay,
 //!   Beckman & Conover 1979), the point uniform within its stratum and the
 //!   strata of each dimension in an independent random order.
-//! - [`sobol`]: the first `n` points of Sobol's sequence (Joe & Kuo 2008
+//! - [`sobol()`]: the first `n` points of Sobol's sequence (Joe & Kuo 2008
 //!   direction numbers) under a seeded random digital shift, a
 //!   low-discrepancy set whose `2^m`-point prefixes are `(t, m, d)`-nets.
 
@@ -44,7 +44,7 @@ pub enum SamplingError {
     },
 }
 
-/// Most dimensions [`sobol`] can make: the rows of Joe & Kuo's table
+/// Most dimensions [`sobol()`] can make: the rows of Joe & Kuo's table
 /// `new-joe-kuo-6.21201`, plus the first dimension, which needs none.
 pub const SOBOL_MAX_DIMS: usize = 21_201;
 
@@ -186,7 +186,7 @@ pub fn sobol(n: usize, dims: usize, seed: u64) -> Result<Vec<Vec<f64>>, Sampling
         .collect())
 }
 
-/// The unscrambled Sobol' points of [`sobol`] as 53-bit integers `k`
+/// The unscrambled Sobol' points of [`sobol()`] as 53-bit integers `k`
 /// (`x = k / 2^53`).
 fn sobol_digits(n: usize, dims: usize) -> Result<Vec<Vec<u64>>, SamplingError> {
     if n == 0 || dims == 0 {
