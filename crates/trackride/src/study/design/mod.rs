@@ -5,9 +5,16 @@
 //!   constraints), validated with errors at file, line and field.
 //! - [`parameters`]: numeric fields of the vehicle file by path, and the
 //!   values (range, list or scale) each may take.
-//! - [`sampling`]: the points of the unit cube `[0, 1]^d` a plan evaluates.
+//! - [`sampling`]: the points of the unit cube `[0, 1]^d` a plan evaluates
+//!   (full factorial, Latin hypercube, scrambled Sobol').
+//! - [`optimize`]: searches on the cube (NSGA-II, CMA-ES) and constrained
+//!   Pareto sorting.
 //! - [`metric`]: the metric menu; [`evaluate`]: the value of every
 //!   criterion for one variant, each run shared by the metrics that read it.
+//! - [`execute`]: the variants of a plan or search, in parallel, resumable.
+//! - [`sensitivity`]: how much each parameter moves an output (Sobol'
+//!   indices, rank-regression coefficients); [`results`]: what a finished
+//!   study found.
 //! - [`source`]: the vehicle a study file names.
 
 pub mod evaluate;
@@ -15,6 +22,8 @@ pub mod execute;
 pub mod metric;
 pub mod optimize;
 pub mod parameters;
+pub mod results;
 pub mod sampling;
+pub mod sensitivity;
 pub mod source;
 pub mod spec;
