@@ -18,6 +18,7 @@ use trackride::mobility::ride_limit::RideLimitError;
 use trackride::modal::ModalError;
 use trackride::sim::SimError;
 use trackride::statics::StaticError;
+use trackride::study::design::execute::ExecuteError;
 use trackride::study::{StepError, StudyError};
 use trackride::transmissibility::TransmissibilityError;
 
@@ -113,6 +114,18 @@ fn study(e: &StudyError) -> bool {
     }
 }
 
+fn execute(e: &ExecuteError) -> bool {
+    match e {
+        // A plan too large, a design or search the study file's settings
+        // make impossible, a journal of another plan: the study file's.
+        ExecuteError::Sampling(_)
+        | ExecuteError::Sensitivity(_)
+        | ExecuteError::Optimize(_)
+        | ExecuteError::Mismatch { .. } => true,
+        ExecuteError::Threads { .. } => false,
+    }
+}
+
 /// Whether `e` (anywhere in its chain) is the user's error.
 pub fn is_user_error(e: &anyhow::Error) -> bool {
     e.chain().any(|c| {
@@ -131,6 +144,7 @@ pub fn is_user_error(e: &anyhow::Error) -> bool {
             || c.downcast_ref::<SearchError>().is_some_and(search)
             || c.downcast_ref::<MeasuredError>().is_some_and(measured)
             || c.downcast_ref::<StudyError>().is_some_and(study)
+            || c.downcast_ref::<ExecuteError>().is_some_and(execute)
             || c.downcast_ref::<TransmissibilityError>()
                 .is_some_and(transmissibility)
     })

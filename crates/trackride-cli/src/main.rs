@@ -109,6 +109,10 @@ enum Command {
     Compare(commands::compare::CompareArgs),
     /// The paper's whole study: report.html with plots, tables/*.csv, summary.json.
     Report(report::ReportArgs),
+    /// A design study: many variants of the vehicle (grid, Latin hypercube,
+    /// Sobol' or a search) on objectives and constraints; variants.csv,
+    /// pareto.csv, sensitivity.csv, summary.json, study.html, best.toml.
+    Study(commands::study::StudyArgs),
     /// Undamped and damped modes beside the paper's Table 4.
     Modal {
         /// Print JSON instead of tables.
@@ -268,6 +272,7 @@ fn run(cli: Cli) -> Result<()> {
             commands::compare::run(&args)
         }
         Command::Modal { json } => commands::modal::run(&load_vehicle(cli.vehicle.as_ref())?, json),
+        Command::Study(args) => commands::study::run(&args, cli.vehicle.as_ref()),
         Command::Report(args) => {
             let (v, text, label) = load_vehicle_text(cli.vehicle.as_ref())?;
             report::run(&v, &text, &label, &args)

@@ -15,6 +15,10 @@
 //!   renamed into place, so a reader never sees half a file. The temporary
 //!   names are recorded in the marker before they are created, so a later run
 //!   into the folder removes what a killed run left.
+//! - A journal (a study's `variants.csv`, one line per finished variant) is
+//!   the one file written in place: it is recorded as a journal before its
+//!   first line, appended line by line, and replaced atomically by the whole
+//!   file at the end of the run.
 //! - At the end of a run, the files of an earlier run that this run did not
 //!   write again (a `cross_*.csv` of an earlier `--cross`, a table the report
 //!   no longer has) are removed, if unchanged.
@@ -74,6 +78,11 @@ struct Record {
     /// Files being written when the record was last saved.
     #[serde(default)]
     pending: Vec<Pending>,
+    /// Journals: files trackride appends to as a run proceeds (a study's
+    /// `variants.csv`), recorded before their first line, without a hash
+    /// until written whole.
+    #[serde(default, skip_serializing_if = "BTreeSet::is_empty")]
+    journals: BTreeSet<String>,
 }
 
 const NOTE: &str = "This folder was written by trackride. It replaces or deletes only the \
@@ -347,6 +356,14 @@ impl OutputDir {
             Found::Link => refuse("is a symbolic link"),
             Found::Folder => refuse("is a folder"),
             Found::Other => refuse("is not a regular file"),
+            Found::File(_) if self.record.journals.contains(rel) => Ok(()),
+            // Written by this run: replaceable while it is as written.
+            Found::File(size) if self.written.contains(rel) => match self.record.files.get(rel) {
+                Some(e) if !matches(path, size, e)? => {
+                    refuse("was changed since trackride wrote it")
+                }
+                _ => Ok(()),
+            },
             Found::File(size) => match self.previous.get(rel) {
                 None if self.written.contains(rel) => Ok(()),
                 None => refuse("exists and was not written by trackride"),
@@ -419,10 +436,77 @@ impl OutputDir {
             .pending
             .retain(|p| !mine.iter().any(|m| m.temporary == p.temporary));
         for p in mine {
+            self.record.journals.remove(&p.file);
             self.written.insert(p.file.clone());
             self.record.files.insert(p.file, p.entry);
         }
         self.save()
+    }
+
+    /// Open the journal `rel` for appending: a file this or an earlier run
+    /// of trackride recorded as a journal, or wrote whole and that is
+    /// unchanged since, or no file yet. With `keep`, its content stays and
+    /// is returned; without, it is emptied.
+    ///
+    /// # Errors
+    /// [`UsageError`] when a file trackride did not write (or that was
+    /// changed since) is there, or a link or folder; an I/O error when it
+    /// cannot be opened.
+    pub fn open_journal(&mut self, rel: &str, keep: bool) -> Result<(fs::File, String)> {
+        let path = self.resolve(rel)?;
+        let ours = self.record.journals.contains(rel);
+        if !ours {
+            self.check_replace(rel, &path)?;
+        }
+        let before = match look(&path)? {
+            Found::File(_) if keep => fs::read_to_string(&path)
+                .with_context(|| format!("{}: cannot read", path.display()))?,
+            _ => String::new(),
+        };
+        self.record.files.remove(rel);
+        self.record.journals.insert(rel.to_string());
+        self.save()?;
+        let mut f = fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&path)
+            .with_context(|| format!("{}: cannot open", path.display()))?;
+        if !keep {
+            f.set_len(0)
+                .with_context(|| format!("{}: cannot empty", path.display()))?;
+        }
+        f.flush()?;
+        Ok((f, before))
+    }
+
+    /// Whether `rel` is recorded as a journal (appended by a run that has
+    /// not written it whole yet: an unfinished study).
+    pub fn is_journal(&self, rel: &str) -> bool {
+        self.record.journals.contains(rel)
+    }
+
+    /// The content of `rel` when it is a journal of an earlier run, or a
+    /// file trackride wrote and that is unchanged since; `None` otherwise
+    /// (no file, or not trackride's).
+    ///
+    /// # Errors
+    /// When the file cannot be read.
+    pub fn read_own(&self, rel: &str) -> Result<Option<String>> {
+        let path = self.resolve(rel)?;
+        let Found::File(size) = look(&path)? else {
+            return Ok(None);
+        };
+        let ours = self.record.journals.contains(rel)
+            || match self.previous.get(rel) {
+                Some(e) => matches(&path, size, e)?,
+                None => false,
+            };
+        if !ours {
+            return Ok(None);
+        }
+        Ok(Some(fs::read_to_string(&path).with_context(|| {
+            format!("{}: cannot read", path.display())
+        })?))
     }
 
     /// End the run: remove the files an earlier run recorded that this run

@@ -11,6 +11,7 @@ pub mod params;
 pub mod ride_limit;
 pub mod simulate;
 pub mod statics;
+pub mod study;
 pub mod vehicle;
 
 pub use crate::usage::UsageError;

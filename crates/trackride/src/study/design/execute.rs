@@ -14,7 +14,11 @@ use serde::Serialize;
 use thiserror::Error;
 
 use super::evaluate::{Evaluator, VariantError};
+use super::optimize::cmaes::{Cmaes, CmaesSettings};
+use super::optimize::nsga2::{Nsga2, Nsga2Settings};
+use super::optimize::{Evaluation, OptimizeError};
 use super::sampling::{self, SamplingError};
+use super::sensitivity::{SaltelliDesign, SensitivityError};
 use super::spec::{Sampling, StudySpec};
 
 /// One evaluated variant.
@@ -47,6 +51,12 @@ pub enum ExecuteError {
         /// Its coordinates in this plan.
         planned: Vec<f64>,
     },
+    /// The Saltelli design cannot be made.
+    #[error(transparent)]
+    Sensitivity(#[from] SensitivityError),
+    /// The search cannot be set up or refused a result.
+    #[error(transparent)]
+    Optimize(#[from] OptimizeError),
     /// The thread pool cannot be built.
     #[error("cannot start {jobs} worker threads: {reason}")]
     Threads {
@@ -57,14 +67,18 @@ pub enum ExecuteError {
     },
 }
 
-/// The unit-cube points of a study's plan, in id order (grid, Latin
-/// hypercube; a list parameter's coordinate is the middle of its level).
+/// The unit-cube points of a study's plan, in id order: the full
+/// factorial (a list parameter's coordinate the middle of its level), the
+/// Latin hypercube, or Saltelli's design on the scrambled Sobol' sequence
+/// (A, B, then each AB_i, [`SaltelliDesign::points`]). A search
+/// (`optimize`) has no plan: its points depend on the values found.
 ///
 /// # Errors
-/// [`ExecuteError::Sampling`] when the plan is empty or too large.
-pub fn plan(spec: &StudySpec) -> Result<Vec<Vec<f64>>, ExecuteError> {
+/// [`ExecuteError::Sampling`] or [`ExecuteError::Sensitivity`] when the plan
+/// is empty or too large.
+pub fn plan(spec: &StudySpec) -> Result<Option<Vec<Vec<f64>>>, ExecuteError> {
     let d = spec.parameters.len();
-    Ok(match &spec.sampling {
+    Ok(Some(match &spec.sampling {
         Sampling::Grid { levels } => {
             let mut points = sampling::full_factorial(levels)?;
             // full_factorial spaces levels i / (n − 1); a list parameter
@@ -85,10 +99,9 @@ pub fn plan(spec: &StudySpec) -> Result<Vec<Vec<f64>>, ExecuteError> {
             points
         }
         Sampling::Lhs { samples, seed } => sampling::latin_hypercube(*samples, d, *seed)?,
-        Sampling::Sobol { .. } | Sampling::Optimize { .. } => {
-            unreachable!("planned by their own drivers")
-        }
-    })
+        Sampling::Sobol { samples, seed, .. } => SaltelliDesign::new(*samples, d, *seed)?.points(),
+        Sampling::Optimize { .. } => return Ok(None),
+    }))
 }
 
 /// The parameter coordinates of unit point `u`.
@@ -150,12 +163,13 @@ fn evaluate_points(
         .collect())
 }
 
-/// Run the study's plan (grid or Latin hypercube) on `exec.jobs` threads:
-/// every variant, in id order.
+/// Run the study on `exec.jobs` threads: every variant of its plan, or for
+/// `optimize` every variant the search asks for (NSGA-II with several
+/// objectives, CMA-ES from the vehicle file's values with one), in id order.
 ///
 /// # Errors
-/// [`ExecuteError`] when the plan cannot be made, a finished variant does
-/// not belong to it, or the threads cannot start.
+/// [`ExecuteError`] when the plan or search cannot be made, a finished
+/// variant does not belong to it, or the threads cannot start.
 pub fn run(
     spec: &StudySpec,
     evaluator: &Evaluator<'_>,
@@ -168,8 +182,111 @@ pub fn run(
             jobs: exec.jobs,
             reason: e.to_string(),
         })?;
-    pool.install(|| {
-        let units = plan(spec)?;
-        evaluate_points(spec, evaluator, &units, 1, exec)
+    pool.install(|| match plan(spec)? {
+        Some(units) => evaluate_points(spec, evaluator, &units, 1, exec),
+        None => search(spec, evaluator, exec),
     })
+}
+
+/// A search in ask/tell form.
+enum Search {
+    Many(Box<Nsga2>),
+    One(Box<Cmaes>),
+}
+
+impl Search {
+    fn ask(&mut self) -> Option<Vec<Vec<f64>>> {
+        match self {
+            Search::Many(s) => s.ask(),
+            Search::One(s) => s.ask(),
+        }
+    }
+
+    fn tell(&mut self, results: &[Evaluation]) -> Result<(), OptimizeError> {
+        match self {
+            Search::Many(s) => s.tell(results),
+            Search::One(s) => s.tell(results),
+        }
+    }
+}
+
+/// What the search is told of a variant: its objectives (minimised) and
+/// its total constraint violation (infinite for a failed variant).
+pub fn evaluation(spec: &StudySpec, v: &Variant) -> Evaluation {
+    match &v.outcome {
+        Ok(vals) => Evaluation {
+            objectives: spec
+                .objectives
+                .iter()
+                .zip(vals)
+                .map(|(c, &x)| c.minimised(x))
+                .collect(),
+            violation: spec
+                .criteria()
+                .zip(vals)
+                .map(|(c, &x)| c.violation(x))
+                .sum(),
+        },
+        Err(_) => Evaluation::failed(spec.objectives.len()),
+    }
+}
+
+/// The search settings of `spec`: NSGA-II's population (the study's, or
+/// `max(40, 4 d)`), or CMA-ES started at the vehicle file's values.
+fn start_search(spec: &StudySpec) -> Result<Search, ExecuteError> {
+    let Sampling::Optimize {
+        budget,
+        population,
+        seed,
+    } = &spec.sampling
+    else {
+        unreachable!("a search is run for `optimize` only")
+    };
+    let d = spec.parameters.len();
+    Ok(if spec.objectives.len() > 1 {
+        let defaults = Nsga2Settings::for_dims(d);
+        Search::Many(Box::new(Nsga2::new(
+            d,
+            spec.objectives.len(),
+            Nsga2Settings {
+                population: population.unwrap_or(defaults.population),
+                budget: *budget,
+                seed: *seed,
+                ..defaults
+            },
+        )?))
+    } else {
+        let start: Vec<f64> = spec
+            .parameters
+            .iter()
+            .map(|p| p.unit(p.baseline()))
+            .collect();
+        Search::One(Box::new(Cmaes::new(
+            d,
+            CmaesSettings {
+                budget: *budget,
+                seed: *seed,
+                population: *population,
+                start: Some(start),
+                ..CmaesSettings::default()
+            },
+        )?))
+    })
+}
+
+/// The search's batches, each evaluated in parallel and told back.
+fn search(
+    spec: &StudySpec,
+    evaluator: &Evaluator<'_>,
+    exec: &Execution<'_>,
+) -> Result<Vec<Variant>, ExecuteError> {
+    let mut s = start_search(spec)?;
+    let mut all: Vec<Variant> = Vec::new();
+    while let Some(batch) = s.ask() {
+        let done = evaluate_points(spec, evaluator, &batch, all.len() + 1, exec)?;
+        let told: Vec<Evaluation> = done.iter().map(|v| evaluation(spec, v)).collect();
+        s.tell(&told)?;
+        all.extend(done);
+    }
+    Ok(all)
 }

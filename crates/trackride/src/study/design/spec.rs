@@ -228,7 +228,7 @@ impl StudySpec {
         let raw: RawStudy = ctx.parse_toml()?;
         let name = raw.name.get_ref().trim().to_string();
         if name.is_empty() {
-            return Err(ctx.err("name", raw.name.span(), "must not be empty").into());
+            return Err(ctx.err("name", raw.name.span(), "must not be empty"));
         }
         let vehicle = match &raw.vehicle {
             None => source::load("bmp2", base_dir)?,
@@ -274,13 +274,11 @@ impl StudySpec {
             .map(|(i, c)| reader.read(&format!("constraints[{i}]"), c, false))
             .collect::<Result<Vec<_>, _>>()?;
         if objectives.is_empty() {
-            return Err(ctx
-                .err(
-                    "objectives",
-                    0..0,
-                    "a study needs at least one [[objectives]] table",
-                )
-                .into());
+            return Err(ctx.err(
+                "objectives",
+                0..0,
+                "a study needs at least one [[objectives]] table",
+            ));
         }
         if sampling.method() == Method::Optimize && objectives.len() > 3 {
             // NSGA-II's crowding degrades past three objectives; say so
@@ -293,8 +291,41 @@ impl StudySpec {
                         "`optimize` handles one to three objectives; this study has {} (sample with `lhs` or `sobol` instead)",
                         objectives.len()
                     ),
-                )
-                .into());
+                ));
+        }
+        if let Sampling::Optimize {
+            budget, population, ..
+        } = &sampling
+        {
+            let s = raw.sampling.get_ref();
+            let at = s
+                .population
+                .as_ref()
+                .map_or(raw.sampling.span(), Spanned::span);
+            let batch = if objectives.len() > 1 {
+                let p = population.unwrap_or_else(|| (4 * parameters.len()).max(40));
+                if p % 2 == 1 {
+                    return Err(ctx.err(
+                        "sampling.population",
+                        at,
+                        format!(
+                            "NSGA-II needs an even population (offspring come in pairs), got {p}"
+                        ),
+                    ));
+                }
+                p
+            } else {
+                population.unwrap_or(4 + (3.0 * (parameters.len() as f64).ln()).floor() as usize)
+            };
+            if *budget < batch {
+                return Err(ctx.err(
+                    "sampling.budget",
+                    s.budget.as_ref().map_or(raw.sampling.span(), Spanned::span),
+                    format!(
+                        "a budget of {budget} evaluations is less than one generation of {batch} (set a larger budget or a smaller sampling.population)"
+                    ),
+                ));
+            }
         }
         let courses = reader.courses;
         let spec = Self {
@@ -310,13 +341,11 @@ impl StudySpec {
         };
         let n = spec.variant_count();
         if n > MAX_POINTS {
-            return Err(ctx
-                .err(
-                    "sampling",
-                    raw.sampling.span(),
-                    format!("the plan has {n} variants, more than the limit of {MAX_POINTS}"),
-                )
-                .into());
+            return Err(ctx.err(
+                "sampling",
+                raw.sampling.span(),
+                format!("the plan has {n} variants, more than the limit of {MAX_POINTS}"),
+            ));
         }
         Ok(spec)
     }
@@ -427,13 +456,11 @@ fn read_parameters(
     vehicle: &VehicleSource,
 ) -> Result<Vec<Parameter>, InputError> {
     if raw.parameters.is_empty() {
-        return Err(ctx
-            .err(
-                "parameters",
-                0..0,
-                "a study needs at least one [[parameters]] table",
-            )
-            .into());
+        return Err(ctx.err(
+            "parameters",
+            0..0,
+            "a study needs at least one [[parameters]] table",
+        ));
     }
     let mut out: Vec<Parameter> = Vec::new();
     for (i, sp) in raw.parameters.iter().enumerate() {
@@ -450,22 +477,18 @@ fn read_parameters(
         let (kind, list) = match given.as_slice() {
             [one] => *one,
             [] => {
-                return Err(ctx
-                    .err(
-                        &format!("parameters[{i}]"),
-                        sp.span(),
-                        "give one of `range = [lo, hi]`, `values = [...]` or `scale = [lo, hi]`",
-                    )
-                    .into());
+                return Err(ctx.err(
+                    &format!("parameters[{i}]"),
+                    sp.span(),
+                    "give one of `range = [lo, hi]`, `values = [...]` or `scale = [lo, hi]`",
+                ));
             }
             [_, second, ..] => {
-                return Err(ctx
-                    .err(
-                        &at(second.0),
-                        second.1.span(),
-                        "give only one of `range`, `values` and `scale`",
-                    )
-                    .into());
+                return Err(ctx.err(
+                    &at(second.0),
+                    second.1.span(),
+                    "give only one of `range`, `values` and `scale`",
+                ));
             }
         };
         let pair = |what: &str| -> Result<(f64, f64), InputError> {
@@ -486,13 +509,11 @@ fn read_parameters(
             "scale" => {
                 let (lo, hi) = pair("a scale")?;
                 if lo <= 0.0 {
-                    return Err(ctx
-                        .err(
-                            &at(kind),
-                            list.span(),
-                            format!("scale factors must be positive, got {lo}"),
-                        )
-                        .into());
+                    return Err(ctx.err(
+                        &at(kind),
+                        list.span(),
+                        format!("scale factors must be positive, got {lo}"),
+                    ));
                 }
                 Domain::Scale { lo, hi }
             }
@@ -514,25 +535,21 @@ fn read_parameters(
                 .iter()
                 .find(|(f, _)| q.fields.iter().any(|(g, _)| g == f))
             {
-                return Err(ctx
-                    .err(
-                        &at("path"),
-                        p.path.span(),
-                        format!("sets `{f}`, which parameters[{j}] (`{}`) sets too", q.path),
-                    )
-                    .into());
+                return Err(ctx.err(
+                    &at("path"),
+                    p.path.span(),
+                    format!("sets `{f}`, which parameters[{j}] (`{}`) sets too", q.path),
+                ));
             }
         }
         if let Some(l) = &p.levels
             && matches!(param.domain, Domain::Values(_))
         {
-            return Err(ctx
-                .err(
-                    &at("levels"),
-                    l.span(),
-                    "a list of values sets its own levels (one per value)",
-                )
-                .into());
+            return Err(ctx.err(
+                &at("levels"),
+                l.span(),
+                "a list of values sets its own levels (one per value)",
+            ));
         }
         out.push(param);
     }
@@ -563,21 +580,19 @@ fn read_sampling(
         if let Some(span) = span
             && !allowed.contains(&key)
         {
-            return Err(ctx
-                .err(
-                    &format!("sampling.{key}"),
-                    span,
-                    format!(
-                        "has no meaning for method `{}` (it takes {})",
-                        method.as_str(),
-                        allowed
-                            .iter()
-                            .map(|k| format!("`{k}`"))
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ),
-                )
-                .into());
+            return Err(ctx.err(
+                &format!("sampling.{key}"),
+                span,
+                format!(
+                    "has no meaning for method `{}` (it takes {})",
+                    method.as_str(),
+                    allowed
+                        .iter()
+                        .map(|k| format!("`{k}`"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            ));
         }
     }
     let required = |v: Option<Spanned<i64>>, key: &str| {
@@ -593,9 +608,7 @@ fn read_sampling(
         None => 1,
         Some(v) if *v.get_ref() >= 0 => *v.get_ref() as u64,
         Some(v) => {
-            return Err(ctx
-                .err("sampling.seed", v.span(), "must not be negative")
-                .into());
+            return Err(ctx.err("sampling.seed", v.span(), "must not be negative"));
         }
     };
     Ok(match method {
@@ -625,8 +638,7 @@ fn read_sampling(
                                     "method `grid` needs `levels` (here, or in parameters[{i}] for `{}`)",
                                     p.path
                                 ),
-                            )
-                            .into());
+                            ));
                     }
                 };
                 levels.push(n);
@@ -636,20 +648,18 @@ fn read_sampling(
                 .try_fold(1usize, |a, &n| a.checked_mul(n))
                 .is_none_or(|n| n > MAX_POINTS)
             {
-                return Err(ctx
-                    .err(
-                        "sampling.levels",
-                        raw.sampling.span(),
-                        format!(
-                            "the grid {} has more than {MAX_POINTS} variants",
-                            levels
-                                .iter()
-                                .map(usize::to_string)
-                                .collect::<Vec<_>>()
-                                .join(" × ")
-                        ),
-                    )
-                    .into());
+                return Err(ctx.err(
+                    "sampling.levels",
+                    raw.sampling.span(),
+                    format!(
+                        "the grid {} has more than {MAX_POINTS} variants",
+                        levels
+                            .iter()
+                            .map(usize::to_string)
+                            .collect::<Vec<_>>()
+                            .join(" × ")
+                    ),
+                ));
             }
             Sampling::Grid { levels }
         }
@@ -725,17 +735,14 @@ impl CriterionReader<'_> {
                     &field("name"),
                     c.name.span(),
                     "must be a non-empty name without commas, quotes or line breaks (it heads a CSV column)",
-                )
-                .into());
+                ));
         }
         if self.names.contains(&name) {
-            return Err(ctx
-                .err(
-                    &field("name"),
-                    c.name.span(),
-                    format!("`{name}` names another objective or constraint already"),
-                )
-                .into());
+            return Err(ctx.err(
+                &field("name"),
+                c.name.span(),
+                format!("`{name}` names another objective or constraint already"),
+            ));
         }
         self.names.push(name.clone());
         let kind = *c.metric.get_ref();
@@ -743,13 +750,11 @@ impl CriterionReader<'_> {
         let (goal, min, max) = if objective {
             for (k, v) in [("min", &c.min), ("max", &c.max)] {
                 if let Some(v) = v {
-                    return Err(ctx
-                        .err(
-                            &field(k),
-                            v.span(),
-                            "an objective has a goal, not bounds (bounds belong to [[constraints]])",
-                        )
-                        .into());
+                    return Err(ctx.err(
+                        &field(k),
+                        v.span(),
+                        "an objective has a goal, not bounds (bounds belong to [[constraints]])",
+                    ));
                 }
             }
             (
@@ -759,13 +764,11 @@ impl CriterionReader<'_> {
             )
         } else {
             if let Some(g) = &c.goal {
-                return Err(ctx
-                    .err(
-                        &field("goal"),
-                        g.span(),
-                        "a constraint has bounds (`min`, `max`), not a goal",
-                    )
-                    .into());
+                return Err(ctx.err(
+                    &field("goal"),
+                    g.span(),
+                    "a constraint has bounds (`min`, `max`), not a goal",
+                ));
             }
             let bound = |v: &Option<Spanned<f64>>, k: &str| -> Result<Option<f64>, InputError> {
                 match v {
@@ -778,20 +781,16 @@ impl CriterionReader<'_> {
             };
             let (lo, hi) = (bound(&c.min, "min")?, bound(&c.max, "max")?);
             if lo.is_none() && hi.is_none() {
-                return Err(ctx
-                    .err(at, sc.span(), "a constraint needs `min`, `max` or both")
-                    .into());
+                return Err(ctx.err(at, sc.span(), "a constraint needs `min`, `max` or both"));
             }
             if let (Some(l), Some(h)) = (lo, hi)
                 && l > h
             {
-                return Err(ctx
-                    .err(
-                        &field("max"),
-                        c.max.as_ref().expect("given").span(),
-                        format!("max {h} is below min {l}"),
-                    )
-                    .into());
+                return Err(ctx.err(
+                    &field("max"),
+                    c.max.as_ref().expect("given").span(),
+                    format!("max {h} is below min {l}"),
+                ));
             }
             (None, lo, hi)
         };
@@ -840,16 +839,14 @@ impl CriterionReader<'_> {
                         .collect::<Vec<_>>()
                         .join(", ")
                 };
-                return Err(ctx
-                    .err(
-                        &field(k),
-                        span,
-                        format!(
-                            "has no meaning for metric `{}` (it takes {list})",
-                            kind.as_str()
-                        ),
-                    )
-                    .into());
+                return Err(ctx.err(
+                    &field(k),
+                    span,
+                    format!(
+                        "has no meaning for metric `{}` (it takes {list})",
+                        kind.as_str()
+                    ),
+                ));
             }
         }
         let run = match kind {
@@ -939,22 +936,22 @@ impl CriterionReader<'_> {
             },
             MetricKind::RideLimitSpeed => {
                 let Some(cl) = &c.class else {
-                    return Err(ctx
-                        .err(at, 0..0, "metric `ride_limit_speed_kmh` needs `class` (an ISO 8608 class, A to H)")
-                        .into());
+                    return Err(ctx.err(
+                        at,
+                        0..0,
+                        "metric `ride_limit_speed_kmh` needs `class` (an ISO 8608 class, A to H)",
+                    ));
                 };
                 let letter = cl.get_ref().trim().to_ascii_uppercase();
                 let mut chars = letter.chars();
                 let class = match (chars.next(), chars.next()) {
                     (Some(ch), None) if class_gd_n0_m3(ch).is_some() => ch,
                     _ => {
-                        return Err(ctx
-                            .err(
-                                &field("class"),
-                                cl.span(),
-                                format!("`{}` is not an ISO 8608 class (A to H)", cl.get_ref()),
-                            )
-                            .into());
+                        return Err(ctx.err(
+                            &field("class"),
+                            cl.span(),
+                            format!("`{}` is not an ISO 8608 class (A to H)", cl.get_ref()),
+                        ));
                     }
                 };
                 let solver = c
@@ -1000,8 +997,7 @@ impl CriterionReader<'_> {
                                     &field("metric"),
                                     c.metric.span(),
                                     "no station of the vehicle has a `travel` table (bump and rebound stops), so there is no travel to measure",
-                                )
-                                .into());
+                                ));
                         }
                         if kind == MetricKind::BumpStopTime {
                             Metric::BumpStopTime { run }
@@ -1085,13 +1081,11 @@ impl CriterionReader<'_> {
         )?;
         let dt_s = self.step(&field("dt_s"), c.dt_s.as_ref(), DEFAULT_DT_S)?;
         if dt_s > duration_s {
-            return Err(ctx
-                .err(
-                    &field("dt_s"),
-                    c.dt_s.as_ref().map_or(0..0, Spanned::span),
-                    format!("the step {dt_s} s is longer than the run ({duration_s} s)"),
-                )
-                .into());
+            return Err(ctx.err(
+                &field("dt_s"),
+                c.dt_s.as_ref().map_or(0..0, Spanned::span),
+                format!("the step {dt_s} s is longer than the run ({duration_s} s)"),
+            ));
         }
         if duration_s / dt_s > 1e7 {
             return Err(ctx
@@ -1102,8 +1096,7 @@ impl CriterionReader<'_> {
                         "{duration_s} s at dt = {dt_s} s is {:.0} samples per variant, more than 10 million",
                         duration_s / dt_s
                     ),
-                )
-                .into());
+                ));
         }
         Ok(RunKey {
             course: course_name,

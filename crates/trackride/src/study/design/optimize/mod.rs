@@ -134,7 +134,9 @@ impl Evaluation {
     /// True when the evaluation failed: an infinite or NaN violation, or a
     /// NaN objective.
     pub fn is_failed(&self) -> bool {
-        !(self.violation < f64::INFINITY) || self.objectives.iter().any(|f| f.is_nan())
+        self.violation.is_nan()
+            || self.violation == f64::INFINITY
+            || self.objectives.iter().any(|f| f.is_nan())
     }
 }
 

@@ -255,7 +255,13 @@ impl Nsga2 {
             })
             .collect();
         front.sort_by(|a, b| {
-            let key = |p: &FrontPoint| p.objectives.iter().chain(&p.point).copied().collect::<Vec<_>>();
+            let key = |p: &FrontPoint| {
+                p.objectives
+                    .iter()
+                    .chain(&p.point)
+                    .copied()
+                    .collect::<Vec<_>>()
+            };
             key(a)
                 .iter()
                 .zip(&key(b))
@@ -335,7 +341,8 @@ impl Nsga2 {
             let (y1, y2) = (p1.min(p2), p1.max(p2));
             let u = self.rng.next_f64();
             let low = 0.5 * ((y1 + y2) - spread(1.0 + 2.0 * y1 / (y2 - y1), u) * (y2 - y1));
-            let high = 0.5 * ((y1 + y2) + spread(1.0 + 2.0 * (1.0 - y2) / (y2 - y1), u) * (y2 - y1));
+            let high =
+                0.5 * ((y1 + y2) + spread(1.0 + 2.0 * (1.0 - y2) / (y2 - y1), u) * (y2 - y1));
             let (low, high) = (low.clamp(0.0, 1.0), high.clamp(0.0, 1.0));
             if self.rng.next_f64() <= 0.5 {
                 (c1[j], c2[j]) = (high, low);
@@ -377,7 +384,10 @@ impl Nsga2 {
 /// distance (ties by position). Each survivor keeps the rank and crowding
 /// distance of this sort.
 fn survivors(mut merged: Vec<Member>, n: usize) -> Vec<Member> {
-    let objectives: Vec<Vec<f64>> = merged.iter().map(|m| m.evaluation.objectives.clone()).collect();
+    let objectives: Vec<Vec<f64>> = merged
+        .iter()
+        .map(|m| m.evaluation.objectives.clone())
+        .collect();
     let violation: Vec<f64> = merged.iter().map(|m| m.evaluation.violation).collect();
     let ranks = pareto_ranks(&objectives, &violation);
     let worst = ranks.iter().copied().max().unwrap_or(0);
