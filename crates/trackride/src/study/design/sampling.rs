@@ -345,8 +345,8 @@ mod tests {
     }
 
     /// The first 8 points in 3-D of Sobol's sequence with Joe & Kuo's
-    /// direction numbers, as they publish them (and as SciPy's unscrambled
-    /// `qmc.Sobol(3)` prints them).
+    /// direction numbers, in the Gray-code order of their reference
+    /// generator.
     #[test]
     fn sobol_first_points_are_the_published_ones() {
         let want = [
