@@ -13,7 +13,7 @@ pub use channels::{Channel, ChannelKind};
 pub use forces::{ForceModel, Kinematics, NonlinearOptions};
 pub use linear::LinearDiscretization;
 pub use nonlinear::{StepStats, Tolerances};
-pub use road::{RoadCursor, RoadInput, WheelbaseDelay};
+pub use road::{RoadCursor, RoadInput, RoadSamples, WheelbaseDelay};
 
 use serde::Serialize;
 use thiserror::Error;

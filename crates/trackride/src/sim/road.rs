@@ -5,6 +5,8 @@
 //! ([`WheelbaseDelay::Undelayed`]): then every station reads its side's road
 //! under the front-most wheel, as a model without wheelbase filtering would.
 
+use std::sync::Arc;
+
 use crate::terrain::{Course, Hint};
 use crate::vehicle::{Side, Vehicle};
 
@@ -48,6 +50,47 @@ pub struct RoadInput<'a> {
     pub s0_m: f64,
     /// Speed, m/s.
     pub speed_mps: f64,
+    /// The input tabulated on a time grid ([`RoadInput::tabulate`]), read
+    /// at its grid times instead of evaluating the course.
+    samples: Option<Arc<RoadSamples>>,
+}
+
+/// A road input tabulated at `t_k = k dt` (k = 0 … n − 1): heights and
+/// velocities under every station, as [`RoadCursor::eval`] gives them, for
+/// many runs of vehicles that read the road at the same places (a design
+/// study whose parameters do not move the stations).
+#[derive(Debug, PartialEq)]
+pub struct RoadSamples {
+    dt_s: f64,
+    n: usize,
+    /// What the table was made for: the course (by address), the read
+    /// offsets, the sides, `s₀` and the speed.
+    course: usize,
+    read_x_m: Vec<f64>,
+    right: Vec<bool>,
+    s0_m: f64,
+    speed_mps: f64,
+    /// Heights, sample-major (`r[k m + i]`), m.
+    r: Vec<f64>,
+    /// Velocities, sample-major, m/s.
+    rd: Vec<f64>,
+}
+
+impl RoadSamples {
+    /// Output step of the table, s.
+    pub fn dt_s(&self) -> f64 {
+        self.dt_s
+    }
+
+    /// Samples per station.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    /// Whether the table has no sample.
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
 }
 
 impl<'a> RoadInput<'a> {
@@ -82,7 +125,56 @@ impl<'a> RoadInput<'a> {
             delay,
             s0_m: -(course.run_in_m + x_front),
             speed_mps,
+            samples: None,
         }
+    }
+
+    /// The input at `t_k = k dt_s` for `k = 0 … n − 1`, evaluated by a
+    /// [`RoadCursor`] exactly as a time march does (`t_k = k as f64 · dt_s`).
+    pub fn tabulate(&self, dt_s: f64, n: usize) -> RoadSamples {
+        let m = self.n_stations();
+        let (mut r, mut rd) = (vec![0.0; n * m], vec![0.0; n * m]);
+        let mut cursor = RoadCursor {
+            road: self,
+            hints: vec![Hint::default(); m],
+        };
+        for k in 0..n {
+            let t = k as f64 * dt_s;
+            cursor.eval_course(t, &mut r[k * m..(k + 1) * m], &mut rd[k * m..(k + 1) * m]);
+        }
+        RoadSamples {
+            dt_s,
+            n,
+            course: std::ptr::from_ref(self.course) as usize,
+            read_x_m: self.read_x_m.clone(),
+            right: self.right.clone(),
+            s0_m: self.s0_m,
+            speed_mps: self.speed_mps,
+            r,
+            rd,
+        }
+    }
+
+    /// This input reading `samples` at their grid times, when they were
+    /// tabulated from the same course, read offsets, sides, start and speed
+    /// (bit for bit); `None` otherwise. Cursors of the input then copy the
+    /// table at `t = k · dt` and evaluate the course at any other time, so
+    /// every value is the one [`RoadInput::eval`] gives.
+    pub fn with_samples(mut self, samples: Arc<RoadSamples>) -> Option<Self> {
+        let same = samples.course == std::ptr::from_ref(self.course) as usize
+            && samples.read_x_m.len() == self.read_x_m.len()
+            && samples
+                .read_x_m
+                .iter()
+                .zip(&self.read_x_m)
+                .all(|(a, b)| a.to_bits() == b.to_bits())
+            && samples.right == self.right
+            && samples.s0_m.to_bits() == self.s0_m.to_bits()
+            && samples.speed_mps.to_bits() == self.speed_mps.to_bits();
+        same.then(|| {
+            self.samples = Some(samples);
+            self
+        })
     }
 
     /// The course driven.
@@ -168,8 +260,24 @@ pub struct RoadCursor<'r, 'a> {
 
 impl RoadCursor<'_, '_> {
     /// Road heights `r` (m) and velocities `ṙ = v dh/ds` (m/s) at `t_s`,
-    /// equal to [`RoadInput::eval`]'s.
+    /// equal to [`RoadInput::eval`]'s: copied from the input's table
+    /// ([`RoadInput::with_samples`]) when `t_s` is one of its grid times.
     pub fn eval(&mut self, t_s: f64, r: &mut [f64], rd: &mut [f64]) {
+        if let Some(s) = &self.road.samples {
+            let k = (t_s / s.dt_s).round();
+            if k >= 0.0 && (k as usize) < s.n && k * s.dt_s == t_s {
+                let m = self.road.read_x_m.len();
+                let at = k as usize * m;
+                r[..m].copy_from_slice(&s.r[at..at + m]);
+                rd[..m].copy_from_slice(&s.rd[at..at + m]);
+                return;
+            }
+        }
+        self.eval_course(t_s, r, rd);
+    }
+
+    /// [`RoadCursor::eval`] from the course itself.
+    fn eval_course(&mut self, t_s: f64, r: &mut [f64], rd: &mut [f64]) {
         let road = self.road;
         let s = road.cg_position_m(t_s);
         let n = road.read_x_m.len();
@@ -292,5 +400,56 @@ mod tests {
             nonzero += r.iter().filter(|h| **h != 0.0).count();
         }
         assert!(nonzero > 0, "the sampled times cross some bumps");
+    }
+
+    #[test]
+    fn a_tabulated_input_reads_the_same_values_bit_for_bit() {
+        let v = Vehicle::bmp2();
+        let course = Course::builtin("apg-bumps").unwrap();
+        let road = RoadInput::new(&v, &course, 4.0);
+        let dt = 1e-3;
+        let table = std::sync::Arc::new(road.tabulate(dt, 5000));
+        assert_eq!(table.len(), 5000);
+        let tab = road
+            .clone()
+            .with_samples(table.clone())
+            .expect("same input");
+        let m = road.n_stations();
+        let (mut c1, mut c2) = (road.cursor(), tab.cursor());
+        let mut a = [vec![0.0; m], vec![0.0; m]];
+        let mut b = [vec![0.0; m], vec![0.0; m]];
+        // Grid times, off-grid times and times past the table.
+        for t in (0..5000)
+            .map(|k| k as f64 * dt)
+            .chain([0.00051, 2.6180339, 4.9995, 5.0, 7.0])
+        {
+            let [ar, ard] = &mut a;
+            c1.eval(t, ar, ard);
+            let [br, brd] = &mut b;
+            c2.eval(t, br, brd);
+            for i in 0..m {
+                assert_eq!(a[0][i].to_bits(), b[0][i].to_bits(), "r at t = {t}");
+                assert_eq!(a[1][i].to_bits(), b[1][i].to_bits(), "rd at t = {t}");
+            }
+        }
+        // Another speed, course or vehicle placement is refused.
+        assert!(
+            RoadInput::new(&v, &course, 4.5)
+                .with_samples(table.clone())
+                .is_none()
+        );
+        let other = Course::builtin("sine-7m").unwrap();
+        assert!(
+            RoadInput::new(&v, &other, 4.0)
+                .with_samples(table.clone())
+                .is_none()
+        );
+        let mut moved = v.clone();
+        moved.stations[2].x_m.value += 0.01;
+        assert!(
+            RoadInput::new(&moved, &course, 4.0)
+                .with_samples(table)
+                .is_none()
+        );
     }
 }

@@ -11,7 +11,11 @@ use crate::dof::Dof;
 use crate::metrics::Window;
 use crate::mobility::{self, LimitSpeed, RoughnessLevel};
 use crate::modal;
-use crate::sim::{NonlinearOptions, Response, RoadInput, Simulator, Solver, Tolerances};
+use std::sync::Arc;
+
+use crate::sim::{
+    NonlinearOptions, Response, RoadInput, RoadSamples, Simulator, Solver, Tolerances,
+};
 use crate::statics;
 use crate::study::ride_limit::curve_settings;
 use crate::terrain::Course;
@@ -46,7 +50,14 @@ struct RunGroup<'s> {
     channels: Vec<String>,
     /// The Wk filter at the run's sample rate, when a comfort metric needs it.
     wk: Option<WeightingFilter>,
+    /// The road input under the vehicle file's stations, tabulated on the
+    /// run's grid (read by every variant whose stations stand where the
+    /// file's do), when it fits [`MAX_ROAD_TABLE_BYTES`].
+    road: Option<Arc<RoadSamples>>,
 }
+
+/// Largest road table kept for a run of a study, bytes.
+pub const MAX_ROAD_TABLE_BYTES: usize = 64 << 20;
 
 /// Evaluates variants of one study.
 #[derive(Debug)]
@@ -83,11 +94,16 @@ impl<'s> Evaluator<'s> {
                         .expect("the spec loads every course it names")
                         .1
                         .course;
+                    let n = (key.duration_s / key.dt_s).round() as usize + 1;
+                    let road = (n * v.stations.len() * 16 <= MAX_ROAD_TABLE_BYTES).then(|| {
+                        Arc::new(RoadInput::new(&v, course, key.speed_mps).tabulate(key.dt_s, n))
+                    });
                     groups.push(RunGroup {
                         key,
                         course,
                         channels: Vec::new(),
                         wk: None,
+                        road,
                     });
                     groups.len() - 1
                 }
@@ -294,7 +310,13 @@ fn run_group(
             )
         },
     )?;
-    let road = RoadInput::new(vehicle, g.course, key.speed_mps);
+    // The table when this vehicle reads the road where the file's does
+    // (the same values as evaluating the course; only faster).
+    let direct = RoadInput::new(vehicle, g.course, key.speed_mps);
+    let road = match &g.road {
+        Some(table) => direct.clone().with_samples(table.clone()).unwrap_or(direct),
+        None => direct,
+    };
     let response = sim
         .run(&road, key.speed_mps, key.duration_s, &mut |_| {})
         .map_err(|e| {
