@@ -123,8 +123,8 @@ impl Parameters {
             1.0 + 2.0 * (libm::sqrt((mu_eff - 1.0) / (nf + 1.0)) - 1.0).max(0.0) + c_sigma;
         let c_c = (4.0 + mu_eff / nf) / (nf + 4.0 + 2.0 * mu_eff / nf);
         let c_1 = 2.0 / ((nf + 1.3) * (nf + 1.3) + mu_eff);
-        let c_mu =
-            (1.0 - c_1).min(2.0 * (mu_eff - 2.0 + 1.0 / mu_eff) / ((nf + 2.0) * (nf + 2.0) + mu_eff));
+        let c_mu = (1.0 - c_1)
+            .min(2.0 * (mu_eff - 2.0 + 1.0 / mu_eff) / ((nf + 2.0) * (nf + 2.0) + mu_eff));
         let chi_n = libm::sqrt(nf) * (1.0 - 1.0 / (4.0 * nf) + 1.0 / (21.0 * nf * nf));
         Self {
             lambda,
@@ -231,7 +231,7 @@ impl Cmaes {
                 reason: "must be positive and finite",
             });
         }
-        if !(settings.tolerance >= 0.0) {
+        if settings.tolerance.is_nan() || settings.tolerance < 0.0 {
             return Err(OptimizeError::Setting {
                 name: "tolerance",
                 value: settings.tolerance,
@@ -417,9 +417,8 @@ impl Cmaes {
                 for (w, y) in p.weights.iter().zip(&steps) {
                     rank_mu += w * y[i] * y[j];
                 }
-                let cij = keep * self.c[i * n + j]
-                    + p.c_1 * self.p_c[i] * self.p_c[j]
-                    + p.c_mu * rank_mu;
+                let cij =
+                    keep * self.c[i * n + j] + p.c_1 * self.p_c[i] * self.p_c[j] + p.c_mu * rank_mu;
                 self.c[i * n + j] = cij;
                 self.c[j * n + i] = cij;
             }

@@ -21,6 +21,8 @@
 
 use thiserror::Error;
 
+use super::sampling::MAX_POINTS;
+
 pub mod cmaes;
 mod jacobi;
 pub mod nsga2;
@@ -35,9 +37,12 @@ pub enum OptimizeError {
     /// A multi-objective search needs at least one objective.
     #[error("a search needs at least one objective")]
     NoObjectives,
-    /// The NSGA-II population must be even (offspring come in pairs) and
-    /// at least 4 (a binary tournament needs a choice).
-    #[error("the population must be an even number of at least 4, not {population}")]
+    /// A population out of range: NSGA-II's must be even (offspring come
+    /// in pairs), at least 4 (a binary tournament needs a choice) and at
+    /// most [`MAX_POINTS`]; CMA-ES's λ at least 2.
+    #[error(
+        "a population of {population} points: NSGA-II needs an even number from 4 to {MAX_POINTS}, CMA-ES at least 2"
+    )]
     Population {
         /// The population asked for.
         population: usize,
@@ -134,7 +139,9 @@ impl Evaluation {
     /// True when the evaluation failed: an infinite or NaN violation, or a
     /// NaN objective.
     pub fn is_failed(&self) -> bool {
-        !(self.violation < f64::INFINITY) || self.objectives.iter().any(|f| f.is_nan())
+        self.violation.is_nan()
+            || self.violation == f64::INFINITY
+            || self.objectives.iter().any(|f| f.is_nan())
     }
 }
 

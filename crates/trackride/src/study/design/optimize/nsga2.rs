@@ -23,14 +23,15 @@
 
 use crate::terrain::rng::SplitMix64;
 
-use super::super::sampling::latin_hypercube;
+use super::super::sampling::{MAX_POINTS, latin_hypercube};
 use super::pareto::{crowding_distance, pareto_ranks};
 use super::{Evaluation, OptimizeError, check_results};
 
 /// Settings of an NSGA-II search.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Nsga2Settings {
-    /// Points per generation: even, at least 4.
+    /// Points per generation: even, at least 4 (and at most
+    /// [`MAX_POINTS`]).
     pub population: usize,
     /// Total evaluations, the initial population included; at least one
     /// population.
@@ -132,8 +133,9 @@ impl Nsga2 {
     ///
     /// # Errors
     /// [`OptimizeError::NoDimensions`], [`OptimizeError::NoObjectives`],
-    /// [`OptimizeError::Population`] for a population that is odd or below
-    /// 4, [`OptimizeError::Budget`] for a budget below one population,
+    /// [`OptimizeError::Population`] for a population that is odd, below
+    /// 4 or above [`MAX_POINTS`], [`OptimizeError::Budget`] for a budget
+    /// below one population,
     /// [`OptimizeError::Setting`] for a negative or non-finite distribution
     /// index or a probability outside [0, 1].
     pub fn new(
@@ -148,7 +150,7 @@ impl Nsga2 {
             return Err(OptimizeError::NoObjectives);
         }
         let population = settings.population;
-        if population < 4 || population % 2 != 0 {
+        if population < 4 || population % 2 != 0 || population > MAX_POINTS {
             return Err(OptimizeError::Population { population });
         }
         if settings.budget < population {
@@ -255,7 +257,13 @@ impl Nsga2 {
             })
             .collect();
         front.sort_by(|a, b| {
-            let key = |p: &FrontPoint| p.objectives.iter().chain(&p.point).copied().collect::<Vec<_>>();
+            let key = |p: &FrontPoint| {
+                p.objectives
+                    .iter()
+                    .chain(&p.point)
+                    .copied()
+                    .collect::<Vec<_>>()
+            };
             key(a)
                 .iter()
                 .zip(&key(b))
@@ -335,7 +343,8 @@ impl Nsga2 {
             let (y1, y2) = (p1.min(p2), p1.max(p2));
             let u = self.rng.next_f64();
             let low = 0.5 * ((y1 + y2) - spread(1.0 + 2.0 * y1 / (y2 - y1), u) * (y2 - y1));
-            let high = 0.5 * ((y1 + y2) + spread(1.0 + 2.0 * (1.0 - y2) / (y2 - y1), u) * (y2 - y1));
+            let high =
+                0.5 * ((y1 + y2) + spread(1.0 + 2.0 * (1.0 - y2) / (y2 - y1), u) * (y2 - y1));
             let (low, high) = (low.clamp(0.0, 1.0), high.clamp(0.0, 1.0));
             if self.rng.next_f64() <= 0.5 {
                 (c1[j], c2[j]) = (high, low);
@@ -377,7 +386,10 @@ impl Nsga2 {
 /// distance (ties by position). Each survivor keeps the rank and crowding
 /// distance of this sort.
 fn survivors(mut merged: Vec<Member>, n: usize) -> Vec<Member> {
-    let objectives: Vec<Vec<f64>> = merged.iter().map(|m| m.evaluation.objectives.clone()).collect();
+    let objectives: Vec<Vec<f64>> = merged
+        .iter()
+        .map(|m| m.evaluation.objectives.clone())
+        .collect();
     let violation: Vec<f64> = merged.iter().map(|m| m.evaluation.violation).collect();
     let ranks = pareto_ranks(&objectives, &violation);
     let worst = ranks.iter().copied().max().unwrap_or(0);

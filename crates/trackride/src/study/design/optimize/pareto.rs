@@ -67,11 +67,7 @@ fn constrained_dominates(a: &[f64], va: f64, b: &[f64], vb: f64) -> bool {
 /// # Panics
 /// When `objectives` and `violation` differ in length.
 pub fn pareto_ranks(objectives: &[Vec<f64>], violation: &[f64]) -> Vec<usize> {
-    assert_eq!(
-        objectives.len(),
-        violation.len(),
-        "one violation per point"
-    );
+    assert_eq!(objectives.len(), violation.len(), "one violation per point");
     let n = objectives.len();
     let v: Vec<f64> = objectives
         .iter()
@@ -165,7 +161,9 @@ pub fn non_dominated(objectives: &[Vec<f64>]) -> Vec<bool> {
         .map(|a| {
             valid(a)
                 && !objectives.iter().any(|b| {
-                    valid(b) && b.iter().zip(a).all(|(x, y)| x <= y) && b.iter().zip(a).any(|(x, y)| x < y)
+                    valid(b)
+                        && b.iter().zip(a).all(|(x, y)| x <= y)
+                        && b.iter().zip(a).any(|(x, y)| x < y)
                 })
         })
         .collect()
@@ -318,7 +316,10 @@ mod tests {
         assert_eq!(d[0], 4.0 / 3.0);
         assert_eq!(d[3], 4.0 / 3.0);
         assert!(d[1].is_infinite() && d[2].is_infinite());
-        assert_eq!(crowding_distance(&objectives, &[4, 2]), vec![f64::INFINITY; 2]);
+        assert_eq!(
+            crowding_distance(&objectives, &[4, 2]),
+            vec![f64::INFINITY; 2]
+        );
         let failed = vec![vec![f64::NAN]; 3];
         let d = crowding_distance(&failed, &[0, 1, 2]);
         assert_eq!(d[1], 0.0);
