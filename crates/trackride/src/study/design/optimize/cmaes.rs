@@ -25,12 +25,12 @@
 //! so a study could not hand a generation to its own rayon pool, record
 //! each evaluation as it finishes and resume by replaying recorded values;
 //! its Nelder–Mead has no bounds (and evaluates one point at a time), and
-//! its particle swarm draws from `rand`'s `StdRng`, whose stream `rand`
-//! does not promise to keep across versions, and has no convergence
-//! theory. CMA-ES batches naturally (λ points per generation), is
+//! its particle swarm draws by default from `rand`'s `StdRng`, whose
+//! stream `rand` does not promise to keep across versions, and has no
+//! convergence theory to speak of. CMA-ES batches naturally (λ points per generation), is
 //! invariant to monotone transforms of `f` and to rotations of the
-//! parameter space, is the reference method for derivative-free bounded
-//! problems of a few to a few tens of dimensions, and its update is a
+//! parameter space, is a standard method for derivative-free problems of a
+//! few to a few tens of dimensions, and its update is a
 //! page of code written here against the tutorial.
 //!
 //! Every random number comes from SplitMix64 and every transcendental
