@@ -23,14 +23,15 @@
 
 use crate::terrain::rng::SplitMix64;
 
-use super::super::sampling::latin_hypercube;
+use super::super::sampling::{MAX_POINTS, latin_hypercube};
 use super::pareto::{crowding_distance, pareto_ranks};
 use super::{Evaluation, OptimizeError, check_results};
 
 /// Settings of an NSGA-II search.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Nsga2Settings {
-    /// Points per generation: even, at least 4.
+    /// Points per generation: even, at least 4 (and at most
+    /// [`MAX_POINTS`]).
     pub population: usize,
     /// Total evaluations, the initial population included; at least one
     /// population.
@@ -132,8 +133,9 @@ impl Nsga2 {
     ///
     /// # Errors
     /// [`OptimizeError::NoDimensions`], [`OptimizeError::NoObjectives`],
-    /// [`OptimizeError::Population`] for a population that is odd or below
-    /// 4, [`OptimizeError::Budget`] for a budget below one population,
+    /// [`OptimizeError::Population`] for a population that is odd, below
+    /// 4 or above [`MAX_POINTS`], [`OptimizeError::Budget`] for a budget
+    /// below one population,
     /// [`OptimizeError::Setting`] for a negative or non-finite distribution
     /// index or a probability outside [0, 1].
     pub fn new(
@@ -148,7 +150,7 @@ impl Nsga2 {
             return Err(OptimizeError::NoObjectives);
         }
         let population = settings.population;
-        if population < 4 || population % 2 != 0 {
+        if population < 4 || population % 2 != 0 || population > MAX_POINTS {
             return Err(OptimizeError::Population { population });
         }
         if settings.budget < population {
