@@ -264,7 +264,10 @@ fn a_huge_profile_is_refused_naming_csv_line_and_column() {
         &["course", "check", &c],
         &[&format!("{}:4:1: column `left_m`", csv.display()), "±10 m"],
     );
-    assert!(!e.contains("530"), "{e}");
+    // Searched without the file's path: its temporary folder holds the
+    // pid, which may contain the digits.
+    let without_path = e.replace(&csv.display().to_string(), "");
+    assert!(!without_path.contains("530"), "{e}");
     let out = d.path("sim");
     assert_refused(
         &["simulate", "--course", &c, "--out", out.to_str().unwrap()],
