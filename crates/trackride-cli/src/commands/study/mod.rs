@@ -207,7 +207,10 @@ pub fn run(args: &StudyArgs, vehicle_option: Option<&PathBuf>) -> Result<()> {
     let variants = variants?;
     let baseline = evaluator.evaluate_vehicle(&checked.vehicle);
     let res = results::analyse(&spec, &variants);
-    let summary = summarise(&spec, &variants, &res, &baseline, n_done, &evaluator, t0);
+    let channels = trackride::sim::available_channels(&checked.vehicle);
+    let summary = summarise(
+        &spec, &channels, &variants, &res, &baseline, n_done, &evaluator, t0,
+    );
     let files = files(&spec, &variants, &res, &baseline, &summary, &evaluator)?;
     let refs: Vec<(&str, &[u8])> = files.iter().map(|(n, b)| (n.as_str(), &b[..])).collect();
     out.write_all(&refs)?;
@@ -283,8 +286,24 @@ fn domain_json(d: &Domain) -> (&'static str, Vec<f64>) {
     }
 }
 
+/// The SI unit of a channel statistic's channel.
+fn channel_unit(
+    m: &trackride::study::design::metric::Metric,
+    channels: &[(String, String, trackride::sim::ChannelKind)],
+) -> Option<&'static str> {
+    let trackride::study::design::metric::Metric::Channel { channel, .. } = m else {
+        return None;
+    };
+    channels
+        .iter()
+        .find(|c| c.0 == *channel)
+        .map(|c| c.2.unit())
+}
+
+#[allow(clippy::too_many_arguments)]
 fn summarise<'a>(
     spec: &'a StudySpec,
+    channels: &[(String, String, trackride::sim::ChannelKind)],
     variants: &[Variant],
     res: &'a StudyResults,
     baseline: &Result<Vec<f64>, String>,
@@ -329,7 +348,11 @@ fn summarise<'a>(
                     "constraint"
                 },
                 metric: c.metric.kind().as_str(),
-                unit: c.metric.kind().unit(),
+                unit: c
+                    .metric
+                    .kind()
+                    .unit()
+                    .or_else(|| channel_unit(&c.metric, channels)),
                 goal: c.goal.map(|g| g.as_str()),
                 min: c.min,
                 max: c.max,
@@ -459,26 +482,61 @@ fn sensitivity_csv(rows: &[Sensitivity]) -> Vec<u8> {
     w.into_inner().expect("writing to memory")
 }
 
+/// `x` with 4 significant digits (exponent form outside 1e-3 … 1e6).
+fn sig4(x: f64) -> String {
+    let a = x.abs();
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    if !(1e-3..1e6).contains(&a) {
+        return format!("{x:.3e}");
+    }
+    let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
+    let t = format!("{x:.decimals$}");
+    if t.contains('.') {
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        t
+    }
+}
+
+/// A criterion's value with its unit.
+fn with_unit(x: f64, unit: Option<&str>) -> String {
+    match unit {
+        Some("1") | None => sig4(x),
+        Some(u) => format!("{} {u}", sig4(x)),
+    }
+}
+
 fn print_text(spec: &StudySpec, s: &Summary<'_>, res: &StudyResults, dir: &std::path::Path) {
+    let units: BTreeMap<&str, Option<&str>> = s
+        .criteria
+        .iter()
+        .map(|c| (c.name.as_str(), c.unit))
+        .collect();
+    let unit = |name: &str| units.get(name).copied().flatten();
     outln!(
-        "study \"{}\" ({}, {} on {}): {} variants, {} evaluated ({} now), {} failed, {} feasible; {} run(s) per variant; {:.2} s",
+        "study \"{}\": {} of {} parameter(s), {} variants, {} run(s) each",
         s.name,
-        s.file,
         s.method,
-        s.vehicle,
+        spec.parameters.len(),
         s.variants,
+        s.runs_per_variant
+    );
+    outln!(
+        "evaluated {} ({} now), failed {}, feasible {}; Pareto set of {} ({:.2} s)",
         s.evaluated,
         s.evaluated_now,
         s.failed,
         s.feasible,
-        s.runs_per_variant,
+        res.pareto.len(),
         s.elapsed_s
     );
     match (&s.baseline.values, &s.baseline.error) {
         (Some(vals), _) => {
             let parts: Vec<String> = spec
                 .criteria()
-                .map(|c| format!("{} = {}", c.name, crate::render::compact(vals[&c.name])))
+                .map(|c| format!("{} {}", c.name, with_unit(vals[&c.name], unit(&c.name))))
                 .collect();
             outln!(
                 "baseline (the vehicle file): {}{}",
@@ -486,38 +544,67 @@ fn print_text(spec: &StudySpec, s: &Summary<'_>, res: &StudyResults, dir: &std::
                 if s.baseline.feasible {
                     ""
                 } else {
-                    " — violates a constraint"
+                    "; violates a constraint"
                 }
             );
         }
         (None, Some(e)) => outln!("baseline (the vehicle file): failed: {e}"),
         _ => {}
     }
-    outln!("Pareto set: {} variant(s)", res.pareto.len());
     for b in &res.best {
         let params: Vec<String> = b
             .parameters
             .iter()
-            .map(|(k, v)| format!("{k} = {}", crate::render::compact(*v)))
+            .map(|(k, v)| format!("{k} = {}", sig4(*v)))
             .collect();
         outln!(
-            "best {}: {} (variant {}: {})",
+            "best {}: {}, variant {} ({})",
             b.objective,
-            crate::render::compact(b.value),
+            with_unit(b.value, unit(&b.objective)),
             b.id,
             params.join(", ")
         );
     }
-    if let Some(id) = res.recommended {
-        outln!(
-            "recommended: variant {id} (written as {})",
+    match res.recommended {
+        Some(id) => outln!(
+            "recommended: variant {id}, as a vehicle file in {}",
             dir.join("best.toml").display()
-        );
-    } else {
-        outln!("no variant meets every constraint: no best.toml");
+        ),
+        None => outln!("no variant meets every constraint: no best.toml"),
+    }
+    for c in spec.criteria() {
+        let rows: Vec<String> = res
+            .sensitivity
+            .iter()
+            .filter(|r| r.objective == c.name)
+            .map(|r| match (r.total, r.srrc) {
+                (Some(t), _) => format!("{} S_T {}", r.parameter, sig4(t)),
+                (None, Some(k)) => format!("{} {:+.2}", r.parameter, k),
+                (None, None) => format!("{} —", r.parameter),
+            })
+            .collect();
+        if !rows.is_empty() {
+            let what = if matches!(
+                spec.sampling,
+                trackride::study::design::spec::Sampling::Sobol { .. }
+            ) {
+                "Sobol' total"
+            } else {
+                "SRRC"
+            };
+            outln!("sensitivity of {} ({what}): {}", c.name, rows.join(", "));
+        }
     }
     for n in &res.notes {
         outln!("note: {n}");
     }
-    outln!("wrote {}", dir.display());
+    outln!(
+        "wrote variants.csv, pareto.csv, sensitivity.csv, summary.json, study.html{} in {}",
+        if res.recommended.is_some() {
+            ", best.toml"
+        } else {
+            ""
+        },
+        dir.display()
+    );
 }
