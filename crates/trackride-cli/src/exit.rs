@@ -18,6 +18,7 @@ use trackride::mobility::ride_limit::RideLimitError;
 use trackride::modal::ModalError;
 use trackride::sim::SimError;
 use trackride::statics::StaticError;
+use trackride::study::calibrate::{CalibrationError, TargetError};
 use trackride::study::{StepError, StudyError};
 use trackride::transmissibility::TransmissibilityError;
 
@@ -107,7 +108,20 @@ fn study(e: &StudyError) -> bool {
         StudyError::Transmissibility(t) => transmissibility(t),
         StudyError::RideLimit(r) => ride_limit(r),
         StudyError::Run { source, .. } => study(source),
+        StudyError::Calibration(c) => calibration(c),
         StudyError::MissingCourse(_) | StudyError::MissingChannel(_) | StudyError::Panicked => {
+            false
+        }
+    }
+}
+
+fn calibration(e: &CalibrationError) -> bool {
+    match e {
+        CalibrationError::Input(_) => true,
+        CalibrationError::Target(TargetError::Modal(m)) => modal(m),
+        CalibrationError::Target(TargetError::Measured(m)) => measured(m),
+        CalibrationError::Target(TargetError::Missing(_)) => true,
+        CalibrationError::Path(_) | CalibrationError::Linalg(_) | CalibrationError::Solver(_) => {
             false
         }
     }
@@ -131,6 +145,7 @@ pub fn is_user_error(e: &anyhow::Error) -> bool {
             || c.downcast_ref::<SearchError>().is_some_and(search)
             || c.downcast_ref::<MeasuredError>().is_some_and(measured)
             || c.downcast_ref::<StudyError>().is_some_and(study)
+            || c.downcast_ref::<CalibrationError>().is_some_and(calibration)
             || c.downcast_ref::<TransmissibilityError>()
                 .is_some_and(transmissibility)
     })

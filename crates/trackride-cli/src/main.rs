@@ -107,6 +107,9 @@ enum Command {
     /// A measurement set (manifest.toml + CSV) against the simulation of the
     /// same test: peak-to-peak, RMS, correlation, transmissibility, road loads.
     Compare(commands::compare::CompareArgs),
+    /// Fit vehicle parameters to modal and measured targets (bounded least
+    /// squares); write calibrated.toml and calibration.json.
+    Calibrate(commands::calibrate::CalibrateArgs),
     /// The paper's whole study: report.html with plots, tables/*.csv, summary.json.
     Report(report::ReportArgs),
     /// Undamped and damped modes beside the paper's Table 4.
@@ -266,6 +269,16 @@ fn run(cli: Cli) -> Result<()> {
                 .into());
             }
             commands::compare::run(&args)
+        }
+        Command::Calibrate(args) => {
+            if let Some(v) = &cli.vehicle {
+                return Err(commands::UsageError(format!(
+                    "--vehicle {}: calibrate takes the vehicle from the calibration file's `vehicle`",
+                    v.display()
+                ))
+                .into());
+            }
+            commands::calibrate::run(&args)
         }
         Command::Modal { json } => commands::modal::run(&load_vehicle(cli.vehicle.as_ref())?, json),
         Command::Report(args) => {

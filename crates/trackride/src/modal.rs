@@ -395,6 +395,31 @@ pub fn assign_modes_to_dofs(shares: &[&[f64]], dofs: &[Dof]) -> Vec<Option<usize
     out
 }
 
+/// Modal assurance criterion of two shapes in the mass inner product:
+/// `MAC(a, b) = (aᵀ M b)² / ((aᵀ M a)(bᵀ M b))`, with `M = diag(mass_diag)`;
+/// 1 for parallel shapes, 0 for M-orthogonal ones (and 0 when either shape
+/// is zero). Dimensionless; the shapes in DOF units (m, rad).
+///
+/// # Panics
+/// When the three slices differ in length.
+pub fn mac(a: &[f64], b: &[f64], mass_diag: &[f64]) -> f64 {
+    assert!(
+        a.len() == b.len() && a.len() == mass_diag.len(),
+        "MAC of shapes of different lengths"
+    );
+    let (mut ab, mut aa, mut bb) = (0.0, 0.0, 0.0);
+    for j in 0..a.len() {
+        ab += a[j] * mass_diag[j] * b[j];
+        aa += a[j] * mass_diag[j] * a[j];
+        bb += b[j] * mass_diag[j] * b[j];
+    }
+    if aa > 0.0 && bb > 0.0 {
+        ab * ab / (aa * bb)
+    } else {
+        0.0
+    }
+}
+
 /// Fewest output samples per period of the highest undamped mode that a
 /// simulation's output step must give (`dt ≤ 1 / (N f_max)`).
 pub const MIN_SAMPLES_PER_PERIOD: f64 = 10.0;

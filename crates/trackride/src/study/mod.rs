@@ -18,6 +18,7 @@
 //!   [`vehicle_warnings`].
 
 pub mod budget;
+pub mod calibrate;
 pub mod comfort;
 pub mod course;
 pub mod design;
@@ -144,6 +145,9 @@ pub enum StudyError {
         /// The budget, bytes.
         max_bytes: f64,
     },
+    /// The Table 4 calibration failed.
+    #[error("Table 4 calibration: {0}")]
+    Calibration(Box<calibrate::CalibrationError>),
     /// A simulation thread panicked.
     #[error("a simulation thread panicked")]
     Panicked,

@@ -16,6 +16,7 @@ mod pitch_rates;
 mod seat;
 mod static_loads;
 mod strain;
+mod table4_calibration;
 mod undamped_stations;
 mod wheel_rate;
 
@@ -37,6 +38,7 @@ pub use pitch_rates::{
 pub use seat::{SeatAssumed, SeatAtExcitation};
 pub use static_loads::{LoadLayout, StaticLoads};
 pub use strain::{StrainVsEq10, strain_station};
+pub use table4_calibration::{Table4Calibration, Table4Fit};
 pub use undamped_stations::UndampedStations;
 pub use wheel_rate::WheelRate;
 
@@ -70,13 +72,16 @@ pub struct Differences {
     pub linear_vs_nonlinear: LinearVsNonlinear,
     /// The strain calibration against Eq. 10, when there is a fourth left station.
     pub strain: Option<StrainVsEq10>,
+    /// The paper's vehicle calibrated to Table 4 (the embedded BMP-II only).
+    pub table4_calibration: Option<Table4Calibration>,
 }
 
 impl Differences {
     /// Compute every difference from a finished study.
     ///
     /// # Errors
-    /// [`StudyError`] when a damped modal analysis or Eq. 10 fails.
+    /// [`StudyError`] when a damped modal analysis, Eq. 10 or the Table 4
+    /// calibration fails.
     pub fn of(s: &Study) -> Result<Self, StudyError> {
         Ok(Self {
             wheel_rate: WheelRate::of(s.vehicle),
@@ -92,6 +97,7 @@ impl Differences {
             paper_internal: PaperInternal::of(),
             linear_vs_nonlinear: LinearVsNonlinear::of(s),
             strain: StrainVsEq10::of(s)?,
+            table4_calibration: Table4Calibration::of(s)?,
         })
     }
 }

@@ -3,6 +3,7 @@
 //! difference (evidence, explanation, its tables and figures) and
 //! summary.json's `differences`, whose `values` are the engine's structs.
 
+mod calibration;
 mod hull;
 mod pitch;
 mod rates;
@@ -16,7 +17,7 @@ use trackride::study::Study;
 use trackride::study::differences::{
     AccelerationUnits, ApgStandIn, DamperRate, Differences, Eq10Difference, LinearVsNonlinear,
     ModalFrequencies, PaperInternal, PitchRates, SeatAssumed, StaticLoads, StrainVsEq10,
-    UndampedStations, WheelRate,
+    Table4Calibration, UndampedStations, WheelRate,
 };
 
 use super::title;
@@ -41,6 +42,7 @@ pub enum Values<'a> {
     PaperInternal(&'a PaperInternal),
     LinearVsNonlinear(&'a LinearVsNonlinear),
     Strain(&'a StrainVsEq10),
+    Table4Calibration(&'a Table4Calibration),
 }
 
 /// One difference: what, the evidence, why, and the engine's numbers; an
@@ -131,6 +133,9 @@ fn render_all<'a>(s: &Study, d: &'a Differences) -> Result<Vec<Rendered<'a>>> {
     out.push(runs::linear_vs_nonlinear(&d.linear_vs_nonlinear));
     if let Some(x) = &d.strain {
         out.push(rates::strain(x));
+    }
+    if let Some(c) = &d.table4_calibration {
+        out.push(calibration::table4_calibration(c));
     }
     Ok(out)
 }
