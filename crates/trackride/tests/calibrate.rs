@@ -222,10 +222,11 @@ fn modal_targets_recover_four_perturbed_parameters() {
     assert_eq!(c.residual_count, 5);
     assert!(c.parameters.iter().all(|p| p.std_error.is_some()));
     let r = c.correlation.as_ref().unwrap();
-    for i in 0..4 {
-        assert!((r[i][i] - 1.0).abs() < 1e-12);
-        for j in 0..4 {
-            assert!((r[i][j] - r[j][i]).abs() < 1e-12 && r[i][j].abs() <= 1.0 + 1e-12);
+    assert_eq!(r.len(), 4);
+    for (i, row) in r.iter().enumerate() {
+        assert!((row[i] - 1.0).abs() < 1e-12);
+        for (j, &rij) in row.iter().enumerate() {
+            assert!((rij - r[j][i]).abs() < 1e-12 && rij.abs() <= 1.0 + 1e-12);
         }
     }
     // The fitted document carries the values and their provenance.

@@ -54,6 +54,17 @@ pub(super) fn table4_calibration(c: &Table4Calibration) -> Rendered<'_> {
             100.0 * w.worst.1
         ),
     ];
+    if let Some(r) = w
+        .calibration
+        .parameters
+        .iter()
+        .find(|x| x.path == "hull.roll_inertia_kg_m2")
+    {
+        evidence.push(format!(
+            "The wide fit's roll inertia is {:.1} times Table 2's.",
+            r.fitted
+        ));
+    }
     evidence.extend(
         p.calibration
             .warnings
@@ -65,12 +76,18 @@ pub(super) fn table4_calibration(c: &Table4Calibration) -> Rendered<'_> {
         id: "table4_calibration",
         title: "The paper reconciled: the BMP-II calibrated to Table 4".into(),
         evidence,
-        explanation: "The five parameters that set the natural frequencies (torsion-bar wheel rate, track-pad stiffness, the hull's pitch and roll inertias and the \
-                      road-wheel masses) were fitted to Table 4's sixteen frequencies by bounded least squares, each row following its mode by shape. \
-                      No plausible set reproduces Table 4: the hull rows need roll below pitch, which the track width makes impossible without a roll \
-                      inertia far beyond the hull's, and the wheel rows rise with the wheel mass (stations 2–4, the heavy wheels, are the highest in Table 4) \
-                      where any spring–mass system falls. Even the wide fit leaves the pattern of the wheel rows unexplained."
-            .into(),
+        explanation: format!(
+            "The five parameters that set the natural frequencies (torsion-bar wheel rate, track-pad stiffness, the hull's pitch and roll inertias and the \
+             road-wheel masses) were fitted to Table 4's sixteen frequencies by bounded least squares, each row following its mode by shape. {} \
+             The hull rows need roll below pitch, which the track width allows only with a roll inertia far beyond the hull's; and Table 4's wheel rows \
+             rise with the wheel mass (stations 2–4, the heavy wheels, are its highest) where any spring–mass system falls, so no choice of one rate \
+             and one mass scale gives their pattern.",
+            if p.rms_error > 0.05 {
+                "No plausible set reproduces Table 4."
+            } else {
+                "A plausible set comes within 5 % RMS of Table 4."
+            }
+        ),
         values: Values::Table4Calibration(c),
     };
     let mut rows = Vec::new();
