@@ -500,3 +500,41 @@ fn an_unknown_channel_lists_the_sets_channels() {
         "{e}"
     );
 }
+
+/// The `psd` and `time` quantities on the committed example set: one row
+/// per channel, `K` band bins or `N` window samples of residuals, finite,
+/// and a fit that does not raise the cost.
+#[test]
+fn psd_and_time_targets_give_their_residuals() {
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    for (quantity, extra) in [("psd", "band_hz = [0.5, 10]\n"), ("time", "")] {
+        let text = format!(
+            "vehicle = \"bmp2\"\n[[parameters]]\npath = \"{RATE}\"\nbounds = [50000, 120000]\n\
+             [[targets]]\nkind = \"measured\"\nmanifest = \"examples/measured-bmp2-synthetic\"\n\
+             channels = [\"hull_cg\", \"seat\"]\nquantity = \"{quantity}\"\n{extra}"
+        );
+        let spec = calibrate::parse(&text, "cal.toml", &repo).unwrap();
+        let v = spec.vehicle.document.vehicle().unwrap();
+        let model = Model::from_vehicle(&v);
+        let tracker = Tracker::new(&spec.targets, &v, &model).unwrap();
+        let rows = tracker.rows(&spec.targets, &v, &model).unwrap();
+        assert_eq!(rows.len(), 2, "{quantity}");
+        for r in &rows {
+            assert!(r.residuals.len() > 10, "{quantity}: {}", r.residuals.len());
+            assert!(r.residuals.iter().all(|x| x.is_finite()), "{quantity}");
+            assert!(r.target > 0.0 && r.model > 0.0, "{quantity}: {r:?}");
+        }
+        let c = calibrate::calibrate(&spec).unwrap();
+        assert!(c.cost_final <= c.cost_initial, "{quantity}: {c:?}");
+    }
+    let e = calibrate::parse(
+        "vehicle = \"bmp2\"\n[[parameters]]\npath = \"hull.mass_kg\"\nbounds = [8000, 14000]\n\
+         [[targets]]\nkind = \"measured\"\nmanifest = \"examples/measured-bmp2-synthetic\"\n\
+         channels = [\"seat\"]\nquantity = \"rms\"\nband_hz = [1, 2]\n",
+        "cal.toml",
+        &repo,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("targets[0].band_hz") && e.contains("psd"), "{e}");
+}
