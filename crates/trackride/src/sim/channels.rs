@@ -54,6 +54,9 @@ pub(crate) struct Block {
     pub tension: Vec<f64>,
     /// Scratch of one variable's length.
     scratch: [Vec<f64>; 2],
+    /// Per DOF, whether the elements evaluated by the last
+    /// [`Block::complete_linear`] touch it (its `qdd` row was computed).
+    touched: Vec<bool>,
 }
 
 impl Block {
@@ -68,6 +71,7 @@ impl Block {
             rd: vec![0.0; n_stations * BLOCK],
             tension: vec![0.0; n_elements * BLOCK],
             scratch: [vec![0.0; BLOCK], vec![0.0; BLOCK]],
+            touched: vec![false; n_dofs],
         }
     }
 
@@ -152,7 +156,18 @@ impl Block {
     ) {
         let len = self.len;
         self.complete_velocity(minv_cr);
-        self.qdd.fill(0.0);
+        // Only the rows of q̈ the evaluated elements touch are summed (and
+        // zeroed first); the others are left as they are, unspecified.
+        self.touched.fill(false);
+        for &ei in elements {
+            for &(j, _) in fm.elements[ei].couplings().as_slice() {
+                let j = j.index();
+                if !self.touched[j] {
+                    self.touched[j] = true;
+                    self.qdd[j * BLOCK..j * BLOCK + len].fill(0.0);
+                }
+            }
+        }
         let [d, dd] = &mut self.scratch;
         let (d, dd) = (&mut d[..len], &mut dd[..len]);
         for &ei in elements {
@@ -180,6 +195,9 @@ impl Block {
             }
         }
         for (j, &w) in fm.inv_mass.iter().enumerate() {
+            if !self.touched[j] {
+                continue;
+            }
             for v in &mut self.qdd[j * BLOCK..j * BLOCK + len] {
                 *v *= w;
             }

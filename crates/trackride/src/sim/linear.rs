@@ -330,10 +330,9 @@ pub const TINY_COEFFICIENT: f64 = 1e-150;
 
 /// Set the entries of `x` smaller in magnitude than [`TINY_STATE`] to zero.
 pub(crate) fn flush_tiny(x: &mut [f64]) {
+    // A select rather than a branch, so the loop vectorises.
     for v in x {
-        if v.abs() < TINY_STATE {
-            *v = 0.0;
-        }
+        *v = if v.abs() < TINY_STATE { 0.0 } else { *v };
     }
 }
 

@@ -137,6 +137,7 @@ impl<'a> RoadInput<'a> {
         let mut cursor = RoadCursor {
             road: self,
             hints: vec![Hint::default(); m],
+            next: 0,
         };
         for k in 0..n {
             let t = k as f64 * dt_s;
@@ -214,6 +215,7 @@ impl<'a> RoadInput<'a> {
         RoadCursor {
             road: self,
             hints: vec![Hint::default(); self.read_x_m.len()],
+            next: 0,
         }
     }
 
@@ -256,6 +258,9 @@ impl<'a> RoadInput<'a> {
 pub struct RoadCursor<'r, 'a> {
     road: &'r RoadInput<'a>,
     hints: Vec<Hint>,
+    /// The table sample after the last one read (a march reads them in
+    /// order).
+    next: usize,
 }
 
 impl RoadCursor<'_, '_> {
@@ -264,12 +269,23 @@ impl RoadCursor<'_, '_> {
     /// ([`RoadInput::with_samples`]) when `t_s` is one of its grid times.
     pub fn eval(&mut self, t_s: f64, r: &mut [f64], rd: &mut [f64]) {
         if let Some(s) = &self.road.samples {
-            let k = (t_s / s.dt_s).round();
-            if k >= 0.0 && (k as usize) < s.n && k * s.dt_s == t_s {
+            // The sample after the last one read, else the nearest.
+            let k = if self.next < s.n && self.next as f64 * s.dt_s == t_s {
+                Some(self.next)
+            } else {
+                let k = (t_s / s.dt_s).round();
+                (k >= 0.0 && (k as usize) < s.n && k * s.dt_s == t_s).then_some(k as usize)
+            };
+            if let Some(k) = k {
                 let m = self.road.read_x_m.len();
-                let at = k as usize * m;
-                r[..m].copy_from_slice(&s.r[at..at + m]);
-                rd[..m].copy_from_slice(&s.rd[at..at + m]);
+                let at = k * m;
+                for (d, &v) in r[..m].iter_mut().zip(&s.r[at..at + m]) {
+                    *d = v;
+                }
+                for (d, &v) in rd[..m].iter_mut().zip(&s.rd[at..at + m]) {
+                    *d = v;
+                }
+                self.next = k + 1;
                 return;
             }
         }
