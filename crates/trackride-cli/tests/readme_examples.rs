@@ -90,6 +90,10 @@ fn fixtures(dir: &Path, args: &[String]) -> bool {
                 fs::create_dir_all(dir.join("examples")).unwrap();
                 fs::copy(repo().join(a), dir.join(a)).unwrap();
             }
+            "examples/studies/front-dampers.toml" => {
+                fs::create_dir_all(dir.join("examples/studies")).unwrap();
+                fs::copy(repo().join(a), dir.join(a)).unwrap();
+            }
             "examples/measured-bmp2-synthetic" => {
                 fs::create_dir_all(dir.join("examples")).unwrap();
                 copy_set(&dir.join("examples"), "measured-bmp2-synthetic");
