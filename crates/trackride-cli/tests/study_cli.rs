@@ -123,6 +123,44 @@ fn a_study_writes_its_files_and_its_pareto_set_is_the_non_dominated_feasible_set
     );
     let check = run(&["vehicle", "check", out.join("best.toml").to_str().unwrap()]);
     assert!(check.status.success(), "{}", text(&check.stderr));
+    // The recommended row equals standalone `simulate` and `modal` runs of
+    // best.toml.
+    let rec = j["recommended"].as_u64().unwrap() as usize;
+    let row = body.iter().find(|r| r[0] == rec.to_string()).unwrap();
+    let best_path = out.join("best.toml");
+    let sim = run(&[
+        "--vehicle",
+        best_path.to_str().unwrap(),
+        "simulate",
+        "--course",
+        "apg-bumps",
+        "--speed-kmh",
+        "15",
+        "--channels",
+        "susp_force_L1",
+        "--out",
+        dir.join("sim").to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(sim.status.success(), "{}", text(&sim.stderr));
+    let sj: serde_json::Value = serde_json::from_slice(&sim.stdout).unwrap();
+    let max_abs = sj["metrics"][0]["max_abs"].as_f64().unwrap();
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs();
+    let front: f64 = row[b].parse().unwrap();
+    assert!(close(front, max_abs), "{front} vs simulate {max_abs}");
+    let modal = run(&["--vehicle", best_path.to_str().unwrap(), "modal", "--json"]);
+    assert!(modal.status.success(), "{}", text(&modal.stderr));
+    let mj: serde_json::Value = serde_json::from_slice(&modal.stdout).unwrap();
+    let pitch = mj["undamped"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| m["name"] == "hull pitch")
+        .unwrap()["frequency_hz"]
+        .as_f64()
+        .unwrap();
+    let freq: f64 = row[col("pitch_freq")].parse().unwrap();
+    assert!(close(freq, pitch), "{freq} vs modal {pitch}");
     // A rerun into the same folder replaces trackride's own files.
     let again = study(&f, &out, &[]);
     assert!(again.status.success(), "{}", text(&again.stderr));
