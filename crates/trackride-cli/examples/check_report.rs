@@ -1,11 +1,16 @@
-//! Browser check of `trackride report`, driven by `tools/check-report.sh`.
+//! Browser check of `trackride report` and of a study's `study.html`,
+//! driven by `tools/check-report.sh` and `tools/check-study.sh`.
 //!
 //! ```text
-//! check_report probe  REPORT.html PROBE.html   static checks; write a copy of the page
+//! check_report probe  REPORT.html PROBE.html [--require ID,ID…]
+//!                                               static checks; write a copy of the page
 //!                                               with a script that records where each plot is
 //! check_report height PROBE-DOM.html           print the page height in px (from the probe)
-//! check_report verify REPORT.html PROBE-DOM.html SCREENSHOT.png BROWSER.log...
+//! check_report verify REPORT.html PROBE-DOM.html SCREENSHOT.png BROWSER.log... [--require ID,ID…]
 //! ```
+//!
+//! `--require` names elements (sections, plots) the page must have: each
+//! `id="ID"` must occur in its HTML.
 //!
 //! The report itself has no scripts. To know where each plot landed, the
 //! probe copy appends one small script that writes the page height and every
@@ -23,12 +28,24 @@ use std::process::ExitCode;
 type Res<T> = Result<T, String>;
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut args: Vec<String> = std::env::args().skip(1).collect();
+    let mut required: Vec<String> = Vec::new();
+    if let Some(at) = args.iter().position(|a| a == "--require") {
+        let list = args.get(at + 1).cloned().unwrap_or_default();
+        required = list
+            .split(',')
+            .filter(|s| !s.is_empty())
+            .map(String::from)
+            .collect();
+        args.drain(at..(at + 2).min(args.len()));
+    }
     let r = match args.first().map(String::as_str) {
-        Some("probe") if args.len() == 3 => probe(&args[1], &args[2]),
+        Some("probe") if args.len() == 3 => probe(&args[1], &args[2], &required),
         Some("height") if args.len() == 2 => height(&args[1]),
-        Some("verify") if args.len() >= 4 => verify(&args[1], &args[2], &args[3], &args[4..]),
-        _ => Err("usage: check_report probe REPORT PROBE | height PROBE-DOM | verify REPORT PROBE-DOM PNG LOG...".into()),
+        Some("verify") if args.len() >= 4 => {
+            verify(&args[1], &args[2], &args[3], &args[4..], &required)
+        }
+        _ => Err("usage: check_report probe REPORT PROBE [--require IDS] | height PROBE-DOM | verify REPORT PROBE-DOM PNG LOG... [--require IDS]".into()),
     };
     match r {
         Ok(()) => ExitCode::SUCCESS,
@@ -63,8 +80,14 @@ fn svgs(html: &str) -> Res<Vec<(String, &str)>> {
     Ok(out)
 }
 
-/// Static checks on the report's HTML.
-fn static_checks(html: &str) -> Res<usize> {
+/// Static checks on the report's HTML: self-contained, every plot with an
+/// id and drawing elements, every element of `required` present.
+fn static_checks(html: &str, required: &[String]) -> Res<usize> {
+    for id in required {
+        if !html.contains(&format!("id=\"{id}\"")) {
+            return Err(format!("the page has no element with id=\"{id}\""));
+        }
+    }
     for bad in [
         "<script",
         "<link",
@@ -129,9 +152,9 @@ const PROBE_SCRIPT: &str = r#"<script>
 </script>
 "#;
 
-fn probe(report: &str, out: &str) -> Res<()> {
+fn probe(report: &str, out: &str, required: &[String]) -> Res<()> {
     let html = read(report)?;
-    let n = static_checks(&html)?;
+    let n = static_checks(&html, required)?;
     let at = html.rfind("</body>").ok_or("no </body>")?;
     let copy = format!("{}{}{}", &html[..at], PROBE_SCRIPT, &html[at..]);
     fs::write(out, copy).map_err(|e| format!("{out}: {e}"))?;
@@ -266,9 +289,15 @@ fn is_colour(p: [u8; 3]) -> bool {
     hi - lo > 60
 }
 
-fn verify(report: &str, dom: &str, png_path: &str, logs: &[String]) -> Res<()> {
+fn verify(
+    report: &str,
+    dom: &str,
+    png_path: &str,
+    logs: &[String],
+    required: &[String],
+) -> Res<()> {
     let html = read(report)?;
-    let n_plots = static_checks(&html)?;
+    let n_plots = static_checks(&html, required)?;
     let report_name = std::path::Path::new(report)
         .file_name()
         .map_or("report.html".into(), |n| n.to_string_lossy().into_owned());

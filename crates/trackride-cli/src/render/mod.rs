@@ -1,9 +1,10 @@
 //! Rendering shared by the report and the commands: the colour of every
-//! source ([`Source`]), SVG plots ([`plots`]), the ride-limit curve
+//! source ([`Source`]), SVG plots ([`plots`], [`parallel`]), the ride-limit curve
 //! ([`ride_limit`]), the measured-vs-simulated tables ([`comparison`]),
 //! HTML escaping and number formatting.
 
 pub mod comparison;
+pub mod parallel;
 pub mod plots;
 pub mod ride_limit;
 mod source;

@@ -1,5 +1,7 @@
-//! SVG plots made with plotters into strings: line charts on linear or log
-//! axes and grouped bar charts, in the colours of [`super::Source`].
+//! SVG plots made with plotters into strings: line and scatter charts on
+//! linear or log axes and grouped bar charts (with optional interval
+//! whiskers), in the colours of [`super::Source`]. Parallel coordinates are
+//! in [`super::parallel`].
 
 use anyhow::{Result, anyhow};
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
@@ -100,6 +102,58 @@ pub struct Marker {
     pub at: (f64, f64),
 }
 
+/// The mark of a scatter point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shape {
+    /// Filled circle.
+    Dot,
+    /// Hollow circle.
+    Ring,
+    /// Diagonal cross.
+    Cross,
+    /// Filled diamond with a white rim.
+    Diamond,
+}
+
+/// A set of scatter points in one mark and colour, with a legend entry.
+#[derive(Clone, Debug)]
+pub struct PointSet {
+    /// Legend text (empty: no entry).
+    pub label: String,
+    /// Colour.
+    pub color: RGBColor,
+    /// Mark.
+    pub shape: Shape,
+    /// Radius of the mark, px.
+    pub radius: u32,
+    /// Points (x, y); non-finite ones are skipped.
+    pub points: Vec<(f64, f64)>,
+}
+
+impl PointSet {
+    /// Points of radius 3.
+    pub fn new(
+        label: impl Into<String>,
+        color: RGBColor,
+        shape: Shape,
+        points: Vec<(f64, f64)>,
+    ) -> Self {
+        Self {
+            label: label.into(),
+            color,
+            shape,
+            radius: 3,
+            points,
+        }
+    }
+
+    /// With another radius.
+    pub fn radius(mut self, r: u32) -> Self {
+        self.radius = r;
+        self
+    }
+}
+
 /// A vertical line across the plot, with a legend entry.
 #[derive(Clone, Debug)]
 pub struct VLine {
@@ -153,6 +207,8 @@ pub struct XyPlot {
     pub y_range: Option<(f64, f64)>,
     /// Curves.
     pub series: Vec<Series>,
+    /// Scatter points, drawn over the curves.
+    pub points: Vec<PointSet>,
     /// Point markers.
     pub markers: Vec<Marker>,
     /// Vertical lines.
@@ -161,6 +217,8 @@ pub struct XyPlot {
     pub hlines: Vec<HLine>,
     /// Size of the chart, px; the legend strip below it adds to the height.
     pub size: (u32, u32),
+    /// Small multiple: smaller fonts, margins and fewer ticks.
+    pub compact: bool,
 }
 
 impl XyPlot {
@@ -176,10 +234,22 @@ impl XyPlot {
             x_range: None,
             y_range: None,
             series: Vec::new(),
+            points: Vec::new(),
             markers: Vec::new(),
             vlines: Vec::new(),
             hlines: Vec::new(),
             size: (620, 360),
+            compact: false,
+        }
+    }
+
+    /// Fix the x range to the data's, widened by 4 % on each side (a linear
+    /// x axis), so that marks at the ends are drawn whole.
+    pub fn pad_x(&mut self) {
+        if self.x_scale == Scale::Linear {
+            let (lo, hi) = data_range(self, true, Scale::Linear);
+            let pad = 0.04 * (hi - lo);
+            self.x_range = Some((lo - pad, hi + pad));
         }
     }
 
@@ -228,7 +298,8 @@ impl XyPlot {
         Ok(tag_svg(svg, &self.id, &self.title))
     }
 
-    /// Legend entries: lines, then series, then markers (labelled ones only).
+    /// Legend entries: series, point sets, lines, then markers (labelled
+    /// ones only).
     fn legend_entries(&self) -> Vec<LegendEntry> {
         let mut out = Vec::new();
         for s in &self.series {
@@ -240,6 +311,13 @@ impl XyPlot {
                 } else {
                     Sample::Line
                 },
+            });
+        }
+        for s in &self.points {
+            out.push(LegendEntry {
+                label: s.label.clone(),
+                color: s.color,
+                sample: Sample::Mark(s.shape),
             });
         }
         for h in &self.hlines {
@@ -274,22 +352,30 @@ impl XyPlot {
 
 /// What a legend entry shows beside its text.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Sample {
+pub(super) enum Sample {
+    /// A line.
     Line,
+    /// A dashed line.
     Dashed,
+    /// A marker dot.
     Dot,
+    /// A scatter mark.
+    Mark(Shape),
 }
 
 /// One legend entry.
 #[derive(Clone, Debug)]
-struct LegendEntry {
-    label: String,
-    color: RGBColor,
-    sample: Sample,
+pub(super) struct LegendEntry {
+    /// Text.
+    pub label: String,
+    /// Colour.
+    pub color: RGBColor,
+    /// Sample beside the text.
+    pub sample: Sample,
 }
 
 /// Height of one legend row, px.
-const LEGEND_ROW_PX: u32 = 22;
+pub(super) const LEGEND_ROW_PX: u32 = 22;
 /// Estimated width of a legend character at the legend font size, px
 /// (the SVG has no font metrics; generous for a sans-serif at 14 px).
 const LEGEND_CHAR_PX: f64 = 7.4;
@@ -299,7 +385,7 @@ fn entry_width(e: &LegendEntry) -> u32 {
 }
 
 /// Entries laid out in rows that fit `width`: indices per row.
-fn legend_rows(entries: &[LegendEntry], width: u32) -> Vec<Vec<usize>> {
+pub(super) fn legend_rows(entries: &[LegendEntry], width: u32) -> Vec<Vec<usize>> {
     let avail = width.saturating_sub(2 * 16);
     let mut rows: Vec<Vec<usize>> = Vec::new();
     let mut used = 0;
@@ -316,7 +402,7 @@ fn legend_rows(entries: &[LegendEntry], width: u32) -> Vec<Vec<usize>> {
 }
 
 /// Draw the legend in the strip below the chart.
-fn draw_legend(
+pub(super) fn draw_legend(
     area: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
     entries: &[LegendEntry],
     rows: &[Vec<usize>],
@@ -342,11 +428,54 @@ fn draw_legend(
                 Sample::Dot => area
                     .draw(&Circle::new((x + 13, y), 5, e.color.filled()))
                     .map_err(pe)?,
+                Sample::Mark(shape) => draw_marks(area, &[(x + 13, y)], shape, 5, e.color)?,
             }
             area.draw(&Text::new(e.label.clone(), (x + 34, y), style.clone()))
                 .map_err(pe)?;
             x += entry_width(e) as i32;
         }
+    }
+    Ok(())
+}
+
+/// Draw scatter marks at `pts` (in the area's coordinates): `shape` of
+/// radius `r` px in `color`.
+pub fn draw_marks<DB, CT>(
+    area: &DrawingArea<DB, CT>,
+    pts: &[CT::From],
+    shape: Shape,
+    r: u32,
+    color: RGBColor,
+) -> Result<()>
+where
+    DB: DrawingBackend,
+    CT: plotters::coord::CoordTranslate,
+    CT::From: Clone,
+{
+    let ri = r as i32;
+    for at in pts {
+        let at = at.clone();
+        match shape {
+            Shape::Dot => {
+                area.draw(&(EmptyElement::at(at) + Circle::new((0, 0), r, color.filled())))
+            }
+            Shape::Ring => {
+                area.draw(&(EmptyElement::at(at) + Circle::new((0, 0), r, color.stroke_width(2))))
+            }
+            Shape::Cross => {
+                area.draw(&(EmptyElement::at(at) + Cross::new((0, 0), r, color.stroke_width(2))))
+            }
+            Shape::Diamond => {
+                let d = ri + 1;
+                let rim = vec![(0, -d), (d, 0), (0, d), (-d, 0), (0, -d)];
+                area.draw(
+                    &(EmptyElement::at(at)
+                        + Polygon::new(rim[..4].to_vec(), color.filled())
+                        + PathElement::new(rim, WHITE.stroke_width(1))),
+                )
+            }
+        }
+        .map_err(pe)?;
     }
     Ok(())
 }
@@ -386,6 +515,11 @@ fn data_range(p: &XyPlot, x: bool, scale: Scale) -> (f64, f64) {
         }
     };
     for s in &p.series {
+        for &(a, b) in &s.points {
+            take(if x { a } else { b });
+        }
+    }
+    for s in &p.points {
         for &(a, b) in &s.points {
             take(if x { a } else { b });
         }
@@ -470,12 +604,18 @@ where
     X::CoordDescType: ValueFormatter<f64>,
     Y::CoordDescType: ValueFormatter<f64>,
 {
+    // (caption, margin, x label area, y label area, axis text, tick text, x ticks, y ticks)
+    let (cap, margin, xa, ya, desc, lab, nx, ny) = if p.compact {
+        (14, 8, 40, 62, 13, 11, 5, 5)
+    } else {
+        (19, 14, 52, 74, 16, 14, 9, 7)
+    };
     let mut chart = ChartBuilder::on(root)
-        .caption(&p.title, (FONT, 19).into_font().style(FontStyle::Bold))
-        .margin(14)
-        .margin_right(22)
-        .x_label_area_size(52)
-        .y_label_area_size(74)
+        .caption(&p.title, (FONT, cap).into_font().style(FontStyle::Bold))
+        .margin(margin)
+        .margin_right(margin + 8)
+        .x_label_area_size(xa)
+        .y_label_area_size(ya)
         .build_cartesian_2d(x, y)
         .map_err(pe)?;
     let fmt = |v: &f64| tick(*v);
@@ -483,14 +623,14 @@ where
         .configure_mesh()
         .x_desc(p.x_label.as_str())
         .y_desc(p.y_label.as_str())
-        .axis_desc_style((FONT, 16))
-        .label_style((FONT, 14))
+        .axis_desc_style((FONT, desc))
+        .label_style((FONT, lab))
         .light_line_style(RGBColor(0xf0, 0xf2, 0xf5))
         .bold_line_style(RGBColor(0xdd, 0xe1, 0xe7))
         .x_label_formatter(&fmt)
         .y_label_formatter(&fmt)
-        .x_labels(9)
-        .y_labels(7)
+        .x_labels(nx)
+        .y_labels(ny)
         .draw()
         .map_err(pe)?;
     let (x0, x1) = {
@@ -545,6 +685,16 @@ where
             chart.draw_series(LineSeries::new(pts, style)).map_err(pe)?;
         }
     }
+    for s in &p.points {
+        let shown = |&(a, b): &(f64, f64)| {
+            a.is_finite()
+                && b.is_finite()
+                && (p.x_scale == Scale::Linear || a > 0.0)
+                && (p.y_scale == Scale::Linear || b > 0.0)
+        };
+        let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(shown).collect();
+        draw_marks(chart.plotting_area(), &pts, s.shape, s.radius, s.color)?;
+    }
     for m in &p.markers {
         chart
             .draw_series(std::iter::once(Circle::new(m.at, 6, m.color.filled())))
@@ -564,16 +714,31 @@ pub struct BarGroup {
     pub color: RGBColor,
     /// Value per category (`None`: no bar).
     pub values: Vec<Option<f64>>,
+    /// Interval `[lo, hi]` per category, drawn as a whisker over the bar
+    /// (empty, or `None` for a category: no whisker).
+    pub intervals: Vec<Option<[f64; 2]>>,
 }
 
 impl BarGroup {
     /// Bars of `source`.
     pub fn of(source: Source, values: Vec<Option<f64>>) -> Self {
+        Self::new(source.label(), source.color(), values)
+    }
+
+    /// Bars with their own legend text and colour, without whiskers.
+    pub fn new(label: impl Into<String>, color: RGBColor, values: Vec<Option<f64>>) -> Self {
         Self {
-            label: source.label().into(),
-            color: source.color(),
+            label: label.into(),
+            color,
             values,
+            intervals: Vec::new(),
         }
+    }
+
+    /// With a whisker per category.
+    pub fn with_intervals(mut self, intervals: Vec<Option<[f64; 2]>>) -> Self {
+        self.intervals = intervals;
+        self
     }
 }
 
@@ -613,12 +778,17 @@ impl BarChart {
         let mut hi = 0.0f64;
         let mut lo = 0.0f64;
         for g in &self.groups {
-            for v in g.values.iter().flatten() {
+            let ends = g.intervals.iter().flatten().flat_map(|i| i.iter());
+            for v in g.values.iter().flatten().chain(ends) {
                 if v.is_finite() {
                     hi = hi.max(*v);
                     lo = lo.min(*v);
                 }
             }
+        }
+        // Round-off below zero (−1e-17) is not worth an axis tick.
+        if lo < 0.0 && -lo < 1e-9 * hi {
+            lo = 0.0;
         }
         if hi <= lo {
             hi = lo + 1.0;
@@ -682,6 +852,22 @@ impl BarChart {
                     .legend(move |(a, b)| {
                         Rectangle::new([(a, b - 6), (a + 18, b + 6)], c.filled())
                     });
+                let ink = palette::INK.stroke_width(2);
+                let cap = 0.18 * width;
+                for (ci, iv) in g.intervals.iter().enumerate() {
+                    let Some([a, b]) = *iv else { continue };
+                    if !(a.is_finite() && b.is_finite()) {
+                        continue;
+                    }
+                    let xc = ci as f64 - 0.4 + (gi as f64 + 0.5) * width;
+                    chart
+                        .draw_series([
+                            PathElement::new(vec![(xc, a), (xc, b)], ink),
+                            PathElement::new(vec![(xc - cap, a), (xc + cap, a)], ink),
+                            PathElement::new(vec![(xc - cap, b), (xc + cap, b)], ink),
+                        ])
+                        .map_err(pe)?;
+                }
             }
             chart
                 .configure_series_labels()

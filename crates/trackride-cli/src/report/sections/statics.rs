@@ -146,11 +146,13 @@ fn loads_chart(s: &Study) -> Result<Figure> {
                 label: "trackride linear, left".into(),
                 color: Source::Linear.color(),
                 values: per_side(Side::Left),
+                intervals: Vec::new(),
             },
             BarGroup {
                 label: "trackride linear, right".into(),
                 color: palette::LINEAR_LIGHT,
                 values: per_side(Side::Right),
+                intervals: Vec::new(),
             },
             BarGroup::of(
                 Source::PaperExperimental,
