@@ -10,8 +10,8 @@
 #     variants and 8 s on the class D road (Pareto front of 2 objectives, a
 #     constraint, SRRC bars);
 #   - the Sobol' study examples/studies/pitch-sobol.toml as committed
-#     (first-order and total indices with interval whiskers, a maximised
-#     objective).
+#     (three objectives, so three fronts of pairs, one of them maximised;
+#     first-order and total indices with interval whiskers).
 # For each page: `check_report probe` checks the HTML statically (every
 # <svg> has an id and drawing elements; no scripts, fonts, images or other
 # resources from outside; every section and chart named by --require is
@@ -78,7 +78,7 @@ check_page lhs "$work/lhs" \
 echo "== trackride study: Sobol' (examples/studies/pitch-sobol.toml)"
 ./target/release/trackride study examples/studies/pitch-sobol.toml --out "$work/sobol" > "$work/sobol.out"
 check_page sobol "$work/sobol" \
-  "$sections,plot-pareto-1-2,plot-scatter-c1-p1,plot-parallel,plot-sensitivity-1,plot-sensitivity-2"
+  "$sections,plot-pareto-1-2,plot-pareto-1-3,plot-pareto-2-3,plot-scatter-c4-p3,plot-parallel,plot-sensitivity-1,plot-sensitivity-4"
 
 if [ -n "${CHECK_REPORT_KEEP:-}" ]; then
   mkdir -p "$CHECK_REPORT_KEEP"

@@ -336,3 +336,79 @@ td.err{text-align:left;white-space:normal;max-width:70em}tr.base td{background:#
 .figs{display:flex;flex-wrap:wrap;gap:12px}figure{margin:0.5em 0}figcaption{max-width:620px;font-size:0.9em;color:#444}\
 .matrix{display:grid;gap:4px}.legend span{margin-right:1.2em;font-weight:bold}.best{font-size:1.1em}\
 svg.plot{display:block}";
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use trackride::study::design::results;
+
+    /// A study of many made-up variants: the charts draw capped, seeded
+    /// samples and say so, and the page stays free of "NaN".
+    #[test]
+    fn a_large_study_is_drawn_as_a_sample() {
+        let text = r#"
+name = "large"
+vehicle = "bmp2"
+[[parameters]]
+path = "suspensions.*.spring.wheel_rate_n_per_m"
+scale = [0.7, 1.3]
+[sampling]
+method = "lhs"
+samples = 4000
+[[objectives]]
+name = "f1"
+metric = "mode_frequency_hz"
+mode = "hull bounce"
+goal = "minimize"
+[[objectives]]
+name = "f2"
+metric = "mode_frequency_hz"
+mode = "hull pitch"
+goal = "minimize"
+"#;
+        let spec = StudySpec::from_toml_str(text, "large.toml", std::path::Path::new(".")).unwrap();
+        let n = 4000;
+        let variants: Vec<Variant> = (0..n)
+            .map(|k| {
+                let x = 0.7 + 0.6 * (k as f64 / n as f64);
+                let t = (k as f64 * 0.37).sin();
+                Variant {
+                    id: k + 1,
+                    x: vec![x],
+                    // Every 50th variant on the front f1 + f2 = 1; the rest behind it.
+                    outcome: if k % 97 == 5 {
+                        Err("made-up failure".into())
+                    } else if k % 50 == 0 {
+                        Ok(vec![x - 0.7, 1.0 - (x - 0.7)])
+                    } else {
+                        Ok(vec![x - 0.7 + 0.1 + t.abs(), 1.2 - (x - 0.7) + t.abs()])
+                    },
+                }
+            })
+            .collect();
+        let res = results::analyse(&spec, &variants);
+        let on_front = (0..n).filter(|k| k % 50 == 0 && k % 97 != 5).count();
+        assert_eq!(res.pareto.len(), on_front);
+        let page = html(&spec, &variants, &res, &Ok(vec![0.4, 0.9]));
+        assert!(!page.contains("NaN"));
+        let front = {
+            let a = page.find("<svg id=\"plot-pareto-1-2\"").unwrap();
+            &page[a..a + page[a..].find("</svg>").unwrap()]
+        };
+        // Dominated feasible marks: capped at the front's sample size.
+        let light = front.matches("fill=\"#9EC9E9\"").count();
+        assert!(light <= charts::FRONT_POINTS + 1, "{light}");
+        assert!(light > charts::FRONT_POINTS / 2, "{light}");
+        assert!(page.contains(&format!(
+            "a seeded sample of {} of the",
+            charts::FRONT_POINTS
+        )));
+        // Parallel coordinates: every Pareto line, a sample of the others.
+        assert!(page.contains(&format!(
+            "a seeded sample of {} of the",
+            charts::PARALLEL_LINES
+        )));
+        assert!(page.contains("failed"));
+        assert!(page.contains("made-up failure"));
+    }
+}
