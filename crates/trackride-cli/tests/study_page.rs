@@ -216,7 +216,7 @@ fn the_page_of_a_study_has_its_charts_the_baseline_and_the_pareto_set() {
     assert!(out.join("best.toml").exists());
     assert!(page.contains(&format!("Recommended: <b>variant {rec}</b>")));
     // The best table lists the recommended variant with rank 1.
-    assert!(page.contains(&format!("<tr><td>{rec}</td><td>recommended")));
+    assert!(page.contains(&format!("<tr><td>{rec}</td><td class=\"role\">recommended")));
     assert!(page.contains("None: every variant has values."));
 }
 

@@ -20,18 +20,26 @@ const BEST_ROWS: usize = 20;
 /// Most failed variants listed with their error.
 const FAILED_ROWS: usize = 5;
 
-/// A value for a table cell: 4 decimals, or 4 significant figures in
-/// exponent form outside 1e-3 … 1e6; a dash when not finite (a page never
-/// shows "NaN").
+/// A value for a table cell: 5 significant figures (no trailing zeros),
+/// in exponent form outside 1e-3 … 1e6; a dash when not finite (a page
+/// never shows "NaN").
 fn num(x: f64) -> String {
     if !x.is_finite() {
         return "—".into();
     }
     let a = x.abs();
-    if a != 0.0 && !(1e-3..1e6).contains(&a) {
-        format!("{x:.4e}")
+    if a == 0.0 {
+        return "0".into();
+    }
+    if !(1e-3..1e6).contains(&a) {
+        return format!("{x:.4e}");
+    }
+    let decimals = (4 - a.log10().floor() as i32).clamp(0, 8) as usize;
+    let s = format!("{x:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
     } else {
-        format!("{}", (x * 1e4).round() / 1e4)
+        s
     }
 }
 
@@ -250,7 +258,7 @@ fn best(h: &mut String, v: &View<'_>) {
         let k = id - 1;
         let var = &v.variants[k];
         h.push_str(&format!(
-            "<tr><td>{id}</td><td>{role}</td><td>{}</td><td>{}</td>",
+            "<tr><td>{id}</td><td class=\"role\">{role}</td><td>{}</td><td>{}</td>",
             res.rank[k].map_or("—".into(), |r| r.to_string()),
             if res.feasible[k] { "yes" } else { "no" }
         ));
@@ -331,7 +339,7 @@ fn failed(h: &mut String, v: &View<'_>) {
 const CSS: &str = "body{font-family:sans-serif;max-width:1300px;margin:2em auto;padding:0 1em;color:#222}\
 table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #ccc;padding:3px 8px;text-align:right;white-space:nowrap}\
 th{background:#f0f0f0}td:first-child,th:first-child{text-align:left}.wide{overflow-x:auto;max-width:100%}\
-td.err{text-align:left;white-space:normal;max-width:70em}tr.base td{background:#f6f6f6;font-style:italic}\
+td.err{text-align:left;white-space:normal;max-width:70em}td.role{white-space:normal;min-width:9em;text-align:left}tr.base td{background:#f6f6f6;font-style:italic}\
 .warn{color:#a40000}code{font-size:0.95em}nav a{margin-right:1em}\
 .figs{display:flex;flex-wrap:wrap;gap:12px}figure{margin:0.5em 0}figcaption{max-width:620px;font-size:0.9em;color:#444}\
 .matrix{display:grid;gap:4px}.legend span{margin-right:1.2em;font-weight:bold}.best{font-size:1.1em}\
@@ -344,6 +352,17 @@ mod tests {
 
     /// A study of many made-up variants: the charts draw capped, seeded
     /// samples and say so, and the page stays free of "NaN".
+    #[test]
+    fn cells_show_five_significant_figures_and_never_nan() {
+        assert_eq!(num(23672.5194), "23673");
+        assert_eq!(num(0.712345678), "0.71235");
+        assert_eq!(num(2000.0), "2000");
+        assert_eq!(num(0.0), "0");
+        assert_eq!(num(-5.55e-17), "-5.5500e-17");
+        assert_eq!(num(f64::NAN), "—");
+        assert_eq!(num(f64::INFINITY), "—");
+    }
+
     #[test]
     fn a_large_study_is_drawn_as_a_sample() {
         let text = r#"
