@@ -204,10 +204,24 @@ pub fn front(v: &View<'_>) -> Result<String> {
         h.push_str(&figure(
             &p.render()?,
             &format!(
-                "{} against {}: every evaluated variant; the Pareto set {}; the vehicle file as a black diamond, the recommended variant ringed in red.{}",
+                "{} against {}: every evaluated variant; the Pareto set {}{}{}.{}",
                 escape(&v.criteria[b].short),
                 escape(&v.criteria[a].short),
-                if n_obj == 2 { "in orange, joined" } else { "in orange" },
+                if n_obj == 2 {
+                    "in orange, joined"
+                } else {
+                    "in orange"
+                },
+                if v.baseline.is_some() {
+                    "; the vehicle file as a black diamond"
+                } else {
+                    ""
+                },
+                if v.recommended().is_some() {
+                    "; the recommended variant ringed in red"
+                } else {
+                    ""
+                },
                 sampling_note(&drawn)
             ),
         ));
