@@ -15,7 +15,7 @@ use crate::table::{Align, Table};
 
 #[derive(Args, Debug)]
 pub struct CalibrateArgs {
-    /// Calibration file (TOML): vehicle, [[parameters]] with bounds, [[targets]].
+    /// Calibration file (TOML): the vehicle, the free parameters with their bounds, the targets.
     #[arg(value_name = "CALIBRATION.toml")]
     pub file: PathBuf,
     /// Output folder for calibrated.toml and calibration.json.

@@ -15,7 +15,7 @@
 //! of the two share vectors).
 //!
 //! **Measured targets.** The set's test is simulated with the vehicle being
-//! fitted ([`measured::compare`] on the set with its vehicle replaced). The
+//! fitted ([`measured::compare()`] on the set with its vehicle replaced). The
 //! lag is found once, at the initial vehicle, by the manifest's method, and
 //! then held fixed (as a given offset), so the comparison window and the
 //! residual count stay the same and the residuals are smooth in the
