@@ -359,6 +359,23 @@ fn bad_study_files_exit_2_naming_file_line_and_field() {
 }
 
 #[test]
+fn a_study_whose_every_variant_fails_writes_its_files_and_exits_2() {
+    let text = small(3).replace("range = [2000, 9000]", "range = [1e300, 1e308]");
+    let (dir, f) = study_file("study-all-fail", &text);
+    let out = dir.join("out");
+    let o = study(&f, &out, &[]);
+    assert_user_error(
+        &o,
+        &[
+            "every one of the 3 variants failed",
+            "compression_n_s_per_m",
+        ],
+    );
+    assert_eq!(rows(&out.join("variants.csv")).len(), 4);
+    assert!(!out.join("best.toml").exists());
+}
+
+#[test]
 fn a_folder_of_the_users_is_not_written_into() {
     let (dir, f) = study_file("study-foreign", &small(2));
     let out = dir.join("mine");

@@ -64,6 +64,11 @@ fn pitch_floor(min: f64) -> String {
 /// Run the study `body` (after its name and vehicle) in a fresh folder for
 /// `tag`; the output folder and the page.
 fn study(tag: &str, body: &str) -> (PathBuf, String) {
+    study_exiting(tag, body, 0)
+}
+
+/// [`study`] for a study that exits with `code` (2 when every variant fails).
+fn study_exiting(tag: &str, body: &str, code: i32) -> (PathBuf, String) {
     let dir = temp(tag);
     std::fs::create_dir_all(&dir).unwrap();
     let f = dir.join("study.toml");
@@ -74,7 +79,7 @@ fn study(tag: &str, body: &str) -> (PathBuf, String) {
     .unwrap();
     let out = dir.join("out");
     let o = run(&["study", f.to_str().unwrap(), "--out", out.to_str().unwrap()]);
-    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert_eq!(o.status.code(), Some(code), "{}", text(&o.stderr));
     let page = std::fs::read_to_string(out.join("study.html")).unwrap();
     (out, page)
 }
@@ -259,7 +264,7 @@ fn a_study_whose_variants_all_fail_gives_a_page_without_charts() {
     let body = format!(
         "\n[[parameters]]\npath = \"hull.mass_kg\"\nrange = [-2000, -1000]\n{SAMPLING}{PITCH_DAMPING}{BOUNCE_FREQ}"
     );
-    let (out, page) = study("page-failed", &body);
+    let (out, page) = study_exiting("page-failed", &body, 2);
     assert_valid(&page);
     assert_eq!(summary(&out)["failed"], 24);
     assert!(svgs(&page).is_empty(), "no chart without values");

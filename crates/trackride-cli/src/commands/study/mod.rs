@@ -218,11 +218,23 @@ pub fn run(args: &StudyArgs, vehicle_option: Option<&PathBuf>) -> Result<()> {
         eprintln!("warning: {note}");
     }
     if args.json {
-        print_json(&summary)
+        print_json(&summary)?;
     } else {
         print_text(&spec, &summary, &res, out.path());
-        Ok(())
     }
+    // A study none of whose variants has values answers nothing: its files
+    // say why, and the exit code says it failed.
+    if let Some(first) = variants.iter().find_map(|v| v.outcome.as_ref().err())
+        && variants.iter().all(|v| v.outcome.is_err())
+    {
+        return Err(UsageError(format!(
+            "every one of the {} variants failed (each error is in {}); the first: {first}",
+            variants.len(),
+            journal_path.display()
+        ))
+        .into());
+    }
+    Ok(())
 }
 
 /// The variants an earlier run into `out` finished (with `--resume`), or
