@@ -22,20 +22,11 @@ pub const FILE: &str = "variants.csv";
 pub fn header(spec: &StudySpec) -> Vec<String> {
     let mut h = vec!["id".to_string()];
     for p in &spec.parameters {
-        h.push(parameter_column(p));
+        h.push(p.column());
     }
     h.extend(spec.criteria().map(|c| c.name.clone()));
     h.extend(["feasible", "pareto_rank", "error"].map(String::from));
     h
-}
-
-/// A parameter's column: its path, `PATH (scale)` for a factor.
-pub fn parameter_column(p: &trackride::study::design::parameters::Parameter) -> String {
-    if p.is_scale() {
-        format!("{} (scale)", p.path)
-    } else {
-        p.path.clone()
-    }
 }
 
 /// Whether the variant has values and satisfies every constraint.

@@ -341,7 +341,7 @@ fn summarise<'a>(
             .map(|p| {
                 let (kind, domain) = domain_json(&p.domain);
                 ParameterJson {
-                    column: journal::parameter_column(p),
+                    column: p.column(),
                     path: p.path.clone(),
                     fields: p.fields.iter().map(|f| f.0.clone()).collect(),
                     kind,

@@ -133,6 +133,16 @@ impl Parameter {
         }
     }
 
+    /// The parameter's column in results: its path, or `PATH (scale)` for a
+    /// factor.
+    pub fn column(&self) -> String {
+        if self.is_scale() {
+            format!("{} (scale)", self.path)
+        } else {
+            self.path.clone()
+        }
+    }
+
     /// Whether results show a factor rather than a value.
     pub fn is_scale(&self) -> bool {
         matches!(self.domain, Domain::Scale { .. })

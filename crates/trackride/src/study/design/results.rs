@@ -130,17 +130,7 @@ pub fn analyse(spec: &StudySpec, variants: &[Variant]) -> StudyResults {
         .filter(|(k, _)| feasible[*k] && rank[*k] == Some(1))
         .map(|(_, v)| v.id)
         .collect();
-    let columns: Vec<String> = spec
-        .parameters
-        .iter()
-        .map(|p| {
-            if p.is_scale() {
-                format!("{} (scale)", p.path)
-            } else {
-                p.path.clone()
-            }
-        })
-        .collect();
+    let columns: Vec<String> = spec.parameters.iter().map(|p| p.column()).collect();
     let mut best = Vec::new();
     for (j, c) in spec.objectives.iter().enumerate() {
         let pick = (0..variants.len())
