@@ -370,6 +370,26 @@ impl ForceModel {
         }
     }
 
+    /// Add a force `f_n[s]` (N, compression positive, as `susp_force_*`)
+    /// acting in the suspension unit of each station `s`, in parallel with
+    /// its spring and damper (an actuator or a controlled damper): the unit's
+    /// tension becomes `N − f` and every DOF `j` it couples gets
+    /// `q̈_j += a_j f / m_j` (generalized force `−a_j (N − f)`). `tension`
+    /// and `qdd` are [`ForceModel::eval`]'s outputs; `f_n` has one entry per
+    /// station.
+    pub fn add_unit_forces(&self, f_n: &[f64], tension: &mut [f64], qdd: &mut [f64]) {
+        for (&element, &f) in self.suspension_of.iter().zip(f_n) {
+            if f == 0.0 || element == usize::MAX {
+                continue;
+            }
+            tension[element] -= f;
+            for &(j, a) in self.elements[element].couplings().as_slice() {
+                let j = j.index();
+                qdd[j] += a * f * self.inv_mass[j];
+            }
+        }
+    }
+
     /// The element law with the fastest time scale, `(element, law, rate
     /// 1/s)`, the rate as [`fastest_rate`] gives it for the law's stiffness
     /// and damping over the element's effective mass (`Σ a_j²/m_j`): an

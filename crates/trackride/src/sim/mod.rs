@@ -7,6 +7,7 @@ pub mod forces;
 pub mod linear;
 pub mod nonlinear;
 pub mod road;
+pub mod stepper;
 mod targets;
 
 pub use channels::{Channel, ChannelKind};
@@ -354,33 +355,43 @@ fn check_step(model: &Model, dt_s: f64, solver: Solver) -> Result<(), SimError> 
         });
     }
     if let Solver::Nonlinear { tolerances, .. } = solver {
-        for (name, value) in [
-            ("rtol", tolerances.rtol),
-            ("atol", tolerances.atol),
-            ("h_max_s", tolerances.h_max_s),
-        ] {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(SimError::BadSetting {
-                    name,
-                    value,
-                    reason: "must be a positive finite number".into(),
-                });
-            }
-        }
-        if tolerances.rtol < MIN_RTOL {
+        check_tolerances(tolerances)?;
+    }
+    Ok(())
+}
+
+/// The nonlinear solver's tolerances: positive and finite, `rtol ≥`
+/// [`MIN_RTOL`], `h_max ≥` [`MIN_H_MAX_S`].
+///
+/// # Errors
+/// [`SimError::BadSetting`] naming the tolerance out of range.
+pub(crate) fn check_tolerances(tolerances: Tolerances) -> Result<(), SimError> {
+    for (name, value) in [
+        ("rtol", tolerances.rtol),
+        ("atol", tolerances.atol),
+        ("h_max_s", tolerances.h_max_s),
+    ] {
+        if !(value.is_finite() && value > 0.0) {
             return Err(SimError::BadSetting {
-                name: "rtol",
-                value: tolerances.rtol,
-                reason: format!("below {MIN_RTOL:e}: double precision cannot meet it"),
+                name,
+                value,
+                reason: "must be a positive finite number".into(),
             });
         }
-        if tolerances.h_max_s < MIN_H_MAX_S {
-            return Err(SimError::BadSetting {
-                name: "h_max_s",
-                value: tolerances.h_max_s,
-                reason: format!("below {MIN_H_MAX_S:e} s: the run would take too many steps"),
-            });
-        }
+    }
+    if tolerances.rtol < MIN_RTOL {
+        return Err(SimError::BadSetting {
+            name: "rtol",
+            value: tolerances.rtol,
+            reason: format!("below {MIN_RTOL:e}: double precision cannot meet it"),
+        });
+    }
+    if tolerances.h_max_s < MIN_H_MAX_S {
+        return Err(SimError::BadSetting {
+            name: "h_max_s",
+            value: tolerances.h_max_s,
+            reason: format!("below {MIN_H_MAX_S:e} s: the run would take too many steps"),
+        });
     }
     Ok(())
 }
@@ -953,7 +964,7 @@ fn check_stiffness(
 /// step of the last window is within ten times its stability limit;
 /// otherwise [`SimError::Incomplete`] (the tolerances, not a stiff element,
 /// keep the step short).
-fn stall_error(
+pub(crate) fn stall_error(
     fm: &ForceModel,
     options: NonlinearOptions,
     stall: &nonlinear::Stall,

@@ -119,11 +119,44 @@ const D5: f64 = 701980252875.0 / 199316789632.0;
 const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
+/// Where [`System`] reads the road: the course through a cursor, or a
+/// linear hold `r(t) = r₀ + ṙ₀ (t − t₀)` over one communication step
+/// ([`super::stepper`]).
+pub(crate) enum RoadSource<'a> {
+    /// The course, station by station ([`RoadCursor::eval`]).
+    Course(RoadCursor<'a, 'a>),
+    /// Heights `r0` (m) at `t0_s` with constant velocities `rd0` (m/s).
+    Held {
+        t0_s: f64,
+        r0: Vec<f64>,
+        rd0: Vec<f64>,
+    },
+}
+
+impl RoadSource<'_> {
+    /// Road heights and velocities at `t`.
+    fn eval(&mut self, t: f64, r: &mut [f64], rd: &mut [f64]) {
+        match self {
+            RoadSource::Course(c) => c.eval(t, r, rd),
+            RoadSource::Held { t0_s, r0, rd0 } => {
+                let tau = t - *t0_s;
+                for i in 0..r0.len() {
+                    r[i] = r0[i] + rd0[i] * tau;
+                    rd[i] = rd0[i];
+                }
+            }
+        }
+    }
+}
+
 /// The ODE `ẏ = f(t, y)`, `y = [q, q̇]`, with scratch buffers.
 pub(crate) struct System<'a> {
     pub fm: &'a ForceModel,
-    pub road: RoadCursor<'a, 'a>,
+    pub road: RoadSource<'a>,
     pub opts: NonlinearOptions,
+    /// Forces in the suspension units, N, compression positive, one per
+    /// station ([`ForceModel::add_unit_forces`]); empty for none.
+    pub unit_forces_n: Vec<f64>,
     pub r: Vec<f64>,
     pub rd: Vec<f64>,
     pub tension: Vec<f64>,
@@ -132,11 +165,26 @@ pub(crate) struct System<'a> {
 
 impl<'a> System<'a> {
     pub fn new(fm: &'a ForceModel, road: &'a RoadInput<'a>, opts: NonlinearOptions) -> Self {
-        let m = road.n_stations();
+        Self::with_source(
+            fm,
+            RoadSource::Course(road.cursor()),
+            road.n_stations(),
+            opts,
+        )
+    }
+
+    /// A system reading the road from `road` under `m` stations.
+    pub fn with_source(
+        fm: &'a ForceModel,
+        road: RoadSource<'a>,
+        m: usize,
+        opts: NonlinearOptions,
+    ) -> Self {
         Self {
             fm,
-            road: road.cursor(),
+            road,
             opts,
+            unit_forces_n: Vec::new(),
             r: vec![0.0; m],
             rd: vec![0.0; m],
             tension: vec![0.0; fm.n_elements()],
@@ -162,6 +210,10 @@ impl<'a> System<'a> {
             rd: &self.rd,
         };
         self.fm.eval(self.opts, s, &mut self.tension, qdd);
+        if !self.unit_forces_n.is_empty() {
+            self.fm
+                .add_unit_forces(&self.unit_forces_n, &mut self.tension, qdd);
+        }
         self.evals += 1;
     }
 
@@ -255,11 +307,11 @@ struct Monitor {
 }
 
 impl Monitor {
-    fn new(budget: usize, n_switch: usize) -> Self {
+    fn new(budget: usize, n_switch: usize, t0: f64) -> Self {
         Self {
             budget,
             win_steps: 0,
-            win_t: 0.0,
+            win_t: t0,
             win_switches: vec![0; n_switch],
             over_budget: 0,
         }
@@ -482,11 +534,41 @@ pub(crate) fn integrate(
     dt_out: f64,
     n_samples: usize,
     breakpoints: &[f64],
+    sample: impl FnMut(&mut System, f64, &[f64]),
+) -> Result<StepStats, Box<Stall>> {
+    let y0 = vec![0.0; 2 * sys.n()];
+    integrate_from(
+        sys,
+        tol,
+        (0.0, &y0),
+        t_end,
+        dt_out,
+        n_samples,
+        breakpoints,
+        sample,
+    )
+}
+
+/// As [`integrate`], from the state `start = (t₀, y₀)` over `[t₀, t_end]`,
+/// with output times `t₀ + k · dt_out`.
+///
+/// # Errors
+/// As [`integrate`].
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn integrate_from(
+    sys: &mut System,
+    tol: Tolerances,
+    start: (f64, &[f64]),
+    t_end: f64,
+    dt_out: f64,
+    n_samples: usize,
+    breakpoints: &[f64],
     mut sample: impl FnMut(&mut System, f64, &[f64]),
 ) -> Result<StepStats, Box<Stall>> {
     let ns = 2 * sys.n();
     let nsw = sys.fm.n_switch;
-    let mut y = vec![0.0; ns];
+    let (t0, y0) = start;
+    let mut y = y0.to_vec();
     let mut y_new = vec![0.0; ns];
     let mut st = Stages {
         k: std::array::from_fn(|_| vec![0.0; ns]),
@@ -507,16 +589,16 @@ pub(crate) fn integrate(
         ..StepStats::default()
     };
 
-    let mut t = 0.0;
+    let mut t = t0;
     sys.rhs(t, &y, &mut st.k[0]);
     sys.switching(t, &y, &mut g_old);
-    sample(sys, 0.0, &y);
+    sample(sys, t0, &y);
     let mut next_out = 1;
     let mut h = dt_out.min(tol.h_max_s).min(1e-3);
     let mut landing = false;
     let mut last_rejected = false;
     let mut next_bp = 0;
-    let mut monitor = Monitor::new(step_budget(t_end, tol.h_max_s), nsw);
+    let mut monitor = Monitor::new(step_budget(t_end - t0, tol.h_max_s), nsw, t0);
 
     while t < t_end && next_out < n_samples {
         let steps = stats.accepted + stats.rejected;
@@ -574,7 +656,7 @@ pub(crate) fn integrate(
         stats.h_max_s = stats.h_max_s.max(h);
         let t_new = t + h;
         while next_out < n_samples {
-            let t_out = next_out as f64 * dt_out;
+            let t_out = t0 + next_out as f64 * dt_out;
             if t_out > t_new * (1.0 + 1e-12) {
                 break;
             }
