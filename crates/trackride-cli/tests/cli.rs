@@ -345,6 +345,62 @@ fn vehicle_check_of_the_shown_file_exits_0() {
     );
 }
 
+/// `vehicle check` says which wheel rate each suspension uses and where it
+/// comes from; a comparison-only geometry that disagrees with the stated rate
+/// used is a warning saying that editing it changes nothing; with the
+/// reference geometry, the rate follows an edited torsion bar as d⁴.
+#[test]
+fn vehicle_check_says_which_rate_is_used_and_warns_of_comparison_only_geometry() {
+    let out = ok(&["vehicle", "check", "../../vehicles/bmp2.toml"]);
+    let line = out.lines().find(|l| l.contains("springs")).expect(&out);
+    assert!(
+        line.contains("front_damped: 75,530 N/m = stated 75,530 × 1.0000"),
+        "{line}"
+    );
+    assert!(line.contains("torsion_bar sets the rate"), "{line}");
+    assert!(!out.contains("warning"), "{out}");
+
+    let bar = "spring.torsion_bar = { bar_diameter_m = 0.038, bar_length_m = 2.075, shear_modulus_pa = 84e9, arm_length_m = 0.325, arm_angle_deg = 30 }\n";
+    assert_eq!(BMP2_TOML.matches(bar).count(), 3);
+    let thicker = BMP2_TOML.replacen(bar, &bar.replace("0.038", "0.040"), 1);
+    let f = TempFile::new("thicker", &thicker);
+    let out = ok(&["vehicle", "check", f.arg()]);
+    let k = 75530.0 * (0.040f64 / 0.038).powi(4);
+    let want = format!(
+        "front_damped: {} N/m = stated 75,530 × {:.4}",
+        grouped0(k),
+        k / 75530.0
+    );
+    assert!(out.contains(&want), "{want}\n{out}");
+
+    let old_style = BMP2_TOML
+        .replace(bar, "")
+        .replace("spring.reference_geometry", "spring.geometry_check");
+    let f = TempFile::new("comparison", &old_style);
+    let out = ok(&["vehicle", "check", f.arg()]);
+    assert!(out.contains("front_damped: 75,530 N/m stated; geometry_check (comparison only, not used) gives 104,609 by Eq. 2"), "{out}");
+    let warnings: Vec<&str> = out.lines().filter(|l| l.starts_with("warning:")).collect();
+    assert_eq!(warnings.len(), 3, "{out}");
+    assert!(
+        warnings[0].contains("suspensions.front_damped.spring.geometry_check"),
+        "{out}"
+    );
+    assert!(warnings[0].contains("editing it changes nothing"), "{out}");
+}
+
+/// `x` rounded to a whole number with thousands separators.
+fn grouped0(x: f64) -> String {
+    let s = format!("{:.0}", x);
+    let mut out = String::new();
+    for (i, c) in s.chars().enumerate() {
+        if i > 0 && (s.len() - i) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
 fn keys(v: &Value) -> Vec<&str> {
     v.as_object()
         .expect("a JSON object")

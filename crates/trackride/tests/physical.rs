@@ -423,7 +423,7 @@ fn torsion_bar_geometry_must_give_a_wheel_rate_of_at_least_1_n_per_m() {
     // about 1.3e-5 N/m.
     let text = edit(
         BMP2_TOML,
-        "spring.wheel_rate_n_per_m = { value = 75530, source = \"paper Table 2 and text after Eq. 2\" }\nspring.geometry_check = { bar_diameter_m = 0.038, bar_length_m = 2.075, shear_modulus_pa = 84e9, arm_length_m = 0.325, arm_angle_deg = 30 }",
+        "spring.wheel_rate_n_per_m = { value = 75530, source = \"paper Table 2 and text after Eq. 2\" }\nspring.torsion_bar = { bar_diameter_m = 0.038, bar_length_m = 2.075, shear_modulus_pa = 84e9, arm_length_m = 0.325, arm_angle_deg = 30 }\nspring.reference_geometry = { bar_diameter_m = 0.038, bar_length_m = 2.075, shear_modulus_pa = 84e9, arm_length_m = 0.325, arm_angle_deg = 30 }",
         "spring.torsion_bar = { bar_diameter_m = 0.001, bar_length_m = 10, shear_modulus_pa = 1e9, arm_length_m = 5, arm_angle_deg = 80 }",
         1,
     );

@@ -603,26 +603,26 @@ const CASES: &[Case] = &[
         words: &["positive"],
     },
     bad!(
-        "suspensions.undamped.spring.geometry_check.bar_length_m",
+        "suspensions.undamped.spring.torsion_bar.bar_length_m",
         "0",
         ["allowed"]
     ),
     bad!(
-        "suspensions.undamped.spring.geometry_check.bar_diameter_m",
+        "suspensions.undamped.spring.torsion_bar.bar_diameter_m",
         "-0.038",
         ["allowed"]
     ),
     bad!(
-        "suspensions.undamped.spring.geometry_check.arm_length_m",
+        "suspensions.undamped.spring.torsion_bar.arm_length_m",
         "0",
         ["allowed"]
     ),
     bad!(
-        "suspensions.undamped.spring.geometry_check.shear_modulus_pa",
+        "suspensions.undamped.spring.torsion_bar.shear_modulus_pa",
         "0",
         ["allowed"]
     ),
-    // The same checks apply when the geometry sets the rate.
+    // The same checks apply when the geometry sets the rate alone.
     Case {
         edits: &[
             (
@@ -630,8 +630,8 @@ const CASES: &[Case] = &[
                 Op::Remove,
             ),
             (
-                "suspensions.front_damped.spring.geometry_check",
-                Op::Rename("torsion_bar"),
+                "suspensions.front_damped.spring.reference_geometry",
+                Op::Remove,
             ),
             (
                 "suspensions.front_damped.spring.torsion_bar.arm_length_m",
@@ -768,12 +768,12 @@ const CASES: &[Case] = &[
     // Springs and dampers given twice or not at all.
     Case {
         edits: &[(
-            "suspensions.front_damped.spring.geometry_check",
-            Op::Rename("torsion_bar"),
+            "suspensions.front_damped.spring.reference_geometry",
+            Op::Remove,
         )],
         path: "suspensions.front_damped.spring.torsion_bar",
         at: At::Key("suspensions.front_damped.spring.torsion_bar"),
-        words: &["both", "geometry_check"],
+        words: &["both", "geometry_check", "reference_geometry"],
     },
     Case {
         edits: &[
@@ -782,20 +782,53 @@ const CASES: &[Case] = &[
                 Op::Remove,
             ),
             (
-                "suspensions.front_damped.spring.torsion_bar",
-                Op::Set(GEOMETRY_CHECK_FRONT_SPRING),
+                "suspensions.front_damped.spring.reference_geometry",
+                Op::Rename("geometry_check"),
             ),
         ],
         path: "suspensions.front_damped.spring.geometry_check",
         at: At::Key("suspensions.front_damped.spring.geometry_check"),
         words: &["redundant"],
     },
-    // geometry_check alone does not set a rate.
+    // A scaled spring has no geometry_check beside it either.
+    Case {
+        edits: &[(
+            "suspensions.front_damped.spring.geometry_check",
+            Op::Set(GEOMETRY_CHECK_FRONT_SPRING),
+        )],
+        path: "suspensions.front_damped.spring.geometry_check",
+        at: At::Key("suspensions.front_damped.spring.geometry_check"),
+        words: &["redundant"],
+    },
+    // reference_geometry needs both the stated rate and torsion_bar.
     Case {
         edits: &[(
             "suspensions.front_damped.spring.wheel_rate_n_per_m",
             Op::Remove,
         )],
+        path: "suspensions.front_damped.spring.reference_geometry",
+        at: At::Key("suspensions.front_damped.spring.reference_geometry"),
+        words: &["wheel_rate_n_per_m", "torsion_bar"],
+    },
+    Case {
+        edits: &[("suspensions.front_damped.spring.torsion_bar", Op::Remove)],
+        path: "suspensions.front_damped.spring.reference_geometry",
+        at: At::Key("suspensions.front_damped.spring.reference_geometry"),
+        words: &["wheel_rate_n_per_m", "torsion_bar"],
+    },
+    // geometry_check alone does not set a rate.
+    Case {
+        edits: &[
+            (
+                "suspensions.front_damped.spring.wheel_rate_n_per_m",
+                Op::Remove,
+            ),
+            ("suspensions.front_damped.spring.torsion_bar", Op::Remove),
+            (
+                "suspensions.front_damped.spring.reference_geometry",
+                Op::Rename("geometry_check"),
+            ),
+        ],
         path: "suspensions.front_damped.spring",
         at: At::First("suspensions.front_damped.spring"),
         words: &["wheel_rate_n_per_m", "torsion_bar"],
@@ -1099,21 +1132,18 @@ fn spring_from_torsion_bar_geometry_gets_the_eq2_rate() {
             Op::Remove,
         ),
         (
-            "suspensions.front_damped.spring.geometry_check",
-            Op::Rename("torsion_bar"),
+            "suspensions.front_damped.spring.reference_geometry",
+            Op::Remove,
         ),
         ("suspensions.undamped.spring.wheel_rate_n_per_m", Op::Remove),
-        (
-            "suspensions.undamped.spring.geometry_check",
-            Op::Rename("torsion_bar"),
-        ),
+        ("suspensions.undamped.spring.reference_geometry", Op::Remove),
         (
             "suspensions.rear_damped.spring.wheel_rate_n_per_m",
             Op::Remove,
         ),
         (
-            "suspensions.rear_damped.spring.geometry_check",
-            Op::Rename("torsion_bar"),
+            "suspensions.rear_damped.spring.reference_geometry",
+            Op::Remove,
         ),
     ]);
     let expected = eq2_wheel_rate(0.038, 2.075, 84e9, 0.325, 30.0);
@@ -1124,10 +1154,54 @@ fn spring_from_torsion_bar_geometry_gets_the_eq2_rate() {
         assert_eq!(s.spring.origin, RateOrigin::Geometry);
         assert!(s.spring.geometry.is_some());
     }
-    // The stated-rate file uses 75,530 N/m.
+    // The shipped file uses the stated 75,530 N/m at the paper's geometry.
     let stated = Vehicle::bmp2();
     assert_eq!(stated.stations[0].spring.wheel_rate_n_per_m.value, 75530.0);
-    assert_eq!(stated.stations[0].spring.origin, RateOrigin::Stated);
+    assert_eq!(stated.stations[0].spring.origin, RateOrigin::Scaled);
+}
+
+/// A stated rate with its reference geometry follows the torsion bar by
+/// Eq. 2: at the reference it is the stated rate (with its source), and a
+/// thicker, longer bar on a longer arm at another angle scales it by
+/// `(d/d₀)⁴ (l₀/l) (R₀ cos ϕ₀ / R cos ϕ)²` (and G/G₀).
+#[test]
+fn stated_rate_scales_with_the_torsion_bar_from_its_reference_geometry() {
+    let v = Vehicle::bmp2();
+    let s = &v.stations[0].spring;
+    assert_eq!(
+        s.wheel_rate_n_per_m.source.as_deref(),
+        Some("paper Table 2 and text after Eq. 2")
+    );
+    let (reference, stated) = s
+        .reference
+        .as_ref()
+        .expect("the shipped file scales its rate");
+    assert_eq!(stated.value, 75530.0);
+    assert_eq!(reference, s.geometry.as_ref().unwrap());
+    let edited = valid(&[(
+        "suspensions.front_damped.spring.torsion_bar",
+        Op::Set(
+            "{ bar_diameter_m = 0.040, bar_length_m = 2.2, shear_modulus_pa = 80e9, arm_length_m = 0.35, arm_angle_deg = 25 }",
+        ),
+    )]);
+    let factor = (0.040f64 / 0.038).powi(4)
+        * (2.075 / 2.2)
+        * (80e9 / 84e9)
+        * ((0.325 * 30f64.to_radians().cos()) / (0.35 * 25f64.to_radians().cos())).powi(2);
+    for st in &edited.stations {
+        let k = st.spring.wheel_rate_n_per_m.value;
+        if st.suspension_type == "front_damped" {
+            assert!((k - 75530.0 * factor).abs() < 1e-9 * k, "{}: {k}", st.name);
+            assert_eq!(st.spring.origin, RateOrigin::Scaled);
+            let src = st.spring.wheel_rate_n_per_m.source.as_deref().unwrap();
+            assert!(
+                src.contains("scaled by Eq. 2") && src.contains(&format!("{factor:.4}")),
+                "{src}"
+            );
+        } else {
+            assert_eq!(k, 75530.0, "{}", st.name);
+        }
+    }
 }
 
 #[test]

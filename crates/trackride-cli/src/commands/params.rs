@@ -5,7 +5,9 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 use trackride::paper;
-use trackride::vehicle::{Damper, DamperGeometry, Spring, Station, TorsionBar, Vehicle};
+use trackride::vehicle::{
+    Damper, DamperGeometry, RateOrigin, Spring, Station, TorsionBar, Vehicle,
+};
 
 use super::{grouped, pct, print_json};
 use crate::table::{Align, Table};
@@ -216,11 +218,30 @@ fn notes(v: &Vehicle) -> Vec<String> {
             continue;
         }
         seen.push(s.suspension_type.clone());
-        if let (_, Some(kg)) = spring_geometry(&s.spring) {
+        if let (RateOrigin::Scaled, Some((reference, stated))) =
+            (s.spring.origin, &s.spring.reference)
+        {
+            let kg = s
+                .spring
+                .geometry
+                .as_ref()
+                .map_or(0.0, |g| g.wheel_rate_n_per_m());
+            let k_ref = reference.wheel_rate_n_per_m();
+            out.push(format!(
+                "`{}`: the stated {} N/m ({}) belongs to reference_geometry (Eq. 2: {} N/m) and is scaled by Eq. 2 to torsion_bar (Eq. 2: {} N/m): × {:.4}, {} N/m used; editing torsion_bar moves the rate (as d⁴ / l).",
+                s.suspension_type,
+                grouped(stated.value, 0),
+                stated.source_or_unstated(),
+                grouped(k_ref, 0),
+                grouped(kg, 0),
+                kg / k_ref,
+                grouped(s.spring.wheel_rate_n_per_m.value, 0),
+            ));
+        } else if let (_, Some(kg)) = spring_geometry(&s.spring) {
             let used = s.spring.wheel_rate_n_per_m.value;
             if (used - kg).abs() > 0.01 * kg {
                 out.push(format!(
-                    "`{}`: Eq. 2 with the stated geometry gives {} N/m, but {} N/m is used ({}); the stated value is {} the geometry.",
+                    "`{}`: Eq. 2 with the stated geometry gives {} N/m, but {} N/m is used ({}); the stated value is {} the geometry. The geometry is for comparison only (geometry_check): editing it changes nothing.",
                     s.suspension_type,
                     grouped(kg, 0),
                     grouped(used, 0),
@@ -360,6 +381,12 @@ struct SpringJson<'a> {
     origin: &'static str,
     source: &'a Option<String>,
     geometry: Option<TorsionJson>,
+    /// With origin `scaled`: the bar the stated rate belongs to.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    reference_geometry: Option<TorsionJson>,
+    /// With origin `scaled`: the stated rate at `reference_geometry`, N/m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    stated_n_per_m: Option<f64>,
     characteristic: Option<BTreeMap<String, CharacteristicParameter>>,
 }
 
@@ -395,6 +422,8 @@ impl<'a> StationJson<'a> {
                 origin: s.spring.origin.as_str(),
                 source: &s.spring.wheel_rate_n_per_m.source,
                 geometry: s.spring.geometry.as_ref().map(TorsionJson::of),
+                reference_geometry: s.spring.reference.as_ref().map(|(g, _)| TorsionJson::of(g)),
+                stated_n_per_m: s.spring.reference.as_ref().map(|(_, k)| k.value),
                 characteristic: characteristic(&s.spring),
             },
             damper: s.damper.as_ref().map(|d| DamperJson {

@@ -1,6 +1,6 @@
 //! `trackride vehicle check`: validation summary.
 
-use trackride::vehicle::{CheckedVehicle, Side, TrackTension};
+use trackride::vehicle::{CheckedVehicle, RateOrigin, Side, TrackTension};
 use trackride::{Model, units};
 
 /// A short summary of a valid vehicle, ending with its physical warnings.
@@ -46,6 +46,11 @@ pub fn check_summary(file: &str, checked: &CheckedVehicle) -> String {
         v.seat.x_m.value,
         v.seat.y_m.value
     );
+    let (springs, spring_warnings) = spring_lines(v);
+    for (k, line) in springs.iter().enumerate() {
+        let head = if k == 0 { "springs" } else { "" };
+        s += &format!("  {head:<15} {line}\n");
+    }
     let params = v.parameters();
     let n_assumed = params.iter().filter(|p| p.is_assumed()).count();
     s += &format!(
@@ -75,5 +80,62 @@ pub fn check_summary(file: &str, checked: &CheckedVehicle) -> String {
     for w in &checked.warnings {
         s += &format!("warning: {w}\n");
     }
+    for w in spring_warnings {
+        s += &format!("warning: {w}\n");
+    }
     s
+}
+
+/// Relative difference between a geometry's Eq. 2 rate and the stated rate
+/// used beside it above which `vehicle check` warns.
+const GEOMETRY_DISAGREEMENT: f64 = 0.05;
+
+/// One line per suspension type saying which wheel rate the model uses and
+/// where it comes from, and the warnings for comparison-only geometry that
+/// disagrees with the rate used (editing it changes nothing).
+fn spring_lines(v: &trackride::Vehicle) -> (Vec<String>, Vec<String>) {
+    let mut lines = Vec::new();
+    let mut warnings = Vec::new();
+    let mut seen: Vec<&str> = Vec::new();
+    for st in &v.stations {
+        if seen.contains(&st.suspension_type.as_str()) {
+            continue;
+        }
+        seen.push(&st.suspension_type);
+        let sp = &st.spring;
+        let used = super::grouped(sp.wheel_rate_n_per_m.value, 0);
+        let eq2 = |g: &trackride::vehicle::TorsionBar| super::grouped(g.wheel_rate_n_per_m(), 0);
+        let how = match (sp.origin, &sp.geometry, &sp.reference) {
+            (RateOrigin::Scaled, Some(bar), Some((reference, stated))) => format!(
+                "= stated {} × {:.4} (Eq. 2: torsion_bar {} / reference_geometry {} N/m); torsion_bar sets the rate",
+                super::grouped(stated.value, 0),
+                bar.wheel_rate_n_per_m() / reference.wheel_rate_n_per_m(),
+                eq2(bar),
+                eq2(reference),
+            ),
+            (RateOrigin::Geometry, Some(_), _) => "(Eq. 2 from torsion_bar)".to_string(),
+            (RateOrigin::Geometry, None, _) => {
+                "(the hydropneumatic unit's tangent rate)".to_string()
+            }
+            (_, Some(check), _) => {
+                let kg = check.wheel_rate_n_per_m();
+                let k = sp.wheel_rate_n_per_m.value;
+                if (k - kg).abs() > GEOMETRY_DISAGREEMENT * kg {
+                    warnings.push(format!(
+                        "suspensions.{}.spring.geometry_check: Eq. 2 gives {} N/m, but the stated {used} N/m is used ({:+.1} %); geometry_check is for comparison only, editing it changes nothing (give torsion_bar with reference_geometry to make the rate follow the bar)",
+                        st.suspension_type,
+                        eq2(check),
+                        100.0 * (k - kg) / kg
+                    ));
+                }
+                format!(
+                    "stated; geometry_check (comparison only, not used) gives {} by Eq. 2",
+                    eq2(check)
+                )
+            }
+            _ => "(stated)".to_string(),
+        };
+        lines.push(format!("{}: {used} N/m {how}", st.suspension_type));
+    }
+    (lines, warnings)
 }

@@ -109,6 +109,11 @@ pub enum RateOrigin {
     Stated,
     /// Computed from the geometry in the file.
     Geometry,
+    /// A stated rate that belongs to a reference geometry, scaled by Eq. 2
+    /// to the file's geometry: `k = k_stated · k_Eq2(torsion_bar) /
+    /// k_Eq2(reference_geometry)`, so the rate follows the bar diameter as
+    /// d⁴ and equals the stated one at the reference.
+    Scaled,
 }
 
 impl RateOrigin {
@@ -117,6 +122,7 @@ impl RateOrigin {
         match self {
             RateOrigin::Stated => "stated",
             RateOrigin::Geometry => "geometry",
+            RateOrigin::Scaled => "scaled",
         }
     }
 }
@@ -129,8 +135,12 @@ pub struct Spring {
     /// Whether the rate was stated or computed from [`Spring::geometry`].
     pub origin: RateOrigin,
     /// Torsion-bar geometry: the source of the rate when `origin` is
-    /// `Geometry`, a comparison-only record (`geometry_check`) otherwise.
+    /// `Geometry` or `Scaled` (`torsion_bar`), a comparison-only record
+    /// (`geometry_check`) when it is `Stated`.
     pub geometry: Option<TorsionBar>,
+    /// With `origin` `Scaled`: the geometry the stated rate belongs to
+    /// (`reference_geometry`) and the stated rate, N/m.
+    pub reference: Option<(TorsionBar, Quantity)>,
     /// The spring characteristic: linear, or a nonlinear unit whose tangent
     /// rate at the static position is `wheel_rate_n_per_m`.
     pub law: SpringLaw,

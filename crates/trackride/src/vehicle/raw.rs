@@ -129,6 +129,8 @@ pub struct RawSpring {
     #[serde(default)]
     pub geometry_check: Option<Spanned<RawTorsionBar>>,
     #[serde(default)]
+    pub reference_geometry: Option<Spanned<RawTorsionBar>>,
+    #[serde(default)]
     pub hydropneumatic: Option<Spanned<RawHydropneumatic>>,
 }
 

@@ -705,13 +705,37 @@ impl Validator<'_> {
         if let Some(h) = &r.hydropneumatic {
             return self.hydropneumatic_spring(path, r, h);
         }
+        if let (Some(rg), false) = (
+            &r.reference_geometry,
+            r.wheel_rate_n_per_m.is_some() && r.torsion_bar.is_some(),
+        ) {
+            return Err(self.err(
+                &format!("{path}.reference_geometry"),
+                rg.span(),
+                "reference_geometry says which torsion bar a stated wheel rate belongs to, so that the rate \
+                 follows torsion_bar by Eq. 2; give it with both wheel_rate_n_per_m and torsion_bar",
+            ));
+        }
         match (&r.wheel_rate_n_per_m, &r.torsion_bar) {
-            (Some(_), Some(tb)) => Err(self.err(
-                &format!("{path}.torsion_bar"),
-                tb.span(),
-                "the wheel rate is given both directly (wheel_rate_n_per_m) and by geometry (torsion_bar); \
-                 keep one, or rename torsion_bar to geometry_check to record the geometry for comparison only",
-            )),
+            (Some(k), Some(tb)) => {
+                let Some(rg) = &r.reference_geometry else {
+                    return Err(self.err(
+                        &format!("{path}.torsion_bar"),
+                        tb.span(),
+                        "the wheel rate is given both directly (wheel_rate_n_per_m) and by geometry (torsion_bar); \
+                         keep one, rename torsion_bar to geometry_check to record the geometry for comparison only, \
+                         or add reference_geometry (the bar the stated rate belongs to) to scale the rate to torsion_bar",
+                    ));
+                };
+                if let Some(g) = &r.geometry_check {
+                    return Err(self.err(
+                        &format!("{path}.geometry_check"),
+                        g.span(),
+                        "geometry_check records geometry beside a stated wheel rate; with torsion_bar it is redundant",
+                    ));
+                }
+                self.scaled_spring(path, k, tb, rg)
+            }
             (None, None) => Err(self.err(
                 path,
                 s.span(),
@@ -719,13 +743,16 @@ impl Validator<'_> {
             )),
             (Some(k), None) => {
                 let geometry = match &r.geometry_check {
-                    Some(g) => Some(self.torsion_bar(&format!("{path}.geometry_check"), g.get_ref())?),
+                    Some(g) => {
+                        Some(self.torsion_bar(&format!("{path}.geometry_check"), g.get_ref())?)
+                    }
                     None => None,
                 };
                 Ok(Spring {
                     wheel_rate_n_per_m: self.stiffness(&format!("{path}.wheel_rate_n_per_m"), k)?,
                     origin: RateOrigin::Stated,
                     geometry,
+                    reference: None,
                     law: SpringLaw::Linear,
                 })
             }
@@ -739,21 +766,73 @@ impl Validator<'_> {
                 }
                 let bar = self.torsion_bar(&format!("{path}.torsion_bar"), tb.get_ref())?;
                 let k = bar.wheel_rate_n_per_m();
-                if !(k.is_finite() && (MIN_STIFFNESS..=MAX_STIFFNESS).contains(&k)) {
-                    return Err(self.err(
-                        &format!("{path}.torsion_bar"),
-                        tb.span(),
-                        format!("geometry gives a wheel rate of {k} N/m, allowed ≥ {MIN_STIFFNESS} and ≤ {MAX_STIFFNESS} N/m"),
-                    ));
-                }
+                self.geometry_rate_in_range(path, tb, k)?;
                 Ok(Spring {
-                    wheel_rate_n_per_m: Quantity { value: k, source: Some("Eq. 2 from torsion_bar geometry".into()) },
+                    wheel_rate_n_per_m: Quantity {
+                        value: k,
+                        source: Some("Eq. 2 from torsion_bar geometry".into()),
+                    },
                     origin: RateOrigin::Geometry,
                     geometry: Some(bar),
+                    reference: None,
                     law: SpringLaw::Linear,
                 })
             }
         }
+    }
+
+    /// A wheel rate `k` computed from `path.torsion_bar`, refused outside
+    /// the allowed stiffness range.
+    fn geometry_rate_in_range(
+        &self,
+        path: &str,
+        tb: &Spanned<RawTorsionBar>,
+        k: f64,
+    ) -> Result<(), VehicleError> {
+        if k.is_finite() && (MIN_STIFFNESS..=MAX_STIFFNESS).contains(&k) {
+            return Ok(());
+        }
+        Err(self.err(
+            &format!("{path}.torsion_bar"),
+            tb.span(),
+            format!("geometry gives a wheel rate of {k} N/m, allowed ≥ {MIN_STIFFNESS} and ≤ {MAX_STIFFNESS} N/m"),
+        ))
+    }
+
+    /// `wheel_rate_n_per_m` stated for the bar `reference_geometry`, scaled by
+    /// Eq. 2 to the bar `torsion_bar`: `k = k_stated · k_Eq2(torsion_bar) /
+    /// k_Eq2(reference_geometry)` (so `k ∝ d⁴ / (l (R cos ϕ)²)` about the
+    /// stated value).
+    fn scaled_spring(
+        &self,
+        path: &str,
+        k: &Num,
+        tb: &Spanned<RawTorsionBar>,
+        rg: &Spanned<RawTorsionBar>,
+    ) -> Result<Spring, VehicleError> {
+        let stated = self.stiffness(&format!("{path}.wheel_rate_n_per_m"), k)?;
+        let bar = self.torsion_bar(&format!("{path}.torsion_bar"), tb.get_ref())?;
+        let reference = self.torsion_bar(&format!("{path}.reference_geometry"), rg.get_ref())?;
+        let factor = bar.wheel_rate_n_per_m() / reference.wheel_rate_n_per_m();
+        let value = stated.value * factor;
+        self.geometry_rate_in_range(path, tb, value)?;
+        // At the reference geometry the rate is the stated one, with its source.
+        let source = match (&stated.source, factor == 1.0) {
+            (src, true) => src.clone(),
+            (Some(src), false) => Some(format!(
+                "{src}, scaled by Eq. 2 from reference_geometry to torsion_bar (× {factor:.4})"
+            )),
+            (None, false) => Some(format!(
+                "stated, scaled by Eq. 2 from reference_geometry to torsion_bar (× {factor:.4})"
+            )),
+        };
+        Ok(Spring {
+            wheel_rate_n_per_m: Quantity { value, source },
+            origin: RateOrigin::Scaled,
+            geometry: Some(bar),
+            reference: Some((reference, stated)),
+            law: SpringLaw::Linear,
+        })
     }
 
     /// `spring.hydropneumatic`: the unit's parameters, alone (no wheel rate,
@@ -775,6 +854,10 @@ impl Validator<'_> {
             (
                 "geometry_check",
                 r.geometry_check.as_ref().map(|t| t.span()),
+            ),
+            (
+                "reference_geometry",
+                r.reference_geometry.as_ref().map(|t| t.span()),
             ),
         ];
         for (name, span) in others {
@@ -836,6 +919,7 @@ impl Validator<'_> {
             },
             origin: RateOrigin::Geometry,
             geometry: None,
+            reference: None,
             law: SpringLaw::Hydropneumatic(unit),
         })
     }

@@ -47,6 +47,39 @@ pub enum ParameterError {
     /// The domain is empty, reversed or not finite.
     #[error("{0}")]
     Domain(String),
+    /// The path matches a field the model does not use: a geometry recorded
+    /// beside stated rates for comparison only (`geometry_check`, a stated
+    /// suspension ratio), so varying it would change no result.
+    #[error(
+        "`{path}` matches `{field}`, which the model does not use: {why}; to vary a torsion bar, give the spring as \
+         torsion_bar (the rate from Eq. 2), or as wheel_rate_n_per_m with torsion_bar and reference_geometry (the stated \
+         rate scaled by Eq. 2 as the bar changes), and vary torsion_bar's field"
+    )]
+    ComparisonOnly {
+        /// The path as written.
+        path: String,
+        /// The concrete field.
+        field: String,
+        /// Why the model does not read it.
+        why: &'static str,
+    },
+}
+
+/// Why the model does not read `field`, if it does not: the file records it
+/// beside stated rates for comparison only.
+fn comparison_only(field: &str) -> Option<&'static str> {
+    let segments: Vec<&str> = field.split('.').collect();
+    if segments.contains(&"geometry_check") {
+        Some("geometry_check records geometry beside stated rates for comparison only")
+    } else if segments.last() == Some(&"stated_suspension_ratio") {
+        Some("a stated suspension ratio is compared with the damper geometry, not used")
+    } else if segments.contains(&"reference_geometry") {
+        Some(
+            "reference_geometry is the bar the stated rate belongs to; the rate follows torsion_bar",
+        )
+    } else {
+        None
+    }
 }
 
 /// A parameter: the path as written, the fields it matches with their
@@ -75,9 +108,20 @@ impl Parameter {
         domain: Domain,
     ) -> Result<Self, ParameterError> {
         check_domain(&domain)?;
+        let fields = doc.get(path)?;
+        if let Some((field, why)) = fields
+            .iter()
+            .find_map(|(f, _)| comparison_only(f).map(|why| (f, why)))
+        {
+            return Err(ParameterError::ComparisonOnly {
+                path: path.to_string(),
+                field: field.clone(),
+                why,
+            });
+        }
         Ok(Self {
             path: path.to_string(),
-            fields: doc.get(path)?,
+            fields,
             domain,
         })
     }
@@ -234,6 +278,54 @@ mod tests {
         for (i, v) in [1e4, 2e4, 3e4].into_iter().enumerate() {
             assert_eq!(l.unit(v), (i as f64 + 0.5) / 3.0);
             assert_eq!(l.coordinate(l.unit(v)), v);
+        }
+    }
+
+    /// The shipped file's torsion bar sets the rate (scaled from the
+    /// stated one), so a diameter parameter moves it as d⁴; a path into a
+    /// comparison-only record (`geometry_check`, a stated ratio, the
+    /// reference bar) is refused, naming the field.
+    #[test]
+    fn parameters_on_comparison_only_fields_are_refused() {
+        let doc = VehicleDocument::bmp2();
+        let d = "suspensions.*.spring.torsion_bar.bar_diameter_m";
+        let p = Parameter::resolve(
+            &doc,
+            d,
+            Domain::Range {
+                lo: 0.034,
+                hi: 0.042,
+            },
+        )
+        .unwrap();
+        assert_eq!(p.fields.len(), 3);
+        let v = apply(&doc, &[p], &[0.038 * 1.1], None)
+            .unwrap()
+            .vehicle()
+            .unwrap();
+        let k = v.stations[0].spring.wheel_rate_n_per_m.value;
+        assert!((k - 75530.0 * 1.1f64.powi(4)).abs() < 1e-6 * k, "{k}");
+        for (path, word) in [
+            (
+                "suspensions.front_damped.damper.geometry_check.lever_length_m",
+                "geometry_check",
+            ),
+            (
+                "suspensions.rear_damped.damper.geometry_check.stated_suspension_ratio",
+                "geometry_check",
+            ),
+            (
+                "suspensions.undamped.spring.reference_geometry.bar_diameter_m",
+                "reference_geometry",
+            ),
+        ] {
+            let e = Parameter::resolve(&doc, path, Domain::Scale { lo: 0.9, hi: 1.1 }).unwrap_err();
+            let ParameterError::ComparisonOnly { field, why, .. } = &e else {
+                panic!("{path}: {e}")
+            };
+            assert_eq!(field, path);
+            assert!(why.contains(word), "{why}");
+            assert!(e.to_string().contains("torsion_bar"), "{e}");
         }
     }
 

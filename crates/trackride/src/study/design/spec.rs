@@ -522,7 +522,9 @@ fn read_parameters(
         let param =
             Parameter::resolve(&vehicle.document, p.path.get_ref(), domain).map_err(|e| {
                 let (field, span) = match &e {
-                    ParameterError::Path(_) => (at("path"), p.path.span()),
+                    ParameterError::Path(_) | ParameterError::ComparisonOnly { .. } => {
+                        (at("path"), p.path.span())
+                    }
                     ParameterError::Domain(_) => (at(kind), list.span()),
                 };
                 ctx.err(&field, span, e.to_string())
