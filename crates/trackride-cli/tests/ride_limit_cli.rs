@@ -62,6 +62,15 @@ fn curve_as_json_with_found_and_out_of_range_levels() {
     assert!(b[0].as_f64().unwrap() <= speed && speed <= b[1].as_f64().unwrap());
     assert!((levels[1]["value"].as_f64().unwrap() - 6.0).abs() < 0.1);
     assert!((levels[1]["gd_n0_m3"].as_f64().unwrap() - 16384e-6).abs() < 1e-12);
+    // One schema for every row: the same keys whether or not a limit was found.
+    let keys = |l: &Value| {
+        let mut k: Vec<String> = l.as_object().unwrap().keys().cloned().collect();
+        k.sort();
+        k
+    };
+    assert_eq!(keys(&levels[0]), keys(&levels[1]));
+    assert!(levels[0]["bracket_kmh"].is_null());
+    assert!(levels[0]["value_at_kmh"].as_f64().unwrap() > 0.0);
 }
 
 #[test]

@@ -57,6 +57,10 @@ pub struct FrfArgs {
     /// Road wavelength whose excitation frequency v/λ is marked, m.
     #[arg(long, default_value_t = 7.0, value_name = "M", value_parser = crate::args::positive, allow_hyphen_values = true)]
     pub wavelength_m: f64,
+    /// Print every point in the table (by default about 25 of them, with
+    /// the excitation frequency and the peak; `--json` always has all).
+    #[arg(long)]
+    pub all: bool,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
@@ -257,15 +261,24 @@ fn print_frf_table(v: &Vehicle, a: &FrfArgs, r: &Computed) {
         ],
         &[Align::Right, Align::Right, Align::Right, Align::Right],
     );
-    let step = (pts.len() / 25).max(1);
+    let step = if a.all { 1 } else { (pts.len() / 25).max(1) };
+    let mut shown = 0;
     for (k, p) in pts.iter().enumerate() {
         let mark = at_exc.is_some_and(|e| e.frequency_hz == p.frequency_hz);
-        if k % step != 0 && !mark {
+        let is_peak = p.frequency_hz == peak.frequency_hz;
+        if k % step != 0 && !mark && !is_peak {
             continue;
         }
+        shown += 1;
         let w = std::f64::consts::TAU * p.frequency_hz;
+        // The marks keep the digits aligned: every row ends in two characters.
+        let tag = match (mark, is_peak) {
+            (true, _) => " ←",
+            (false, true) => " ^",
+            (false, false) => "  ",
+        };
         t.row(vec![
-            format!("{:.3}{}", p.frequency_hz, if mark { " ←" } else { "" }),
+            format!("{:.3}{tag}", p.frequency_hz),
             format!("{:.5}", p.magnitude()),
             format!("{:.1}", p.phase_deg()),
             if is_acc {
@@ -276,8 +289,14 @@ fn print_frf_table(v: &Vehicle, a: &FrfArgs, r: &Computed) {
         ]);
     }
     out!("{}", t.render());
+    if shown < pts.len() {
+        outln!(
+            "\n{shown} of {} points shown (every {step}th, the excitation frequency and the peak); --all prints every point, --json gives all",
+            pts.len()
+        );
+    }
     outln!(
-        "\npeak |H| = {:.5} at {:.3} Hz",
+        "\npeak |H| = {:.5} at {:.3} Hz (marked ^)",
         peak.magnitude(),
         peak.frequency_hz
     );

@@ -67,32 +67,37 @@ pub fn run(v: &Vehicle, json: bool) -> Result<()> {
     Ok(())
 }
 
+/// The matrix with its rows and columns labelled by the names `--json`
+/// gives (`dofs`, `stations`), each column as wide as its longest entry.
 fn render(m: &Matrix, rows: &[String], cols: &[String]) -> String {
-    let w = 12;
-    let mut s = format!("{:>14}", "");
-    for c in cols {
-        s += &format!("{:>w$}", truncate(c, w - 1));
+    let cell = |x: f64| {
+        if x == 0.0 {
+            "0".to_string()
+        } else {
+            format!("{x:.4e}")
+        }
+    };
+    let row_w = rows.iter().map(|r| r.chars().count()).max().unwrap_or(0);
+    let widths: Vec<usize> = (0..m.cols())
+        .map(|j| {
+            let data = (0..m.rows())
+                .map(|i| cell(m[(i, j)]).len())
+                .max()
+                .unwrap_or(1);
+            data.max(cols[j].chars().count())
+        })
+        .collect();
+    let mut s = format!("{:>row_w$}", "");
+    for (c, w) in cols.iter().zip(&widths) {
+        s += &format!("  {c:>w$}");
     }
     s.push('\n');
     for (i, r) in rows.iter().enumerate() {
-        s += &format!("{:>14}", truncate(r, 13));
-        for j in 0..m.cols() {
-            let x = m[(i, j)];
-            if x == 0.0 {
-                s += &format!("{:>w$}", "0");
-            } else {
-                s += &format!("{:>w$.4e}", x);
-            }
+        s += &format!("{r:<row_w$}");
+        for (j, w) in widths.iter().enumerate() {
+            s += &format!("  {:>w$}", cell(m[(i, j)]));
         }
         s.push('\n');
     }
     s
-}
-
-fn truncate(s: &str, n: usize) -> String {
-    let s = s
-        .strip_prefix("wheel_")
-        .map(|r| format!("w_{r}"))
-        .unwrap_or_else(|| s.to_string());
-    s.chars().take(n).collect()
 }

@@ -545,26 +545,18 @@ fn print_table(
     }
 }
 
-/// A limit-speed outcome in km/h, tagged by `status`; `speed_kmh` is null
-/// when the limit lies outside the search range.
+/// A limit-speed outcome in km/h. Every outcome has the same fields, so a
+/// table of them has one schema: `status` says which it is, `speed_kmh`
+/// and `bracket_kmh` are null when the limit lies outside the search range,
+/// and `value` is the criterion at `value_at_kmh` (the limit speed, or the
+/// end of the range that was searched).
 #[derive(Serialize)]
-#[serde(tag = "status", rename_all = "snake_case")]
-enum OutcomeJson {
-    Found {
-        speed_kmh: f64,
-        bracket_kmh: [f64; 2],
-        value: f64,
-    },
-    BelowRange {
-        speed_kmh: Option<f64>,
-        searched_from_kmh: f64,
-        value_at_min: f64,
-    },
-    BeyondRange {
-        speed_kmh: Option<f64>,
-        searched_to_kmh: f64,
-        value_at_max: f64,
-    },
+struct OutcomeJson {
+    status: &'static str,
+    speed_kmh: Option<f64>,
+    bracket_kmh: Option<[f64; 2]>,
+    value: f64,
+    value_at_kmh: f64,
 }
 
 /// An outcome with the number of runs it took.
@@ -583,24 +575,30 @@ impl SearchJson {
                 bracket_mps,
                 value,
                 ..
-            } => OutcomeJson::Found {
-                speed_kmh: mps_to_kmh(speed_mps),
-                bracket_kmh: bracket_mps.map(mps_to_kmh),
+            } => OutcomeJson {
+                status: "found",
+                speed_kmh: Some(mps_to_kmh(speed_mps)),
+                bracket_kmh: Some(bracket_mps.map(mps_to_kmh)),
                 value,
+                value_at_kmh: mps_to_kmh(speed_mps),
             },
             LimitSpeed::BelowRange {
                 speed_mps, value, ..
-            } => OutcomeJson::BelowRange {
+            } => OutcomeJson {
+                status: "below_range",
                 speed_kmh: None,
-                searched_from_kmh: mps_to_kmh(speed_mps),
-                value_at_min: value,
+                bracket_kmh: None,
+                value,
+                value_at_kmh: mps_to_kmh(speed_mps),
             },
             LimitSpeed::BeyondRange {
                 speed_mps, value, ..
-            } => OutcomeJson::BeyondRange {
+            } => OutcomeJson {
+                status: "beyond_range",
                 speed_kmh: None,
-                searched_to_kmh: mps_to_kmh(speed_mps),
-                value_at_max: value,
+                bracket_kmh: None,
+                value,
+                value_at_kmh: mps_to_kmh(speed_mps),
             },
         };
         Self {
