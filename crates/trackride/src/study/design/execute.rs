@@ -189,20 +189,20 @@ pub fn run(
 }
 
 /// A search in ask/tell form.
-enum Search {
+pub(super) enum Search {
     Many(Box<Nsga2>),
     One(Box<Cmaes>),
 }
 
 impl Search {
-    fn ask(&mut self) -> Option<Vec<Vec<f64>>> {
+    pub(super) fn ask(&mut self) -> Option<Vec<Vec<f64>>> {
         match self {
             Search::Many(s) => s.ask(),
             Search::One(s) => s.ask(),
         }
     }
 
-    fn tell(&mut self, results: &[Evaluation]) -> Result<(), OptimizeError> {
+    pub(super) fn tell(&mut self, results: &[Evaluation]) -> Result<(), OptimizeError> {
         match self {
             Search::Many(s) => s.tell(results),
             Search::One(s) => s.tell(results),
@@ -233,7 +233,7 @@ pub fn evaluation(spec: &StudySpec, v: &Variant) -> Evaluation {
 
 /// The search settings of `spec`: NSGA-II's population (the study's, or
 /// `max(40, 4 d)`), or CMA-ES started at the vehicle file's values.
-fn start_search(spec: &StudySpec) -> Result<Search, ExecuteError> {
+pub(super) fn start_search(spec: &StudySpec) -> Result<Search, ExecuteError> {
     let Sampling::Optimize {
         budget,
         population,

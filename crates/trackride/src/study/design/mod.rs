@@ -16,7 +16,11 @@
 //!   indices, rank-regression coefficients); [`results`]: what a finished
 //!   study found.
 //! - [`source`]: the vehicle a study file names.
+//! - [`batch`]: a study in pieces, for a caller that spreads its variants
+//!   over processes or machines (a self-contained spec, slices of the
+//!   plan, one search generation at a time, the results of every variant).
 
+pub mod batch;
 pub mod evaluate;
 pub mod execute;
 pub mod metric;

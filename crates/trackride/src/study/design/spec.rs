@@ -165,6 +165,16 @@ impl Criterion {
     }
 }
 
+/// The files a study names, already loaded: the vehicle and the courses
+/// of its run metrics by name as written (see [`StudySpec::from_toml_with`]).
+#[derive(Clone, Debug, Default)]
+pub struct Preloaded {
+    /// The vehicle, instead of the one the `vehicle` key names.
+    pub vehicle: Option<VehicleSource>,
+    /// Courses by name as written, in the order the criteria name them.
+    pub courses: Vec<(String, LoadedCourse)>,
+}
+
 /// A validated study.
 #[derive(Clone, Debug)]
 pub struct StudySpec {
@@ -224,15 +234,31 @@ impl StudySpec {
     /// # Errors
     /// As [`StudySpec::from_file`].
     pub fn from_toml_str(text: &str, file: &str, base_dir: &Path) -> Result<Self, InputError> {
+        Self::from_toml_with(text, file, base_dir, &Preloaded::default())
+    }
+
+    /// As [`StudySpec::from_toml_str`], with the vehicle and the courses in
+    /// `preloaded` taken as they are instead of read from files (a study
+    /// evaluated where its files are not: [`super::batch::PortableStudy`]).
+    ///
+    /// # Errors
+    /// As [`StudySpec::from_file`].
+    pub fn from_toml_with(
+        text: &str,
+        file: &str,
+        base_dir: &Path,
+        preloaded: &Preloaded,
+    ) -> Result<Self, InputError> {
         let ctx = FileCtx::new(file, text);
         let raw: RawStudy = ctx.parse_toml()?;
         let name = raw.name.get_ref().trim().to_string();
         if name.is_empty() {
             return Err(ctx.err("name", raw.name.span(), "must not be empty"));
         }
-        let vehicle = match &raw.vehicle {
-            None => source::load("bmp2", base_dir)?,
-            Some(v) => source::load(v.get_ref(), base_dir).map_err(|e| match e {
+        let vehicle = match (&preloaded.vehicle, &raw.vehicle) {
+            (Some(v), _) => v.clone(),
+            (None, None) => source::load("bmp2", base_dir)?,
+            (None, Some(v)) => source::load(v.get_ref(), base_dir).map_err(|e| match e {
                 // A missing file is the study file's error, at its field.
                 VehicleError::Io { message, .. } => ctx.err(
                     "vehicle",
@@ -258,7 +284,7 @@ impl StudySpec {
             station_names: model.station_names.clone(),
             has_travel: v.stations.iter().any(|s| s.travel.is_some()),
             base_dir,
-            courses: Vec::new(),
+            courses: preloaded.courses.clone(),
             names: Vec::new(),
         };
         let objectives = raw
