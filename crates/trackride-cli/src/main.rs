@@ -29,6 +29,7 @@ macro_rules! usage_bail {
 mod args;
 mod commands;
 mod exit;
+mod formats;
 mod output;
 mod render;
 mod report;
@@ -110,6 +111,9 @@ enum Command {
     /// Fit vehicle parameters to modal and measured targets (bounded least
     /// squares); write calibrated.toml and calibration.json.
     Calibrate(commands::calibrate::CalibrateArgs),
+    /// Export the model to other tools: the linear state space (MATLAB
+    /// .mat, NumPy .npz, JSON) and the road input it takes over a course.
+    Export(commands::export::ExportArgs),
     /// The paper's whole study: report.html with plots, tables/*.csv, summary.json.
     Report(report::ReportArgs),
     /// A design study: many variants of the vehicle (grid, Latin hypercube,
@@ -283,6 +287,10 @@ fn run(cli: Cli) -> Result<()> {
                 .into());
             }
             commands::calibrate::run(&args)
+        }
+        Command::Export(args) => {
+            let (v, text, label) = load_vehicle_text(cli.vehicle.as_ref())?;
+            commands::export::run(&v, &text, &label, &args)
         }
         Command::Modal { json } => commands::modal::run(&load_vehicle(cli.vehicle.as_ref())?, json),
         Command::Study(args) => commands::study::run(&args, cli.vehicle.as_ref()),

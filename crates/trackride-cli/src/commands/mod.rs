@@ -4,6 +4,7 @@ pub mod calibrate;
 pub mod comfort;
 pub mod compare;
 pub mod course;
+pub mod export;
 pub mod frf;
 pub mod loads;
 pub mod matrices;

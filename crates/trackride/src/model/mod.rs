@@ -4,6 +4,7 @@
 
 mod assemble;
 pub mod outputs;
+pub mod state_space;
 
 /// The DOF numbering, at the crate root ([`crate::dof`]); here for the model's users.
 pub use crate::dof;
@@ -13,6 +14,7 @@ pub use crate::elements;
 pub use dof::Dof;
 pub use elements::Element;
 pub use outputs::{ChannelKind, Output, Term};
+pub use state_space::{DiscreteStateSpace, StateSpace};
 
 use crate::linalg::Matrix;
 use crate::vehicle::Vehicle;

@@ -12,12 +12,15 @@
 //! With `r` linear over each step h, the block exponential
 //! `exp([[A h, B h, 0], [0, 0, I], [0, 0, 0]]) = [[Φ, Γ₁, Γ₂], …]` gives
 //! `x_{k+1} = Φ x_k + (Γ₁ − Γ₂) r_k + Γ₂ r_{k+1}` exactly. Work per step is
-//! one dense (2n) × (2n + 2m) product.
+//! one dense (2n) × (2n + 2m) product. `A`, `B` and the exponential are
+//! [`crate::model::state_space`]'s ([`state_space::p_form`],
+//! [`state_space::first_order_hold`]), which also exports them.
 
 #![allow(non_snake_case)]
 
-use crate::linalg::{self, CacheAligned, LinalgError, Matrix};
+use crate::linalg::{CacheAligned, LinalgError};
 use crate::model::Model;
+use crate::model::state_space;
 
 /// The discrete-time linear system for one step size.
 #[derive(Clone, Debug)]
@@ -42,44 +45,19 @@ impl LinearDiscretization {
         let n = model.n_dofs();
         let m = model.n_stations();
         let ns = 2 * n;
-        let minv: Vec<f64> = model.mass_diag.iter().map(|v| 1.0 / v).collect();
-        // M⁻¹ C_r and K_r − C M⁻¹ C_r.
-        let mut minv_cr = vec![0.0; n * m];
-        for i in 0..n {
-            for s in 0..m {
-                minv_cr[i * m + s] = minv[i] * model.C_r[(i, s)];
-            }
-        }
-        let size = ns + 2 * m;
-        let mut F = Matrix::zeros(size, size);
-        for i in 0..n {
-            F[(i, n + i)] = dt_s;
-            for j in 0..n {
-                F[(n + i, j)] = -minv[i] * model.K[(i, j)] * dt_s;
-                F[(n + i, n + j)] = -minv[i] * model.C[(i, j)] * dt_s;
-            }
-            for s in 0..m {
-                F[(i, ns + s)] = minv_cr[i * m + s] * dt_s;
-                let mut c_minv_cr = 0.0;
-                for j in 0..n {
-                    c_minv_cr += model.C[(i, j)] * minv_cr[j * m + s];
-                }
-                F[(n + i, ns + s)] = minv[i] * (model.K_r[(i, s)] - c_minv_cr) * dt_s;
-            }
-        }
-        for s in 0..m {
-            F[(ns + s, ns + m + s)] = 1.0;
-        }
-        let E = linalg::expm(&F)?;
+        // A and the road columns B_r = [M⁻¹ C_r; M⁻¹(K_r − C M⁻¹ C_r)], and
+        // their first-order-hold exponential.
+        let (A, B_r) = state_space::p_form(model);
+        let foh = state_space::first_order_hold(&A, &B_r, dt_s)?;
         let cols = ns + 2 * m;
         let mut step_matrix = vec![0.0; ns * cols];
         for i in 0..ns {
             for j in 0..ns {
-                step_matrix[j * ns + i] = E[(i, j)];
+                step_matrix[j * ns + i] = foh.phi[(i, j)];
             }
             for s in 0..m {
-                let g1 = E[(i, ns + s)];
-                let g2 = E[(i, ns + m + s)];
+                let g1 = foh.gamma1[(i, s)];
+                let g2 = foh.gamma2[(i, s)];
                 step_matrix[(ns + s) * ns + i] = g1 - g2;
                 step_matrix[(ns + m + s) * ns + i] = g2;
             }
@@ -91,11 +69,12 @@ impl LinearDiscretization {
                 *v = 0.0;
             }
         }
+        // M⁻¹ C_r is the top block of B_r.
         let mut sparse = Vec::new();
         for i in 0..n {
             for k in 0..m {
-                if minv_cr[i * m + k] != 0.0 {
-                    sparse.push((i, k, minv_cr[i * m + k]));
+                if B_r[(i, k)] != 0.0 {
+                    sparse.push((i, k, B_r[(i, k)]));
                 }
             }
         }
