@@ -40,6 +40,8 @@ fn sim(e: &SimError) -> bool {
         | SimError::Incomplete { .. }
         | SimError::TooStiff { .. }
         | SimError::Linalg(_) => e.is_user_error(),
+        // The output's own error says what went wrong.
+        SimError::Stopped { .. } => false,
     }
 }
 

@@ -27,6 +27,7 @@ macro_rules! usage_bail {
 }
 
 mod args;
+mod columnar;
 mod commands;
 mod exit;
 mod output;

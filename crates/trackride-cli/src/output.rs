@@ -443,6 +443,115 @@ impl OutputDir {
         self.save()
     }
 
+    /// Start writing `rel` (a `/`-separated relative name) as a stream, for
+    /// a file too large to hold in memory: the bytes go to a temporary name
+    /// in the same folder, recorded before the first byte is written, and
+    /// reach `rel` only through [`OutputDir::commit`] (dropping the stream
+    /// instead removes the temporary file).
+    ///
+    /// # Errors
+    /// As [`OutputDir::write_all`] for the name; an I/O error when the
+    /// temporary file cannot be created.
+    pub fn stream(&mut self, rel: &str) -> Result<StreamedFile> {
+        let target = self.resolve(rel)?;
+        self.check_replace(rel, &target)?;
+        self.start_stream(rel, target)
+    }
+
+    /// A scratch file for a run's intermediate data (samples kept for a
+    /// second pass): written as a [`StreamedFile`], then read back through
+    /// [`StreamedFile::into_scratch`], and removed when dropped. It lives
+    /// under a temporary name beside the outputs (recorded, so a killed
+    /// run's scratch is removed by the next run) and never becomes a file
+    /// called `base`.
+    ///
+    /// # Errors
+    /// An I/O error when it cannot be created.
+    pub fn scratch(&mut self, base: &str) -> Result<StreamedFile> {
+        let target = self.resolve(base)?;
+        self.start_stream(base, target)
+    }
+
+    /// [`OutputDir::stream`] once the name is checked.
+    fn start_stream(&mut self, rel: &str, target: PathBuf) -> Result<StreamedFile> {
+        let (folder, base) = rel.rsplit_once('/').unwrap_or(("", rel));
+        let tmp = format!(".{base}{TMP_TAG}{}", std::process::id());
+        let temporary = if folder.is_empty() {
+            tmp
+        } else {
+            format!("{folder}/{tmp}")
+        };
+        // Its content is not known yet: an entry no file matches, so a
+        // killed run's temporary is removed and never adopted.
+        let pending = Pending {
+            file: rel.to_string(),
+            temporary: temporary.clone(),
+            entry: Entry {
+                size: 0,
+                xxh3_64: String::new(),
+            },
+        };
+        self.record.pending.push(pending);
+        self.save()?;
+        if let Some(parent) = target.parent() {
+            fs::create_dir_all(parent)
+                .with_context(|| format!("{}: cannot create folder", parent.display()))?;
+        }
+        let tmp_path = self.resolve(&temporary)?;
+        let file = fs::File::create(&tmp_path)
+            .with_context(|| format!("{}: cannot create", tmp_path.display()))?;
+        Ok(StreamedFile {
+            rel: rel.to_string(),
+            temporary,
+            tmp_path,
+            target,
+            out: Some(std::io::BufWriter::with_capacity(1 << 20, file)),
+            hash: xxhash_rust::xxh3::Xxh3::new(),
+            size: 0,
+            done: false,
+        })
+    }
+
+    /// Put a finished stream in place: synced, recorded with its size and
+    /// hash, then renamed to its name.
+    ///
+    /// # Errors
+    /// When the file cannot be flushed, synced or renamed, or the record
+    /// cannot be written.
+    pub fn commit(&mut self, mut f: StreamedFile) -> Result<PathBuf> {
+        let file = f
+            .out
+            .take()
+            .expect("a stream is committed once")
+            .into_inner()
+            .map_err(|e| e.into_error())
+            .with_context(|| format!("{}: cannot write", f.tmp_path.display()))?;
+        file.sync_all()
+            .with_context(|| format!("{}: cannot sync", f.tmp_path.display()))?;
+        drop(file);
+        let entry = Entry {
+            size: f.size,
+            xxh3_64: format!("{:016x}", f.hash.digest()),
+        };
+        // The final entry is recorded before the rename, so a run killed
+        // between the two leaves a file the next run knows as its own.
+        for p in &mut self.record.pending {
+            if p.temporary == f.temporary {
+                p.entry = entry.clone();
+            }
+        }
+        self.save()?;
+        fs::rename(&f.tmp_path, &f.target)
+            .with_context(|| format!("{}: cannot rename into place", f.target.display()))?;
+        f.done = true;
+        self.record.pending.retain(|p| p.temporary != f.temporary);
+        self.record.journals.remove(&f.rel);
+        self.written.insert(f.rel.clone());
+        self.record.files.insert(f.rel.clone(), entry);
+        self.save()?;
+        Ok(f.target.clone())
+    }
+
     /// Open the journal `rel` for appending: a file this or an earlier run
     /// of trackride recorded as a journal, or wrote whole and that is
     /// unchanged since, or no file yet. With `keep`, its content stays and
@@ -519,6 +628,19 @@ impl OutputDir {
     /// When a file cannot be removed or the record cannot be written.
     pub fn finish(&mut self) -> Result<Vec<String>> {
         let mut kept = Vec::new();
+        // The streams and scratch files this run dropped are gone.
+        let pid = std::process::id().to_string();
+        let pending = std::mem::take(&mut self.record.pending);
+        for p in pending {
+            let mine = p.temporary.rsplit(TMP_TAG).next() == Some(pid.as_str());
+            let gone = self
+                .resolve(&p.temporary)
+                .map(|t| !t.exists())
+                .unwrap_or(true);
+            if !(mine && gone) {
+                self.record.pending.push(p);
+            }
+        }
         let stale: Vec<(String, Entry)> = self
             .previous
             .iter()
@@ -561,6 +683,117 @@ impl Drop for OutputDir {
     fn drop(&mut self) {
         if self.created && self.written.is_empty() {
             let _ = fs::remove_dir(&self.path);
+        }
+    }
+}
+
+/// A file being written as a stream ([`OutputDir::stream`]): bytes are
+/// counted and hashed as they go. Dropped without [`OutputDir::commit`],
+/// its temporary file is removed.
+pub struct StreamedFile {
+    rel: String,
+    temporary: String,
+    tmp_path: PathBuf,
+    target: PathBuf,
+    /// Taken out when committed.
+    out: Option<std::io::BufWriter<fs::File>>,
+    hash: xxhash_rust::xxh3::Xxh3,
+    size: u64,
+    done: bool,
+}
+
+impl StreamedFile {
+    /// The file's final path (for messages).
+    pub fn path(&self) -> &Path {
+        &self.target
+    }
+
+    /// Finish writing a scratch file ([`OutputDir::scratch`]) and open it
+    /// for reading.
+    ///
+    /// # Errors
+    /// When it cannot be flushed or opened.
+    pub fn into_scratch(mut self) -> Result<Scratch> {
+        if let Some(mut out) = self.out.take() {
+            out.flush()
+                .with_context(|| format!("{}: cannot write", self.tmp_path.display()))?;
+        }
+        let file = fs::File::open(&self.tmp_path)
+            .with_context(|| format!("{}: cannot read", self.tmp_path.display()))?;
+        self.done = true;
+        Ok(Scratch {
+            file,
+            path: self.tmp_path.clone(),
+        })
+    }
+}
+
+/// A scratch file open for reading; removed when dropped.
+pub struct Scratch {
+    file: fs::File,
+    path: PathBuf,
+}
+
+impl Scratch {
+    /// Read the little-endian f64 values at value index `index` into `out`.
+    ///
+    /// # Errors
+    /// When the file cannot be read there.
+    pub fn read_f64(&mut self, index: u64, out: &mut [f64]) -> Result<()> {
+        use std::io::Seek;
+        let mut bytes = vec![0u8; out.len() * 8];
+        self.file
+            .seek(std::io::SeekFrom::Start(index * 8))
+            .and_then(|_| self.file.read_exact(&mut bytes))
+            .with_context(|| format!("{}: cannot read", self.path.display()))?;
+        for (v, b) in out.iter_mut().zip(bytes.chunks_exact(8)) {
+            *v = f64::from_le_bytes(b.try_into().expect("8 bytes"));
+        }
+        Ok(())
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = fs::remove_file(&self.path);
+    }
+}
+
+/// Write `values` as little-endian f64 (what [`Scratch::read_f64`] reads).
+///
+/// # Errors
+/// When `out` cannot be written.
+pub fn write_f64(out: &mut impl Write, values: &[f64]) -> std::io::Result<()> {
+    let mut bytes = Vec::with_capacity(values.len() * 8);
+    for v in values {
+        bytes.extend_from_slice(&v.to_le_bytes());
+    }
+    out.write_all(&bytes)
+}
+
+impl Write for StreamedFile {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let Some(out) = &mut self.out else {
+            return Err(std::io::Error::other("the file was committed"));
+        };
+        let n = out.write(buf)?;
+        self.hash.update(&buf[..n]);
+        self.size += n as u64;
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        match &mut self.out {
+            Some(out) => out.flush(),
+            None => Ok(()),
+        }
+    }
+}
+
+impl Drop for StreamedFile {
+    fn drop(&mut self) {
+        if !self.done {
+            let _ = fs::remove_file(&self.tmp_path);
         }
     }
 }

@@ -177,6 +177,41 @@ impl RunArgs {
     }
 }
 
+/// Bytes a streamed run needs per sample of its metrics window: the
+/// whole-window FFT of one channel at a time (the samples, the window, the
+/// windowed copy, the bins, the frequencies, the amplitudes and the FFT's
+/// scratch).
+const STREAMED_BYTES_PER_WINDOW_SAMPLE: f64 = 80.0;
+
+/// Bytes a streamed run needs whatever its length (the blocks, the
+/// buffers of the files and the Parquet row group), with a margin.
+const STREAMED_FIXED_BYTES: f64 = 64.0 * (1u64 << 20) as f64;
+
+impl RunArgs {
+    /// Refuse a streamed run (`simulate`, whose channels go to their file
+    /// as the run goes) whose memory would exceed `--max-memory-gb`: a
+    /// fixed part and, when it has spectra, the whole-window amplitude
+    /// spectrum of one channel at a time, [`STREAMED_BYTES_PER_WINDOW_SAMPLE`]
+    /// per sample of the `window_samples` of the metrics window.
+    ///
+    /// # Errors
+    /// [`UsageError`] naming `--max-memory-gb`, `--duration` and `--dt`.
+    pub fn check_streamed_memory(&self, window_samples: usize) -> Result<(), UsageError> {
+        let bytes = STREAMED_FIXED_BYTES + STREAMED_BYTES_PER_WINDOW_SAMPLE * window_samples as f64;
+        let gib = bytes / f64::from(1u32 << 30);
+        if gib <= self.max_memory_gb {
+            return Ok(());
+        }
+        Err(UsageError(format!(
+            "--duration {} at --dt {}: the amplitude spectrum of the {}-sample metrics window needs about {gib:.1} GiB of memory, above --max-memory-gb {}; shorten --duration, coarsen --dt, record no acceleration or rate channel (--channels), or raise --max-memory-gb",
+            self.duration,
+            self.dt,
+            crate::render::grouped(window_samples as f64, 0),
+            self.max_memory_gb,
+        )))
+    }
+}
+
 /// Resolve an embedded course name or a course file
 /// ([`trackride::study::course::load_course`]), with the errors worded for
 /// `--course`.
@@ -218,20 +253,7 @@ pub fn run_channels_with_progress(
     settings: &RunSettings,
     channels: Option<&[&str]>,
 ) -> Result<Response> {
-    let bar = if std::io::stderr().is_terminal() {
-        let b = indicatif::ProgressBar::new(1000);
-        b.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{spinner} simulating {msg} [{bar:30}] {percent:>3}%",
-            )
-            .expect("valid template")
-            .progress_chars("=> "),
-        );
-        b.set_message(course.name.clone());
-        Some(b)
-    } else {
-        None
-    };
+    let bar = progress_bar(&course.name);
     let mut progress = |f: f64| {
         if let Some(b) = &bar {
             b.set_position((f * 1000.0) as u64);
@@ -253,6 +275,24 @@ pub fn run_channels_with_progress(
         b.finish_and_clear();
     }
     Ok(r?)
+}
+
+/// A progress bar of a run over `course` on stderr, when stderr is a
+/// terminal (positions 0 … 1000).
+pub fn progress_bar(course: &str) -> Option<indicatif::ProgressBar> {
+    if !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let b = indicatif::ProgressBar::new(1000);
+    b.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{spinner} simulating {msg} [{bar:30}] {percent:>3}%",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
+    );
+    b.set_message(course.to_string());
+    Some(b)
 }
 
 /// The step of a study as the user knows it: `--dt S` when given, else

@@ -53,6 +53,18 @@ pub struct ReportArgs {
     /// Refuse a report whose six runs would need more memory than this, GiB.
     #[arg(long, default_value_t = crate::simulation::DEFAULT_MAX_MEMORY_GIB, value_name = "GIB", value_parser = crate::args::memory_gib, allow_hyphen_values = true)]
     pub max_memory_gb: f64,
+    /// Format of the tables: csv (tables/*.csv, linked from the page), or
+    /// parquet (tables/*.parquet as well).
+    #[arg(long, value_enum, default_value_t = crate::columnar::Format::Csv)]
+    pub format: crate::columnar::Format,
+}
+
+/// What a report's Parquet tables record of the run in their metadata.
+#[derive(serde::Serialize)]
+struct TableSettings<'a> {
+    vehicle: &'a str,
+    vehicle_fnv1a64: &'a str,
+    speed_kmh: f64,
 }
 
 /// A progress bar on stderr, shown only when stderr is a terminal.
@@ -176,9 +188,25 @@ pub fn run(
             .iter()
             .map(|t| (format!("tables/{}.csv", t.id), t.to_csv()))
             .collect();
+        let mut parquet = Vec::new();
+        if args.format == crate::columnar::Format::Parquet {
+            let settings = serde_json::to_string(&TableSettings {
+                vehicle: &input.vehicle_label,
+                vehicle_fnv1a64: &input.vehicle_hash,
+                speed_kmh: args.speed_kmh,
+            })?;
+            for (name, text) in &csv {
+                let stem = name.strip_suffix(".csv").unwrap_or(name);
+                parquet.push((
+                    format!("{stem}.parquet"),
+                    crate::columnar::csv_to_parquet(text.as_bytes(), &settings)?,
+                ));
+            }
+        }
         let mut files: Vec<(&str, &[u8])> = csv
             .iter()
             .map(|(n, c)| (n.as_str(), c.as_bytes()))
+            .chain(parquet.iter().map(|(n, b)| (n.as_str(), b.as_slice())))
             .collect();
         files.push(("report.html", built.html.as_bytes()));
         out.write_all(&files)?;
@@ -202,10 +230,15 @@ pub fn run(
             eprintln!("warning: {k}");
         }
         outln!(
-            "wrote report.html ({} sections, {} tables, {} figures), tables/*.csv and summary.json in {} ({:.2} s)",
+            "wrote report.html ({} sections, {} tables, {} figures), tables/*.csv{} and summary.json in {} ({:.2} s)",
             built.section_count,
             built.tables.len(),
             built.figure_count,
+            if parquet.is_empty() {
+                ""
+            } else {
+                ", tables/*.parquet"
+            },
             out.path().display(),
             t_start.elapsed().as_secs_f64()
         );

@@ -32,9 +32,9 @@ pub use error::DspError;
 pub use filter::BandPass;
 pub use resample::{irregular_step, resample_linear};
 pub use spectrum::{Spectrum, SpectrumPlan, amplitude_spectrum};
-pub use stats::{Detrend, SignalStats, detrend_linear, detrend_mean, stats};
+pub use stats::{Detrend, SignalStats, StatsAccumulator, detrend_linear, detrend_mean, stats};
 pub use welch::{
-    Coherence, CrossSpectra, Csd, Frf, Psd, Segmentation, WelchConfig, coherence, cross_spectra,
-    csd, h1, psd,
+    Coherence, CrossSpectra, Csd, Frf, Psd, Segmentation, WelchAccumulator, WelchConfig, coherence,
+    cross_spectra, csd, h1, psd,
 };
 pub use window::{Window, WindowCoefficients};

@@ -53,7 +53,7 @@ impl SignalStats {
     }
 }
 
-/// Statistics of `x` in one pass.
+/// Statistics of `x` in one pass (a [`StatsAccumulator`] fed every sample).
 ///
 /// The mean and standard deviation use Welford's update
 /// (`x̄_k = x̄_{k−1} + (x_k − x̄_{k−1})/k`, `M_k = M_{k−1} + (x_k − x̄_{k−1})(x_k − x̄_k)`,
@@ -65,40 +65,104 @@ impl SignalStats {
 /// first NaN or infinite sample.
 pub fn stats(x: &[f64]) -> Result<SignalStats, DspError> {
     check_len(x, 1)?;
-    let mut mean = 0.0;
-    let mut m2 = 0.0;
-    let mut sum_sq = 0.0;
-    let mut min = f64::INFINITY;
-    let mut max = f64::NEG_INFINITY;
-    for (i, &v) in x.iter().enumerate() {
-        if !v.is_finite() {
-            return Err(DspError::NonFinite {
-                signal: "x",
-                index: i,
-            });
-        }
-        let delta = v - mean;
-        mean += delta / (i + 1) as f64;
-        m2 += delta * (v - mean);
-        sum_sq += v * v;
-        min = min.min(v);
-        max = max.max(v);
+    let mut acc = StatsAccumulator::new();
+    acc.extend(x);
+    acc.finish()
+}
+
+/// [`stats`] of a signal that arrives piece by piece (a long run streamed
+/// block by block): the same sums in the same order, so the result is the
+/// same, bit for bit, as [`stats`] of the whole signal. Memory is constant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StatsAccumulator {
+    n: usize,
+    mean: f64,
+    m2: f64,
+    sum_sq: f64,
+    min: f64,
+    max: f64,
+    /// Index of the first NaN or infinite sample (later samples are ignored).
+    non_finite: Option<usize>,
+}
+
+impl Default for StatsAccumulator {
+    fn default() -> Self {
+        Self::new()
     }
-    let n = x.len() as f64;
-    let rms = (sum_sq / n).sqrt();
-    let max_abs = min.abs().max(max.abs());
-    let crest_factor = if rms > 0.0 { Some(max_abs / rms) } else { None };
-    Ok(SignalStats {
-        n: x.len(),
-        mean,
-        rms,
-        std_dev: (m2 / n).sqrt(),
-        min,
-        max,
-        peak_to_peak: max - min,
-        max_abs,
-        crest_factor,
-    })
+}
+
+impl StatsAccumulator {
+    /// No samples yet.
+    pub fn new() -> Self {
+        Self {
+            n: 0,
+            mean: 0.0,
+            m2: 0.0,
+            sum_sq: 0.0,
+            min: f64::INFINITY,
+            max: f64::NEG_INFINITY,
+            non_finite: None,
+        }
+    }
+
+    /// Samples taken so far (up to the first non-finite one).
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    /// Whether no sample was taken.
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+
+    /// Take the next samples, in order.
+    pub fn extend(&mut self, x: &[f64]) {
+        if self.non_finite.is_some() {
+            return;
+        }
+        for &v in x {
+            if !v.is_finite() {
+                self.non_finite = Some(self.n);
+                return;
+            }
+            let delta = v - self.mean;
+            self.n += 1;
+            self.mean += delta / self.n as f64;
+            self.m2 += delta * (v - self.mean);
+            self.sum_sq += v * v;
+            self.min = self.min.min(v);
+            self.max = self.max.max(v);
+        }
+    }
+
+    /// The statistics of the samples taken.
+    ///
+    /// # Errors
+    /// [`DspError::TooShort`] when none was taken, [`DspError::NonFinite`]
+    /// naming the first NaN or infinite sample.
+    pub fn finish(&self) -> Result<SignalStats, DspError> {
+        if let Some(index) = self.non_finite {
+            return Err(DspError::NonFinite { signal: "x", index });
+        }
+        if self.n == 0 {
+            return Err(DspError::TooShort { needed: 1, got: 0 });
+        }
+        let n = self.n as f64;
+        let rms = (self.sum_sq / n).sqrt();
+        let max_abs = self.min.abs().max(self.max.abs());
+        let crest_factor = if rms > 0.0 { Some(max_abs / rms) } else { None };
+        Ok(SignalStats {
+            n: self.n,
+            mean: self.mean,
+            rms,
+            std_dev: (self.m2 / n).sqrt(),
+            min: self.min,
+            max: self.max,
+            peak_to_peak: self.max - self.min,
+            max_abs,
+            crest_factor,
+        })
+    }
 }
 
 /// Which trend to remove from a signal or a Welch segment before its spectrum is taken.

@@ -384,6 +384,111 @@ pub fn psd(x: &[f64], fs_hz: f64, config: &WelchConfig) -> Result<Psd, DspError>
     })
 }
 
+/// [`psd`] of a signal of known length that arrives piece by piece (a long
+/// run streamed block by block): each segment is transformed as soon as its
+/// last sample arrives, with the same arithmetic in the same order as
+/// [`psd`], so the estimate is the same, bit for bit. Memory is one segment
+/// of samples and one of bins, whatever the signal's length.
+pub struct WelchAccumulator {
+    fs_hz: f64,
+    signal_len: usize,
+    seg: Segmentation,
+    transform: SegmentTransform,
+    bins: Vec<Complex64>,
+    density: Vec<f64>,
+    /// Samples from the start of the next segment on (at most `L`).
+    held: Vec<f64>,
+    /// Samples taken.
+    taken: usize,
+    /// Segments accumulated.
+    done: usize,
+    /// Index of the first NaN or infinite sample.
+    non_finite: Option<usize>,
+}
+
+impl WelchAccumulator {
+    /// Prepare the estimate of a signal of `signal_len` samples at `fs_hz`.
+    ///
+    /// # Errors
+    /// As [`psd`] for the sample rate and the segmentation.
+    pub fn new(signal_len: usize, fs_hz: f64, config: &WelchConfig) -> Result<Self, DspError> {
+        check_sample_rate(fs_hz)?;
+        let seg = config.segmentation(signal_len)?;
+        let transform = SegmentTransform::new(seg.segment_len, config.detrend)?;
+        let n_bins = transform.n_bins();
+        Ok(Self {
+            fs_hz,
+            signal_len,
+            seg,
+            transform,
+            bins: vec![Complex64::ZERO; n_bins],
+            density: vec![0.0; n_bins],
+            held: Vec::with_capacity(seg.segment_len),
+            taken: 0,
+            done: 0,
+            non_finite: None,
+        })
+    }
+
+    /// Take the next samples, in order (samples past the signal's length are
+    /// counted, and refused by [`WelchAccumulator::finish`]).
+    ///
+    /// Per sample: held until its segment is whole, then the segment is
+    /// detrended, windowed and transformed, `Σ_s |X_k^{(s)}|²` accumulated,
+    /// and the `D` samples before the next segment's start dropped.
+    pub fn extend(&mut self, x: &[f64]) {
+        let l = self.seg.segment_len;
+        for &v in x {
+            if self.non_finite.is_none() && !v.is_finite() {
+                self.non_finite = Some(self.taken);
+            }
+            self.taken += 1;
+            if self.done == self.seg.n_segments || self.non_finite.is_some() {
+                continue;
+            }
+            self.held.push(v);
+            if self.held.len() == l {
+                self.transform.transform(&self.held, &mut self.bins);
+                for k in 0..self.bins.len() {
+                    self.density[k] += self.bins[k].norm_sqr();
+                }
+                self.done += 1;
+                self.held.drain(..self.seg.step.min(l));
+            }
+        }
+    }
+
+    /// The estimate.
+    ///
+    /// # Errors
+    /// [`DspError::NonFinite`] at the first NaN or infinite sample;
+    /// [`DspError::LengthMismatch`] when the samples taken (`b`) are not the
+    /// signal's length (`a`).
+    pub fn finish(mut self) -> Result<Psd, DspError> {
+        if let Some(index) = self.non_finite {
+            return Err(DspError::NonFinite { signal: "x", index });
+        }
+        if self.taken != self.signal_len {
+            return Err(DspError::LengthMismatch {
+                a: self.signal_len,
+                b: self.taken,
+            });
+        }
+        for k in 0..self.density.len() {
+            self.density[k] *= self
+                .transform
+                .density_factor(k, self.fs_hz, self.seg.n_segments);
+        }
+        Ok(Psd {
+            freq_hz: bin_frequencies(self.seg.segment_len, self.fs_hz),
+            density: self.density,
+            n_segments: self.seg.n_segments,
+            segment_len: self.seg.segment_len,
+            resolution_hz: self.fs_hz / self.seg.segment_len as f64,
+        })
+    }
+}
+
 /// Welch `S_xx`, `S_yy` and `S_xy = E[X* Y]` of `x` and `y`, both sampled at
 /// `fs_hz`, in one pass (see the [module docs](self)).
 ///

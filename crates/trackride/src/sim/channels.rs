@@ -1,6 +1,7 @@
 //! Output channels (names and units) recorded from the simulated state.
 
 use super::forces::ForceModel;
+use super::sink::{ChannelInfo, Rows};
 use crate::model::elements::ForceLaw;
 use crate::model::outputs::{Output, Term};
 use serde::Serialize;
@@ -235,41 +236,27 @@ fn axpy(a: f64, x: &[f64], y: &mut [f64]) {
     }
 }
 
-/// Builds the channel list and fills it block by block.
+/// Computes the recorded channels block by block.
 ///
 /// Each channel's values for a block come from one loop along time per term
 /// of its [`Output`] over the block's primitives.
 pub(crate) struct Recorder {
     /// Each recorded channel's definition, in channel order.
     outputs: Vec<Output>,
-    pub channels: Vec<Channel>,
+    /// What each recorded channel is, in channel order.
+    pub info: Vec<ChannelInfo>,
+    /// The last flushed block's values, channel after channel
+    /// (`values[c * BLOCK + k]`).
+    values: Vec<f64>,
 }
 
 impl Recorder {
     /// The channels of `outputs` named in `select` (all when `None`), in
-    /// output order, each with room for `n_samples`.
+    /// output order.
     ///
     /// # Errors
     /// The first name in `select` that is not one of `outputs`.
-    pub fn new(
-        outputs: &[Output],
-        n_samples: usize,
-        select: Option<&[&str]>,
-    ) -> Result<Self, String> {
-        Self::with_buffers(outputs, n_samples, select, Vec::new())
-    }
-
-    /// As [`Recorder::new`], taking the channels' sample vectors from
-    /// `buffers` (emptied, their capacity kept) before allocating new ones.
-    ///
-    /// # Errors
-    /// As [`Recorder::new`].
-    pub fn with_buffers(
-        outputs: &[Output],
-        n_samples: usize,
-        select: Option<&[&str]>,
-        mut buffers: Vec<Vec<f64>>,
-    ) -> Result<Self, String> {
+    pub fn new(outputs: &[Output], select: Option<&[&str]>) -> Result<Self, String> {
         if let Some(names) = select {
             if let Some(bad) = names
                 .iter()
@@ -278,32 +265,34 @@ impl Recorder {
                 return Err((*bad).to_string());
             }
         }
-        let mut kept = Vec::new();
-        let mut channels = Vec::new();
-        for o in outputs {
-            if select.is_some_and(|names| !names.contains(&o.name.as_str())) {
-                continue;
-            }
-            kept.push(o.clone());
-            let data = match buffers.pop() {
-                Some(mut v) => {
-                    v.clear();
-                    v.reserve(n_samples);
-                    v
-                }
-                None => Vec::with_capacity(n_samples),
-            };
-            channels.push(Channel {
+        let kept: Vec<Output> = outputs
+            .iter()
+            .filter(|o| select.is_none_or(|names| names.contains(&o.name.as_str())))
+            .cloned()
+            .collect();
+        let info = kept
+            .iter()
+            .map(|o| ChannelInfo {
                 name: o.name.clone(),
                 description: o.description.clone(),
                 kind: o.kind,
-                data,
-            });
-        }
+            })
+            .collect();
         Ok(Self {
+            values: vec![0.0; kept.len() * BLOCK],
             outputs: kept,
-            channels,
+            info,
         })
+    }
+
+    /// The values of the last [`Recorder::flush`], `len` rows of them.
+    pub fn rows<'a>(&'a self, first: usize, time_s: &'a [f64]) -> Rows<'a> {
+        Rows {
+            first,
+            time_s,
+            values: &self.values,
+            stride: BLOCK,
+        }
     }
 
     /// The elements whose tensions the recorded channels need: every element
@@ -334,7 +323,8 @@ impl Recorder {
         (0..needed.len()).filter(|&i| needed[i]).collect()
     }
 
-    /// Append the block's samples to every channel and empty the block.
+    /// Compute every channel over the block's samples (read them with
+    /// [`Recorder::rows`]) and empty the block.
     pub fn flush(&mut self, fm: &ForceModel, block: &mut Block) {
         flush_dispatch(self, fm, block);
     }
@@ -347,11 +337,10 @@ impl Recorder {
     #[inline(always)]
     fn flush_body(&mut self, fm: &ForceModel, block: &mut Block) {
         let len = block.len;
-        for (ch, o) in self.channels.iter_mut().zip(&self.outputs) {
-            let start = ch.data.len();
-            if !one_pass(o, fm, block, &mut ch.data) {
-                ch.data.resize(start + len, o.constant.unwrap_or(0.0));
-                let out = &mut ch.data[start..];
+        for (c, o) in self.outputs.iter().enumerate() {
+            let out = &mut self.values[c * BLOCK..c * BLOCK + len];
+            if !one_pass(o, fm, block, out) {
+                out.fill(o.constant.unwrap_or(0.0));
                 for (k, t) in o.terms.iter().enumerate() {
                     let first = k == 0 && o.constant.is_none();
                     match *t {
@@ -380,7 +369,7 @@ impl Recorder {
                 }
             }
             if o.indicator {
-                for v in &mut ch.data[start..] {
+                for v in out.iter_mut() {
                     *v = f64::from(u8::from(*v <= 0.0));
                 }
             }
@@ -403,12 +392,12 @@ fn plain_term<'b>(t: &Term, block: &'b Block) -> Option<(f64, &'b [f64])> {
     })
 }
 
-/// Append output `o` over the block to `data` in one pass along time when
+/// Write output `o` over the block into `out` in one pass along time when
 /// it is up to four DOF or road terms (from its constant, if any) or one
-/// force term; `false` (nothing appended) otherwise. The sum runs term
+/// force term; `false` (nothing written) otherwise. The sum runs term
 /// after term in order, as the term-by-term loops do.
 #[inline(always)]
-fn one_pass(o: &Output, fm: &ForceModel, block: &Block, data: &mut Vec<f64>) -> bool {
+fn one_pass(o: &Output, fm: &ForceModel, block: &Block, out: &mut [f64]) -> bool {
     let len = block.len;
     if let (
         None,
@@ -424,7 +413,9 @@ fn one_pass(o: &Output, fm: &ForceModel, block: &Block, data: &mut Vec<f64>) -> 
         let n0 = if *with_static { fm.n0[*element] } else { 0.0 };
         let w = *weight;
         let t = Block::var(&block.tension, *element, len);
-        data.extend(t.iter().map(|&t| w * (n0 + t)));
+        for (o, &t) in out.iter_mut().zip(t) {
+            *o = w * (n0 + t);
+        }
         return true;
     }
     let mut terms: [(f64, &[f64]); 4] = [(0.0, &[]); 4];
@@ -438,15 +429,15 @@ fn one_pass(o: &Output, fm: &ForceModel, block: &Block, data: &mut Vec<f64>) -> 
         }
     }
     match o.terms.len() {
-        1 => sum_terms::<1>(o.constant, &terms, len, data),
-        2 => sum_terms::<2>(o.constant, &terms, len, data),
-        3 => sum_terms::<3>(o.constant, &terms, len, data),
-        _ => sum_terms::<4>(o.constant, &terms, len, data),
+        1 => sum_terms::<1>(o.constant, &terms, len, out),
+        2 => sum_terms::<2>(o.constant, &terms, len, out),
+        3 => sum_terms::<3>(o.constant, &terms, len, out),
+        _ => sum_terms::<4>(o.constant, &terms, len, out),
     }
     true
 }
 
-/// Append `c + Σ_k a_k x_k` (or without `c`), summed left to right, for
+/// Write `c + Σ_k a_k x_k` (or without `c`), summed left to right, for
 /// the first `N` of `terms` over `len` samples (one zipped pass along time,
 /// which the compiler vectorises).
 #[inline(always)]
@@ -454,29 +445,39 @@ fn sum_terms<const N: usize>(
     constant: Option<f64>,
     terms: &[(f64, &[f64]); 4],
     len: usize,
-    data: &mut Vec<f64>,
+    out: &mut [f64],
 ) {
     let [(a0, x0), (a1, x1), (a2, x2), (a3, x3)] = terms.map(|(a, x)| (a, &x[..x.len().min(len)]));
     // One zipped pass per shape; `$head` is the first term (plus the
     // constant), kept out of the loop's branches so the pass vectorises.
     macro_rules! pass {
         ($v0:ident => $head:expr) => {
+            let put = |(o, v): (&mut f64, f64)| *o = v;
             match N {
-                1 => data.extend(x0.iter().map(|&$v0| $head)),
-                2 => data.extend(x0.iter().zip(x1).map(|(&$v0, &v1)| $head + a1 * v1)),
-                3 => data.extend(
-                    x0.iter()
-                        .zip(x1)
-                        .zip(x2)
-                        .map(|((&$v0, &v1), &v2)| $head + a1 * v1 + a2 * v2),
-                ),
-                _ => data.extend(
-                    x0.iter()
-                        .zip(x1)
-                        .zip(x2)
-                        .zip(x3)
-                        .map(|(((&$v0, &v1), &v2), &v3)| $head + a1 * v1 + a2 * v2 + a3 * v3),
-                ),
+                1 => out.iter_mut().zip(x0.iter().map(|&$v0| $head)).for_each(put),
+                2 => out
+                    .iter_mut()
+                    .zip(x0.iter().zip(x1).map(|(&$v0, &v1)| $head + a1 * v1))
+                    .for_each(put),
+                3 => out
+                    .iter_mut()
+                    .zip(
+                        x0.iter()
+                            .zip(x1)
+                            .zip(x2)
+                            .map(|((&$v0, &v1), &v2)| $head + a1 * v1 + a2 * v2),
+                    )
+                    .for_each(put),
+                _ => out
+                    .iter_mut()
+                    .zip(
+                        x0.iter()
+                            .zip(x1)
+                            .zip(x2)
+                            .zip(x3)
+                            .map(|(((&$v0, &v1), &v2), &v3)| $head + a1 * v1 + a2 * v2 + a3 * v3),
+                    )
+                    .for_each(put),
             }
         };
     }

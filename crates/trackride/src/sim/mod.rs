@@ -7,13 +7,17 @@ pub mod forces;
 pub mod linear;
 pub mod nonlinear;
 pub mod road;
+pub mod sink;
 mod targets;
 
 pub use channels::{Channel, ChannelKind};
+pub use sink::{ChannelInfo, ChannelSink, Fanout, Recording, Rows, RunPlan};
 pub use forces::{ForceModel, Kinematics, NonlinearOptions};
 pub use linear::LinearDiscretization;
 pub use nonlinear::{StepStats, Tolerances};
 pub use road::{RoadCursor, RoadInput, RoadSamples, WheelbaseDelay};
+
+use std::ops::ControlFlow;
 
 use serde::Serialize;
 use thiserror::Error;
@@ -112,7 +116,35 @@ pub struct Response {
     pub warnings: Vec<String>,
 }
 
+/// How a run went, without its samples (what [`Simulator::run_to`] returns
+/// beside what its sink kept).
+#[derive(Clone, Debug, Serialize)]
+pub struct RunReport {
+    /// Samples made.
+    pub samples: usize,
+    /// Solver and statistics.
+    pub solver: SolverReport,
+    /// Time the front wheel reaches the course start, s.
+    pub course_entry_time_s: f64,
+    /// Time the rear wheel leaves the course end, s.
+    pub course_exit_time_s: f64,
+    /// Things the user should know (the run left the course, …).
+    pub warnings: Vec<String>,
+}
+
 impl Response {
+    /// The response of a run whose rows were kept in `recording`.
+    pub fn from_recording(recording: Recording, report: RunReport) -> Self {
+        Self {
+            time_s: recording.time_s,
+            channels: recording.channels,
+            solver: report.solver,
+            course_entry_time_s: report.course_entry_time_s,
+            course_exit_time_s: report.course_exit_time_s,
+            warnings: report.warnings,
+        }
+    }
+
     /// No samples, no channels (a buffer for [`Simulator::run_into`]).
     pub fn empty() -> Self {
         Self {
@@ -193,6 +225,13 @@ pub enum SimError {
         steps_needed: f64,
         /// The step budget of the run ([`nonlinear::step_budget`]).
         budget: usize,
+    },
+    /// The run's [`ChannelSink`] asked it to stop (it keeps its reason,
+    /// e.g. a file that could not be written).
+    #[error("the run was stopped by its output at sample {samples}")]
+    Stopped {
+        /// Samples made before it stopped.
+        samples: usize,
     },
     /// Static equilibrium failed.
     #[error(transparent)]
@@ -442,6 +481,8 @@ pub struct Simulator<'v> {
     /// Every output of the vehicle ([`crate::model::outputs::all`]).
     outputs: Vec<Output>,
     select: Option<Vec<String>>,
+    /// The recorded channels, in order.
+    channels: Vec<ChannelInfo>,
 }
 
 impl<'v> Simulator<'v> {
@@ -477,11 +518,13 @@ impl<'v> Simulator<'v> {
     ) -> Result<Self, SimError> {
         let outputs = outputs::all(vehicle, model);
         // Validate the names now rather than at the first run.
-        Recorder::new(&outputs, 0, channels).map_err(|bad| SimError::BadSetting {
-            name: "channels",
-            value: f64::NAN,
-            reason: format!("no channel called {bad:?}"),
-        })?;
+        let recorded = Recorder::new(&outputs, channels)
+            .map_err(|bad| SimError::BadSetting {
+                name: "channels",
+                value: f64::NAN,
+                reason: format!("no channel called {bad:?}"),
+            })?
+            .info;
         let statics = statics::solve(vehicle, model)?;
         let fm = ForceModel::new(model, &statics);
         let march = match solver {
@@ -502,12 +545,45 @@ impl<'v> Simulator<'v> {
             march,
             outputs,
             select: channels.map(|c| c.iter().map(|s| s.to_string()).collect()),
+            channels: recorded,
         })
     }
 
     /// Output step, s.
     pub fn dt_s(&self) -> f64 {
         self.dt_s
+    }
+
+    /// The channels a run records, in order.
+    pub fn channels(&self) -> &[ChannelInfo] {
+        &self.channels
+    }
+
+    /// The plan of a run over `road` at `speed_mps` for `duration_s` (what
+    /// [`Simulator::run_to`] gives its sink at the start): the channels,
+    /// the time grid and the course's entry and exit times.
+    ///
+    /// # Errors
+    /// As [`Simulator::run`], for the settings.
+    pub fn plan(
+        &self,
+        road: &RoadInput<'_>,
+        speed_mps: f64,
+        duration_s: f64,
+    ) -> Result<RunPlan<'_>, SimError> {
+        let settings = self.check_run(road, speed_mps, duration_s)?;
+        Ok(self.plan_of(road, &settings))
+    }
+
+    /// The plan of a checked run.
+    fn plan_of(&self, road: &RoadInput<'_>, settings: &RunSettings) -> RunPlan<'_> {
+        RunPlan {
+            channels: &self.channels,
+            n_samples: (settings.duration_s / settings.dt_s).round() as usize + 1,
+            dt_s: settings.dt_s,
+            course_entry_time_s: road.course_entry_time_s(),
+            course_exit_time_s: road.course_exit_time_s(),
+        }
     }
 
     /// The settings of a run over `road` at `speed_mps` for `duration_s`,
@@ -570,8 +646,40 @@ impl<'v> Simulator<'v> {
         duration_s: f64,
         progress: &mut dyn FnMut(f64),
     ) -> Result<Response, SimError> {
+        self.run_recorded(road, speed_mps, duration_s, Recording::new(), progress)
+    }
+
+    /// Drive over `road` as [`Simulator::run`] does, pushing every block of
+    /// output rows to `sink` as the march makes them instead of keeping
+    /// them: memory does not grow with `duration_s` (beyond what the sink
+    /// keeps).
+    ///
+    /// # Errors
+    /// As [`Simulator::run`]; [`SimError::Stopped`] when the sink stops the
+    /// run.
+    pub fn run_to(
+        &self,
+        road: &RoadInput<'_>,
+        speed_mps: f64,
+        duration_s: f64,
+        sink: &mut dyn ChannelSink,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<RunReport, SimError> {
         let settings = self.check_run(road, speed_mps, duration_s)?;
-        run_on(self, road, &settings, None, progress)
+        run_on(self, road, &settings, sink, progress)
+    }
+
+    /// [`Simulator::run`] into `recording`.
+    fn run_recorded(
+        &self,
+        road: &RoadInput<'_>,
+        speed_mps: f64,
+        duration_s: f64,
+        mut recording: Recording,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<Response, SimError> {
+        let report = self.run_to(road, speed_mps, duration_s, &mut recording, progress)?;
+        Ok(Response::from_recording(recording, report))
     }
 
     /// As [`Simulator::run`], writing into `out` and reusing the sample
@@ -589,11 +697,9 @@ impl<'v> Simulator<'v> {
         out: &mut Response,
         progress: &mut dyn FnMut(f64),
     ) -> Result<(), SimError> {
-        let mut recycled = std::mem::replace(out, Response::empty());
-        let result = self
-            .check_run(road, speed_mps, duration_s)
-            .and_then(|settings| run_on(self, road, &settings, Some(&mut recycled), progress));
-        *out = result?;
+        let old = std::mem::replace(out, Response::empty());
+        let recording = Recording::reusing(old.time_s, old.channels);
+        *out = self.run_recorded(road, speed_mps, duration_s, recording, progress)?;
         Ok(())
     }
 }
@@ -620,49 +726,79 @@ enum March {
 }
 
 /// What a time march writes into: the block of primitives, the recorder
-/// and the time grid, with the progress callback.
-struct Sink<'a, 'p> {
+/// that turns it into channel values, the block's times, the sink the rows
+/// go to, and the progress callback.
+struct Outlet<'a, 'p> {
     block: Block,
     rec: Recorder,
-    time_s: Vec<f64>,
+    /// Times of the samples in the block.
+    times: Vec<f64>,
+    /// Samples made (pushed into a block) so far.
+    made: usize,
+    /// Time of the last sample made, s.
+    last_t: f64,
     n_samples: usize,
     report_every: usize,
+    sink: &'a mut dyn ChannelSink,
+    /// The sink asked to stop.
+    stopped: bool,
     progress: &'a mut (dyn FnMut(f64) + 'p),
 }
 
-impl Sink<'_, '_> {
-    /// Sample `k` (at `t`) was pushed into the block: record the time,
-    /// complete and flush a full block (or the last one) in the linear model,
-    /// report progress.
+impl Outlet<'_, '_> {
+    /// Count sample `k` (at `t`), just pushed into the block.
+    fn made(&mut self, t: f64) {
+        if self.made % self.report_every == 0 {
+            (self.progress)(self.made as f64 / self.n_samples as f64);
+        }
+        self.times.push(t);
+        self.made += 1;
+        self.last_t = t;
+    }
+
+    /// Compute the block's channels and give its rows to the sink.
+    fn deliver(&mut self, fm: &ForceModel) {
+        let len = self.block.len;
+        if len == 0 {
+            return;
+        }
+        self.rec.flush(fm, &mut self.block);
+        if !self.stopped {
+            let rows = self.rec.rows(self.made - len, &self.times[..len]);
+            self.stopped = self.sink.push(&rows).is_break();
+        }
+        self.times.clear();
+    }
+
+    /// Sample `k` (at `t`) was pushed into the block: count it, and
+    /// complete and deliver a full block (or the last one) in the linear
+    /// model.
     fn pushed_linear(
         &mut self,
-        k: usize,
         t: f64,
         fm: &ForceModel,
         disc: &LinearDiscretization,
         elements: &[usize],
     ) {
-        self.time_s.push(t);
-        if self.block.is_full() || k + 1 == self.n_samples {
+        self.made(t);
+        if self.block.is_full() || self.made == self.n_samples {
             self.block.complete_linear(fm, disc.minv_cr(), elements);
-            self.rec.flush(fm, &mut self.block);
-        }
-        if k % self.report_every == 0 {
-            (self.progress)(k as f64 / self.n_samples as f64);
+            self.deliver(fm);
         }
     }
 }
 
-/// The time march of [`Simulator::run`], settings checked.
+/// The time march of [`Simulator::run_to`], settings checked.
 fn run_on(
     sim: &Simulator<'_>,
     road: &RoadInput<'_>,
     settings: &RunSettings,
-    recycle: Option<&mut Response>,
+    sink: &mut dyn ChannelSink,
     progress: &mut dyn FnMut(f64),
-) -> Result<Response, SimError> {
+) -> Result<RunReport, SimError> {
     let fm = &sim.fm;
-    let n_samples = (settings.duration_s / settings.dt_s).round() as usize + 1;
+    let plan = sim.plan_of(road, settings);
+    let n_samples = plan.n_samples;
     let dt = settings.dt_s;
     if let March::Nonlinear {
         options,
@@ -671,21 +807,33 @@ fn run_on(
     {
         check_stiffness(fm, options, tolerances, (n_samples - 1) as f64 * dt)?;
     }
-    let (rec, time_s) = recorder(sim, n_samples, recycle);
-    let mut sink = Sink {
+    let names: Option<Vec<&str>> = sim
+        .select
+        .as_ref()
+        .map(|v| v.iter().map(String::as_str).collect());
+    let rec = Recorder::new(&sim.outputs, names.as_deref())
+        .expect("channel names checked in Simulator::new");
+    if sink.start(&plan) == ControlFlow::Break(()) {
+        return Err(SimError::Stopped { samples: 0 });
+    }
+    let mut out = Outlet {
         block: Block::new(fm.n_dofs(), road.n_stations(), fm.n_elements()),
         rec,
-        time_s,
+        times: Vec::with_capacity(BLOCK),
+        made: 0,
+        last_t: 0.0,
         n_samples,
         report_every: (n_samples / 100).max(1),
+        sink,
+        stopped: false,
         progress,
     };
     let solver = match &sim.march {
         March::Linear(disc) => {
             if disc.batched() {
-                march_linear_batched(fm, disc, road, dt, &mut sink);
+                march_linear_batched(fm, disc, road, dt, &mut out);
             } else {
-                march_linear(fm, disc, road, dt, &mut sink);
+                march_linear(fm, disc, road, dt, &mut out);
             }
             SolverReport::Linear { dt_s: dt }
         }
@@ -695,47 +843,14 @@ fn run_on(
         } => SolverReport::Nonlinear {
             options,
             tolerances,
-            stats: march_nonlinear(fm, options, tolerances, road, dt, &mut sink)?,
+            stats: march_nonlinear(fm, options, tolerances, road, dt, &mut out)?,
         },
     };
-    (sink.progress)(1.0);
-    finish(road, sink, solver)
-}
-
-/// The recorder of a run and its empty time grid, reusing the buffers of
-/// `recycle` when given.
-fn recorder(
-    sim: &Simulator<'_>,
-    n_samples: usize,
-    recycle: Option<&mut Response>,
-) -> (Recorder, Vec<f64>) {
-    let names: Option<Vec<&str>> = sim
-        .select
-        .as_ref()
-        .map(|v| v.iter().map(String::as_str).collect());
-    let (rec, time_s) = match recycle {
-        Some(old) => {
-            let mut time_s = std::mem::take(&mut old.time_s);
-            time_s.clear();
-            time_s.reserve(n_samples);
-            let buffers = std::mem::take(&mut old.channels)
-                .into_iter()
-                .map(|c| c.data)
-                .collect();
-            (
-                Recorder::with_buffers(&sim.outputs, n_samples, names.as_deref(), buffers),
-                time_s,
-            )
-        }
-        None => (
-            Recorder::new(&sim.outputs, n_samples, names.as_deref()),
-            Vec::with_capacity(n_samples),
-        ),
-    };
-    (
-        rec.expect("channel names checked in Simulator::new"),
-        time_s,
-    )
+    if out.stopped {
+        return Err(SimError::Stopped { samples: out.made });
+    }
+    (out.progress)(1.0);
+    finish(road, &out, solver)
 }
 
 /// The linear march, one step at a time: `x_{k+1} = Φ x_k + (Γ₁ − Γ₂) r_k + Γ₂ r_{k+1}`.
@@ -744,7 +859,7 @@ fn march_linear(
     disc: &LinearDiscretization,
     road: &RoadInput<'_>,
     dt: f64,
-    sink: &mut Sink<'_, '_>,
+    sink: &mut Outlet<'_, '_>,
 ) {
     let (n, m) = (fm.n_dofs(), road.n_stations());
     let elements = sink.rec.needed_elements(fm);
@@ -756,6 +871,9 @@ fn march_linear(
     let mut cursor = road.cursor();
     cursor.eval(0.0, &mut r0, &mut rd0);
     for k in 0..sink.n_samples {
+        if sink.stopped {
+            return;
+        }
         let t = k as f64 * dt;
         if k > 0 {
             cursor.eval(t, &mut r1, &mut rd1);
@@ -766,7 +884,7 @@ fn march_linear(
         }
         // q and p now; q̇, forces and q̈ along time per block.
         sink.block.push(&x[..n], &x[n..], None, &r0, &rd0, None);
-        sink.pushed_linear(k, t, fm, disc, &elements);
+        sink.pushed_linear(t, fm, disc, &elements);
     }
 }
 
@@ -778,7 +896,7 @@ fn march_linear_batched(
     disc: &LinearDiscretization,
     road: &RoadInput<'_>,
     dt: f64,
-    sink: &mut Sink<'_, '_>,
+    sink: &mut Outlet<'_, '_>,
 ) {
     let (n, m) = (fm.n_dofs(), road.n_stations());
     let ns = 2 * n;
@@ -790,7 +908,7 @@ fn march_linear_batched(
     let mut rds = vec![0.0; (BLOCK + 1) * m];
     let mut u = vec![0.0; BLOCK * ns];
     let mut k0 = 0;
-    while k0 < sink.n_samples {
+    while k0 < sink.n_samples && !sink.stopped {
         let len = BLOCK.min(sink.n_samples - k0);
         for j in 0..len {
             let t = (k0 + j) as f64 * dt;
@@ -817,7 +935,7 @@ fn march_linear_batched(
                 &rds[slot],
                 None,
             );
-            sink.pushed_linear(k, k as f64 * dt, fm, disc, &elements);
+            sink.pushed_linear(k as f64 * dt, fm, disc, &elements);
         }
         roads.copy_within(len * m..(len + 1) * m, 0);
         rds.copy_within(len * m..(len + 1) * m, 0);
@@ -836,13 +954,12 @@ fn march_nonlinear(
     tolerances: Tolerances,
     road: &RoadInput<'_>,
     dt: f64,
-    sink: &mut Sink<'_, '_>,
+    sink: &mut Outlet<'_, '_>,
 ) -> Result<StepStats, SimError> {
     let n = fm.n_dofs();
     let n_samples = sink.n_samples;
     let mut sys = nonlinear::System::new(fm, road, options);
     let mut dy = vec![0.0; 2 * n];
-    let mut count = 0usize;
     let t_end = (n_samples - 1) as f64 * dt;
     let breaks = road.slope_break_times_s(t_end);
     let result = nonlinear::integrate(
@@ -853,45 +970,38 @@ fn march_nonlinear(
         n_samples,
         &breaks,
         |sys, t, y| {
+            if sink.stopped {
+                return;
+            }
             sys.rhs(t, y, &mut dy);
             let (q, qd) = y.split_at(n);
             sink.block
                 .push(q, qd, Some(&dy[n..]), &sys.r, &sys.rd, Some(&sys.tension));
+            sink.made(t);
             if sink.block.is_full() {
-                sink.rec.flush(sys.fm, &mut sink.block);
+                sink.deliver(sys.fm);
             }
-            sink.time_s.push(t);
-            if count % sink.report_every == 0 {
-                (sink.progress)(count as f64 / n_samples as f64);
-            }
-            count += 1;
         },
     );
-    let stats = result
-        .map_err(|stall| stall_error(fm, options, &stall, t_end, sink.time_s.len(), n_samples))?;
-    sink.rec.flush(fm, &mut sink.block);
+    let stats =
+        result.map_err(|stall| stall_error(fm, options, &stall, t_end, sink.made, n_samples))?;
+    sink.deliver(fm);
     Ok(stats)
 }
 
-/// The response of a finished march, with the warnings about the course.
+/// The report of a finished march, with the warnings about the course.
 ///
 /// # Errors
 /// [`SimError::Incomplete`] when fewer samples than wanted were made.
 fn finish(
     road: &RoadInput<'_>,
-    sink: Sink<'_, '_>,
+    out: &Outlet<'_, '_>,
     solver: SolverReport,
-) -> Result<Response, SimError> {
-    let Sink {
-        rec,
-        time_s,
-        n_samples,
-        ..
-    } = sink;
+) -> Result<RunReport, SimError> {
     let mut warnings = Vec::new();
     let entry = road.course_entry_time_s();
     let exit = road.course_exit_time_s();
-    let t_end = time_s.last().copied().unwrap_or(0.0);
+    let t_end = out.last_t;
     if t_end > exit {
         warnings.push(format!(
             "the run leaves the course: the rear wheel passes the course end ({:.1} m) at t = {exit:.2} s, before the end of the run at {t_end:.2} s; flat ground after it",
@@ -901,17 +1011,15 @@ fn finish(
     if t_end <= entry {
         warnings.push(format!("the run ends at {t_end:.2} s, before the front wheel reaches the course at {entry:.2} s"));
     }
-    if time_s.len() != n_samples {
-        let t_reached_s = time_s.last().copied().unwrap_or(0.0);
+    if out.made != out.n_samples {
         return Err(SimError::Incomplete {
-            t_reached_s,
-            samples: time_s.len(),
-            wanted: n_samples,
+            t_reached_s: t_end,
+            samples: out.made,
+            wanted: out.n_samples,
         });
     }
-    Ok(Response {
-        time_s,
-        channels: rec.channels,
+    Ok(RunReport {
+        samples: out.made,
         solver,
         course_entry_time_s: entry,
         course_exit_time_s: exit,

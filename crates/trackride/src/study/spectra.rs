@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 use crate::dsp::{self, DspError, Psd, Spectrum, SpectrumPlan, WelchConfig};
-use crate::metrics::Window;
+use crate::metrics::{Window, has_spectra};
 use crate::sim::{ChannelKind, Response};
 
 /// The spectra of one channel.
@@ -40,24 +40,43 @@ pub fn dominant_frequency(p: &Psd) -> f64 {
 pub fn channel_spectra(r: &Response, window: Window) -> Result<Vec<ChannelSpectra>, DspError> {
     let (i0, i1) = window.indices(&r.time_s);
     let fs = 1.0 / (r.time_s[1] - r.time_s[0]);
-    let cfg = WelchConfig::default();
     let mut plan = SpectrumPlan::new(i1 - i0, fs, dsp::Window::Hann)?;
     let mut out = Vec::new();
-    for c in r
-        .channels
-        .iter()
-        .filter(|c| matches!(c.kind, ChannelKind::Acceleration | ChannelKind::AngularRate))
-    {
-        let psd = dsp::psd(&c.data[i0..i1], fs, &cfg)?;
-        let amplitude = plan.amplitude(&c.data[i0..i1])?;
-        out.push(ChannelSpectra {
-            name: c.name.clone(),
-            unit: c.unit(),
-            kind: c.kind,
-            dominant_hz: dominant_frequency(&psd),
-            psd,
-            amplitude,
-        });
+    for c in r.channels.iter().filter(|c| has_spectra(c.kind)) {
+        out.push(one_channel_spectra(
+            &c.name,
+            c.kind,
+            &c.data[i0..i1],
+            fs,
+            &mut plan,
+        )?);
     }
     Ok(out)
+}
+
+/// [`ChannelSpectra`] of one channel's samples `x` over a window (what
+/// [`channel_spectra`] computes for each channel) sampled at `fs_hz`, the
+/// amplitude spectrum through `plan` (made for `x.len()` samples at
+/// `fs_hz`, Hann).
+///
+/// # Errors
+/// [`DspError`] when `x` is too short for the Welch segments or not as
+/// long as the plan.
+pub fn one_channel_spectra(
+    name: &str,
+    kind: ChannelKind,
+    x: &[f64],
+    fs_hz: f64,
+    plan: &mut SpectrumPlan,
+) -> Result<ChannelSpectra, DspError> {
+    let psd = dsp::psd(x, fs_hz, &WelchConfig::default())?;
+    let amplitude = plan.amplitude(x)?;
+    Ok(ChannelSpectra {
+        name: name.to_string(),
+        unit: kind.unit(),
+        kind,
+        dominant_hz: dominant_frequency(&psd),
+        psd,
+        amplitude,
+    })
 }

@@ -48,6 +48,11 @@ pub struct StudyArgs {
     /// Write into an existing folder trackride did not create (its files are kept).
     #[arg(long)]
     pub force: bool,
+    /// Format of the result tables: csv, or parquet (variants.parquet,
+    /// pareto.parquet and sensitivity.parquet beside the CSV files;
+    /// variants.csv stays, as the journal --resume reads).
+    #[arg(long, value_enum, default_value_t = crate::columnar::Format::Csv)]
+    pub format: crate::columnar::Format,
 }
 
 /// The record that ties an output folder to the study that wrote it.
@@ -211,7 +216,10 @@ pub fn run(args: &StudyArgs, vehicle_option: Option<&PathBuf>) -> Result<()> {
     let summary = summarise(
         &spec, &channels, &variants, &res, &baseline, n_done, &evaluator, t0,
     );
-    let files = files(&spec, &variants, &res, &baseline, &summary, &evaluator)?;
+    let mut files = files(&spec, &variants, &res, &baseline, &summary, &evaluator)?;
+    if args.format == crate::columnar::Format::Parquet {
+        files.extend(parquet_tables(&files, &identity)?);
+    }
     let refs: Vec<(&str, &[u8])> = files.iter().map(|(n, b)| (n.as_str(), &b[..])).collect();
     out.write_all(&refs)?;
     for note in out.finish()? {
@@ -456,6 +464,26 @@ fn files(
         files.push(("best.toml".to_string(), text.into_bytes()));
     }
     Ok(files)
+}
+
+/// The result tables (`variants`, `pareto`, `sensitivity`) of `files` as
+/// Parquet ([`crate::columnar::csv_to_parquet`]), with the study's
+/// identity in their metadata.
+fn parquet_tables(
+    files: &[(String, Vec<u8>)],
+    identity: &Identity,
+) -> Result<Vec<(String, Vec<u8>)>> {
+    let settings = serde_json::to_string(identity)?;
+    let mut out = Vec::new();
+    for (name, bytes) in files {
+        if let Some(stem) = name.strip_suffix(".csv") {
+            out.push((
+                format!("{stem}.parquet"),
+                crate::columnar::csv_to_parquet(bytes, &settings)?,
+            ));
+        }
+    }
+    Ok(out)
 }
 
 /// `sensitivity.csv`: one row per criterion and parameter.

@@ -1,4 +1,8 @@
-//! `trackride simulate`: one run over a course; channels.csv and summary.json.
+//! `trackride simulate`: one run over a course; channels.csv (or
+//! channels.parquet), the spectra and summary.json, streamed as the run goes
+//! ([`stream`]) so memory does not grow with the run's length.
+
+mod stream;
 
 use std::path::PathBuf;
 
@@ -6,17 +10,20 @@ use anyhow::Result;
 use clap::Args;
 use serde::Serialize;
 use trackride::dsp;
-use trackride::metrics::{self, ChannelMetrics, Window};
-use trackride::sim::{self, ChannelKind, Response, RunSettings, SolverReport};
+use trackride::metrics::{ChannelMetrics, StreamingMetrics, Window, has_spectra};
+use trackride::sim::{
+    self, ChannelInfo, ChannelKind, Fanout, RunReport, RunSettings, SimError, SolverReport,
+};
 use trackride::study::course::LoadedCourse;
-use trackride::study::spectra::channel_spectra;
-use trackride::transmissibility::{self, PeakRatio};
+use trackride::transmissibility::PeakRatio;
 use trackride::{Model, Vehicle, units};
 
 use super::{UsageError, VehicleJson, fnv1a_hex, pretty_json, print_json};
+use crate::columnar::Format;
 use crate::output::OutputDir;
-use crate::simulation::{RunArgs, load_course, run_channels_with_progress};
+use crate::simulation::{RunArgs, load_course, progress_bar};
 use crate::table::{Align, Table};
+use stream::{DataWriter, SpectraSummary, WindowSpill};
 
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
@@ -39,10 +46,16 @@ pub struct SimulateArgs {
     /// `trackride channels`); default: every channel.
     #[arg(long, value_delimiter = ',', value_name = "NAME,...")]
     pub channels: Vec<String>,
+    /// Format of the channel and spectra files: csv (text) or parquet
+    /// (columnar, float64, compressed; units and settings in its metadata).
+    #[arg(long, value_enum, default_value_t = Format::Csv)]
+    pub format: Format,
 }
 
 /// Welch PSD and FFT amplitude spectrum of every acceleration and rate
-/// channel over the window, as CSV, and each channel's dominant frequency.
+/// channel over the window, as CSV, and each channel's dominant frequency:
+/// the in-memory reference of the streamed [`stream::write_spectra`].
+#[cfg(test)]
 pub struct SpectraFiles {
     pub psd_csv: Vec<u8>,
     pub spectrum_csv: Vec<u8>,
@@ -55,8 +68,9 @@ pub struct SpectraFiles {
 /// ([`trackride::study::spectra::channel_spectra`]), written in each
 /// channel's display unit (an angular rate's amplitude times the display
 /// scale `s`, its PSD times `s²`).
-pub fn spectra(r: &Response, window: Window) -> Result<SpectraFiles> {
-    let chans = channel_spectra(r, window)?;
+#[cfg(test)]
+pub fn spectra(r: &trackride::sim::Response, window: Window) -> Result<SpectraFiles> {
+    let chans = trackride::study::spectra::channel_spectra(r, window)?;
     let mut psd_csv = b"frequency [Hz]".to_vec();
     let mut spectrum_csv = b"frequency [Hz]".to_vec();
     for c in &chans {
@@ -135,23 +149,13 @@ fn cross_pair(
 }
 
 /// Coherence and H1 between two recorded channels over the window, as CSV,
-/// of the signals as written (each in its display unit, so |H1| is in
-/// `out unit / in unit` of channels.csv).
-fn cross_csv(r: &Response, window: Window, a: &str, b: &str) -> Result<(String, Vec<u8>)> {
-    let get = |n: &str| {
-        r.channel(n)
-            .ok_or_else(|| anyhow::anyhow!("channel `{n}` was not recorded"))
-    };
-    let (x, y) = (get(a)?, get(b)?);
-    let (i0, i1) = window.indices(&r.time_s);
-    // The two signals as channels.csv writes them (angular rates in deg/s).
-    let shown = |c: &trackride::sim::Channel| -> Vec<f64> {
-        c.data[i0..i1]
-            .iter()
-            .map(|&v| c.kind.to_display(v))
-            .collect()
-    };
-    let (xs, ys) = (shown(x), shown(y));
+/// of the signals as written (`xs`, `ys`: each in its display unit, so |H1|
+/// is in `out unit / in unit` of channels.csv), sampled at `fs_hz`.
+fn cross_csv(
+    (a, xs, xk): (&str, &[f64], ChannelKind),
+    (b, ys, yk): (&str, &[f64], ChannelKind),
+    fs_hz: f64,
+) -> Result<(String, Vec<u8>)> {
     // H1 = S_xy / S_xx and the coherence are 0/0 for an input that does
     // not move over the window.
     let (lo, hi) = xs
@@ -164,14 +168,13 @@ fn cross_csv(r: &Response, window: Window, a: &str, b: &str) -> Result<(String, 
             "--cross {a},{b}: `{a}` is constant over the metrics window, so coherence and H1 are undefined; choose an input channel that moves"
         );
     }
-    let fs = 1.0 / (r.time_s[1] - r.time_s[0]);
-    let cs = dsp::cross_spectra(&xs, &ys, fs, &dsp::WelchConfig::default())?;
+    let cs = dsp::cross_spectra(xs, ys, fs_hz, &dsp::WelchConfig::default())?;
     let coh = cs.coherence();
     let h = cs.h1();
     let mut out = format!(
         "frequency [Hz],coherence [-],H1 magnitude [{}/{}],H1 phase [deg]\n",
-        y.kind.display_unit(),
-        x.kind.display_unit()
+        yk.display_unit(),
+        xk.display_unit()
     )
     .into_bytes();
     for k in 0..cs.freq_hz.len() {
@@ -186,7 +189,7 @@ fn cross_csv(r: &Response, window: Window, a: &str, b: &str) -> Result<(String, 
             .as_bytes(),
         );
     }
-    Ok((format!("cross_{}_{}.csv", x.name, y.name), out))
+    Ok((format!("cross_{a}_{b}.csv"), out))
 }
 
 pub fn run(
@@ -208,23 +211,22 @@ pub fn run(
         .iter()
         .map(|spec| cross_pair(spec, &known, select))
         .collect::<Result<_, _>>()?;
-    let recorded: Vec<&(String, String, ChannelKind)> = known
-        .iter()
-        .filter(|c| select.is_none_or(|sel| sel.contains(&c.0.as_str())))
-        .collect();
-    let spectra_channels = recorded
-        .iter()
-        .filter(|c| matches!(c.2, ChannelKind::Acceleration | ChannelKind::AngularRate))
-        .count();
-    args.run
-        .check_memory(recorded.len(), spectra_channels, true)?;
-    let mut out = OutputDir::prepare(&args.out, args.force)?;
-    let mut response =
-        run_channels_with_progress(vehicle, &model, &loaded.course, &settings, select)?;
-    let window = Window::default_for(&response);
-    response.warnings.extend(window.short_warning());
-    // Everything is computed before anything is written: a run refused
-    // here leaves no file (and the folder it made is removed).
+    let sim = sim::Simulator::new(vehicle, &model, settings.dt_s, settings.solver, select)?;
+    let road = sim::RoadInput::new(vehicle, &loaded.course, settings.speed_mps);
+    let plan = sim.plan(&road, settings.speed_mps, settings.duration_s)?;
+    let channels = plan.channels.to_vec();
+    let spilled = stream::spilled_channels(&channels, &cross);
+    args.run.check_streamed_memory(
+        spilled
+            .iter()
+            .any(|&i| has_spectra(channels[i].kind))
+            .then_some(Window::for_plan(&plan).plan_indices(&plan))
+            .map_or(0, |(i0, i1)| i1 - i0),
+    )?;
+    let window = Window::for_plan(&plan);
+    let (i0, i1) = window.plan_indices(&plan);
+    // A window too short for the metrics or the spectra is refused before
+    // the run, as it would be after it.
     let too_short = |e: anyhow::Error| -> anyhow::Error {
         UsageError(format!(
             "--duration {} at --speed-kmh {}: the metrics window {:.3}–{:.3} s is too short to evaluate ({e:#}); run longer",
@@ -232,35 +234,117 @@ pub fn run(
         ))
         .into()
     };
-    let m = metrics::channel_metrics(&response, window).map_err(|e| too_short(e.into()))?;
+    let n_window = i1 - i0;
+    if n_window < 2 {
+        return Err(too_short(
+            dsp::DspError::TooShort {
+                needed: 2,
+                got: n_window,
+            }
+            .into(),
+        ));
+    }
+    if channels.iter().any(|c| has_spectra(c.kind)) {
+        dsp::WelchConfig::default()
+            .segmentation(n_window)
+            .map_err(|e| too_short(e.into()))?;
+    }
+    let fs_hz = 1.0 / plan.dt_s;
+    let settings_json = serde_json::to_string(&FileSettings::new(
+        vehicle,
+        &loaded,
+        &settings,
+        plan.n_samples,
+    ))?;
+    let mut out = OutputDir::prepare(&args.out, args.force)?;
+    let data_name = format!("channels.{}", args.format.extension());
+    let mut writer = DataWriter::new(
+        out.stream(&data_name)?,
+        args.format,
+        &channels,
+        &settings_json,
+    )?;
+    let mut metrics = StreamingMetrics::new(false);
+    let mut spill = WindowSpill::new(out.scratch("window.samples")?, spilled.clone());
+    let bar = progress_bar(&loaded.course.name);
+    let mut progress = |f: f64| {
+        if let Some(b) = &bar {
+            b.set_position((f * 1000.0) as u64);
+        }
+    };
+    let mut sinks = Fanout(vec![&mut writer, &mut metrics, &mut spill]);
+    let result = sim.run_to(
+        &road,
+        settings.speed_mps,
+        settings.duration_s,
+        &mut sinks,
+        &mut progress,
+    );
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let mut report = match result {
+        Ok(r) => r,
+        Err(SimError::Stopped { .. }) => {
+            return Err(writer
+                .take_error()
+                .or_else(|| spill.take_error())
+                .unwrap_or_else(|| anyhow::anyhow!("the run was stopped by its output")));
+        }
+        Err(e) => return Err(e.into()),
+    };
+    report.warnings.extend(window.short_warning());
+    let streamed = metrics.finish().map_err(|e| too_short(e.into()))?;
+    let ratios = peak_ratios(&streamed.metrics);
     // Shown and written in the display units (angular rates in deg/s).
-    let m: Vec<ChannelMetrics> = m.iter().map(ChannelMetrics::displayed).collect();
-    let sp = spectra(&response, window).map_err(too_short)?;
+    let m: Vec<ChannelMetrics> = streamed
+        .metrics
+        .iter()
+        .map(ChannelMetrics::displayed)
+        .collect();
+    let spilled_info: Vec<ChannelInfo> = spilled.iter().map(|&i| channels[i].clone()).collect();
+    let mut window_samples = spill.finish()?;
+    let (spectra_files, sp) = stream::write_spectra(
+        &mut out,
+        args.format,
+        &mut window_samples,
+        &spilled_info,
+        fs_hz,
+        &settings_json,
+    )
+    .map_err(|e| match e.downcast::<dsp::DspError>() {
+        Ok(d) => too_short(d.into()),
+        Err(e) => e,
+    })?;
     let mut cross_out = Vec::new();
     for (a, b) in &cross {
-        cross_out.push(cross_csv(&response, window, a, b)?);
+        let (xs, xk) = stream::spilled_shown(&mut window_samples, &spilled_info, a)?;
+        let (ys, yk) = stream::spilled_shown(&mut window_samples, &spilled_info, b)?;
+        cross_out.push(cross_csv((a, &xs, xk), (b, &ys, yk), fs_hz)?);
     }
-    out.write("channels.csv", &channels_csv(&response))?;
-    out.write_all(&[
-        ("psd.csv", sp.psd_csv.as_slice()),
-        ("spectrum.csv", sp.spectrum_csv.as_slice()),
-    ])?;
+    drop(window_samples);
+    // Everything is computed: the files go in place.
+    out.commit(writer.finish()?)?;
+    let ext = args.format.extension();
+    out.commit(spectra_files.psd)?;
+    out.commit(spectra_files.spectrum)?;
     let mut cross_files = Vec::new();
     for (name, bytes) in &cross_out {
         out.write(name, bytes)?;
         cross_files.push(name.clone());
     }
-    let ratios = peak_ratios(&response, window);
     let summary = SummaryJson::new(SummaryInput {
         vehicle,
         vehicle_text,
         vehicle_label,
         course: &loaded,
         settings: &settings,
-        response: &response,
+        report: &report,
+        channels: &channels,
         window,
         metrics: &m,
         spectra: &sp,
+        format: args.format,
         cross_files: &cross_files,
         ratios: &ratios,
     })?;
@@ -271,14 +355,50 @@ pub fn run(
     if args.json {
         return print_json(&summary);
     }
-    print_summary(vehicle, &loaded, &settings, &response, window, &m);
+    print_summary(vehicle, &loaded, &settings, &report, &data_name, window, &m);
     print_spectra_and_ratios(&sp, &ratios);
     let extra: String = cross_files.iter().map(|f| format!(", {f}")).collect();
     outln!(
-        "\nwrote channels.csv, summary.json, psd.csv, spectrum.csv{extra} in {}",
+        "\nwrote {data_name}, summary.json, psd.{ext}, spectrum.{ext}{extra} in {}",
         out.path().display()
     );
     Ok(())
+}
+
+/// The run's settings as a data file's metadata records them.
+#[derive(Serialize)]
+struct FileSettings<'a> {
+    vehicle: &'a str,
+    course: &'a str,
+    speed_kmh: f64,
+    speed_mps: f64,
+    duration_s: f64,
+    dt_s: f64,
+    samples: usize,
+    solver: &'static str,
+}
+
+impl<'a> FileSettings<'a> {
+    fn new(
+        vehicle: &'a Vehicle,
+        course: &'a LoadedCourse,
+        settings: &RunSettings,
+        samples: usize,
+    ) -> Self {
+        Self {
+            vehicle: &vehicle.name,
+            course: &course.course.name,
+            speed_kmh: units::mps_to_kmh(settings.speed_mps),
+            speed_mps: settings.speed_mps,
+            duration_s: settings.duration_s,
+            dt_s: settings.dt_s,
+            samples,
+            solver: match settings.solver {
+                sim::Solver::Linear => "linear",
+                sim::Solver::Nonlinear { .. } => "nonlinear",
+            },
+        }
+    }
 }
 
 /// Refuse a `--channels` name the vehicle has no channel of.
@@ -303,10 +423,11 @@ fn check_channel_names(
 /// input channel, and the ratio.
 type Ratio = (&'static str, &'static str, &'static str, PeakRatio);
 
-/// The paper's peak-to-peak ratios (Tables 11 and 12) over `window`; none
-/// when the input is still (a run that ends on the run-in) or not recorded.
-fn peak_ratios(response: &Response, window: Window) -> Vec<Ratio> {
-    let (i0, i1) = window.indices(&response.time_s);
+/// The paper's peak-to-peak ratios (Tables 11 and 12) from the window's
+/// metrics (SI); none when the input is still (a run that ends on the
+/// run-in) or not recorded.
+fn peak_ratios(m: &[ChannelMetrics]) -> Vec<Ratio> {
+    let pp = |n: &str| m.iter().find(|c| c.name == n).map(|c| c.stats.peak_to_peak);
     let mut ratios = Vec::new();
     for (label, output, input) in [
         (
@@ -320,7 +441,14 @@ fn peak_ratios(response: &Response, window: Window) -> Vec<Ratio> {
             "accel_hull_cg",
         ),
     ] {
-        if let Ok(pr) = transmissibility::peak_to_peak_ratio(response, output, input, i0, i1) {
+        if let (Some(po), Some(pi)) = (pp(output), pp(input))
+            && pi != 0.0
+        {
+            let pr = PeakRatio {
+                input_pp: pi,
+                output_pp: po,
+                ratio: po / pi,
+            };
             ratios.push((label, output, input, pr));
         }
     }
@@ -328,7 +456,7 @@ fn peak_ratios(response: &Response, window: Window) -> Vec<Ratio> {
 }
 
 /// The dominant PSD frequencies and the peak-to-peak ratios, as text.
-fn print_spectra_and_ratios(sp: &SpectraFiles, ratios: &[Ratio]) {
+fn print_spectra_and_ratios(sp: &SpectraSummary, ratios: &[Ratio]) {
     let dominant: Vec<String> = [
         ("hull CG", "accel_hull_cg"),
         ("seat", "accel_seat"),
@@ -389,26 +517,45 @@ pub fn list_channels(vehicle: &Vehicle, json: bool) -> Result<()> {
     Ok(())
 }
 
-/// `time [s],name [unit],…` then one row per sample (shortest round-trip
-/// floats), each channel in its display unit (angular rates in deg/s).
-pub fn channels_csv(r: &Response) -> Vec<u8> {
-    let mut out = Vec::with_capacity(r.time_s.len() * (r.channels.len() + 1) * 12);
-    out.extend_from_slice(b"time [s]");
-    for c in &r.channels {
-        out.extend_from_slice(format!(",{} [{}]", c.name, c.kind.display_unit()).as_bytes());
+/// `first,name [unit],…` and a newline: a CSV header of named columns with
+/// their units.
+fn push_header<'n>(out: &mut Vec<u8>, first: &str, columns: impl Iterator<Item = (&'n str, &'n str)>) {
+    out.extend_from_slice(first.as_bytes());
+    for (name, unit) in columns {
+        out.extend_from_slice(format!(",{name} [{unit}]").as_bytes());
     }
     out.push(b'\n');
+}
+
+/// A sample of channels.csv: `0` for zero, else the shortest round-trip
+/// float.
+fn push_csv_value(out: &mut Vec<u8>, buf: &mut ryu::Buffer, v: f64) {
+    if v == 0.0 {
+        out.push(b'0');
+    } else {
+        out.extend_from_slice(buf.format(v).as_bytes());
+    }
+}
+
+/// `time [s],name [unit],…` then one row per sample (shortest round-trip
+/// floats), each channel in its display unit (angular rates in deg/s): the
+/// in-memory reference of the streamed [`stream::DataWriter`].
+#[cfg(test)]
+pub fn channels_csv(r: &trackride::sim::Response) -> Vec<u8> {
+    let mut out = Vec::with_capacity(r.time_s.len() * (r.channels.len() + 1) * 12);
+    push_header(
+        &mut out,
+        "time [s]",
+        r.channels
+            .iter()
+            .map(|c| (c.name.as_str(), c.kind.display_unit())),
+    );
     let mut buf = ryu::Buffer::new();
     for (k, t) in r.time_s.iter().enumerate() {
         out.extend_from_slice(buf.format(*t).as_bytes());
         for c in &r.channels {
             out.push(b',');
-            let v = c.kind.to_display(c.data[k]);
-            if v == 0.0 {
-                out.push(b'0');
-            } else {
-                out.extend_from_slice(buf.format(v).as_bytes());
-            }
+            push_csv_value(&mut out, &mut buf, c.kind.to_display(c.data[k]));
         }
         out.push(b'\n');
     }
@@ -560,8 +707,8 @@ impl<'a> MetricsJson<'a> {
 /// The spectra files and each channel's dominant frequency.
 #[derive(Serialize)]
 struct SpectraJson<'a> {
-    psd_file: &'static str,
-    spectrum_file: &'static str,
+    psd_file: String,
+    spectrum_file: String,
     method: &'static str,
     segment_len: usize,
     resolution_hz: f64,
@@ -595,11 +742,13 @@ struct SummaryInput<'a> {
     vehicle_label: &'a str,
     course: &'a LoadedCourse,
     settings: &'a RunSettings,
-    response: &'a Response,
+    report: &'a RunReport,
+    channels: &'a [ChannelInfo],
     window: Window,
     /// Metrics in the display units.
     metrics: &'a [ChannelMetrics],
-    spectra: &'a SpectraFiles,
+    spectra: &'a SpectraSummary,
+    format: Format,
     cross_files: &'a [String],
     ratios: &'a [Ratio],
 }
@@ -610,7 +759,8 @@ impl<'a> SummaryJson<'a> {
     /// # Errors
     /// When the vehicle's warnings cannot be computed (a modal analysis fails).
     fn new(i: SummaryInput<'a>) -> Result<Self> {
-        let (course, r, sp) = (i.course, i.response, i.spectra);
+        let (course, r, sp) = (i.course, i.report, i.spectra);
+        let ext = i.format.extension();
         Ok(Self {
             tool: format!("trackride {}", env!("CARGO_PKG_VERSION")),
             vehicle: VehicleJson::new(i.vehicle, i.vehicle_label, i.vehicle_text)?,
@@ -628,7 +778,7 @@ impl<'a> SummaryJson<'a> {
                 speed_mps: i.settings.speed_mps,
                 duration_s: i.settings.duration_s,
                 dt_s: i.settings.dt_s,
-                samples: r.time_s.len(),
+                samples: r.samples,
             },
             solver: SolverJson::of(&r.solver),
             linear_damping: i.vehicle.linear_damping.as_str(),
@@ -636,7 +786,7 @@ impl<'a> SummaryJson<'a> {
             course_exit_time_s: r.course_exit_time_s,
             window: i.window,
             warnings: &r.warnings,
-            channels: r
+            channels: i
                 .channels
                 .iter()
                 .map(|c| ChannelJson {
@@ -647,8 +797,8 @@ impl<'a> SummaryJson<'a> {
                 .collect(),
             metrics: i.metrics.iter().map(MetricsJson::of).collect(),
             spectra: SpectraJson {
-                psd_file: "psd.csv",
-                spectrum_file: "spectrum.csv",
+                psd_file: format!("psd.{ext}"),
+                spectrum_file: format!("spectrum.{ext}"),
                 method: "Welch, Hann window, 50 % overlap, linear detrend per segment, one-sided density",
                 segment_len: sp.segment_len,
                 resolution_hz: sp.resolution_hz,
@@ -682,7 +832,8 @@ fn print_summary(
     vehicle: &Vehicle,
     course: &LoadedCourse,
     settings: &RunSettings,
-    r: &Response,
+    r: &RunReport,
+    data_file: &str,
     window: Window,
     m: &[ChannelMetrics],
 ) {
@@ -779,10 +930,130 @@ fn print_summary(
     }
     out!("{}", t.render());
     outln!(
-        "({} channels in channels.csv; all metrics in summary.json)",
-        r.channels.len()
+        "({} channels in {data_file}; all metrics in summary.json)",
+        m.len()
     );
     for w in &r.warnings {
         outln!("warning: {w}");
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+    use trackride::metrics;
+
+    #[derive(Parser)]
+    struct Cli {
+        #[command(flatten)]
+        args: SimulateArgs,
+    }
+
+    /// `trackride simulate ARGS` into a fresh folder; the folder.
+    fn simulate(tag: &str, args: &[&str]) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!(
+            "trackride-simulate-stream-{tag}-{}",
+            std::process::id()
+        ));
+        let _ = std::fs::remove_dir_all(&dir);
+        let mut argv = vec!["simulate", "--out", dir.to_str().unwrap()];
+        argv.extend_from_slice(args);
+        let cli = Cli::parse_from(argv);
+        let v = Vehicle::bmp2();
+        run(&v, "", "bmp2 (embedded)", &cli.args).unwrap();
+        dir
+    }
+
+    /// The in-memory reference run of the same settings.
+    fn reference(course: &str, duration: f64, select: Option<&[&str]>) -> sim::Response {
+        let v = Vehicle::bmp2();
+        let m = Model::from_vehicle(&v);
+        let course = trackride::terrain::Course::builtin(course).unwrap();
+        let s = sim::Simulator::new(&v, &m, 1e-3, sim::Solver::Linear, select).unwrap();
+        let road = sim::RoadInput::new(&v, &course, 15.0 / 3.6);
+        s.run(&road, 15.0 / 3.6, duration, &mut |_| {}).unwrap()
+    }
+
+    /// The streamed files are byte for byte the reference's, and the
+    /// summary's metrics are the reference's metrics.
+    #[test]
+    fn streamed_files_equal_the_in_memory_reference() {
+        let dir = simulate("csv", &["--duration", "60"]);
+        let r = reference("sine-7m", 60.0, None);
+        let window = Window::default_for(&r);
+        let read = |n: &str| std::fs::read(dir.join(n)).unwrap();
+        assert!(read("channels.csv") == channels_csv(&r), "channels.csv");
+        let sp = spectra(&r, window).unwrap();
+        assert!(read("psd.csv") == sp.psd_csv, "psd.csv");
+        assert!(read("spectrum.csv") == sp.spectrum_csv, "spectrum.csv");
+        let summary: serde_json::Value = serde_json::from_slice(&read("summary.json")).unwrap();
+        let want = metrics::channel_metrics(&r, window).unwrap();
+        let got = summary["metrics"].as_array().unwrap();
+        assert_eq!(got.len(), want.len());
+        for (g, w) in got.iter().zip(&want) {
+            let w = w.displayed();
+            assert_eq!(g["name"], w.name.as_str());
+            assert_eq!(g["rms"].as_f64().unwrap(), w.stats.rms, "{}", w.name);
+            assert_eq!(g["max"].as_f64().unwrap(), w.stats.max, "{}", w.name);
+            assert_eq!(g["min"].as_f64().unwrap(), w.stats.min, "{}", w.name);
+        }
+        let dominant = summary["spectra"]["dominant_frequency_hz"].as_array().unwrap();
+        assert_eq!(dominant.len(), sp.dominant_hz.len());
+        for (g, (name, f)) in dominant.iter().zip(&sp.dominant_hz) {
+            assert_eq!(g["name"], name.as_str());
+            assert_eq!(g["frequency_hz"].as_f64().unwrap(), *f);
+        }
+        // No scratch file is left, and only the outputs are recorded.
+        let names: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert!(names.iter().all(|n| !n.contains("trackride-tmp")), "{names:?}");
+        let marker = std::fs::read_to_string(dir.join(crate::output::MARKER)).unwrap();
+        assert!(!marker.contains("samples"), "{marker}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// With a selection and a cross pair of a channel without spectra.
+    #[test]
+    fn streamed_selection_and_cross_equal_the_reference() {
+        let dir = simulate(
+            "cross",
+            &[
+                "--duration",
+                "20",
+                "--channels",
+                "susp_defl_L1,pitch_rate,accel_seat",
+                "--cross",
+                "susp_defl_L1,pitch_rate",
+            ],
+        );
+        let sel = ["susp_defl_L1", "pitch_rate", "accel_seat"];
+        let r = reference("sine-7m", 20.0, Some(&sel));
+        let window = Window::default_for(&r);
+        let read = |n: &str| std::fs::read(dir.join(n)).unwrap();
+        assert!(read("channels.csv") == channels_csv(&r));
+        let sp = spectra(&r, window).unwrap();
+        assert!(read("psd.csv") == sp.psd_csv);
+        assert!(read("spectrum.csv") == sp.spectrum_csv);
+        // The cross spectra of the signals as channels.csv shows them.
+        let (i0, i1) = window.indices(&r.time_s);
+        let shown = |n: &str| -> (Vec<f64>, ChannelKind) {
+            let c = r.channel(n).unwrap();
+            (
+                c.data[i0..i1].iter().map(|&v| c.kind.to_display(v)).collect(),
+                c.kind,
+            )
+        };
+        let ((xs, xk), (ys, yk)) = (shown("susp_defl_L1"), shown("pitch_rate"));
+        let (name, bytes) = cross_csv(
+            ("susp_defl_L1", &xs, xk),
+            ("pitch_rate", &ys, yk),
+            1.0 / (r.time_s[1] - r.time_s[0]),
+        )
+        .unwrap();
+        assert!(read(&name) == bytes, "{name}");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
