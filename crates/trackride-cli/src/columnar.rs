@@ -27,6 +27,7 @@ use clap::ValueEnum;
 use parquet::arrow::ArrowWriter;
 use parquet::basic::{Compression, Encoding};
 use parquet::file::properties::{WriterProperties, WriterVersion};
+use parquet::schema::types::ColumnPath;
 
 /// Output format of the data files (`--format`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, ValueEnum)]
@@ -82,17 +83,19 @@ fn metadata(names: &[String], units: &[String], settings_json: &str) -> HashMap<
     ])
 }
 
-/// Writer settings: snappy, byte-stream-split floats (no dictionary),
-/// `rows` rows a group.
-fn properties(rows: usize) -> WriterProperties {
-    WriterProperties::builder()
+/// Writer settings: snappy, no dictionary, the float columns `floats`
+/// byte-stream-split, `rows` rows a group.
+fn properties<'a>(rows: usize, floats: impl Iterator<Item = &'a String>) -> WriterProperties {
+    let mut b = WriterProperties::builder()
         .set_writer_version(WriterVersion::PARQUET_1_0)
         .set_compression(Compression::SNAPPY)
         .set_dictionary_enabled(false)
-        .set_encoding(Encoding::BYTE_STREAM_SPLIT)
         .set_max_row_group_size(rows.max(1))
-        .set_created_by(format!("trackride {}", env!("CARGO_PKG_VERSION")))
-        .build()
+        .set_created_by(format!("trackride {}", env!("CARGO_PKG_VERSION")));
+    for name in floats {
+        b = b.set_column_encoding(ColumnPath::from(name.as_str()), Encoding::BYTE_STREAM_SPLIT);
+    }
+    b.build()
 }
 
 /// A Parquet file of float64 columns written row group by row group.
@@ -119,7 +122,8 @@ impl<W: Write + Send> ParquetRows<W> {
             Schema::new(fields).with_metadata(metadata(names, units, settings_json)),
         );
         let rows_per_group = (ROW_GROUP_BYTES / (8 * names.len().max(1))).max(1024);
-        let writer = ArrowWriter::try_new(out, schema.clone(), Some(properties(rows_per_group)))
+        let props = properties(rows_per_group, names.iter());
+        let writer = ArrowWriter::try_new(out, schema.clone(), Some(props))
             .context("cannot start the Parquet file")?;
         Ok(Self {
             writer,
@@ -203,9 +207,11 @@ pub fn table_bytes(
 ) -> Result<Vec<u8>> {
     let mut fields = Vec::with_capacity(columns.len());
     let mut arrays: Vec<ArrayRef> = Vec::with_capacity(columns.len());
+    let mut floats = Vec::new();
     for (name, col) in names.iter().zip(columns) {
         match col {
             Column::Numbers(v) => {
+                floats.push(name.clone());
                 fields.push(Field::new(name, DataType::Float64, true));
                 arrays.push(Arc::new(Float64Array::from(v)));
             }
@@ -219,7 +225,8 @@ pub fn table_bytes(
     let schema =
         Arc::new(Schema::new(fields).with_metadata(metadata(names, units, settings_json)));
     let batch = RecordBatch::try_new(schema.clone(), arrays)?;
-    let mut writer = ArrowWriter::try_new(Vec::new(), schema, Some(properties(rows)))?;
+    let props = properties(rows, floats.iter());
+    let mut writer = ArrowWriter::try_new(Vec::new(), schema, Some(props))?;
     writer.write(&batch)?;
     Ok(writer.into_inner()?)
 }

@@ -451,7 +451,7 @@ fn sum_terms<const N: usize>(
     // One zipped pass per shape; `$head` is the first term (plus the
     // constant), kept out of the loop's branches so the pass vectorises.
     macro_rules! pass {
-        ($v0:ident => $head:expr) => {
+        ($v0:ident => $head:expr) => {{
             let put = |(o, v): (&mut f64, f64)| *o = v;
             match N {
                 1 => out.iter_mut().zip(x0.iter().map(|&$v0| $head)).for_each(put),
@@ -479,7 +479,7 @@ fn sum_terms<const N: usize>(
                     )
                     .for_each(put),
             }
-        };
+        }};
     }
     match constant {
         Some(c) => pass!(v0 => c + a0 * v0),

@@ -746,8 +746,8 @@ struct Outlet<'a, 'p> {
 }
 
 impl Outlet<'_, '_> {
-    /// Count sample `k` (at `t`), just pushed into the block.
-    fn made(&mut self, t: f64) {
+    /// Count the sample (at `t`) just pushed into the block.
+    fn count(&mut self, t: f64) {
         if self.made % self.report_every == 0 {
             (self.progress)(self.made as f64 / self.n_samples as f64);
         }
@@ -780,7 +780,7 @@ impl Outlet<'_, '_> {
         disc: &LinearDiscretization,
         elements: &[usize],
     ) {
-        self.made(t);
+        self.count(t);
         if self.block.is_full() || self.made == self.n_samples {
             self.block.complete_linear(fm, disc.minv_cr(), elements);
             self.deliver(fm);
@@ -977,7 +977,7 @@ fn march_nonlinear(
             let (q, qd) = y.split_at(n);
             sink.block
                 .push(q, qd, Some(&dy[n..]), &sys.r, &sys.rd, Some(&sys.tension));
-            sink.made(t);
+            sink.count(t);
             if sink.block.is_full() {
                 sink.deliver(sys.fm);
             }

@@ -216,15 +216,9 @@ pub fn run(
     let plan = sim.plan(&road, settings.speed_mps, settings.duration_s)?;
     let channels = plan.channels.to_vec();
     let spilled = stream::spilled_channels(&channels, &cross);
-    args.run.check_streamed_memory(
-        spilled
-            .iter()
-            .any(|&i| has_spectra(channels[i].kind))
-            .then_some(Window::for_plan(&plan).plan_indices(&plan))
-            .map_or(0, |(i0, i1)| i1 - i0),
-    )?;
     let window = Window::for_plan(&plan);
     let (i0, i1) = window.plan_indices(&plan);
+    args.run.check_streamed_memory(if spilled.is_empty() { 0 } else { i1 - i0 })?;
     // A window too short for the metrics or the spectra is refused before
     // the run, as it would be after it.
     let too_short = |e: anyhow::Error| -> anyhow::Error {
@@ -280,6 +274,7 @@ pub fn run(
         &mut sinks,
         &mut progress,
     );
+    drop(sinks);
     if let Some(b) = bar {
         b.finish_and_clear();
     }
@@ -320,7 +315,7 @@ pub fn run(
     for (a, b) in &cross {
         let (xs, xk) = stream::spilled_shown(&mut window_samples, &spilled_info, a)?;
         let (ys, yk) = stream::spilled_shown(&mut window_samples, &spilled_info, b)?;
-        cross_out.push(cross_csv((a, &xs, xk), (b, &ys, yk), fs_hz)?);
+        cross_out.push(cross_csv((a, xs.as_slice(), xk), (b, ys.as_slice(), yk), fs_hz)?);
     }
     drop(window_samples);
     // Everything is computed: the files go in place.
@@ -1048,8 +1043,8 @@ mod tests {
         };
         let ((xs, xk), (ys, yk)) = (shown("susp_defl_L1"), shown("pitch_rate"));
         let (name, bytes) = cross_csv(
-            ("susp_defl_L1", &xs, xk),
-            ("pitch_rate", &ys, yk),
+            ("susp_defl_L1", xs.as_slice(), xk),
+            ("pitch_rate", ys.as_slice(), yk),
             1.0 / (r.time_s[1] - r.time_s[0]),
         )
         .unwrap();

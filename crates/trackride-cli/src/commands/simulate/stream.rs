@@ -383,17 +383,19 @@ pub fn write_spectra(
             *a *= s;
         }
         amplitudes.push(&amp)?;
-        let d: Vec<f64> = psd.density.iter().map(|p| p * (s * s)).collect();
-        let store = match &mut densities {
-            Some(d) => d,
-            None => {
-                summary.resolution_hz = psd.resolution_hz;
-                summary.segment_len = psd.segment_len;
-                psd_freq = psd.freq_hz.clone();
-                densities.insert(ColumnStore::new(out.scratch("psd.samples")?, d.len()))
-            }
-        };
-        store.push(&d)?;
+        let density: Vec<f64> = psd.density.iter().map(|p| p * (s * s)).collect();
+        if densities.is_none() {
+            summary.resolution_hz = psd.resolution_hz;
+            summary.segment_len = psd.segment_len;
+            psd_freq = psd.freq_hz.clone();
+            densities = Some(ColumnStore::new(
+                out.scratch("psd.samples")?,
+                density.len(),
+            ));
+        }
+        if let Some(store) = &mut densities {
+            store.push(&density)?;
+        }
         summary
             .dominant_hz
             .push((c.name.clone(), dominant_frequency(&psd)));
