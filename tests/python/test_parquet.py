@@ -32,10 +32,11 @@ def runs(tmp_path_factory, run):
 
 
 def csv_frame(path):
-    """A CSV of trackride as a frame whose columns are named without units."""
-    frame = pd.read_csv(path, float_precision="round_trip")
-    frame.columns = [c.split(" [")[0] for c in frame.columns]
-    return frame
+    """A CSV of trackride as a frame whose columns are named without units,
+    each value parsed by Python's exact (round-trip) float parser."""
+    header = path.read_text().split("\n", 1)[0].split(",")
+    values = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    return pd.DataFrame(values, columns=[c.split(" [")[0] for c in header])
 
 
 @pytest.mark.parametrize("stem", ["channels", "psd", "spectrum"])

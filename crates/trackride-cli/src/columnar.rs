@@ -118,9 +118,8 @@ impl<W: Write + Send> ParquetRows<W> {
             .iter()
             .map(|n| Field::new(n, DataType::Float64, false))
             .collect();
-        let schema = Arc::new(
-            Schema::new(fields).with_metadata(metadata(names, units, settings_json)),
-        );
+        let schema =
+            Arc::new(Schema::new(fields).with_metadata(metadata(names, units, settings_json)));
         let rows_per_group = (ROW_GROUP_BYTES / (8 * names.len().max(1))).max(1024);
         let props = properties(rows_per_group, names.iter());
         let writer = ArrowWriter::try_new(out, schema.clone(), Some(props))
@@ -222,8 +221,7 @@ pub fn table_bytes(
         }
     }
     let rows = arrays.first().map_or(0, |a| a.len());
-    let schema =
-        Arc::new(Schema::new(fields).with_metadata(metadata(names, units, settings_json)));
+    let schema = Arc::new(Schema::new(fields).with_metadata(metadata(names, units, settings_json)));
     let batch = RecordBatch::try_new(schema.clone(), arrays)?;
     let props = properties(rows, floats.iter());
     let mut writer = ArrowWriter::try_new(Vec::new(), schema, Some(props))?;

@@ -137,7 +137,9 @@ fn the_march_pushes_every_row_once_in_order_on_the_planned_grid() {
             dt: 0.0,
             channels: 0,
         };
-        let report = sim.run_to(&road, speed, 3.001, &mut c, &mut |_| {}).unwrap();
+        let report = sim
+            .run_to(&road, speed, 3.001, &mut c, &mut |_| {})
+            .unwrap();
         assert_eq!(c.next, c.n);
         assert_eq!(c.n, plan.n_samples);
         assert_eq!(report.samples, plan.n_samples);
@@ -173,7 +175,9 @@ fn a_sink_can_stop_the_run() {
         let sim = Simulator::new(&vehicle, &model, 1e-3, solver, None).unwrap();
         let road = RoadInput::new(&vehicle, &course, speed);
         let mut s = StopAfter(300, 0);
-        let e = sim.run_to(&road, speed, 5.0, &mut s, &mut |_| {}).unwrap_err();
+        let e = sim
+            .run_to(&road, speed, 5.0, &mut s, &mut |_| {})
+            .unwrap_err();
         assert!(matches!(e, SimError::Stopped { .. }), "{e:?}");
         // No row is pushed after the stop.
         assert!(s.1 < 300 + 128, "{}", s.1);
@@ -260,8 +264,14 @@ fn the_window_of_a_plan_is_the_window_of_its_response() {
     for (course, duration) in [("sine-7m", 60.0), ("sine-7m", 1.0), ("apg-bumps", 200.0)] {
         let course = Course::builtin(course).unwrap();
         let speed = 15.0 / 3.6;
-        let sim = Simulator::new(&vehicle, &model, 1e-3, Solver::Linear, Some(&["accel_seat"]))
-            .unwrap();
+        let sim = Simulator::new(
+            &vehicle,
+            &model,
+            1e-3,
+            Solver::Linear,
+            Some(&["accel_seat"]),
+        )
+        .unwrap();
         let road = RoadInput::new(&vehicle, &course, speed);
         let plan = sim.plan(&road, speed, duration).unwrap();
         let r = sim.run(&road, speed, duration, &mut |_| {}).unwrap();

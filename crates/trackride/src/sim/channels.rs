@@ -454,7 +454,10 @@ fn sum_terms<const N: usize>(
         ($v0:ident => $head:expr) => {{
             let put = |(o, v): (&mut f64, f64)| *o = v;
             match N {
-                1 => out.iter_mut().zip(x0.iter().map(|&$v0| $head)).for_each(put),
+                1 => out
+                    .iter_mut()
+                    .zip(x0.iter().map(|&$v0| $head))
+                    .for_each(put),
                 2 => out
                     .iter_mut()
                     .zip(x0.iter().zip(x1).map(|(&$v0, &v1)| $head + a1 * v1))

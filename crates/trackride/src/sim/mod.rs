@@ -11,11 +11,11 @@ pub mod sink;
 mod targets;
 
 pub use channels::{Channel, ChannelKind};
-pub use sink::{ChannelInfo, ChannelSink, Fanout, Recording, Rows, RunPlan};
 pub use forces::{ForceModel, Kinematics, NonlinearOptions};
 pub use linear::LinearDiscretization;
 pub use nonlinear::{StepStats, Tolerances};
 pub use road::{RoadCursor, RoadInput, RoadSamples, WheelbaseDelay};
+pub use sink::{ChannelInfo, ChannelSink, Fanout, Recording, Rows, RunPlan};
 
 use std::ops::ControlFlow;
 

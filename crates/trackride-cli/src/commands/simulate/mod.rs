@@ -218,7 +218,8 @@ pub fn run(
     let spilled = stream::spilled_channels(&channels, &cross);
     let window = Window::for_plan(&plan);
     let (i0, i1) = window.plan_indices(&plan);
-    args.run.check_streamed_memory(if spilled.is_empty() { 0 } else { i1 - i0 })?;
+    args.run
+        .check_streamed_memory(if spilled.is_empty() { 0 } else { i1 - i0 })?;
     // A window too short for the metrics or the spectra is refused before
     // the run, as it would be after it.
     let too_short = |e: anyhow::Error| -> anyhow::Error {
@@ -315,7 +316,11 @@ pub fn run(
     for (a, b) in &cross {
         let (xs, xk) = stream::spilled_shown(&mut window_samples, &spilled_info, a)?;
         let (ys, yk) = stream::spilled_shown(&mut window_samples, &spilled_info, b)?;
-        cross_out.push(cross_csv((a, xs.as_slice(), xk), (b, ys.as_slice(), yk), fs_hz)?);
+        cross_out.push(cross_csv(
+            (a, xs.as_slice(), xk),
+            (b, ys.as_slice(), yk),
+            fs_hz,
+        )?);
     }
     drop(window_samples);
     // Everything is computed: the files go in place.
@@ -514,7 +519,11 @@ pub fn list_channels(vehicle: &Vehicle, json: bool) -> Result<()> {
 
 /// `first,name [unit],…` and a newline: a CSV header of named columns with
 /// their units.
-fn push_header<'n>(out: &mut Vec<u8>, first: &str, columns: impl Iterator<Item = (&'n str, &'n str)>) {
+fn push_header<'n>(
+    out: &mut Vec<u8>,
+    first: &str,
+    columns: impl Iterator<Item = (&'n str, &'n str)>,
+) {
     out.extend_from_slice(first.as_bytes());
     for (name, unit) in columns {
         out.extend_from_slice(format!(",{name} [{unit}]").as_bytes());
@@ -993,7 +1002,9 @@ mod tests {
             assert_eq!(g["max"].as_f64().unwrap(), w.stats.max, "{}", w.name);
             assert_eq!(g["min"].as_f64().unwrap(), w.stats.min, "{}", w.name);
         }
-        let dominant = summary["spectra"]["dominant_frequency_hz"].as_array().unwrap();
+        let dominant = summary["spectra"]["dominant_frequency_hz"]
+            .as_array()
+            .unwrap();
         assert_eq!(dominant.len(), sp.dominant_hz.len());
         for (g, (name, f)) in dominant.iter().zip(&sp.dominant_hz) {
             assert_eq!(g["name"], name.as_str());
@@ -1004,7 +1015,10 @@ mod tests {
             .unwrap()
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
             .collect();
-        assert!(names.iter().all(|n| !n.contains("trackride-tmp")), "{names:?}");
+        assert!(
+            names.iter().all(|n| !n.contains("trackride-tmp")),
+            "{names:?}"
+        );
         let marker = std::fs::read_to_string(dir.join(crate::output::MARKER)).unwrap();
         assert!(!marker.contains("samples"), "{marker}");
         std::fs::remove_dir_all(&dir).unwrap();
@@ -1037,7 +1051,10 @@ mod tests {
         let shown = |n: &str| -> (Vec<f64>, ChannelKind) {
             let c = r.channel(n).unwrap();
             (
-                c.data[i0..i1].iter().map(|&v| c.kind.to_display(v)).collect(),
+                c.data[i0..i1]
+                    .iter()
+                    .map(|&v| c.kind.to_display(v))
+                    .collect(),
                 c.kind,
             )
         };

@@ -388,10 +388,7 @@ pub fn write_spectra(
             summary.resolution_hz = psd.resolution_hz;
             summary.segment_len = psd.segment_len;
             psd_freq = psd.freq_hz.clone();
-            densities = Some(ColumnStore::new(
-                out.scratch("psd.samples")?,
-                density.len(),
-            ));
+            densities = Some(ColumnStore::new(out.scratch("psd.samples")?, density.len()));
         }
         if let Some(store) = &mut densities {
             store.push(&density)?;
