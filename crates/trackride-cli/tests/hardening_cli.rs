@@ -222,7 +222,10 @@ fn refused_runs_make_no_folder() {
             "exists but is not recorded",
         ),
         (&["simulate", "--channels", "accel_seet"], "--channels"),
-        (&["simulate", "--duration", "19999"], "--channels"),
+        (
+            &["simulate", "--duration", "19999", "--max-memory-gb", "0.01"],
+            "--max-memory-gb 0.01",
+        ),
         (&["simulate", "--course", "nope"], "sine-7m"),
     ];
     for (i, (args, needle)) in cases.iter().enumerate() {
@@ -236,11 +239,10 @@ fn refused_runs_make_no_folder() {
 }
 
 #[test]
-fn memory_budget_counts_channels_and_can_be_raised() {
+fn memory_budget_is_checked_and_can_be_raised() {
     let s = Scratch::new("budget");
-    // 2,000 s with every channel is above 4 GiB; with two channels it is not.
-    let o = trackride(&["simulate", "--duration", "2000", "--out", &s.arg("a")]);
-    assert_user_error(&o, "--max-memory-gb");
+    // A streamed run holds a fixed part (64 MiB) and one channel's
+    // window spectrum, whatever its duration and channel count.
     let o = trackride(&[
         "simulate",
         "--duration",
@@ -251,7 +253,7 @@ fn memory_budget_counts_channels_and_can_be_raised() {
         &s.arg("b"),
     ]);
     assert_user_error(&o, "--max-memory-gb 0.01");
-    let o = short_simulate(&s.arg("c"), &["--max-memory-gb", "0.01"]);
+    let o = short_simulate(&s.arg("c"), &["--max-memory-gb", "0.1"]);
     assert!(o.status.success(), "{}", stderr(&o));
 }
 
