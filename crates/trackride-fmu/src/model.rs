@@ -29,6 +29,15 @@ pub enum FmuError {
     /// The stepper refused the settings (an unknown channel, tolerances out of range).
     #[error(transparent)]
     Sim(#[from] SimError),
+    /// An output channel has the name of an input or parameter (the
+    /// `road_<station>` channels echo the inputs of that name).
+    #[error(
+        "the output {name} has the name of an input or parameter of the FMU (the road_* channels are its road inputs)"
+    )]
+    NameClash {
+        /// The name.
+        name: String,
+    },
     /// A resource file cannot be read.
     #[error("{path}: cannot read: {reason}")]
     Read {
@@ -62,7 +71,8 @@ pub struct ExportedModel {
     pub layout: Layout,
     /// [`fnv1a64_hex`] of the vehicle file.
     pub vehicle_hash: String,
-    /// The instantiation token: the vehicle hash and that of the settings file.
+    /// The instantiation token: [`fnv1a64_hex`] of the vehicle file, of the
+    /// settings file and of the [`Layout`], joined by `-`.
     pub token: String,
     /// Physical warnings about the vehicle file.
     pub warnings: Vec<String>,
@@ -79,7 +89,8 @@ impl ExportedModel {
     /// [`FmuError::Vehicle`] for an invalid vehicle file (with its physical
     /// checks), [`FmuError::Config`] for an invalid settings file,
     /// [`FmuError::Sim`] for an unknown output channel, tolerances out of
-    /// range or no static equilibrium.
+    /// range or no static equilibrium; [`FmuError::NameClash`] for an
+    /// output named as an input.
     pub fn load(
         vehicle_text: &str,
         vehicle_label: &str,
@@ -96,8 +107,21 @@ impl ExportedModel {
         let solver: Solver = config.solver();
         let stepper = Stepper::new(&vehicle, &model, solver, Some(&channels))?;
         let layout = Layout::new(&vehicle, &model, stepper.outputs());
+        for (i, v) in layout.variables.iter().enumerate() {
+            if layout.variables[..i].iter().any(|w| w.name == v.name) {
+                return Err(FmuError::NameClash {
+                    name: v.name.clone(),
+                });
+            }
+        }
         let vehicle_hash = fnv1a64_hex(vehicle_text.as_bytes());
-        let token = format!("{vehicle_hash}-{}", fnv1a64_hex(config_text.as_bytes()));
+        // The vehicle, the settings and the variables (so a binary built
+        // from other sources than the exporting `trackride` is refused).
+        let token = format!(
+            "{vehicle_hash}-{}-{}",
+            fnv1a64_hex(config_text.as_bytes()),
+            fnv1a64_hex(format!("{layout:?}").as_bytes())
+        );
         Ok(Self {
             warnings: checked.warnings.iter().map(ToString::to_string).collect(),
             vehicle,
