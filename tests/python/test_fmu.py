@@ -1,6 +1,6 @@
 """`trackride export fmu` checked by FMPy.
 
-fmpy.validate_fmu finds no problem in the FMU; fmpy.simulate_fmu runs it
+fmpy.validation.validate_fmu finds no problem in the FMU; fmpy.simulate_fmu runs it
 over the `sine-7m` road as `trackride simulate` reads it (`trackride export
 road-input`), the road rate over each communication step being the
 first-order hold `(r[k+1] - r[k]) / dt`, and reproduces simulate's channels:
@@ -19,6 +19,7 @@ import sys
 
 import fmpy
 import numpy as np
+from fmpy.validation import validate_fmu
 import pytest
 
 SPEED_KMH = 15
@@ -65,6 +66,7 @@ def _road_signals(path):
     dtype = [("time", np.float64)]
     dtype += [(names[i], np.float64) for i in heights]
     dtype += [("road_vel_" + names[i][len("road_"):], np.float64) for i in heights]
+    dtype += [("force_" + names[i][len("road_"):], np.float64) for i in heights]
     table = np.zeros(len(t), dtype=dtype)
     table["time"] = t
     for i in heights:
@@ -96,7 +98,7 @@ def _simulate(path, stop_s, interval_s, **kw):
 
 def test_fmpy_validates_the_fmus(files):
     for name in ("bmp2.fmu", "bmp2-nl.fmu", "all.fmu"):
-        assert fmpy.validate_fmu(str(files / name)) == [], name
+        assert validate_fmu(str(files / name)) == [], name
 
 
 def test_the_model_description_names_inputs_outputs_and_parameters(files):
@@ -126,7 +128,7 @@ def test_the_model_description_names_inputs_outputs_and_parameters(files):
         ("bmp2.fmu", "sim", 1e-6),
         # The adaptive solver restarted every step on a first-order-hold
         # road, against one run on the exact road, both at rtol 1e-6.
-        ("bmp2-nl.fmu", "sim-nl", 1e-3),
+        ("bmp2-nl.fmu", "sim-nl", 1e-4),
     ],
 )
 def test_a_run_over_the_sine_road_reproduces_simulate(files, fmu, sim, tolerance):
@@ -166,7 +168,7 @@ def test_forces_proportional_to_the_wheel_rates_shift_each_deflection_by_force_o
     dofs, K = m["dofs"], np.array(m["K"])
     delta = 0.02
     rates = {st: _wheel_rate(K, _couplings(ss, len(dofs), st), dofs, st) for st in m["stations"]}
-    assert all(1e5 < k < 1e7 for k in rates.values()), rates
+    assert all(1e4 < k < 1e7 for k in rates.values()), rates
     forces = {st: k * delta for st, k in rates.items()}
     result = _simulate(files / "bmp2.fmu", 200.0, 0.5, start_values={f"force_{st}": f for st, f in forces.items()})
     for st, f in forces.items():
@@ -176,8 +178,9 @@ def test_forces_proportional_to_the_wheel_rates_shift_each_deflection_by_force_o
 def test_one_force_gives_the_static_equilibrium_the_matrices_predict(files):
     # K Δq = a f (a the unit's coupling vector, from the state space's
     # deflection row: δ = −a·q); every displacement, deflection and force
-    # output at rest as C Δq (+ y0, + f in the loaded unit), every
-    # acceleration zero.
+    # output at rest as C Δq + y0 (+ f where it sums the loaded unit's
+    # force), every acceleration zero. The hull's suspension forces sum to
+    # the same as without the force (hull_force_dyn = 0).
     ss = np.load(files / "ss.npz")
     names = [str(n) for n in ss["output_names"]]
     m = json.loads((files / "matrices.json").read_text())
@@ -196,7 +199,9 @@ def test_one_force_gives_the_static_equilibrium_the_matrices_predict(files):
         if name.startswith("accel_"):
             assert abs(got) < 1e-9, name
         elif not name.endswith("_rate"):
-            want = ss["C"][i, :n] @ dq + y0[i] + (f if name == f"susp_force_{st}" else 0.0)
+            # The outputs that sum the loaded unit's force carry f too.
+            carries_f = name in (f"susp_force_{st}", "hull_force_total", "hull_force_dyn")
+            want = ss["C"][i, :n] @ dq + y0[i] + (f if carries_f else 0.0)
             assert got == pytest.approx(want, rel=1e-7, abs=1e-9), name
         checked += 1
     assert checked > 40

@@ -53,8 +53,8 @@ pub struct FmuArgs {
     #[arg(long, default_value_t = Tolerances::default().h_max_s, value_parser = crate::args::positive, allow_hyphen_values = true)]
     pub h_max: f64,
     /// The FMU's binary, the shared library of the trackride-fmu crate;
-    /// default: libtrackride_fmu.so next to the trackride executable
-    /// (`cargo build --release -p trackride-fmu` puts it there).
+    /// default: libtrackride_fmu.so next to the trackride executable, or in
+    /// deps/ beside it (cargo builds it with trackride).
     #[arg(long, value_name = "PATH")]
     pub binary: Option<PathBuf>,
     /// Replace FILE even when it is not a trackride export.
@@ -96,7 +96,8 @@ pub fn run(vehicle: &Vehicle, text: &str, label: &str, args: &FmuArgs) -> Result
             chosen_outputs(vehicle, &args.outputs),
         )
     };
-    let model = ExportedModel::load(text, label, &config.to_toml()).map_err(|e| flagged(e, args))?;
+    let model =
+        ExportedModel::load(text, label, &config.to_toml()).map_err(|e| flagged(e, args))?;
     let mut files = model.archive_files();
     files.push((binary_in_archive.clone(), binary));
     let bytes = archive(&files, &binary_in_archive)?;
@@ -127,7 +128,12 @@ fn chosen_outputs(vehicle: &Vehicle, names: &[String]) -> Vec<String> {
         ["all"] => trackride::sim::available_channels(vehicle)
             .into_iter()
             .map(|(name, _, _)| name)
-            .filter(|name| !vehicle.stations.iter().any(|s| *name == format!("road_{}", s.name)))
+            .filter(|name| {
+                !vehicle
+                    .stations
+                    .iter()
+                    .any(|s| *name == format!("road_{}", s.name))
+            })
             .collect(),
         _ => {
             let mut chosen: Vec<String> = Vec::new();
@@ -181,9 +187,20 @@ fn binary(given: Option<&Path>) -> Result<(String, Vec<u8>)> {
     let (path, flag) = match given {
         Some(p) => (p.to_path_buf(), format!("--binary {}", p.display())),
         None => {
+            // Beside the executable (`cargo build -p trackride-fmu`), or in
+            // deps/ beside it, where cargo leaves the library it builds as
+            // trackride's dependency.
             let exe = std::env::current_exe().context("cannot find the trackride executable")?;
             let dir = exe.parent().unwrap_or(Path::new("."));
-            (dir.join(&name), format!("the FMU binary {}", dir.join(&name).display()))
+            let beside = dir.join(&name);
+            let path = if beside.is_file() {
+                beside
+            } else {
+                let in_deps = dir.join("deps").join(&name);
+                if in_deps.is_file() { in_deps } else { beside }
+            };
+            let flag = format!("the FMU binary {}", path.display());
+            (path, flag)
         }
     };
     let bytes = match std::fs::read(&path) {
