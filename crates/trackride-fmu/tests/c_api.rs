@@ -127,6 +127,17 @@ fn initialize(inst: *mut c_void) {
 }
 
 #[test]
+fn an_output_named_as_an_input_is_refused() {
+    let mut config = linear_config();
+    config.outputs.push("road_L1".into());
+    let e = ExportedModel::load(BMP2_TOML, BMP2_FILE_NAME, &config.to_toml()).unwrap_err();
+    assert!(
+        matches!(e, trackride_fmu::FmuError::NameClash { ref name } if name == "road_L1"),
+        "{e}"
+    );
+}
+
+#[test]
 fn the_version_is_3_0() {
     assert_eq!(
         unsafe { CStr::from_ptr(fmi3GetVersion()) }
@@ -425,14 +436,14 @@ fn a_saved_state_restored_repeats_the_same_steps() {
 
 #[test]
 fn the_declared_dependencies_are_the_inputs_that_move_each_output() {
-    // Every channel of the linear model: perturb one input at a time from
-    // rest and see which outputs change at once (no step between).
+    // Every channel of the linear model but the road heights (the inputs
+    // themselves): perturb one input at a time from rest and see which
+    // outputs change at once (no step between).
     let v = Vehicle::bmp2();
     let all: Vec<String> = sim::available_channels(&v)
         .into_iter()
-        .map(|(name, _, kind)| (name, kind))
-        .filter(|(_, kind)| *kind != sim::ChannelKind::State)
-        .map(|(name, _)| name)
+        .filter(|(name, _, kind)| *kind != sim::ChannelKind::State && !name.starts_with("road_"))
+        .map(|(name, _, _)| name)
         .collect();
     let config = FmuConfig::new(SolverName::Linear, 15.0, all);
     let (dir, model) = resources("deps", &config);
