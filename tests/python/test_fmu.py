@@ -214,4 +214,5 @@ def test_the_readme_example_runs(files, tmp_path):
     shutil.copy(files / "bmp2.fmu", tmp_path / "bmp2.fmu")
     done = subprocess.run([sys.executable, "-c", block], cwd=tmp_path, capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
-    assert done.stdout.startswith("L3 deflection -"), done.stdout
+    shown = readme.split("It prints `", 1)[1].split("`", 1)[0]
+    assert done.stdout.strip() == shown
