@@ -678,10 +678,13 @@ impl OutputDir {
 }
 
 impl Drop for OutputDir {
-    /// A folder this run created and never wrote into (the run failed after
-    /// the folder was made) is removed again.
+    /// A folder this run created and never wrote an output into (the run
+    /// failed after the folder was made, perhaps after streaming into
+    /// temporaries, which their own drops remove) is removed again, with
+    /// the record it holds; anything else in it keeps the folder.
     fn drop(&mut self) {
         if self.created && self.written.is_empty() {
+            let _ = fs::remove_file(self.path.join(MARKER));
             let _ = fs::remove_dir(&self.path);
         }
     }

@@ -55,6 +55,8 @@ fn sim(e: &SimError) -> bool {
         | SimError::Incomplete { .. }
         | SimError::TooStiff { .. }
         | SimError::Linalg(_) => e.is_user_error(),
+        // Only a sink of the caller's stops a run; not the input's fault.
+        SimError::Stopped { .. } => false,
     }
 }
 

@@ -1599,6 +1599,7 @@ fn every_key_with_a_wrong_type_is_reported_at_its_line() {
         checked += 1;
     }
     // Top level 4, hull 3, seat 5, ground 2, track tension 2, suspensions
-    // 6 + 3 + 6, sensor 3, stations 12 × 5.
-    assert_eq!(checked, 4 + 3 + 5 + 2 + 2 + 6 + 3 + 6 + 3 + 60);
+    // 7 + 4 + 7 (each spring's rate, torsion_bar and reference_geometry),
+    // sensor 3, stations 12 × 5.
+    assert_eq!(checked, 4 + 3 + 5 + 2 + 2 + 7 + 4 + 7 + 3 + 60);
 }

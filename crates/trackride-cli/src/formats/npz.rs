@@ -10,7 +10,7 @@
 //! 64 bytes; then the data, C order. Matrices are `<f8`, strings `<U{n}`
 //! (n UCS-4 code points each, little-endian, zero-padded).
 
-use std::io::{Cursor, Read, Write};
+use std::io::{Cursor, Write};
 
 use anyhow::{Context, Result};
 use zip::write::SimpleFileOptions;
@@ -59,7 +59,7 @@ pub fn members(bytes: &[u8]) -> Result<Vec<(String, Vec<u8>)>> {
     for i in 0..zip.len() {
         let mut f = zip.by_index(i)?;
         let mut data = Vec::new();
-        f.read_to_end(&mut data)?;
+        std::io::Read::read_to_end(&mut f, &mut data)?;
         out.push((f.name().to_string(), data));
     }
     Ok(out)

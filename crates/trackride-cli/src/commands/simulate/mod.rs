@@ -998,14 +998,32 @@ mod tests {
         for (g, w) in got.iter().zip(&want) {
             let w = w.displayed();
             assert_eq!(g["name"], w.name.as_str());
-            assert_eq!(g["rms"].as_f64().unwrap(), w.stats.rms, "{}", w.name);
-            assert_eq!(g["max"].as_f64().unwrap(), w.stats.max, "{}", w.name);
-            assert_eq!(g["min"].as_f64().unwrap(), w.stats.min, "{}", w.name);
+            // serde_json's reader (without its float_roundtrip feature) may
+            // be one unit in the last place off the number written.
+            let same = |key: &str, want: f64| {
+                let got = g[key].as_f64().unwrap();
+                assert!(
+                    (got - want).abs() <= 2.0 * f64::EPSILON * want.abs(),
+                    "{} {key}: {got} vs {want}",
+                    w.name
+                );
+            };
+            same("rms", w.stats.rms);
+            same("max", w.stats.max);
+            same("min", w.stats.min);
         }
         let dominant = summary["spectra"]["dominant_frequency_hz"]
             .as_array()
             .unwrap();
         assert_eq!(dominant.len(), sp.dominant_hz.len());
+        assert_eq!(
+            summary["spectra"]["segment_len"].as_u64().unwrap(),
+            sp.segment_len as u64
+        );
+        assert_eq!(
+            summary["spectra"]["resolution_hz"].as_f64().unwrap(),
+            sp.resolution_hz
+        );
         for (g, (name, f)) in dominant.iter().zip(&sp.dominant_hz) {
             assert_eq!(g["name"], name.as_str());
             assert_eq!(g["frequency_hz"].as_f64().unwrap(), *f);
