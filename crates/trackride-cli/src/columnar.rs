@@ -305,8 +305,11 @@ mod tests {
         f
     }
 
+    /// Every column of a file as f64, by name.
+    type Columns = Vec<(String, Vec<f64>)>;
+
     /// Read a file back: its schema metadata and every column as f64.
-    fn read(bytes: &[u8]) -> (HashMap<String, String>, Vec<(String, Vec<f64>)>) {
+    fn read(bytes: &[u8]) -> (HashMap<String, String>, Columns) {
         let b = ParquetRecordBatchReaderBuilder::try_new(file(bytes, "read")).unwrap();
         let meta = b.schema().metadata().clone();
         let names: Vec<String> = b

@@ -101,8 +101,7 @@ fn _frf<'py>(
             .collect::<Result<_, _>>()
             .map_err(to_py)?;
         let refs: Vec<&LinearOutput> = lin.iter().collect();
-        let freqs =
-            transmissibility::log_frequencies(f_min_hz, f_max_hz, points).map_err(to_py)?;
+        let freqs = transmissibility::log_frequencies(f_min_hz, f_max_hz, points).map_err(to_py)?;
         let h = transmissibility::frequency_responses(v, &vehicle.model, &refs, &[source], &freqs)
             .map_err(to_py)?;
         Ok((freqs, h))

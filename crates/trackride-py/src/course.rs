@@ -13,6 +13,9 @@ use trackride::terrain::profile::Tabulated;
 use trackride::terrain::{BUILTIN_COURSES, Course as EngineCourse, CourseKind, Surface};
 
 use crate::convert;
+
+/// Two numpy arrays of the same length (left and right track).
+type TrackPair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
 use crate::errors::{guarded, input as input_error, to_py};
 
 /// Longest run-in, m (as a course file's `run_in_m`).
@@ -168,7 +171,10 @@ impl Course {
         s.set_item("gd_n0_m3", gd_n0_m3)?;
         s.set_item("seed", seed)?;
         s.set_item("waviness", waviness)?;
-        s.set_item("band_cycles_per_m", band_cycles_per_m.map(|(a, b)| vec![a, b]))?;
+        s.set_item(
+            "band_cycles_per_m",
+            band_cycles_per_m.map(|(a, b)| vec![a, b]),
+        )?;
         s.set_item("left_right", left_right)?;
         s.set_item("coherence_length_m", coherence_length_m)?;
         s.set_item("spacing_m", spacing_m)?;
@@ -269,7 +275,7 @@ impl Course {
         &self,
         py: Python<'py>,
         s_m: PyReadonlyArray1<'_, f64>,
-    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+    ) -> PyResult<TrackPair<'py>> {
         let s = s_m.as_slice()?;
         let left: Vec<f64> = s.iter().map(|&x| self.course.height(false, x)).collect();
         let right: Vec<f64> = s.iter().map(|&x| self.course.height(true, x)).collect();

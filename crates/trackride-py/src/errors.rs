@@ -182,7 +182,8 @@ pub fn is_user_error(e: &(dyn Error + 'static)) -> bool {
             || c.downcast_ref::<StudyError>().is_some_and(study)
             || c.downcast_ref::<ExecuteError>().is_some_and(execute)
             || c.downcast_ref::<BatchError>().is_some_and(batch)
-            || c.downcast_ref::<CalibrationError>().is_some_and(calibration)
+            || c.downcast_ref::<CalibrationError>()
+                .is_some_and(calibration)
             || c.downcast_ref::<TransmissibilityError>()
                 .is_some_and(transmissibility);
         if user {

@@ -5,7 +5,9 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use trackride::metrics::{self, Window};
-use trackride::sim::{self, NonlinearOptions, RoadInput, RunSettings, SimError, Solver, Tolerances};
+use trackride::sim::{
+    self, NonlinearOptions, RoadInput, RunSettings, SimError, Solver, Tolerances,
+};
 use trackride::units;
 
 use crate::convert;

@@ -13,7 +13,9 @@ use std::path::{Path, PathBuf};
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use trackride::study::design::batch::{self, Generations as EngineGenerations, PortableStudy};
+use trackride::study::design::batch::{
+    self, Generations as EngineGenerations, PlannedVariant, PortableStudy,
+};
 use trackride::study::design::evaluate::Evaluator;
 use trackride::study::design::execute::{self, Execution, Variant};
 use trackride::study::design::spec::StudySpec;
@@ -66,8 +68,8 @@ impl Study {
     /// Read a study file (its vehicle and course files relative to it).
     #[staticmethod]
     fn from_file(path: PathBuf) -> PyResult<Self> {
-        let text = trackride::input::read_text(&path, trackride::input::FileKind::Toml)
-            .map_err(to_py)?;
+        let text =
+            trackride::input::read_text(&path, trackride::input::FileKind::Toml).map_err(to_py)?;
         let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
         Self::parse(&text, &path.display().to_string(), &dir)
     }
@@ -123,7 +125,7 @@ impl Study {
     }
 
     /// The plan as `(id, x)` pairs; `None` for a search (`optimize`).
-    fn plan(&self) -> PyResult<Option<Vec<(usize, Vec<f64>)>>> {
+    fn plan(&self) -> PyResult<Option<Vec<PlannedVariant>>> {
         guarded(|| batch::planned(&self.spec).map_err(to_py))
     }
 
@@ -178,9 +180,8 @@ impl Study {
         variants: Vec<VariantTuple>,
     ) -> PyResult<(Vec<VariantTuple>, Bound<'py, PyDict>)> {
         let variants: Vec<Variant> = variants.into_iter().map(from_tuple).collect();
-        let (ordered, found) = detached(py, || {
-            batch::results(&self.spec, variants).map_err(to_py)
-        })?;
+        let (ordered, found) =
+            detached(py, || batch::results(&self.spec, variants).map_err(to_py))?;
         let d = convert::to_py(py, &found)?.cast_into::<PyDict>()?;
         Ok((ordered.into_iter().map(to_tuple).collect(), d))
     }
@@ -205,7 +206,7 @@ pub struct Generations {
 impl Generations {
     /// The next generation's `(id, x)` pairs, `None` when the budget is
     /// spent.
-    fn ask(&mut self, study: &Study) -> PyResult<Option<Vec<(usize, Vec<f64>)>>> {
+    fn ask(&mut self, study: &Study) -> PyResult<Option<Vec<PlannedVariant>>> {
         guarded(|| Ok(self.inner.ask(&study.spec)))
     }
 

@@ -66,7 +66,7 @@ fn header(description: &str) -> Vec<u8> {
     // Cut at a character boundary so the text stays valid UTF-8 (it is ASCII
     // in practice).
     let mut len = text.len().min(HEADER_TEXT);
-    while len > 0 && !std::str::from_utf8(&text[..len]).is_ok() {
+    while len > 0 && std::str::from_utf8(&text[..len]).is_err() {
         len -= 1;
     }
     text.truncate(len);

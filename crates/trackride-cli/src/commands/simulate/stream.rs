@@ -46,7 +46,7 @@ pub struct DataWriter {
 
 /// Where a [`DataWriter`] writes.
 enum Out {
-    Csv(StreamedFile),
+    Csv(Box<StreamedFile>),
     Parquet(Box<ParquetRows<StreamedFile>>),
 }
 
@@ -74,7 +74,7 @@ impl DataWriter {
                 );
                 file.write_all(&head)
                     .with_context(|| format!("{}: cannot write", file.path().display()))?;
-                Out::Csv(file)
+                Out::Csv(Box::new(file))
             }
             Format::Parquet => {
                 let mut names = vec!["time".to_string()];
@@ -109,7 +109,7 @@ impl DataWriter {
             return Err(e);
         }
         match self.out {
-            Out::Csv(f) => Ok(f),
+            Out::Csv(f) => Ok(*f),
             Out::Parquet(p) => p.finish(),
         }
     }

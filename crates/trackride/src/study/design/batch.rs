@@ -158,9 +158,17 @@ impl PortableStudy {
             }),
             courses,
         };
-        StudySpec::from_toml_with(&self.text, &self.file, Path::new(&self.base_dir), &preloaded)
+        StudySpec::from_toml_with(
+            &self.text,
+            &self.file,
+            Path::new(&self.base_dir),
+            &preloaded,
+        )
     }
 }
+
+/// A planned variant: its id (from 1) and its parameter coordinates.
+pub type PlannedVariant = (usize, Vec<f64>);
 
 /// The plan as `(id, x)` pairs in id order (ids from 1, `x` the parameter
 /// coordinates of [`execute::coordinates`]); `None` for a search
@@ -168,7 +176,7 @@ impl PortableStudy {
 ///
 /// # Errors
 /// As [`execute::plan`].
-pub fn planned(spec: &StudySpec) -> Result<Option<Vec<(usize, Vec<f64>)>>, ExecuteError> {
+pub fn planned(spec: &StudySpec) -> Result<Option<Vec<PlannedVariant>>, ExecuteError> {
     Ok(execute::plan(spec)?.map(|units| {
         units
             .iter()
@@ -458,8 +466,10 @@ goal = "maximize"
         let (ordered, found) = results(&spec, all).unwrap();
         assert_eq!(ordered, want);
         assert_eq!(found, results::analyse(&spec, &want));
-        assert!(Generations::new(&StudySpec::from_toml_str(STUDY, "b.toml", Path::new(".")).unwrap())
-            .unwrap()
-            .is_none());
+        assert!(
+            Generations::new(&StudySpec::from_toml_str(STUDY, "b.toml", Path::new(".")).unwrap())
+                .unwrap()
+                .is_none()
+        );
     }
 }
