@@ -7,7 +7,7 @@
 //!
 //! A variant's value depends only on its coordinates, so evaluating the
 //! plan in slices, in any order and on any machine, gives the variants
-//! [`super::execute::run`] gives, and [`results`] the same
+//! [`super::execute::run`] gives, and [`results()`] the same
 //! [`StudyResults`].
 
 use std::path::Path;
