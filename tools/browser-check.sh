@@ -1,8 +1,9 @@
 # The steps the browser checks share (sourced by tools/check-report.sh and
 # tools/check-study.sh; not run on its own).
 #
-# browser_check_setup installs Debian chromium when missing, builds the
-# release trackride and the check program, and makes the temporary folders
+# browser_check_setup installs Debian chromium when missing, builds
+# trackride and the check program (the test build that tools/test makes, so
+# after it nothing is compiled again), and makes the temporary folders
 # $work (outputs, screenshots, logs) and $profile (Chromium's profile),
 # removed on exit. check_page NAME HTML [REQUIRED-IDS] then checks one page:
 #   1. `check_report probe` checks the HTML statically (every <svg> has an id
@@ -19,7 +20,8 @@
 #      machine's known D-Bus/GPU noise; see HARMLESS in the check program).
 # keep_artifacts copies the screenshots and logs to $CHECK_REPORT_KEEP when set.
 
-check=./target/release/examples/check_report
+trackride=./target/debug/trackride
+check=./target/debug/examples/check_report
 passed=0
 
 browser_check_setup() {
@@ -28,8 +30,8 @@ browser_check_setup() {
     apt-get update
     DEBIAN_FRONTEND=noninteractive apt-get install -y chromium
   fi
-  echo "== building trackride and the check program (release)"
-  cargo build --release --locked -p trackride-cli --bin trackride --example check_report
+  echo "== building trackride and the check program (test profile)"
+  cargo test --workspace --locked --no-run --quiet
   work=$(mktemp -d)
   profile=$(mktemp -d)
   trap 'rm -rf "$work" "$profile"' EXIT

@@ -14,7 +14,7 @@ browser_check_setup
 echo "== trackride report"
 start=$(date +%s%N)
 # With the SYNTHETIC example set, so the "Experiment vs simulation" section is checked too.
-./target/release/trackride report --measured examples/measured-bmp2-synthetic --out "$work/report"
+"$trackride" report --measured examples/measured-bmp2-synthetic --out "$work/report"
 end=$(date +%s%N)
 echo "report written in $(( (end - start) / 1000000 )) ms"
 

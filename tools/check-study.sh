@@ -24,12 +24,12 @@ echo "== trackride study: Latin hypercube, 30 variants"
 sed -e 's/^samples = 200$/samples = 30/' -e 's/^duration_s = 60$/duration_s = 8/' \
   examples/studies/front-dampers.toml > "$work/lhs.toml"
 grep -q '^samples = 30$' "$work/lhs.toml" || { echo "the example study changed: cannot cut it to 30 variants"; exit 1; }
-./target/release/trackride study "$work/lhs.toml" --out "$work/lhs" > "$work/lhs.out"
+"$trackride" study "$work/lhs.toml" --out "$work/lhs" > "$work/lhs.out"
 check_page lhs "$work/lhs/study.html" \
   "$sections,plot-pareto-1-2,plot-scatter-c1-p1,plot-scatter-c3-p2,plot-parallel,plot-sensitivity-1"
 
 echo "== trackride study: Sobol' (examples/studies/pitch-sobol.toml)"
-./target/release/trackride study examples/studies/pitch-sobol.toml --out "$work/sobol" > "$work/sobol.out"
+"$trackride" study examples/studies/pitch-sobol.toml --out "$work/sobol" > "$work/sobol.out"
 check_page sobol "$work/sobol/study.html" \
   "$sections,plot-pareto-1-2,plot-pareto-1-3,plot-pareto-2-3,plot-scatter-c4-p3,plot-parallel,plot-sensitivity-1,plot-sensitivity-4"
 
