@@ -18,7 +18,7 @@ use trackride::linalg::Matrix;
 use trackride::model::Dof;
 use trackride::vehicle::BMP2_TOML;
 
-mod common;
+use crate::common;
 use common::spec::{Spec, St, Track};
 use trackride::{Model, Vehicle, modal, statics};
 

@@ -12,7 +12,7 @@ use trackride::sim::{NonlinearOptions, Solver};
 use trackride::transmissibility::{self, FrfInput, LinearOutput};
 use trackride::{Model, Vehicle, modal};
 
-mod common;
+use crate::common;
 use common::models::{
     BP, BP_UNCOUPLED, FIXED_BASE_SEAT, QC, Sdof, bounce_pitch, fixed_base_seat,
     quarter_bounce_transmissibility, quarter_car, quarter_roll_transmissibility, quarter_seat,

@@ -29,7 +29,7 @@
 // Numerical loops index several arrays in step; the indexed loop reads like the maths.
 #![allow(clippy::needless_range_loop)]
 
-mod common;
+use crate::common;
 use common::models::Sdof;
 use common::spec;
 

@@ -14,7 +14,7 @@ use trackride::study::design::execute::{self, Execution, Variant};
 use trackride::study::design::spec::StudySpec;
 use trackride::{Model, comfort, modal, units};
 
-const EXAMPLE: &str = include_str!("../../../examples/studies/front-dampers.toml");
+const EXAMPLE: &str = include_str!("../../../../examples/studies/front-dampers.toml");
 
 fn spec(text: &str) -> StudySpec {
     StudySpec::from_toml_str(text, "study.toml", Path::new(".")).unwrap()

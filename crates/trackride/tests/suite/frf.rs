@@ -1,7 +1,7 @@
 //! The frequency response against the time simulation's steady state, and
 //! superposition of per-station responses.
 
-mod common;
+use crate::common;
 
 use std::f64::consts::TAU;
 

@@ -1,7 +1,7 @@
 //! A vehicle of 50 stations a side (104 DOF): modal analysis with finite
 //! energy shares and sensible names (issue #10 §2).
 
-mod common;
+use crate::common;
 use common::spec;
 
 use trackride::model::Dof;

@@ -17,7 +17,7 @@ use trackride::model::{ChannelKind, Model, outputs};
 /// names of the former hand-written list keep their kinds.
 #[test]
 fn locations_are_the_linear_outputs_with_their_kinds() {
-    let hydro = include_str!("../../../vehicles/bmp2-hydropneumatic.toml");
+    let hydro = include_str!("../../../../vehicles/bmp2-hydropneumatic.toml");
     for v in [
         Vehicle::bmp2(),
         Vehicle::from_toml_str(hydro, "hydro.toml").unwrap(),

@@ -1,7 +1,7 @@
 //! The one output list (`trackride::model::outputs::all`) feeds the time
 //! recorder and the frequency response alike.
 
-mod common;
+use crate::common;
 
 use common::spec::{Spec, St, Track};
 use trackride::dof::Dof;

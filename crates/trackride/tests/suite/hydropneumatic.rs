@@ -8,7 +8,7 @@ use trackride::sim::{NonlinearOptions, RunSettings, Solver, Tolerances, simulate
 use trackride::terrain::Course;
 use trackride::{Model, Vehicle};
 
-const FILE: &str = include_str!("../../../vehicles/bmp2-hydropneumatic.toml");
+const FILE: &str = include_str!("../../../../vehicles/bmp2-hydropneumatic.toml");
 
 fn example() -> Vehicle {
     Vehicle::from_toml_str(FILE, "hydro.toml").unwrap()

@@ -2,7 +2,7 @@
 //! duration, and a model too stiff for the chosen solver is refused at once
 //! instead of running for minutes.
 
-mod common;
+use crate::common;
 
 use trackride::mobility::{self, RideLimitError, RideLimitSettings, RoughnessLevel, ride_limit};
 use trackride::modal::StepLimit;

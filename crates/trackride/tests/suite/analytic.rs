@@ -14,7 +14,7 @@ use trackride::linalg::{self, Matrix};
 use trackride::model::Dof;
 use trackride::{Model, Vehicle, modal, statics};
 
-mod common;
+use crate::common;
 use common::models::{
     BP, FIXED_BASE_SEAT, QC, bounce_pitch, fixed_base_seat, quarter_bounce_roots, quarter_car,
     quarter_roll_roots,

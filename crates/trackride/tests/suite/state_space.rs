@@ -5,7 +5,7 @@
 // Numerical loops index several arrays in step; the indexed loop reads like the maths.
 #![allow(clippy::needless_range_loop, non_snake_case)]
 
-mod common;
+use crate::common;
 
 use trackride::linalg::Matrix;
 use trackride::model::outputs::all;
