@@ -34,7 +34,7 @@ def files(tmp_path_factory, run):
     d = tmp_path_factory.mktemp("fmu")
     run("export", "fmu", "--out", d / "bmp2.fmu")
     run("export", "fmu", "--solver", "nonlinear", "--out", d / "bmp2-nl.fmu")
-    road = ("--course", "sine-7m", "--speed-kmh", SPEED_KMH, "--duration", DURATION_S, "--dt", DT_S)
+    road = ("--course", "sine-7m", "--speed-kmh", SPEED_KMH, "--duration-s", DURATION_S, "--dt-s", DT_S)
     run("export", "road-input", *road, "--out", d / "u.npz")
     run("simulate", *road, "--out", d / "sim")
     run("simulate", *road, "--solver", "nonlinear", "--out", d / "sim-nl")

@@ -26,7 +26,7 @@ def runs(tmp_path_factory, run):
     out = {}
     for fmt in ("csv", "parquet"):
         folder = base / fmt
-        run("simulate", "--duration", DURATION, "--out", folder, "--format", fmt)
+        run("simulate", "--duration-s", DURATION, "--out", folder, "--format", fmt)
         out[fmt] = folder
     return out
 
@@ -71,7 +71,8 @@ def test_the_schema_carries_units_and_settings(runs):
     assert settings["solver"] == "linear"
     # Compressed, and in row groups.
     md = pq.read_metadata(runs["parquet"] / "channels.parquet")
-    assert md.row_group(0).column(1).compression == "SNAPPY"
+    # pyarrow names the raw LZ4 block codec (LZ4_RAW in the format) "LZ4".
+    assert md.row_group(0).column(1).compression in ("LZ4", "LZ4_RAW")
 
 
 def test_pandas_and_polars_read_the_same_values(runs):
@@ -108,10 +109,10 @@ def test_the_metrics_follow_from_the_parquet_columns(runs):
 def test_a_rerun_replaces_its_own_parquet_files(runs, run):
     folder = runs["parquet"]
     before = (folder / "channels.parquet").stat().st_size
-    run("simulate", "--duration", "5", "--out", folder, "--format", "parquet")
+    run("simulate", "--duration-s", "5", "--out", folder, "--format", "parquet")
     assert (folder / "channels.parquet").stat().st_size < before
     # A CSV run into the folder removes the Parquet files it does not write.
-    run("simulate", "--duration", "5", "--out", folder)
+    run("simulate", "--duration-s", "5", "--out", folder)
     assert (folder / "channels.csv").is_file()
     assert not (folder / "channels.parquet").exists()
 

@@ -28,12 +28,12 @@ def _names(x):
 
 @pytest.fixture(scope="module")
 def files(tmp_path_factory, run):
-    """Every channel's state space as .mat, .npz and .json with --dt; the
+    """Every channel's state space as .mat, .npz and .json with --dt-s; the
     road input as .npz and .csv; a simulate run over the same road."""
     d = tmp_path_factory.mktemp("ss")
     for ext in ("mat", "npz", "json"):
-        run("export", "state-space", "--outputs", "all", "--dt", DT_S, "--out", d / f"ss.{ext}")
-    road = ("--course", "sine-7m", "--speed-kmh", SPEED_KMH, "--duration", DURATION_S, "--dt", DT_S)
+        run("export", "state-space", "--outputs", "all", "--dt-s", DT_S, "--out", d / f"ss.{ext}")
+    road = ("--course", "sine-7m", "--speed-kmh", SPEED_KMH, "--duration-s", DURATION_S, "--dt-s", DT_S)
     for ext in ("npz", "csv"):
         run("export", "road-input", *road, "--out", d / f"u.{ext}")
     run("simulate", *road, "--out", d / "sim")
@@ -156,7 +156,7 @@ def test_bad_options_exit_2_naming_them(trackride_bin, tmp_path):
     out = tmp_path / "s.mat"
     assert "--outputs lift_off_L1" in fails("export", "state-space", "--out", out, "--outputs", "lift_off_L1")
     assert "--outputs nope" in fails("export", "state-space", "--out", out, "--outputs", "accel_seat,nope")
-    assert "--dt" in fails("export", "state-space", "--out", out, "--dt", "0")
+    assert "--dt-s" in fails("export", "state-space", "--out", out, "--dt-s", "0")
     assert "--format" in fails("export", "state-space", "--out", out, "--format", "xlsx")
     assert "--out" in fails("export", "state-space", "--out", tmp_path / "s.txt")
     foreign = tmp_path / "foreign.mat"

@@ -35,6 +35,22 @@ pub fn positive(s: &str) -> Result<f64, String> {
     }
 }
 
+/// A time window `START,END` in seconds: two finite numbers, `0 ≤ START <
+/// END` (where the window falls on the record is checked by the command).
+pub fn time_window_s(s: &str) -> Result<(f64, f64), String> {
+    let Some((a, b)) = s.split_once(',') else {
+        return Err(format!("`{s}`: give START,END in seconds, e.g. 5,60"));
+    };
+    let (start, end) = (number(a)?, number(b)?);
+    if start < 0.0 {
+        return Err(format!("`{s}`: the start must not be negative"));
+    }
+    if end <= start {
+        return Err(format!("`{s}`: the end must come after the start"));
+    }
+    Ok((start, end))
+}
+
 /// Slowest vehicle speed accepted, km/h (a course at 0.1 km/h already
 /// takes minutes of simulated time per metre of wheelbase).
 pub const MIN_SPEED_KMH: f64 = 0.1;
@@ -66,7 +82,7 @@ pub fn frequency_hz(s: &str) -> Result<f64, String> {
 }
 
 /// A step the engine refuses ([`trackride::study::check_step`]), as the
-/// `--dt` usage error; a failed modal analysis stays the engine's error.
+/// `--dt-s` usage error; a failed modal analysis stays the engine's error.
 pub fn dt_error(e: StepError) -> anyhow::Error {
     let message = match &e {
         StepError::FilterRate {
@@ -74,10 +90,10 @@ pub fn dt_error(e: StepError) -> anyhow::Error {
             min_rate_hz,
             max_dt_s,
         } => format!(
-            "--dt {dt_s}: the absorbed-power filter needs a sample rate of at least {min_rate_hz} Hz: use --dt ≤ {max_dt_s} s"
+            "--dt-s {dt_s}: the absorbed-power filter needs a sample rate of at least {min_rate_hz} Hz: use --dt-s ≤ {max_dt_s} s"
         ),
         StepError::TooCoarse { dt_s, limit } => format!(
-            "--dt {dt_s}: too coarse for the vehicle's highest mode at {:.2} Hz: {} samples per period need --dt ≤ {:.3e} s (or leave --dt out to choose it)",
+            "--dt-s {dt_s}: too coarse for the vehicle's highest mode at {:.2} Hz: {} samples per period need --dt-s ≤ {:.3e} s (or leave --dt-s out to choose it)",
             limit.f_max_hz,
             trackride::sim::MIN_SAMPLES_PER_PERIOD,
             limit.dt_max_s

@@ -36,7 +36,7 @@ pub enum Format {
     #[default]
     Csv,
     /// Apache Parquet: float64 columns, units and settings in the schema
-    /// metadata, snappy-compressed.
+    /// metadata, LZ4-compressed.
     Parquet,
 }
 
@@ -83,12 +83,12 @@ fn metadata(names: &[String], units: &[String], settings_json: &str) -> HashMap<
     ])
 }
 
-/// Writer settings: snappy, no dictionary, the float columns `floats`
+/// Writer settings: LZ4 (the raw block format, `LZ4_RAW`), no dictionary, the float columns `floats`
 /// byte-stream-split, `rows` rows a group.
 fn properties<'a>(rows: usize, floats: impl Iterator<Item = &'a String>) -> WriterProperties {
     let mut b = WriterProperties::builder()
         .set_writer_version(WriterVersion::PARQUET_1_0)
-        .set_compression(Compression::SNAPPY)
+        .set_compression(Compression::LZ4_RAW)
         .set_dictionary_enabled(false)
         .set_max_row_group_size(rows.max(1))
         .set_created_by(format!("trackride {}", env!("CARGO_PKG_VERSION")));

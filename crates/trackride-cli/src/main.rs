@@ -38,6 +38,7 @@ mod simulation;
 mod table;
 mod usage;
 
+use std::ffi::OsString;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -50,11 +51,42 @@ use trackride::vehicle::{BMP2_FILE_NAME, BMP2_TOML};
 #[derive(Parser)]
 #[command(name = "trackride", version, about, long_about = None)]
 struct Cli {
-    /// Vehicle file (TOML). Default: the embedded ICV BMP-II of the paper.
-    #[arg(long, global = true, value_name = "FILE")]
-    vehicle: Option<PathBuf>,
     #[command(subcommand)]
     command: Command,
+}
+
+/// `--vehicle`, on the commands that model a vehicle (not on `vehicle`,
+/// `course`, `compare`, `calibrate` and `study`, whose files name theirs).
+#[derive(clap::Args, Clone, Debug)]
+struct VehicleArg {
+    /// Vehicle file (TOML). Default: the embedded ICV BMP-II of the paper.
+    // Global so that `export --vehicle FILE fmu` and `export fmu --vehicle
+    // FILE` both work; on the other commands it has no subcommand to reach.
+    #[arg(long, global = true, value_name = "FILE")]
+    vehicle: Option<PathBuf>,
+}
+
+/// A hidden `--vehicle` on the commands whose files name their vehicle, so
+/// that a user who gives one is told where the vehicle comes from instead
+/// of getting a bare "unexpected argument".
+#[derive(clap::Args, Clone, Debug)]
+struct RefusedVehicleArg {
+    #[arg(long, hide = true, value_name = "FILE")]
+    vehicle: Option<PathBuf>,
+}
+
+impl RefusedVehicleArg {
+    /// `Err` naming the option and where `command`'s vehicle comes from.
+    fn refuse(&self, command: &str, source: &str) -> Result<()> {
+        match &self.vehicle {
+            Some(v) => Err(commands::UsageError(format!(
+                "--vehicle {}: {command} takes no --vehicle; its vehicle is {source}",
+                v.display()
+            ))
+            .into()),
+            None => Ok(()),
+        }
+    }
 }
 
 #[derive(Subcommand)]
@@ -74,59 +106,122 @@ enum Command {
         /// Print JSON instead of tables.
         #[arg(long)]
         json: bool,
+        #[command(flatten)]
+        vehicle: VehicleArg,
     },
     /// The assembled M, C, K and road-input matrices K_r, C_r.
     Matrices {
         /// Print JSON: {"dofs", "stations", "M", "C", "K", "K_r", "C_r"}.
         #[arg(long)]
         json: bool,
+        #[command(flatten)]
+        vehicle: VehicleArg,
     },
     /// Static equilibrium under gravity: wheel loads beside the paper's Table 6.
     Static {
         /// Print JSON instead of tables.
         #[arg(long)]
         json: bool,
+        #[command(flatten)]
+        vehicle: VehicleArg,
     },
     /// Drive the vehicle over a course; write channels.csv and summary.json.
-    Simulate(commands::simulate::SimulateArgs),
+    Simulate {
+        #[command(flatten)]
+        vehicle: VehicleArg,
+        #[command(flatten)]
+        args: commands::simulate::SimulateArgs,
+    },
     /// The output channels a simulation records (names for --channels, --cross, --to).
     Channels {
         /// Print JSON: [{"name", "unit", "description"}].
         #[arg(long)]
         json: bool,
+        #[command(flatten)]
+        vehicle: VehicleArg,
     },
     /// Frequency response |H(f)| and phase from the road to a channel.
-    Frf(commands::frf::FrfArgs),
+    Frf {
+        #[command(flatten)]
+        vehicle: VehicleArg,
+        #[command(flatten)]
+        args: commands::frf::FrfArgs,
+    },
     /// Road loads into the hull: simulated forces, Eq. 10, strain calibration.
-    Loads(commands::loads::LoadsArgs),
+    Loads {
+        #[command(flatten)]
+        vehicle: VehicleArg,
+        #[command(flatten)]
+        args: commands::loads::LoadsArgs,
+    },
     /// Ride comfort (ISO 2631-1: a_w, MTVV, VDV, crest factor, comfort class)
     /// and absorbed power at the seat and the floor under it, or of a measured record.
-    Comfort(commands::comfort::ComfortArgs),
+    Comfort {
+        #[command(flatten)]
+        vehicle: VehicleArg,
+        #[command(flatten)]
+        args: commands::comfort::ComfortArgs,
+    },
     /// Ride-limiting speed: for each roughness level (ISO 8608 class or RMS
     /// height) the speed at which absorbed power at the seat reaches a limit;
     /// optionally a half-round obstacle's peak seat acceleration limit.
-    RideLimit(commands::ride_limit::RideLimitArgs),
+    RideLimit {
+        #[command(flatten)]
+        vehicle: VehicleArg,
+        #[command(flatten)]
+        args: commands::ride_limit::RideLimitArgs,
+    },
     /// A measurement set (manifest.toml + CSV) against the simulation of the
     /// same test: peak-to-peak, RMS, correlation, transmissibility, road loads.
-    Compare(commands::compare::CompareArgs),
+    Compare {
+        #[command(flatten)]
+        vehicle: RefusedVehicleArg,
+        #[command(flatten)]
+        args: commands::compare::CompareArgs,
+    },
     /// Fit vehicle parameters to modal and measured targets (bounded least
     /// squares); write calibrated.toml and calibration.json.
-    Calibrate(commands::calibrate::CalibrateArgs),
+    Calibrate {
+        #[command(flatten)]
+        vehicle: RefusedVehicleArg,
+        #[command(flatten)]
+        args: commands::calibrate::CalibrateArgs,
+    },
     /// Export the model to other tools: the linear state space (MATLAB
     /// .mat, NumPy .npz, JSON), the road input it takes over a course, and
     /// the vehicle as an FMI 3.0 co-simulation FMU.
-    Export(commands::export::ExportArgs),
+    Export {
+        #[command(flatten)]
+        vehicle: VehicleArg,
+        #[command(flatten)]
+        args: commands::export::ExportArgs,
+    },
     /// The paper's whole study: report.html with plots, tables/*.csv, summary.json.
-    Report(report::ReportArgs),
+    Report {
+        #[command(flatten)]
+        vehicle: VehicleArg,
+        #[command(flatten)]
+        args: report::ReportArgs,
+    },
     /// A design study: many variants of the vehicle (grid, Latin hypercube,
     /// Sobol' or a search) on objectives and constraints; variants.csv,
     /// pareto.csv, sensitivity.csv, summary.json, study.html, best.toml.
-    Study(commands::study::StudyArgs),
+    Study {
+        #[command(flatten)]
+        vehicle: RefusedVehicleArg,
+        #[command(flatten)]
+        args: commands::study::StudyArgs,
+    },
     /// Undamped and damped modes beside the paper's Table 4.
     Modal {
         /// Print JSON instead of tables.
         #[arg(long)]
         json: bool,
+        #[command(flatten)]
+        vehicle: VehicleArg,
+        // Damping ratio against natural frequency of every damped mode.
+        #[command(flatten)]
+        plot: commands::plot::PlotArg,
     },
 }
 
@@ -171,8 +266,29 @@ pub fn write_stdout(s: &str) {
     }
 }
 
+/// The command line with a leading `--vehicle FILE` (or `--vehicle=FILE`)
+/// moved behind the subcommand's name: `trackride --vehicle v.toml modal`,
+/// the form of the versions where the option was global, reads as
+/// `trackride modal --vehicle v.toml`, so a command that does not take the
+/// option still refuses it.
+fn vehicle_after_command(mut args: Vec<OsString>) -> Vec<OsString> {
+    let taken = match args.get(1).and_then(|a| a.to_str()) {
+        Some("--vehicle") if args.len() > 2 => 2,
+        Some(a) if a.starts_with("--vehicle=") => 1,
+        _ => return args,
+    };
+    if args.len() <= 1 + taken {
+        return args;
+    }
+    let moved: Vec<OsString> = args.drain(1..1 + taken).collect();
+    // After the subcommand's name (now at 1).
+    let at = 2;
+    args.splice(at..at, moved);
+    args
+}
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = Cli::parse_from(vehicle_after_command(std::env::args_os().collect()));
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
@@ -246,58 +362,60 @@ fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
         Command::Course { action } => commands::course::run(action),
-        Command::Params { json } => {
-            commands::params::run(&load_vehicle(cli.vehicle.as_ref())?, json)
+        Command::Params { json, vehicle } => {
+            commands::params::run(&load_vehicle(vehicle.vehicle.as_ref())?, json)
         }
-        Command::Matrices { json } => {
-            commands::matrices::run(&load_vehicle(cli.vehicle.as_ref())?, json)
+        Command::Matrices { json, vehicle } => {
+            commands::matrices::run(&load_vehicle(vehicle.vehicle.as_ref())?, json)
         }
-        Command::Static { json } => {
-            commands::statics::run(&load_vehicle(cli.vehicle.as_ref())?, json)
+        Command::Static { json, vehicle } => {
+            commands::statics::run(&load_vehicle(vehicle.vehicle.as_ref())?, json)
         }
-        Command::Channels { json } => {
-            commands::simulate::list_channels(&load_vehicle(cli.vehicle.as_ref())?, json)
+        Command::Channels { json, vehicle } => {
+            commands::simulate::list_channels(&load_vehicle(vehicle.vehicle.as_ref())?, json)
         }
-        Command::Simulate(args) => {
-            let (v, text, label) = load_vehicle_text(cli.vehicle.as_ref())?;
+        Command::Simulate { vehicle, args } => {
+            let (v, text, label) = load_vehicle_text(vehicle.vehicle.as_ref())?;
             commands::simulate::run(&v, &text, &label, &args)
         }
-        Command::Frf(args) => commands::frf::run(&load_vehicle(cli.vehicle.as_ref())?, &args),
-        Command::Loads(args) => commands::loads::run(&load_vehicle(cli.vehicle.as_ref())?, &args),
-        Command::Comfort(args) => {
-            commands::comfort::run(&load_vehicle(cli.vehicle.as_ref())?, &args)
+        Command::Frf { vehicle, args } => {
+            commands::frf::run(&load_vehicle(vehicle.vehicle.as_ref())?, &args)
         }
-        Command::RideLimit(args) => {
-            commands::ride_limit::run(&load_vehicle(cli.vehicle.as_ref())?, &args)
+        Command::Loads { vehicle, args } => {
+            commands::loads::run(&load_vehicle(vehicle.vehicle.as_ref())?, &args)
         }
-        Command::Compare(args) => {
-            if let Some(v) = &cli.vehicle {
-                return Err(commands::UsageError(format!(
-                    "--vehicle {}: compare takes the vehicle from the manifest's conditions.vehicle",
-                    v.display()
-                ))
-                .into());
-            }
+        Command::Comfort { vehicle, args } => {
+            commands::comfort::run(&load_vehicle(vehicle.vehicle.as_ref())?, &args)
+        }
+        Command::RideLimit { vehicle, args } => {
+            commands::ride_limit::run(&load_vehicle(vehicle.vehicle.as_ref())?, &args)
+        }
+        Command::Compare { vehicle, args } => {
+            vehicle.refuse("compare", "the manifest's conditions.vehicle")?;
             commands::compare::run(&args)
         }
-        Command::Calibrate(args) => {
-            if let Some(v) = &cli.vehicle {
-                return Err(commands::UsageError(format!(
-                    "--vehicle {}: calibrate takes the vehicle from the calibration file's `vehicle`",
-                    v.display()
-                ))
-                .into());
-            }
+        Command::Calibrate { vehicle, args } => {
+            vehicle.refuse("calibrate", "the calibration file's `vehicle`")?;
             commands::calibrate::run(&args)
         }
-        Command::Export(args) => {
-            let (v, text, label) = load_vehicle_text(cli.vehicle.as_ref())?;
+        Command::Export { vehicle, args } => {
+            let (v, text, label) = load_vehicle_text(vehicle.vehicle.as_ref())?;
             commands::export::run(&v, &text, &label, &args)
         }
-        Command::Modal { json } => commands::modal::run(&load_vehicle(cli.vehicle.as_ref())?, json),
-        Command::Study(args) => commands::study::run(&args, cli.vehicle.as_ref()),
-        Command::Report(args) => {
-            let (v, text, label) = load_vehicle_text(cli.vehicle.as_ref())?;
+        Command::Modal {
+            json,
+            vehicle,
+            plot,
+        } => commands::modal::run(&load_vehicle(vehicle.vehicle.as_ref())?, json, &plot),
+        Command::Study { vehicle, args } => {
+            vehicle.refuse(
+                "study",
+                "named in the study file (`vehicle = \"bmp2\"` or a file relative to it)",
+            )?;
+            commands::study::run(&args)
+        }
+        Command::Report { vehicle, args } => {
+            let (v, text, label) = load_vehicle_text(vehicle.vehicle.as_ref())?;
             report::run(&v, &text, &label, &args)
         }
     }
@@ -305,7 +423,34 @@ fn run(cli: Cli) -> Result<()> {
 
 #[cfg(test)]
 mod tests {
-    use super::message;
+    use super::{message, vehicle_after_command};
+
+    #[test]
+    fn a_leading_vehicle_option_goes_behind_the_command() {
+        let v = |a: &[&str]| -> Vec<String> {
+            vehicle_after_command(a.iter().map(Into::into).collect())
+                .into_iter()
+                .map(|s| s.into_string().unwrap())
+                .collect()
+        };
+        assert_eq!(
+            v(&["tr", "--vehicle", "v.toml", "modal", "--json"]),
+            ["tr", "modal", "--vehicle", "v.toml", "--json"]
+        );
+        assert_eq!(
+            v(&["tr", "--vehicle=v.toml", "export", "fmu"]),
+            ["tr", "export", "--vehicle=v.toml", "fmu"]
+        );
+        // Nothing to move behind, or nothing to move.
+        assert_eq!(
+            v(&["tr", "--vehicle", "v.toml"]),
+            ["tr", "--vehicle", "v.toml"]
+        );
+        assert_eq!(
+            v(&["tr", "modal", "--vehicle", "v"]),
+            ["tr", "modal", "--vehicle", "v"]
+        );
+    }
 
     /// An error whose message includes its source's.
     #[derive(Debug)]

@@ -801,6 +801,27 @@ impl Drop for StreamedFile {
     }
 }
 
+/// Refuse `flag PATH` (an output file named on the command line) whose
+/// folder does not exist, before any work.
+///
+/// # Errors
+/// [`UsageError`] naming `flag` and the folder.
+pub fn check_parent_folder(flag: &str, path: &Path) -> Result<()> {
+    let parent = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    if !parent.is_dir() {
+        return Err(UsageError(format!(
+            "{flag} {}: the folder {} does not exist",
+            path.display(),
+            parent.display()
+        ))
+        .into());
+    }
+    Ok(())
+}
+
 /// Write `bytes` to `target` through a temporary file in the same folder
 /// (`.NAME.trackride-tmp-PID`), synced, then renamed into place.
 ///

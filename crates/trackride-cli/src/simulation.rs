@@ -1,5 +1,5 @@
 //! What every command that runs a simulation shares: the run options
-//! (`--course`, `--speed-kmh`, `--duration`, `--dt`, `--solver`, the
+//! (`--course`, `--speed-kmh`, `--duration-s`, `--dt-s`, `--solver`, the
 //! tolerances and the memory budget) checked with errors that name them,
 //! the course by name or file, and a run with a progress bar.
 
@@ -26,9 +26,10 @@ pub enum SolverArg {
     Nonlinear,
 }
 
-/// Options shared by every command that runs a simulation.
+/// The course and how it is driven: what every command that runs or samples
+/// the road over time shares (`simulate`, `export road-input`, …).
 #[derive(Args, Clone, Debug)]
-pub struct RunArgs {
+pub struct RoadArgs {
     /// Course: an embedded name (sine-7m, apg-bumps, iso-d) or a course file.
     #[arg(long, default_value = "sine-7m", value_name = "NAME|FILE")]
     pub course: String,
@@ -36,23 +37,61 @@ pub struct RunArgs {
     #[arg(long, default_value_t = 15.0, value_name = "V", value_parser = crate::args::speed_kmh, allow_hyphen_values = true)]
     pub speed_kmh: f64,
     /// Simulated time, s.
-    #[arg(long, default_value_t = 60.0, value_name = "S", value_parser = crate::args::positive, allow_hyphen_values = true)]
+    #[arg(long = "duration-s", alias = "duration", default_value_t = 60.0, value_name = "S", value_parser = crate::args::positive, allow_hyphen_values = true)]
     pub duration: f64,
     /// Output step, s (also the linear solver's step).
-    #[arg(long, default_value_t = 1e-3, value_name = "S", value_parser = crate::args::positive, allow_hyphen_values = true)]
+    #[arg(long = "dt-s", alias = "dt", default_value_t = 1e-3, value_name = "S", value_parser = crate::args::positive, allow_hyphen_values = true)]
     pub dt: f64,
+}
+
+/// The nonlinear solver's tolerances (`simulate`, `export fmu`, …); the
+/// defaults are the engine's [`Tolerances::default`], written as `--help`
+/// prints them (a test holds the two together).
+#[derive(Args, Clone, Debug)]
+pub struct ToleranceArgs {
+    /// Nonlinear solver: relative tolerance.
+    #[arg(long, default_value = "1e-6", value_parser = crate::args::positive, allow_hyphen_values = true)]
+    pub rtol: f64,
+    /// Nonlinear solver: absolute tolerance (m, rad, m/s, rad/s).
+    #[arg(long, default_value = "1e-9", value_parser = crate::args::positive, allow_hyphen_values = true)]
+    pub atol: f64,
+    /// Nonlinear solver: largest step, s.
+    #[arg(long = "h-max-s", alias = "h-max", default_value = "5e-3", value_name = "S", value_parser = crate::args::positive, allow_hyphen_values = true)]
+    pub h_max: f64,
+}
+
+impl ToleranceArgs {
+    /// The engine's tolerances.
+    pub fn tolerances(&self) -> Tolerances {
+        Tolerances {
+            rtol: self.rtol,
+            atol: self.atol,
+            h_max_s: self.h_max,
+        }
+    }
+
+    /// The option (as typed, with its value) that an engine setting named
+    /// `name` (`rtol`, `atol`, `h_max_s`) came from, if it is one of these.
+    pub fn flag(&self, name: &str) -> Option<String> {
+        match name {
+            "rtol" => Some(format!("--rtol {}", self.rtol)),
+            "atol" => Some(format!("--atol {}", self.atol)),
+            "h_max_s" => Some(format!("--h-max-s {}", self.h_max)),
+            _ => None,
+        }
+    }
+}
+
+/// Options shared by every command that runs a simulation.
+#[derive(Args, Clone, Debug)]
+pub struct RunArgs {
+    #[command(flatten)]
+    pub road: RoadArgs,
     /// Solver.
     #[arg(long, value_enum, default_value_t = SolverArg::Linear)]
     pub solver: SolverArg,
-    /// Nonlinear solver: relative tolerance.
-    #[arg(long, default_value_t = Tolerances::default().rtol, value_parser = crate::args::positive, allow_hyphen_values = true)]
-    pub rtol: f64,
-    /// Nonlinear solver: absolute tolerance (m, rad, m/s, rad/s).
-    #[arg(long, default_value_t = Tolerances::default().atol, value_parser = crate::args::positive, allow_hyphen_values = true)]
-    pub atol: f64,
-    /// Nonlinear solver: largest step, s.
-    #[arg(long, default_value_t = Tolerances::default().h_max_s, value_parser = crate::args::positive, allow_hyphen_values = true)]
-    pub h_max: f64,
+    #[command(flatten)]
+    pub tolerances: ToleranceArgs,
     /// Refuse a run whose recorded channels and outputs would need more
     /// memory than this, GiB (`--channels` records fewer).
     #[arg(long, default_value_t = DEFAULT_MAX_MEMORY_GIB, value_name = "GIB", value_parser = crate::args::memory_gib, allow_hyphen_values = true)]
@@ -63,18 +102,14 @@ impl RunArgs {
     /// Engine settings from the arguments.
     pub fn settings(&self) -> RunSettings {
         RunSettings {
-            speed_mps: units::kmh_to_mps(self.speed_kmh),
-            duration_s: self.duration,
-            dt_s: self.dt,
+            speed_mps: units::kmh_to_mps(self.road.speed_kmh),
+            duration_s: self.road.duration,
+            dt_s: self.road.dt,
             solver: match self.solver {
                 SolverArg::Linear => Solver::Linear,
                 SolverArg::Nonlinear => Solver::Nonlinear {
                     options: NonlinearOptions::ALL,
-                    tolerances: Tolerances {
-                        rtol: self.rtol,
-                        atol: self.atol,
-                        h_max_s: self.h_max,
-                    },
+                    tolerances: self.tolerances.tolerances(),
                 },
             },
         }
@@ -91,25 +126,25 @@ const CSV_BYTES_PER_VALUE: f64 = 24.0;
 
 impl RunArgs {
     /// The engine settings, checked against the model, with errors naming
-    /// the options as typed: `--dt` no longer than `--duration` and fine
+    /// the options as typed: `--dt-s` no longer than `--duration-s` and fine
     /// enough for the highest mode, and the engine's own checks.
     ///
     /// # Errors
     /// [`UsageError`] naming the option.
     pub fn checked_settings(&self, model: &Model) -> Result<RunSettings> {
-        if self.dt > self.duration {
+        if self.road.dt > self.road.duration {
             usage_bail!(
-                "--dt {} s is longer than --duration {} s",
-                crate::render::compact(self.dt),
-                crate::render::compact(self.duration)
+                "--dt-s {} s is longer than --duration-s {} s",
+                crate::render::compact(self.road.dt),
+                crate::render::compact(self.road.duration)
             );
         }
-        let samples = (self.duration / self.dt).round() + 1.0;
+        let samples = (self.road.duration / self.road.dt).round() + 1.0;
         if samples > sim::MAX_SAMPLES as f64 {
             usage_bail!(
-                "--duration {} at --dt {}: {} output samples, above the limit of {} a run; shorten --duration or coarsen --dt",
-                crate::render::compact(self.duration),
-                crate::render::compact(self.dt),
+                "--duration-s {} at --dt-s {}: {} output samples, above the limit of {} a run; shorten --duration-s or coarsen --dt-s",
+                crate::render::compact(self.road.duration),
+                crate::render::compact(self.road.dt),
                 if samples < 1e15 {
                     crate::render::grouped(samples, 0)
                 } else {
@@ -122,14 +157,14 @@ impl RunArgs {
         sim::check_settings(model, &settings).map_err(|e| {
             let flag = match &e {
                 sim::SimError::BadSetting { name, .. } => match *name {
-                    "speed_mps" => format!("--speed-kmh {}", self.speed_kmh),
-                    "duration_s" => format!("--duration {}", self.duration),
-                    "rtol" => format!("--rtol {}", self.rtol),
-                    "atol" => format!("--atol {}", self.atol),
-                    "h_max_s" => format!("--h-max {}", self.h_max),
-                    _ => format!("--dt {}", self.dt),
+                    "speed_mps" => format!("--speed-kmh {}", self.road.speed_kmh),
+                    "duration_s" => format!("--duration-s {}", self.road.duration),
+                    other => self
+                        .tolerances
+                        .flag(other)
+                        .unwrap_or_else(|| format!("--dt-s {}", self.road.dt)),
                 },
-                _ => format!("--dt {}", self.dt),
+                _ => format!("--dt-s {}", self.road.dt),
             };
             let why = match &e {
                 sim::SimError::BadSetting { reason, .. } => reason.clone(),
@@ -147,15 +182,15 @@ impl RunArgs {
     /// `channels.csv` and `spectrum.csv`.
     ///
     /// # Errors
-    /// [`UsageError`] naming `--max-memory-gb`, `--channels`, `--duration`
-    /// and `--dt` when the estimate exceeds the budget.
+    /// [`UsageError`] naming `--max-memory-gb`, `--channels`, `--duration-s`
+    /// and `--dt-s` when the estimate exceeds the budget.
     pub fn check_memory(
         &self,
         channels: usize,
         spectra: usize,
         csv: bool,
     ) -> Result<(), UsageError> {
-        let samples = (self.duration / self.dt).round() + 1.0;
+        let samples = (self.road.duration / self.road.dt).round() + 1.0;
         let values = samples * (channels as f64 + 1.0);
         let spectrum_values = 0.5 * samples * spectra as f64;
         let mut bytes = 8.0 * (values + spectrum_values);
@@ -167,9 +202,9 @@ impl RunArgs {
             return Ok(());
         }
         Err(UsageError(format!(
-            "--duration {} at --dt {} is {} samples × {channels} recorded channels: about {gib:.1} GiB of memory{}, above --max-memory-gb {}; record fewer channels with --channels (e.g. --channels accel_seat), shorten --duration, coarsen --dt, or raise --max-memory-gb",
-            self.duration,
-            self.dt,
+            "--duration-s {} at --dt-s {} is {} samples × {channels} recorded channels: about {gib:.1} GiB of memory{}, above --max-memory-gb {}; record fewer channels with --channels (e.g. --channels accel_seat), shorten --duration-s, coarsen --dt-s, or raise --max-memory-gb",
+            self.road.duration,
+            self.road.dt,
             crate::render::grouped(samples, 0),
             if csv { " with the CSV text" } else { "" },
             self.max_memory_gb,
@@ -195,7 +230,7 @@ impl RunArgs {
     /// per sample of the `window_samples` of the metrics window.
     ///
     /// # Errors
-    /// [`UsageError`] naming `--max-memory-gb`, `--duration` and `--dt`.
+    /// [`UsageError`] naming `--max-memory-gb`, `--duration-s` and `--dt-s`.
     pub fn check_streamed_memory(&self, window_samples: usize) -> Result<(), UsageError> {
         let bytes = STREAMED_FIXED_BYTES + STREAMED_BYTES_PER_WINDOW_SAMPLE * window_samples as f64;
         let gib = bytes / f64::from(1u32 << 30);
@@ -203,9 +238,9 @@ impl RunArgs {
             return Ok(());
         }
         Err(UsageError(format!(
-            "--duration {} at --dt {}: the amplitude spectrum of the {}-sample metrics window needs about {gib:.1} GiB of memory, above --max-memory-gb {}; shorten --duration, coarsen --dt, record no acceleration or rate channel (--channels), or raise --max-memory-gb",
-            self.duration,
-            self.dt,
+            "--duration-s {} at --dt-s {}: the amplitude spectrum of the {}-sample metrics window needs about {gib:.1} GiB of memory, above --max-memory-gb {}; shorten --duration-s, coarsen --dt-s, record no acceleration or rate channel (--channels), or raise --max-memory-gb",
+            self.road.duration,
+            self.road.dt,
             crate::render::grouped(window_samples as f64, 0),
             self.max_memory_gb,
         )))
@@ -295,21 +330,21 @@ pub fn progress_bar(course: &str) -> Option<indicatif::ProgressBar> {
     Some(b)
 }
 
-/// The step of a study as the user knows it: `--dt S` when given, else
+/// The step of a study as the user knows it: `--dt-s S` when given, else
 /// the automatic step and, when it is below the command's `default_s`, the
 /// mode that set it.
 pub fn step_words(dt_s: f64, given: bool, default_s: f64, limit: &StepLimit) -> String {
     let dt = short(dt_s);
     if given {
-        format!("--dt {dt}")
+        format!("--dt-s {dt}")
     } else if dt_s < default_s {
         format!(
-            "the automatic step (--dt) of {dt} s, {} samples per period of the vehicle's highest mode at {:.2} Hz",
+            "the automatic step (--dt-s) of {dt} s, {} samples per period of the vehicle's highest mode at {:.2} Hz",
             trackride::sim::MIN_SAMPLES_PER_PERIOD,
             limit.f_max_hz
         )
     } else {
-        format!("the default step (--dt) of {dt} s")
+        format!("the default step (--dt-s) of {dt} s")
     }
 }
 
@@ -325,7 +360,7 @@ const GIB: f64 = (1u64 << 30) as f64;
 
 /// Refuse a `report` whose runs would exceed `max_memory_gb` or the sample
 /// or work limits, before any folder is made ([`trackride::study::budget::check`]),
-/// with messages naming `--dt` and `--max-memory-gb`.
+/// with messages naming `--dt-s` and `--max-memory-gb`.
 ///
 /// # Errors
 /// [`UsageError`] naming the options; the engine's error when the modes
@@ -340,7 +375,7 @@ pub fn check_study(
     let model = Model::from_vehicle(vehicle);
     let limit = StepLimit::of(&model)?;
     let remedy = if dt_given {
-        "a coarser --dt"
+        "a coarser --dt-s"
     } else if steps.tracks_s < trackride::study::DT_S
         || steps.ride_limit_s < ride_limit::DEFAULT_DT_S
     {
@@ -416,5 +451,55 @@ pub fn ride_limit_budget_message(e: &RideLimitError, step: &str, remedy: &str) -
             ride_limit::MAX_STATE_STEPS
         )),
         _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use clap::Parser;
+
+    use super::*;
+
+    #[derive(Parser)]
+    struct Probe {
+        #[command(flatten)]
+        run: RunArgs,
+    }
+
+    #[test]
+    fn tolerance_defaults_are_the_engines() {
+        let p = Probe::try_parse_from(["probe"]).unwrap();
+        let t = p.run.tolerances.tolerances();
+        let d = Tolerances::default();
+        assert_eq!((t.rtol, t.atol, t.h_max_s), (d.rtol, d.atol, d.h_max_s));
+    }
+
+    #[test]
+    fn quantity_flags_carry_their_unit_and_keep_the_old_names() {
+        let new = Probe::try_parse_from([
+            "probe",
+            "--duration-s",
+            "7",
+            "--dt-s",
+            "0.002",
+            "--h-max-s",
+            "0.001",
+        ])
+        .unwrap();
+        let old = Probe::try_parse_from([
+            "probe",
+            "--duration",
+            "7",
+            "--dt",
+            "0.002",
+            "--h-max",
+            "0.001",
+        ])
+        .unwrap();
+        for p in [new, old] {
+            assert_eq!(p.run.road.duration, 7.0);
+            assert_eq!(p.run.road.dt, 0.002);
+            assert_eq!(p.run.tolerances.h_max, 0.001);
+        }
     }
 }

@@ -61,7 +61,7 @@ fn a_stiff_seat_damper_exits_2_naming_it_before_any_output() {
         vehicle.to_str().unwrap(),
         "--channels",
         "accel_seat",
-        "--duration",
+        "--duration-s",
         "5",
         "--out",
         out.to_str().unwrap(),

@@ -1,7 +1,7 @@
 //! Bounded work and exact messages from the command line (issue #10 §2,
 //! §5): a study too big for the memory budget or the work budget, or a
 //! step past the sample limit, is refused with exit code 2 before any
-//! folder is made and any run starts, in one message naming `--dt`,
+//! folder is made and any run starts, in one message naming `--dt-s`,
 //! `--max-memory-gb` or the options to change; bad values name the option
 //! as typed; calibrations and strain records are bounded.
 
@@ -53,13 +53,18 @@ fn a_report_above_the_memory_budget_exits_2_before_its_folder() {
     let o = report(&vehicle, &out, &[]);
     assert_user_error(
         &o,
-        &["--max-memory-gb 4", "--dt", "GiB", "highest mode at 19191"],
+        &[
+            "--max-memory-gb 4",
+            "--dt-s",
+            "GiB",
+            "highest mode at 19191",
+        ],
     );
     assert!(!out.exists(), "the refused report made {}", out.display());
     // A larger budget is accepted by the check (and then the sample limit
     // of the ride-limit curve at 5 µs refuses it, naming the step).
     let o = report(&vehicle, &out, &["--max-memory-gb", "1000"]);
-    assert_user_error(&o, &["--dt", "ride-limit curve"]);
+    assert_user_error(&o, &["--dt-s", "ride-limit curve"]);
     assert!(!out.exists());
     let _ = std::fs::remove_file(&vehicle);
 }
@@ -67,15 +72,15 @@ fn a_report_above_the_memory_budget_exits_2_before_its_folder() {
 #[test]
 fn steps_past_the_sample_limit_exit_2_with_one_message_naming_dt() {
     let out = temp("fine-report");
-    let o = run(&["report", "--dt", "0.0001", "--out", out.to_str().unwrap()]);
-    assert_user_error(&o, &["--dt 0.0001", "ride-limit curve", "samples"]);
+    let o = run(&["report", "--dt-s", "0.0001", "--out", out.to_str().unwrap()]);
+    assert_user_error(&o, &["--dt-s 0.0001", "ride-limit curve", "samples"]);
     said_once(&o, "36,072,001 samples");
     assert!(!out.exists());
-    let o = run(&["report", "--dt", "1e-6", "--out", out.to_str().unwrap()]);
-    assert_user_error(&o, &["--dt 0.000001", "60,000,001 samples"]);
+    let o = run(&["report", "--dt-s", "1e-6", "--out", out.to_str().unwrap()]);
+    assert_user_error(&o, &["--dt-s 0.000001", "60,000,001 samples"]);
     assert!(!out.exists());
-    let o = run(&["ride-limit", "--dt", "1e-5"]);
-    assert_user_error(&o, &["--dt 0.00001", "--length-m", "--min-kmh"]);
+    let o = run(&["ride-limit", "--dt-s", "1e-5"]);
+    assert_user_error(&o, &["--dt-s 0.00001", "--length-m", "--min-kmh"]);
     said_once(&o, "360,720,001 samples");
 }
 
@@ -102,7 +107,7 @@ fn a_ride_limit_above_the_work_budget_exits_2_before_any_run() {
                 "--length-m",
                 "--min-kmh",
                 "176.39 Hz",
-                "--dt",
+                "--dt-s",
             ],
         );
     }
@@ -125,15 +130,15 @@ fn options_are_named_as_typed_in_their_units() {
     let out = temp("long-sim");
     let o = run(&[
         "simulate",
-        "--duration",
+        "--duration-s",
         "1e9",
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert_user_error(&o, &["--duration 1000000000 at --dt 0.001"]);
+    assert_user_error(&o, &["--duration-s 1000000000 at --dt-s 0.001"]);
     assert!(!out.exists());
-    let o = run(&["comfort", "--duration", "5"]);
-    assert_user_error(&o, &["--duration 5", "0.20 s long", "--duration 5.8"]);
+    let o = run(&["comfort", "--duration-s", "5"]);
+    assert_user_error(&o, &["--duration-s 5", "0.20 s long", "--duration-s 5.8"]);
 }
 
 #[test]
@@ -182,7 +187,7 @@ fn a_flat_sine_is_valid_for_every_command() {
     let c = course.to_str().unwrap();
     let o = run(&["course", "check", c]);
     assert!(o.status.success(), "{}", text(&o.stderr));
-    let o = run(&["loads", "--course", c, "--duration", "10"]);
+    let o = run(&["loads", "--course", c, "--duration-s", "10"]);
     assert!(o.status.success(), "{}", text(&o.stderr));
     let out = text(&o.stdout);
     assert!(out.contains("Y = 0 m"), "{out}");

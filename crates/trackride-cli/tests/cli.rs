@@ -515,3 +515,119 @@ fn text_outputs_succeed() {
         assert!(out.starts_with(first), "{cmd}: {out}");
     }
 }
+
+#[test]
+fn vehicle_option_only_on_the_commands_that_use_it() {
+    // Listed where it is used.
+    for cmd in [
+        &["modal"][..],
+        &["simulate"],
+        &["export", "fmu"],
+        &["report"],
+    ] {
+        let mut a = cmd.to_vec();
+        a.push("--help");
+        assert!(ok(&a).contains("--vehicle <FILE>"), "{cmd:?}");
+    }
+    // Not listed where it is not: refused with a pointer to where the
+    // vehicle comes from, or unknown.
+    for cmd in ["compare", "calibrate", "study"] {
+        assert!(!ok(&[cmd, "--help"]).contains("--vehicle"), "{cmd}");
+    }
+    let o = trackride(&["compare", "--vehicle", "x.toml", "--measured", "m"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--vehicle x.toml: compare takes no --vehicle; its vehicle is the manifest's conditions.vehicle"), "{}", stderr(&o));
+    let o = trackride(&["study", "s.toml", "--vehicle", "x.toml"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("study takes no --vehicle"),
+        "{}",
+        stderr(&o)
+    );
+    for cmd in [&["vehicle", "show"][..], &["course", "list"]] {
+        let mut a = cmd.to_vec();
+        a.extend(["--vehicle", "x.toml"]);
+        let o = trackride(&a);
+        assert_eq!(o.status.code(), Some(2), "{cmd:?}");
+        assert!(stderr(&o).contains("--vehicle"), "{}", stderr(&o));
+    }
+}
+
+#[test]
+fn quantity_flags_name_their_unit_and_defaults_print_plainly() {
+    let help = ok(&["simulate", "--help"]);
+    for flag in [
+        "--duration-s <S>",
+        "--dt-s <S>",
+        "--h-max-s <S>",
+        "[default: 1e-6]",
+        "[default: 1e-9]",
+    ] {
+        assert!(help.contains(flag), "`{flag}` missing from:\n{help}");
+    }
+    // The old names are hidden aliases.
+    assert!(!help.contains("--duration <"), "{help}");
+    let frf = ok(&["frf", "--help"]);
+    assert!(
+        frf.contains("--fmin-hz <HZ>") && frf.contains("--fmax-hz <HZ>"),
+        "{frf}"
+    );
+    let old = ok(&[
+        "frf",
+        "--to",
+        "accel_seat",
+        "--fmin",
+        "1",
+        "--fmax",
+        "2",
+        "--points",
+        "3",
+        "--json",
+    ]);
+    let new = ok(&[
+        "frf",
+        "--to",
+        "accel_seat",
+        "--fmin-hz",
+        "1",
+        "--fmax-hz",
+        "2",
+        "--points",
+        "3",
+        "--json",
+    ]);
+    assert_eq!(old, new);
+    // An error names the option by its new name.
+    let o = trackride(&[
+        "frf",
+        "--to",
+        "accel_seat",
+        "--fmin-hz",
+        "5",
+        "--fmax-hz",
+        "2",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("--fmin-hz 5 must be below --fmax-hz 2"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn simulate_writes_into_a_default_folder() {
+    let dir =
+        std::env::temp_dir().join(format!("trackride-cli-default-out-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_trackride"))
+        .args(["simulate", "--duration-s", "2", "--channels", "accel_seat"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.join("trackride-simulation/channels.csv").is_file());
+    assert!(dir.join("trackride-simulation/summary.json").is_file());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -72,7 +72,7 @@ fn course_run_reports_seat_and_floor() {
         "comfort",
         "--course",
         "apg-bumps",
-        "--duration",
+        "--duration-s",
         "12",
         "--json",
     ]);
@@ -101,7 +101,7 @@ fn course_run_reports_seat_and_floor() {
         // The window starts when the front wheel reaches the course.
         assert!(num(c, "mtvv_at_s") >= num(&v["source"]["window"], "start_s"));
     }
-    let text = run(&["comfort", "--course", "apg-bumps", "--duration", "12"]);
+    let text = run(&["comfort", "--course", "apg-bumps", "--duration-s", "12"]);
     assert!(text.status.success(), "{}", stderr(&text));
     let t = stdout(&text);
     for needle in [
@@ -146,7 +146,7 @@ fn sine_record_gives_the_textbook_values() {
     let p_w = num(&c["absorbed_power_w"], "filter");
     assert!((p_w / (2.109 * a * a / 2.0) - 1.0).abs() < 0.01, "{p_w}");
 
-    // The same samples without a time column, at --rate 1000.
+    // The same samples without a time column, at --rate-hz 1000.
     let values: String = sine_csv(a, f, fs, t)
         .lines()
         .skip(1)
@@ -157,11 +157,11 @@ fn sine_record_gives_the_textbook_values() {
         "comfort",
         "--signal",
         q.to_str().unwrap(),
-        "--rate",
+        "--rate-hz",
         "1000",
         "--json",
     ]));
-    assert_eq!(w["source"]["sample_rate_from"], "--rate");
+    assert_eq!(w["source"]["sample_rate_from"], "--rate-hz");
     assert_eq!(w["channels"][0]["a_w_m_per_s2"], c["a_w_m_per_s2"]);
 
     // Horizontal weighting: no (vertical) absorbed power.
@@ -235,15 +235,21 @@ fn bad_records_fail_with_file_column_and_line() {
         ],
     );
 
-    // No time column and no --rate.
+    // No time column and no --rate-hz.
     let p = tmp_file("notime", "r.csv", "a\n1\n2\n3\n");
     let o = run(&["comfort", "--signal", p.to_str().unwrap()]);
-    assert_clean_failure(&o, 2, &["r.csv:1:1", "no time column", "--rate HZ"]);
+    assert_clean_failure(&o, 2, &["r.csv:1:1", "no time column", "--rate-hz HZ"]);
 
-    // --rate disagreeing with the time column.
+    // --rate-hz disagreeing with the time column.
     let p = tmp_file("disagree", "r.csv", &good);
-    let o = run(&["comfort", "--signal", p.to_str().unwrap(), "--rate", "500"]);
-    assert_clean_failure(&o, 2, &["time column gives 1000", "--rate says 500"]);
+    let o = run(&[
+        "comfort",
+        "--signal",
+        p.to_str().unwrap(),
+        "--rate-hz",
+        "500",
+    ]);
+    assert_clean_failure(&o, 2, &["time column gives 1000", "--rate-hz says 500"]);
 
     // A rate too low for Wk.
     let p = tmp_file("slow", "r.csv", &sine_csv(1.0, 1.0, 100.0, 20.0));
@@ -262,22 +268,141 @@ fn bad_arguments_are_refused() {
     // A record and a course at once.
     let o = run(&["comfort", "--signal", s, "--course", "sine-7m"]);
     assert_clean_failure(&o, 2, &["cannot be used with"]);
-    // --rate without a record.
-    let o = run(&["comfort", "--rate", "1000"]);
+    // --rate-hz without a record.
+    let o = run(&["comfort", "--rate-hz", "1000"]);
     assert_clean_failure(&o, 2, &["--signal"]);
     let o = run(&["comfort", "--signal", s, "--limit-w", "0"]);
     assert_clean_failure(&o, 2, &["'0' for '--limit-w", "must be positive"]);
-    let o = run(&["comfort", "--signal", s, "--rate", "0"]);
-    assert_clean_failure(&o, 2, &["'0' for '--rate", "must be positive"]);
+    let o = run(&["comfort", "--signal", s, "--rate-hz", "0"]);
+    assert_clean_failure(&o, 2, &["'0' for '--rate-hz", "must be positive"]);
     // An output step too coarse for the weighting.
     let o = run(&[
         "comfort",
         "--course",
         "sine-7m",
-        "--dt",
+        "--dt-s",
         "0.01",
-        "--duration",
+        "--duration-s",
         "5",
     ]);
-    assert_clean_failure(&o, 2, &["--dt 0.01", "Wk needs at least 200 Hz"]);
+    assert_clean_failure(&o, 2, &["--dt-s 0.01", "Wk needs at least 200 Hz"]);
+}
+
+#[test]
+fn window_picks_the_samples_evaluated() {
+    // 10 s at rest, then 20 s of 1.5 sin(2π·5 t): over the whole record the
+    // rest dilutes the RMS by √(20/30); over the window 12–30 s (after the
+    // filter has settled on the sine) a_w is the sine's, 1.5·1.039/√2.
+    let (a, f, fs) = (1.5, 5.0, 1000.0);
+    let mut s = String::from("time [s],a_z [m/s^2]\n");
+    for i in 0..30_000 {
+        let t = i as f64 / fs;
+        let x = if t < 10.0 {
+            0.0
+        } else {
+            a * (TAU * f * t).sin()
+        };
+        s.push_str(&format!("{t},{x}\n"));
+    }
+    let p = tmp_file("window", "rest-then-sine.csv", &s);
+    let whole = json(&run(&[
+        "comfort",
+        "--signal",
+        p.to_str().unwrap(),
+        "--json",
+    ]));
+    let part = json(&run(&[
+        "comfort",
+        "--signal",
+        p.to_str().unwrap(),
+        "--window-s",
+        "12,29.999",
+        "--json",
+    ]));
+    let aw = a * 1.039 / SQRT_2;
+    let aw_whole = num(&whole["channels"][0], "a_w_m_per_s2");
+    let aw_part = num(&part["channels"][0], "a_w_m_per_s2");
+    assert!((aw_part / aw - 1.0).abs() < 0.01, "{aw_part} vs {aw}");
+    assert!(
+        (aw_whole / (aw * (20.0f64 / 30.0).sqrt()) - 1.0).abs() < 0.01,
+        "{aw_whole}"
+    );
+    assert_eq!(part["channels"][0]["samples"], 18_000);
+    assert_eq!(part["source"]["window"]["start_s"], 12.0);
+    assert!(whole["source"]["window"].is_null());
+    // A window outside the record, or not a window.
+    assert_clean_failure(
+        &run(&[
+            "comfort",
+            "--signal",
+            p.to_str().unwrap(),
+            "--window-s",
+            "31,40",
+        ]),
+        2,
+        &["--window-s 31,40", "the record spans 0.000–29.999 s"],
+    );
+    assert_clean_failure(
+        &run(&[
+            "comfort",
+            "--signal",
+            p.to_str().unwrap(),
+            "--window-s",
+            "5",
+        ]),
+        2,
+        &["--window-s", "START,END"],
+    );
+    assert_clean_failure(
+        &run(&[
+            "comfort",
+            "--signal",
+            p.to_str().unwrap(),
+            "--window-s",
+            "9,3",
+        ]),
+        2,
+        &["the end must come after the start"],
+    );
+}
+
+#[test]
+fn any_acceleration_channel_of_a_run() {
+    let v = json(&run(&[
+        "comfort",
+        "--course",
+        "sine-7m",
+        "--duration-s",
+        "20",
+        "--channels",
+        "accel_hull_cg,accel_hull_L1",
+        "--window-s",
+        "5,20",
+        "--json",
+    ]));
+    let names: Vec<&str> = v["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["accel_hull_cg", "accel_hull_L1"]);
+    assert_eq!(v["source"]["window"]["start_s"], 5.0);
+    assert_eq!(v["source"]["window"]["end_s"], 20.0);
+    assert_eq!(v["channels"][0]["samples"], 15_001);
+    assert_clean_failure(
+        &run(&["comfort", "--duration-s", "20", "--channels", "pitch_rate"]),
+        2,
+        &["--channels pitch_rate: not an acceleration channel"],
+    );
+    assert_clean_failure(
+        &run(&["comfort", "--duration-s", "20", "--channels", "accel_seet"]),
+        2,
+        &["--channels accel_seet: no such channel"],
+    );
+    assert_clean_failure(
+        &run(&["comfort", "--duration-s", "20", "--window-s", "5,25"]),
+        2,
+        &["--window-s 5,25: ends after the run"],
+    );
 }

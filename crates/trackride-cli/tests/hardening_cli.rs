@@ -73,7 +73,7 @@ fn names(dir: &Path) -> Vec<String> {
 fn short_simulate(out: &str, extra: &[&str]) -> Output {
     let mut args = vec![
         "simulate",
-        "--duration",
+        "--duration-s",
         "8",
         "--channels",
         "accel_seat,accel_hull_cg",
@@ -223,7 +223,13 @@ fn refused_runs_make_no_folder() {
         ),
         (&["simulate", "--channels", "accel_seet"], "--channels"),
         (
-            &["simulate", "--duration", "19999", "--max-memory-gb", "0.01"],
+            &[
+                "simulate",
+                "--duration-s",
+                "19999",
+                "--max-memory-gb",
+                "0.01",
+            ],
             "--max-memory-gb 0.01",
         ),
         (&["simulate", "--course", "nope"], "sine-7m"),
@@ -245,7 +251,7 @@ fn memory_budget_is_checked_and_can_be_raised() {
     // window spectrum, whatever its duration and channel count.
     let o = trackride(&[
         "simulate",
-        "--duration",
+        "--duration-s",
         "60",
         "--max-memory-gb",
         "0.01",
@@ -336,23 +342,34 @@ fn every_user_error_class_exits_2_naming_the_option() {
             "must be positive",
         ),
         (
-            &["simulate", "--duration", "inf", "--out", "x"],
-            "--duration",
+            &["simulate", "--duration-s", "inf", "--out", "x"],
+            "--duration-s",
         ),
-        (&["simulate", "--dt", "NaN", "--out", "x"], "--dt"),
-        (&["simulate", "--dt", "0.5", "--out", "x"], "too coarse"),
+        (&["simulate", "--dt-s", "NaN", "--out", "x"], "--dt-s"),
+        (&["simulate", "--dt-s", "0.5", "--out", "x"], "too coarse"),
         (&["simulate", "--rtol", "0", "--out", "x"], "--rtol"),
         (&["simulate", "--atol", "-1", "--out", "x"], "--atol"),
-        (&["simulate", "--h-max", "abc", "--out", "x"], "--h-max"),
+        (&["simulate", "--h-max-s", "abc", "--out", "x"], "--h-max-s"),
         (&["report", "--speed-kmh", "-1"], "--speed-kmh"),
         (
             &["frf", "--to", "accel_seat", "--points", "100000000"],
             "--points",
         ),
-        (&["frf", "--to", "accel_seat", "--fmin", "0"], "--fmin"),
         (
-            &["frf", "--to", "accel_seat", "--fmin", "20", "--fmax", "10"],
-            "--fmin",
+            &["frf", "--to", "accel_seat", "--fmin-hz", "0"],
+            "--fmin-hz",
+        ),
+        (
+            &[
+                "frf",
+                "--to",
+                "accel_seat",
+                "--fmin-hz",
+                "20",
+                "--fmax-hz",
+                "10",
+            ],
+            "--fmin-hz",
         ),
         (&["frf", "--to", "accel_seet"], "accel_seet"),
         (
@@ -390,7 +407,10 @@ fn every_user_error_class_exits_2_naming_the_option() {
             "--speed-kmh",
         ),
         (&["report", "--speed-kmh", "0.0001"], "--speed-kmh"),
-        (&["frf", "--to", "accel_seat", "--fmin", "1e-300"], "--fmin"),
+        (
+            &["frf", "--to", "accel_seat", "--fmin-hz", "1e-300"],
+            "--fmin-hz",
+        ),
         (
             &["frf", "--to", "accel_seat", "--speed-kmh", "1e-320"],
             "--speed-kmh",
@@ -403,7 +423,7 @@ fn every_user_error_class_exits_2_naming_the_option() {
         (
             &[
                 "simulate",
-                "--duration",
+                "--duration-s",
                 "5",
                 "--cross",
                 "lift_off_L1,accel_seat",
@@ -413,8 +433,8 @@ fn every_user_error_class_exits_2_naming_the_option() {
             "constant",
         ),
         (
-            &["simulate", "--duration", "0.001", "--out", "x"],
-            "--duration",
+            &["simulate", "--duration-s", "0.001", "--out", "x"],
+            "--duration-s",
         ),
         // Unknown names.
         (&["course", "show", "nope"], "nope"),
@@ -587,7 +607,7 @@ fn an_out_folder_that_is_a_link_is_refused() {
 fn a_run_that_fails_after_making_its_folder_removes_it() {
     let s = Scratch::new("late-failure");
     // The window error comes from the run itself, after the folder is made.
-    let o = trackride(&["simulate", "--duration", "0.001", "--out", &s.arg("o")]);
+    let o = trackride(&["simulate", "--duration-s", "0.001", "--out", &s.arg("o")]);
     assert_eq!(o.status.code(), Some(USER_ERROR), "{}", stderr(&o));
     assert!(!s.join("o").exists(), "left {:?}", s.join("o"));
 }

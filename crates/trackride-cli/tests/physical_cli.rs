@@ -2,7 +2,7 @@
 //! code 2 and a message naming the file, the field and the motion or
 //! station; warnings reach stderr and the JSON; and `report` and
 //! `ride-limit` choose their step from the vehicle's highest mode (and take
-//! `--dt`), so a vehicle with wheel hop at 15 Hz runs.
+//! `--dt-s`), so a vehicle with wheel hop at 15 Hz runs.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -289,7 +289,7 @@ fn ride_limit_chooses_its_step_for_a_15_hz_wheel_hop_and_takes_dt() {
     assert_eq!(v["levels"][0]["status"], "found", "{v}");
 
     let mut with_dt = args.clone();
-    with_dt.extend(["--dt", "0.002"]);
+    with_dt.extend(["--dt-s", "0.002"]);
     let (v, _) = ok_json(&with_dt);
     assert_eq!(v["dt_s"], 0.002);
 
@@ -308,12 +308,12 @@ fn ride_limit_chooses_its_step_for_a_15_hz_wheel_hop_and_takes_dt() {
         ("0", "must be positive"),
         ("inf", "must be a finite number"),
     ] {
-        let mut a = vec!["--vehicle", f.as_str(), "ride-limit", "--dt", dt];
+        let mut a = vec!["--vehicle", f.as_str(), "ride-limit", "--dt-s", dt];
         a.extend(quick);
         let o = trackride(&a);
         let e = stderr(&o);
-        assert_eq!(o.status.code(), Some(2), "--dt {dt}: {e}");
-        assert!(e.contains("--dt") && e.contains(want), "--dt {dt}: {e}");
+        assert_eq!(o.status.code(), Some(2), "--dt-s {dt}: {e}");
+        assert!(e.contains("--dt-s") && e.contains(want), "--dt-s {dt}: {e}");
         assert!(o.stdout.is_empty());
     }
 }
@@ -330,12 +330,12 @@ fn report_chooses_its_steps_for_a_15_hz_wheel_hop_and_refuses_a_coarse_dt() {
             "report",
             "--out",
             bad.to_str().unwrap(),
-            "--dt",
+            "--dt-s",
             "0.008",
         ],
-        &["--dt 0.008", "15.31 Hz"],
+        &["--dt-s 0.008", "15.31 Hz"],
     );
-    assert!(!bad.exists(), "no folder for a refused --dt");
+    assert!(!bad.exists(), "no folder for a refused --dt-s");
 
     let out = d.path("out");
     let o = trackride(&["--vehicle", &f, "report", "--out", out.to_str().unwrap()]);

@@ -3,7 +3,9 @@
 //! made by the fixtures below), and every line the README shows, except
 //! `...`, must appear in the real output, in order. A README example that
 //! drifts from the tool fails here; one that needs a file this test cannot
-//! make fails too, so the fixtures are kept complete.
+//! make fails too, so the fixtures are kept complete. Every `trackride …`
+//! line of a ```sh block (the examples shown without output) must run and
+//! exit 0 as well.
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -113,7 +115,7 @@ fn fixtures(dir: &Path, args: &[String]) -> bool {
                         "iso-d",
                         "--speed-kmh",
                         "20",
-                        "--duration",
+                        "--duration-s",
                         "30",
                         "--out",
                         "out/iso",
@@ -230,5 +232,84 @@ fn readme_examples_match_the_tool() {
         }
         let _ = fs::remove_dir_all(&dir);
     }
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
+
+/// The `trackride …` lines of README's ```sh blocks (a trailing `# comment`
+/// dropped), except synopses with `[optional]` or `a|b` parts: the line
+/// number and the arguments.
+fn shell_lines(readme: &str) -> Vec<(usize, Vec<String>)> {
+    let mut out = Vec::new();
+    let mut in_sh = false;
+    for (i, raw) in readme.lines().enumerate() {
+        let line = raw.trim();
+        if line.starts_with("```") {
+            in_sh = !in_sh && line == "```sh";
+            continue;
+        }
+        if !in_sh {
+            continue;
+        }
+        let Some(cmd) = line.strip_prefix("trackride ") else {
+            continue;
+        };
+        let cmd = cmd.split(" #").next().unwrap_or(cmd).trim();
+        if cmd.contains('[') || cmd.contains('|') {
+            continue;
+        }
+        out.push((i + 1, cmd.split_whitespace().map(str::to_string).collect()));
+    }
+    out
+}
+
+#[test]
+fn readme_shell_lines_run() {
+    let readme = fs::read_to_string(repo().join("README.md")).unwrap();
+    let lines = shell_lines(&readme);
+    assert!(lines.len() >= 10, "found only {} shell lines", lines.len());
+    // Two at a time: the longest (a nonlinear ride-limit search) need not
+    // hold up the rest.
+    let failures = std::sync::Mutex::new(Vec::new());
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    std::thread::scope(|s| {
+        for _ in 0..2 {
+            s.spawn(|| {
+                loop {
+                    let n = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    let Some((line, args)) = lines.get(n) else {
+                        break;
+                    };
+                    let dir = std::env::temp_dir()
+                        .join(format!("trackride-readme-sh-{}-{n}", std::process::id()));
+                    let _ = fs::remove_dir_all(&dir);
+                    fs::create_dir_all(&dir).unwrap();
+                    let problem = if !fixtures(&dir, args) {
+                        Some("names a file this test cannot make: add a fixture".to_string())
+                    } else {
+                        let o = Command::new(env!("CARGO_BIN_EXE_trackride"))
+                            .current_dir(&dir)
+                            .args(args)
+                            .output()
+                            .unwrap();
+                        (!o.status.success()).then(|| {
+                            format!(
+                                "exited {:?}: {}",
+                                o.status.code(),
+                                String::from_utf8_lossy(&o.stderr)
+                            )
+                        })
+                    };
+                    if let Some(p) = problem {
+                        failures.lock().unwrap().push(format!(
+                            "README.md:{line}: `trackride {}` {p}",
+                            args.join(" ")
+                        ));
+                    }
+                    let _ = fs::remove_dir_all(&dir);
+                }
+            });
+        }
+    });
+    let failures = failures.into_inner().unwrap();
     assert!(failures.is_empty(), "{}", failures.join("\n\n"));
 }

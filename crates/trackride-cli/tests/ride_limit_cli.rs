@@ -114,12 +114,24 @@ fn obstacle_limit_and_plot() {
     );
     // No temporary files left beside it.
     assert_eq!(std::fs::read_dir(&d).unwrap().count(), 1);
-    // Refuses to overwrite without --force, before running anything.
+    // A rerun replaces the plot trackride wrote.
     let o = run(&args);
-    assert_clean_failure(&o, 2, &["exists", "--force"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(std::fs::read_dir(&d).unwrap().count(), 1);
+    // A file trackride did not write is refused before anything runs,
+    // unless --force.
+    std::fs::write(&plot, "<svg/>").unwrap();
+    let o = run(&args);
+    assert_clean_failure(&o, 2, &["exists", "trackride did not write it"]);
+    assert_eq!(std::fs::read_to_string(&plot).unwrap(), "<svg/>");
     args.push("--force");
     let o = run(&args);
     assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        std::fs::read_to_string(&plot)
+            .unwrap()
+            .contains("Ride-limiting speed")
+    );
     std::fs::remove_dir_all(&d).unwrap();
 }
 

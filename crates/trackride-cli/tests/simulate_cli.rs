@@ -39,7 +39,7 @@ fn simulate_writes_channels_summary_and_spectra() {
         "simulate",
         "--course",
         "apg-bumps",
-        "--duration",
+        "--duration-s",
         "8",
         "--out",
         out.to_str().unwrap(),
@@ -85,7 +85,7 @@ fn simulate_writes_channels_summary_and_spectra() {
         "simulate",
         "--course",
         "sine-7m",
-        "--duration",
+        "--duration-s",
         "2",
         "--out",
         out.to_str().unwrap(),
@@ -104,7 +104,7 @@ fn nonlinear_solver_reports_its_statistics() {
         "simulate",
         "--course",
         "apg-bumps",
-        "--duration",
+        "--duration-s",
         "6",
         "--solver",
         "nonlinear",
@@ -135,10 +135,10 @@ fn bad_settings_fail_cleanly_without_output() {
     for (args, needle) in [
         (vec!["--speed-kmh", "0"], "--speed-kmh"),
         (vec!["--speed-kmh=-5"], "--speed-kmh"),
-        (vec!["--duration", "0"], "--duration"),
-        (vec!["--dt=-0.001"], "--dt"),
-        (vec!["--dt", "0.05"], "too coarse"),
-        (vec!["--dt", "100", "--duration", "10"], "--dt 100"),
+        (vec!["--duration-s", "0"], "--duration-s"),
+        (vec!["--dt-s=-0.001"], "--dt-s"),
+        (vec!["--dt-s", "0.05"], "too coarse"),
+        (vec!["--dt-s", "100", "--duration-s", "10"], "--dt-s 100"),
         (vec!["--solver", "nonlinear", "--rtol", "0"], "--rtol"),
         (
             vec!["--course", "no-such-course.toml"],
@@ -178,7 +178,7 @@ fn refuses_foreign_folder_and_unwritable_target() {
     std::fs::write(out.join("notes.txt"), "mine").unwrap();
     let o = run(&[
         "simulate",
-        "--duration",
+        "--duration-s",
         "1",
         "--out",
         out.to_str().unwrap(),
@@ -191,7 +191,7 @@ fn refuses_foreign_folder_and_unwritable_target() {
     );
     let o = run(&[
         "simulate",
-        "--duration",
+        "--duration-s",
         "1",
         "--out",
         out.to_str().unwrap(),
@@ -208,7 +208,7 @@ fn refuses_foreign_folder_and_unwritable_target() {
     std::fs::write(&file, "x").unwrap();
     let o = run(&[
         "simulate",
-        "--duration",
+        "--duration-s",
         "1",
         "--out",
         file.to_str().unwrap(),
@@ -250,7 +250,15 @@ fn frf_outputs_and_errors() {
         &["Q9"],
     );
     assert_clean_failure(
-        &run(&["frf", "--to", "accel_seat", "--fmin", "5", "--fmax", "1"]),
+        &run(&[
+            "frf",
+            "--to",
+            "accel_seat",
+            "--fmin-hz",
+            "5",
+            "--fmax-hz",
+            "1",
+        ]),
         2,
         &["fmin"],
     );
@@ -262,7 +270,7 @@ fn loads_reproduce_the_paper_examples() {
     std::fs::write(&strain, "time [s],strain [ue]\n0,40\n0.1,92\n0.2,60\n").unwrap();
     let o = run(&[
         "loads",
-        "--duration",
+        "--duration-s",
         "10",
         "--strain",
         strain.to_str().unwrap(),
@@ -287,7 +295,7 @@ fn loads_reproduce_the_paper_examples() {
     assert_clean_failure(
         &run(&[
             "loads",
-            "--duration",
+            "--duration-s",
             "2",
             "--strain",
             strain.to_str().unwrap(),
@@ -296,12 +304,12 @@ fn loads_reproduce_the_paper_examples() {
         &[":3:", "oops"],
     );
     assert_clean_failure(
-        &run(&["loads", "--duration", "2", "--calibrate", "14028"]),
+        &run(&["loads", "--duration-s", "2", "--calibrate", "14028"]),
         2,
         &["LOAD_N@STRAIN_UE"],
     );
     assert_clean_failure(
-        &run(&["loads", "--duration", "2", "--calibrate=-1@2"]),
+        &run(&["loads", "--duration-s", "2", "--calibrate=-1@2"]),
         2,
         &["positive"],
     );
@@ -371,7 +379,7 @@ fn simulate_records_only_the_channels_asked_for() {
         "simulate",
         "--course",
         "apg-bumps",
-        "--duration",
+        "--duration-s",
         "5",
         "--channels",
         "pitch_rate,accel_seat",
@@ -401,7 +409,7 @@ fn simulate_refuses_an_unknown_channel_before_writing_anything() {
     let out = tmp("badchan");
     let o = run(&[
         "simulate",
-        "--duration",
+        "--duration-s",
         "2",
         "--channels",
         "accel_seat,accel_sea",
@@ -445,7 +453,7 @@ fn channels_csv_writes_the_pitch_rate_in_deg_per_s() {
         "simulate",
         "--course",
         "sine-7m",
-        "--duration",
+        "--duration-s",
         "12",
         "--channels",
         "pitch_rate",

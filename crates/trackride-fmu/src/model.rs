@@ -201,23 +201,4 @@ pub fn built_library_name() -> String {
 
 /// The hash that identifies a vehicle file in trackride's outputs: 64-bit
 /// FNV-1a of its bytes as 16 hex digits (as `summary.json`'s `fnv1a64`).
-pub fn fnv1a64_hex(bytes: &[u8]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in bytes {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    format!("{h:016x}")
-}
-
-#[cfg(test)]
-mod tests {
-    use super::fnv1a64_hex;
-
-    #[test]
-    fn fnv1a_reference_values() {
-        assert_eq!(fnv1a64_hex(b""), "cbf29ce484222325");
-        assert_eq!(fnv1a64_hex(b"a"), "af63dc4c8601ec8c");
-        assert_eq!(fnv1a64_hex(b"foobar"), "85944171f73967e8");
-    }
-}
+pub use trackride::input::fnv1a64_hex;

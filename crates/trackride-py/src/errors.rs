@@ -4,10 +4,9 @@
 //! (the error and its causes joined by `: `, a cause left out when the
 //! message before it already says it).
 //!
-//! The classification follows the command-line tool's exit codes (exit 2
-//! for a user error, 1 for an internal failure), variant by variant with
-//! exhaustive matches, so a new engine variant does not compile until it
-//! is placed here too.
+//! The classification is the engine's ([`trackride::user_error`]), the
+//! one the command-line tool's exit codes follow (2 for a user error, 1 for
+//! an internal failure).
 
 use std::error::Error;
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -15,23 +14,6 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-use trackride::comfort::ComfortError;
-use trackride::dsp::DspError;
-use trackride::loads::LoadsError;
-use trackride::measured::MeasuredError;
-use trackride::mobility::SearchError;
-use trackride::mobility::ride_limit::RideLimitError;
-use trackride::modal::ModalError;
-use trackride::sim::SimError;
-use trackride::statics::StaticError;
-use trackride::study::calibrate::{CalibrationError, TargetError};
-use trackride::study::course::CourseError;
-use trackride::study::design::batch::BatchError;
-use trackride::study::design::execute::ExecuteError;
-use trackride::study::design::parameters::ParameterError;
-use trackride::study::{StepError, StudyError};
-use trackride::transmissibility::TransmissibilityError;
-use trackride::vehicle::PathError;
 
 create_exception!(
     trackride,
@@ -46,152 +28,9 @@ create_exception!(
     "A failure inside the engine that is not the input's fault (a numerical method that failed, an internal error)."
 );
 
-fn sim(e: &SimError) -> bool {
-    match e {
-        SimError::Static(s) => statics(s),
-        SimError::Modal(m) => modal(m),
-        SimError::BadSetting { .. }
-        | SimError::StepTooCoarse { .. }
-        | SimError::Incomplete { .. }
-        | SimError::TooStiff { .. }
-        | SimError::Linalg(_) => e.is_user_error(),
-        // Only a sink of the caller's stops a run; not the input's fault.
-        SimError::Stopped { .. } => false,
-    }
-}
-
-fn statics(e: &StaticError) -> bool {
-    match e {
-        StaticError::Mechanism { .. } => true,
-        StaticError::Modal(m) => modal(m),
-    }
-}
-
-fn modal(e: &ModalError) -> bool {
-    match e {
-        ModalError::Linalg(_) => false,
-        ModalError::NotPositiveSemiDefinite { .. } => true,
-    }
-}
-
-fn ride_limit(e: &RideLimitError) -> bool {
-    match e {
-        RideLimitError::BadSetting { .. }
-        | RideLimitError::TooManySamples { .. }
-        | RideLimitError::TooMuchWork { .. } => true,
-        RideLimitError::Sim(s) => sim(s),
-        RideLimitError::Search { source, .. } => search(source),
-        RideLimitError::MissingChannel(_) => false,
-    }
-}
-
-fn search(e: &SearchError) -> bool {
-    match e {
-        SearchError::BadRange(_) => true,
-        SearchError::Evaluation { .. } => false,
-    }
-}
-
-fn measured(e: &MeasuredError) -> bool {
-    match e {
-        MeasuredError::Input(_) | MeasuredError::Dsp { .. } | MeasuredError::Alignment(_) => true,
-        MeasuredError::Sim(s) => sim(s),
-    }
-}
-
-fn transmissibility(e: &TransmissibilityError) -> bool {
-    match e {
-        TransmissibilityError::UnknownOutput { .. }
-        | TransmissibilityError::UnknownStation(_)
-        | TransmissibilityError::MissingChannel(_)
-        | TransmissibilityError::BadSetting(_) => true,
-        TransmissibilityError::Solve { .. } => false,
-    }
-}
-
-fn study(e: &StudyError) -> bool {
-    match e {
-        StudyError::Speed { .. }
-        | StudyError::TooManySamples { .. }
-        | StudyError::Memory { .. }
-        | StudyError::Dsp(_)
-        | StudyError::Loads(_)
-        | StudyError::Comfort(_) => true,
-        StudyError::Step(StepError::Modal(m)) | StudyError::Modal(m) => modal(m),
-        StudyError::Step(StepError::FilterRate { .. } | StepError::TooCoarse { .. }) => true,
-        StudyError::Statics(s) => statics(s),
-        StudyError::Sim(s) => sim(s),
-        StudyError::Transmissibility(t) => transmissibility(t),
-        StudyError::RideLimit(r) => ride_limit(r),
-        StudyError::Run { source, .. } => study(source),
-        StudyError::Calibration(c) => calibration(c),
-        StudyError::MissingCourse(_) | StudyError::MissingChannel(_) | StudyError::Panicked => {
-            false
-        }
-    }
-}
-
-fn execute(e: &ExecuteError) -> bool {
-    match e {
-        ExecuteError::Sampling(_)
-        | ExecuteError::Sensitivity(_)
-        | ExecuteError::Optimize(_)
-        | ExecuteError::Mismatch { .. } => true,
-        ExecuteError::Threads { .. } => false,
-    }
-}
-
-fn batch(e: &BatchError) -> bool {
-    match e {
-        BatchError::Execute(x) => execute(x),
-        // Pieces that do not fit together: the caller's.
-        BatchError::Missing { .. } | BatchError::Unexpected { .. } => true,
-        BatchError::Evaluator(_) => false,
-    }
-}
-
-fn calibration(e: &CalibrationError) -> bool {
-    match e {
-        CalibrationError::Input(_) => true,
-        CalibrationError::Target(TargetError::Modal(m)) => modal(m),
-        CalibrationError::Target(TargetError::Measured(m)) => measured(m),
-        CalibrationError::Target(TargetError::Missing(_)) => true,
-        CalibrationError::Path(_) | CalibrationError::Linalg(_) | CalibrationError::Solver(_) => {
-            false
-        }
-    }
-}
-
 /// Whether `e` (anywhere in its chain) is the user's error.
 pub fn is_user_error(e: &(dyn Error + 'static)) -> bool {
-    let mut cause: Option<&(dyn Error + 'static)> = Some(e);
-    while let Some(c) = cause {
-        let user = c.is::<trackride::InputError>()
-            || c.is::<PathError>()
-            || c.is::<ParameterError>()
-            || c.is::<CourseError>()
-            || c.is::<ComfortError>()
-            || c.is::<DspError>()
-            || c.is::<LoadsError>()
-            || c.downcast_ref::<SimError>().is_some_and(sim)
-            || c.downcast_ref::<StaticError>().is_some_and(statics)
-            || c.downcast_ref::<ModalError>().is_some_and(modal)
-            || c.downcast_ref::<RideLimitError>().is_some_and(ride_limit)
-            || c.downcast_ref::<SearchError>().is_some_and(search)
-            || c.downcast_ref::<MeasuredError>().is_some_and(measured)
-            || c.downcast_ref::<StudyError>().is_some_and(study)
-            || c.downcast_ref::<ExecuteError>().is_some_and(execute)
-            || c.downcast_ref::<BatchError>().is_some_and(batch)
-            || c.downcast_ref::<CalibrationError>()
-                .is_some_and(calibration)
-            || c.downcast_ref::<TransmissibilityError>()
-                .is_some_and(transmissibility);
-        if user {
-            return true;
-        }
-        cause = c.source();
-    }
-    false
+    trackride::user_error::is_user_error(e)
 }
 
 /// The error and its causes joined by `: `, each cause left out when the

@@ -40,7 +40,7 @@ def test_bad_value_names_the_field(cli, tmp_path):
 def test_bad_course_file_as_the_cli_says(cli, tmp_path):
     f = tmp_path / "course.toml"
     f.write_text('name = "c"\nlength_m = 100\n[sine]\nwavelength_m = "seven"\namplitude_m = 0.05\n')
-    want = cli_error(cli("simulate", "--course", f, "--duration", 1, "--out", tmp_path / "o", ok=False))
+    want = cli_error(cli("simulate", "--course", f, "--duration-s", 1, "--out", tmp_path / "o", ok=False))
     with pytest.raises(trackride.InputError) as e:
         trackride.Course.from_file(f)
     assert str(e.value) == want and "sine.wavelength_m" in want

@@ -24,7 +24,7 @@ def read_channels_csv(path):
 @pytest.mark.parametrize("solver", ["linear", "nonlinear"])
 def test_simulate_equals_cli_channels_csv(cli, tmp_path, solver):
     out = tmp_path / "run"
-    cli("simulate", "--course", "iso-d", "--speed-kmh", 30, "--duration", 4, "--dt", 0.002, "--solver", solver, "--out", out)
+    cli("simulate", "--course", "iso-d", "--speed-kmh", 30, "--duration-s", 4, "--dt-s", 0.002, "--solver", solver, "--out", out)
     names, units, data = read_channels_csv(out / "channels.csv")
     run = trackride.simulate(
         trackride.Vehicle.bmp2(), "iso-d", speed_kmh=30, duration_s=4, dt_s=0.002, solver=solver

@@ -36,6 +36,19 @@ pub enum InputError {
     },
 }
 
+/// 64-bit FNV-1a hash of `bytes` as 16 lower-case hex digits: how
+/// trackride's outputs identify the files they were made from (a vehicle, a
+/// course, a study file). `h₀ = 0xcbf29ce484222325`, then for each byte
+/// `h = (h ⊕ b) · 0x100000001b3 mod 2⁶⁴`. Not a cryptographic hash.
+pub fn fnv1a64_hex(bytes: &[u8]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
 /// A number with an optional provenance note: as read from a file (a bare
 /// number or `{ value = NUMBER, source = "..." }`, in the unit its key
 /// names), and as validated (in SI units, the note carried along).
@@ -747,6 +760,14 @@ mod tests {
         let _ = std::fs::remove_dir_all(&p);
         std::fs::create_dir_all(&p).unwrap();
         p
+    }
+
+    #[test]
+    fn fnv1a_reference_values() {
+        // The published FNV-1a 64 test vectors.
+        assert_eq!(fnv1a64_hex(b""), "cbf29ce484222325");
+        assert_eq!(fnv1a64_hex(b"a"), "af63dc4c8601ec8c");
+        assert_eq!(fnv1a64_hex(b"foobar"), "85944171f73967e8");
     }
 
     #[test]

@@ -31,6 +31,7 @@ pub mod study;
 pub mod terrain;
 pub mod transmissibility;
 pub mod units;
+pub mod user_error;
 pub mod vehicle;
 
 pub use input::InputError;

@@ -19,7 +19,8 @@ use super::print_json;
 use crate::simulation::{RunArgs, load_course, run_with_progress};
 use crate::table::{Align, Table};
 
-/// The simulated channels evaluated: the seat, and the hull floor under it.
+/// The simulated channels evaluated by default: the seat, and the hull
+/// floor under it.
 const CHANNELS: [&str; 2] = ["accel_seat", "accel_seat_floor"];
 
 /// Frequency weighting on the command line.
@@ -59,7 +60,7 @@ pub struct ComfortArgs {
     #[arg(long, value_name = "NAME", requires = "signal")]
     pub column: Option<String>,
     /// Sample rate of the record, Hz (default: from its time column).
-    #[arg(long, value_name = "HZ", requires = "signal", value_parser = crate::args::positive, allow_hyphen_values = true)]
+    #[arg(long = "rate-hz", alias = "rate", value_name = "HZ", requires = "signal", value_parser = crate::args::positive, allow_hyphen_values = true)]
     pub rate: Option<f64>,
     /// Frequency weighting (absorbed power is given for vertical weightings only).
     #[arg(long, value_enum, default_value_t = WeightingArg::Wk)]
@@ -67,9 +68,85 @@ pub struct ComfortArgs {
     /// Absorbed-power limit, W.
     #[arg(long, default_value_t = absorbed_power::DEFAULT_LIMIT_W, value_name = "W", value_parser = crate::args::positive, allow_hyphen_values = true)]
     pub limit_w: f64,
+    /// Simulated acceleration channels to evaluate (comma-separated;
+    /// `trackride channels` lists them); default: accel_seat and
+    /// accel_seat_floor.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        value_name = "NAME,...",
+        conflicts_with = "signal"
+    )]
+    pub channels: Vec<String>,
+    /// The window evaluated, START,END in seconds: of the run (default: from
+    /// the front wheel reaching the course to its end), or on the record's
+    /// clock (its time column, else 0 at the first sample; default: the
+    /// whole record). The weighting filters still start at the first sample.
+    #[arg(long = "window-s", alias = "window", value_name = "START,END", value_parser = crate::args::time_window_s, allow_hyphen_values = true)]
+    pub window: Option<(f64, f64)>,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
+    // The 1 s running RMS of the weighted acceleration (the MTVV's) of each
+    // channel over the window, with its a_w.
+    #[command(flatten)]
+    pub plot: super::plot::PlotArg,
+}
+
+/// One channel's running RMS for `--plot`: name, `(t, a_w(t))` points and
+/// the overall a_w, m/s².
+type Trace = (String, Vec<(f64, f64)>, f64);
+
+/// The 1 s running RMS of `data` weighted by `filter` (started at sample
+/// 0) over `window`, on the clock where sample 0 is at `t0_s`, reduced to
+/// about 2,000 points.
+fn running_trace(
+    name: &str,
+    data: &[f64],
+    filter: &WeightingFilter,
+    window: std::ops::Range<usize>,
+    t0_s: f64,
+    a_w: f64,
+) -> Result<Trace> {
+    let fs_hz = filter.fs_hz();
+    let mut f = filter.clone();
+    f.reset();
+    let mut weighted = vec![0.0; window.end];
+    f.process_slice(&data[..window.end], &mut weighted)?;
+    let run = comfort::metrics::running_rms(
+        &weighted[window.clone()],
+        fs_hz,
+        comfort::metrics::RUNNING_RMS_INTEGRATION_TIME_S,
+    )?;
+    let t: Vec<f64> = (0..run.values.len())
+        .map(|j| t0_s + window.start as f64 / fs_hz + run.time_s(j))
+        .collect();
+    let pts = crate::render::plots::decimate_minmax(&t, &run.values, 1000);
+    Ok((name.to_string(), pts, a_w))
+}
+
+/// `--plot`: every channel's running RMS over the window and its a_w.
+fn comfort_svg(title: &str, traces: &[Trace]) -> Result<String> {
+    use crate::render::plots::{HLine, Series, XyPlot};
+    let mut p = XyPlot::new(
+        "plot-comfort",
+        title,
+        "time [s]",
+        "1 s running RMS of a_w [m/s²]",
+    );
+    p.size = (900, 380);
+    for (i, (name, pts, a_w)) in traces.iter().enumerate() {
+        let color = super::plot::COLORS[i % super::plot::COLORS.len()];
+        p.series
+            .push(Series::new(name.clone(), color, pts.clone()).width(1));
+        p.hlines.push(HLine {
+            label: format!("{name}: a_w {a_w:.3} m/s²"),
+            color,
+            y: *a_w,
+            dashed: true,
+        });
+    }
+    p.render()
 }
 
 /// Absorbed power of one record by both methods, W.
@@ -136,6 +213,7 @@ pub fn run(v: &Vehicle, a: &ComfortArgs) -> Result<()> {
             a.limit_w
         );
     }
+    a.plot.check()?;
     let weighting = a.weighting.weighting();
     match &a.signal {
         Some(path) => run_signal(path, a, weighting),
@@ -144,21 +222,39 @@ pub fn run(v: &Vehicle, a: &ComfortArgs) -> Result<()> {
 }
 
 fn run_simulation(v: &Vehicle, a: &ComfortArgs, weighting: Weighting) -> Result<()> {
-    let loaded = load_course(&a.run.course)?;
+    let loaded = load_course(&a.run.road.course)?;
     let model = Model::from_vehicle(v);
     let settings = a.run.checked_settings(&model)?;
     a.run
         .check_memory(trackride::sim::available_channels(v).len(), 0, false)?;
     let fs_hz = 1.0 / settings.dt_s;
     // Refuse a sample rate the weighting cannot take before the run.
-    let filter = WeightingFilter::new(weighting, fs_hz)
-        .with_context(|| format!("--dt {}: the output step sets the sample rate", a.run.dt))?;
-    check_window(v, &loaded.course, a)?;
+    let filter = WeightingFilter::new(weighting, fs_hz).with_context(|| {
+        format!(
+            "--dt-s {}: the output step sets the sample rate",
+            a.run.road.dt
+        )
+    })?;
+    let names = chosen_channels(v, &a.channels)?;
+    if let Some((start_s, end_s)) = a.window {
+        if end_s > a.run.road.duration + 0.5 * a.run.road.dt {
+            usage_bail!(
+                "--window-s {start_s},{end_s}: ends after the run (--duration-s {})",
+                a.run.road.duration
+            );
+        }
+    } else {
+        check_window(v, &loaded.course, a)?;
+    }
     let response = run_with_progress(v, &model, &loaded.course, &settings)?;
-    let window = Window::default_for(&response);
+    let window = match a.window {
+        Some((start_s, end_s)) => Window { start_s, end_s },
+        None => Window::default_for(&response),
+    };
     let (i0, i1) = window.indices(&response.time_s);
     let mut results = Vec::new();
-    for name in CHANNELS {
+    let mut traces = Vec::new();
+    for name in &names {
         let ch = response
             .channel(name)
             .with_context(|| format!("the run has no channel {name}"))?;
@@ -168,13 +264,23 @@ fn run_simulation(v: &Vehicle, a: &ComfortArgs, weighting: Weighting) -> Result<
                 window.start_s, window.end_s
             )
         })?;
+        if a.plot.plot.is_some() {
+            traces.push(running_trace(
+                name,
+                &ch.data,
+                &filter,
+                i0..i1,
+                0.0,
+                e.metrics.a_w,
+            )?);
+        }
         results.push(e);
     }
     let source = format!(
         "{} over {} at {:.1} km/h ({} solver), window {:.2}–{:.2} s",
         v.name,
         loaded.course.name,
-        a.run.speed_kmh,
+        a.run.road.speed_kmh,
         response.solver.name(),
         window.start_s,
         window.end_s
@@ -182,8 +288,8 @@ fn run_simulation(v: &Vehicle, a: &ComfortArgs, weighting: Weighting) -> Result<
     let source_json = SourceJson::Simulation {
         vehicle: &v.name,
         course: &loaded.course.name,
-        speed_kmh: a.run.speed_kmh,
-        duration_s: a.run.duration,
+        speed_kmh: a.run.road.speed_kmh,
+        duration_s: a.run.road.duration,
         solver: response.solver.name(),
         window,
         warnings: &response.warnings,
@@ -191,22 +297,62 @@ fn run_simulation(v: &Vehicle, a: &ComfortArgs, weighting: Weighting) -> Result<
     for w in &response.warnings {
         eprintln!("warning: {w}");
     }
-    report(a, &filter, fs_hz, &source, source_json, &results)
+    let svg = match &a.plot.plot {
+        Some(_) => Some(comfort_svg(&source, &traces)?),
+        None => None,
+    };
+    report(a, &filter, fs_hz, &source, source_json, &results, svg)
+}
+
+/// The channels of `--channels`, each an acceleration channel of the
+/// vehicle (the comfort metrics and absorbed power are defined for
+/// accelerations), once each; the seat and the floor under it when none.
+///
+/// # Errors
+/// [`crate::usage::UsageError`] naming an unknown or non-acceleration channel.
+fn chosen_channels(v: &Vehicle, given: &[String]) -> Result<Vec<String>> {
+    let names: Vec<&str> = given
+        .iter()
+        .map(|s| s.trim())
+        .filter(|s| !s.is_empty())
+        .collect();
+    if names.is_empty() {
+        return Ok(CHANNELS.iter().map(|s| s.to_string()).collect());
+    }
+    let available = trackride::sim::available_channels(v);
+    let mut chosen: Vec<String> = Vec::new();
+    for n in names {
+        match available.iter().find(|(name, _, _)| name == n) {
+            None => usage_bail!("--channels {n}: no such channel; `trackride channels` lists them"),
+            Some((_, _, kind)) if *kind != trackride::output::ChannelKind::Acceleration => {
+                usage_bail!(
+                    "--channels {n}: not an acceleration channel (its unit is {}); comfort evaluates accelerations (accel_*)",
+                    kind.unit()
+                )
+            }
+            Some(_) => {
+                if !chosen.iter().any(|c| c == n) {
+                    chosen.push(n.to_string());
+                }
+            }
+        }
+    }
+    Ok(chosen)
 }
 
 /// Refuse a run whose metrics window (from the front wheel reaching the
 /// course to the end of the run or the rear wheel leaving the course,
 /// [`Window::default_for`]) is shorter than the running RMS's integration
-/// time, before the run, naming `--duration` or `--course`.
+/// time, before the run, naming `--duration-s` or `--course`.
 fn check_window(v: &Vehicle, course: &trackride::terrain::Course, a: &ComfortArgs) -> Result<()> {
-    let speed_mps = trackride::units::kmh_to_mps(a.run.speed_kmh);
+    let speed_mps = trackride::units::kmh_to_mps(a.run.road.speed_kmh);
     let road = trackride::sim::RoadInput::new(v, course, speed_mps);
     let (entry_s, exit_s) = (road.course_entry_time_s(), road.course_exit_time_s());
     let need_s = comfort::metrics::RUNNING_RMS_INTEGRATION_TIME_S;
-    let (start_s, end_s) = if entry_s >= a.run.duration {
-        (0.0, a.run.duration)
+    let (start_s, end_s) = if entry_s >= a.run.road.duration {
+        (0.0, a.run.road.duration)
     } else {
-        (entry_s, exit_s.min(a.run.duration))
+        (entry_s, exit_s.min(a.run.road.duration))
     };
     if end_s - start_s >= need_s {
         return Ok(());
@@ -215,17 +361,17 @@ fn check_window(v: &Vehicle, course: &trackride::terrain::Course, a: &ComfortArg
         "the metrics window {start_s:.2}–{end_s:.2} s is {:.2} s long, and the ISO 2631-1 running RMS (MTVV) needs at least {need_s} s",
         end_s - start_s
     );
-    if exit_s < a.run.duration {
+    if exit_s < a.run.road.duration {
         usage_bail!(
             "--course {} at --speed-kmh {}: {window} (the vehicle is on the course for {:.2} s); use a longer course or a lower speed",
-            a.run.course,
-            a.run.speed_kmh,
+            a.run.road.course,
+            a.run.road.speed_kmh,
             exit_s - entry_s
         );
     }
     usage_bail!(
-        "--duration {}: {window} (the front wheel reaches the course at {entry_s:.2} s); use --duration {} or more",
-        a.run.duration,
+        "--duration-s {}: {window} (the front wheel reaches the course at {entry_s:.2} s); use --duration-s {} or more",
+        a.run.road.duration,
         ((entry_s + need_s) * 100.0).ceil() / 100.0
     );
 }
@@ -242,7 +388,7 @@ fn file_error(file: &str, column: &str, line: usize, reason: String) -> anyhow::
     .into()
 }
 
-/// The record's sample rate: `--rate`, or its time column (which must agree with `--rate`).
+/// The record's sample rate: `--rate-hz`, or its time column (which must agree with `--rate-hz`).
 fn record_rate(file: &str, col: &CsvColumn, rate: Option<f64>) -> Result<f64> {
     let from_time = match (&col.time_s, &col.time_name) {
         (Some(t), Some(tname)) => Some(comfort::sample_rate_from_time(t).map_err(|e| {
@@ -256,7 +402,7 @@ fn record_rate(file: &str, col: &CsvColumn, rate: Option<f64>) -> Result<f64> {
     };
     match (rate, from_time) {
         (Some(r), _) if !(r.is_finite() && r > 0.0) => {
-            usage_bail!("--rate {r}: must be a positive number of hertz")
+            usage_bail!("--rate-hz {r}: must be a positive number of hertz")
         }
         (Some(r), Some(ft)) if (r - ft).abs() > comfort::TIME_STEP_TOLERANCE * ft => {
             Err(file_error(
@@ -264,7 +410,7 @@ fn record_rate(file: &str, col: &CsvColumn, rate: Option<f64>) -> Result<f64> {
                 col.time_name.as_deref().unwrap_or("time"),
                 col.lines[0],
                 format!(
-                    "the time column gives {} Hz, but --rate says {r} Hz",
+                    "the time column gives {} Hz, but --rate-hz says {r} Hz",
                     hz(ft)
                 ),
             ))
@@ -276,7 +422,7 @@ fn record_rate(file: &str, col: &CsvColumn, rate: Option<f64>) -> Result<f64> {
             path: "(header)".into(),
             line: 1,
             column: 1,
-            reason: "no time column (a header `t` or starting with `time`): give the sample rate with --rate HZ".into(),
+            reason: "no time column (a header `t` or starting with `time`): give the sample rate with --rate-hz HZ".into(),
         }
         .into()),
     }
@@ -297,8 +443,12 @@ fn run_signal(path: &Path, a: &ComfortArgs, weighting: Weighting) -> Result<()> 
     })?;
     let n = col.values.len();
     let t0_s = col.time_s.as_ref().map_or(0.0, |t| t[0]);
-    let e = evaluate(&col.name, &col.values, fs_hz, &filter, 0..n, t0_s).map_err(|e| {
-        let line = col.lines[n - 1];
+    let range = match a.window {
+        None => 0..n,
+        Some(w) => signal_window(w, t0_s, fs_hz, n)?,
+    };
+    let e = evaluate(&col.name, &col.values, fs_hz, &filter, range.clone(), t0_s).map_err(|e| {
+        let line = col.lines[range.end.max(1) - 1];
         match e {
             ComfortError::TooShort { what, needed, got } => file_error(
                 &file,
@@ -313,23 +463,78 @@ fn run_signal(path: &Path, a: &ComfortArgs, weighting: Weighting) -> Result<()> 
             other => file_error(&file, &col.name, line, other.to_string()),
         }
     })?;
-    let source = format!(
-        "{file} column `{}`: {n} samples at {} Hz ({:.2} s)",
-        col.name,
-        hz(fs_hz),
-        n as f64 / fs_hz
-    );
+    let source = match a.window {
+        None => format!(
+            "{file} column `{}`: {n} samples at {} Hz ({:.2} s)",
+            col.name,
+            hz(fs_hz),
+            n as f64 / fs_hz
+        ),
+        Some(_) => format!(
+            "{file} column `{}`: samples {}–{} of {n} at {} Hz, window {:.2}–{:.2} s",
+            col.name,
+            range.start + 1,
+            range.end,
+            hz(fs_hz),
+            t0_s + range.start as f64 / fs_hz,
+            t0_s + (range.end - 1) as f64 / fs_hz
+        ),
+    };
     let source_json = SourceJson::Signal {
         file: &file,
         column: &col.name,
         samples: n,
         sample_rate_from: if a.rate.is_some() {
-            "--rate"
+            "--rate-hz"
         } else {
             "time column"
         },
+        window: a.window.map(|_| Window {
+            start_s: t0_s + range.start as f64 / fs_hz,
+            end_s: t0_s + (range.end - 1) as f64 / fs_hz,
+        }),
     };
-    report(a, &filter, fs_hz, &source, source_json, &[e])
+    let svg = match &a.plot.plot {
+        Some(_) => Some(comfort_svg(
+            &source,
+            &[running_trace(
+                &col.name,
+                &col.values,
+                &filter,
+                range.clone(),
+                t0_s,
+                e.metrics.a_w,
+            )?],
+        )?),
+        None => None,
+    };
+    report(a, &filter, fs_hz, &source, source_json, &[e], svg)
+}
+
+/// The samples `[i0, i1)` of `--window-s START,END` on a record of `n`
+/// samples at `fs_hz` whose first sample is at `t0_s`: from the first sample
+/// at or after START to the last at or before END.
+///
+/// # Errors
+/// [`crate::usage::UsageError`] when the window holds fewer than two
+/// samples of the record.
+fn signal_window(
+    (start_s, end_s): (f64, f64),
+    t0_s: f64,
+    fs_hz: f64,
+    n: usize,
+) -> Result<std::ops::Range<usize>> {
+    // A sample within a millionth of a step of an edge counts as on it.
+    let eps = 1e-6;
+    let i0 = ((start_s - t0_s) * fs_hz - eps).ceil().max(0.0);
+    let i1 = ((end_s - t0_s) * fs_hz + eps).floor() + 1.0;
+    let last_s = t0_s + (n - 1) as f64 / fs_hz;
+    if i1 > n as f64 + 0.5 || i1 - i0 < 2.0 {
+        usage_bail!(
+            "--window-s {start_s},{end_s}: the record spans {t0_s:.3}–{last_s:.3} s; give a window inside it"
+        );
+    }
+    Ok(i0 as usize..i1 as usize)
 }
 
 /// A sample rate for messages: at most six decimals, no float noise.
@@ -361,8 +566,11 @@ enum SourceJson<'a> {
         file: &'a str,
         column: &'a str,
         samples: usize,
-        /// `--rate` or `time column`.
+        /// `--rate-hz` or `time column`.
         sample_rate_from: &'static str,
+        /// The samples evaluated, on the record's clock (`--window-s`; the
+        /// whole record when null).
+        window: Option<Window>,
     },
 }
 
@@ -476,7 +684,12 @@ fn report(
     source: &str,
     source_json: SourceJson<'_>,
     results: &[Evaluated],
+    svg: Option<String>,
 ) -> Result<()> {
+    let plotted = match svg {
+        Some(svg) => a.plot.write(&svg)?,
+        None => None,
+    };
     let w = filter.weighting();
     let (lo, hi) = filter.accuracy_band_hz();
     if a.json {
@@ -579,6 +792,9 @@ fn report(
         for r in e.metrics.additional.reasons() {
             outln!("{}: the additional evaluation applies: {r}", e.name);
         }
+    }
+    if let Some(p) = plotted {
+        outln!("\nwrote {}", p.display());
     }
     Ok(())
 }

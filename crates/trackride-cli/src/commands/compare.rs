@@ -19,7 +19,7 @@ use crate::render::comparison::{summary_lines, tables};
 #[derive(Args, Debug)]
 pub struct CompareArgs {
     /// Measurement-set folder: manifest.toml and the CSV files it names
-    /// (the vehicle comes from the manifest; --vehicle is not used).
+    /// (the vehicle comes from the manifest).
     #[arg(long, value_name = "DIR")]
     pub measured: PathBuf,
     /// Print JSON instead of tables.

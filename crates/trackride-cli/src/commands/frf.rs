@@ -46,10 +46,10 @@ pub struct FrfArgs {
     #[arg(long, value_enum, default_value_t = Tracks::InPhase)]
     pub tracks: Tracks,
     /// Lowest frequency, Hz.
-    #[arg(long, default_value_t = 0.1, value_name = "HZ", value_parser = crate::args::frequency_hz, allow_hyphen_values = true)]
+    #[arg(long = "fmin-hz", alias = "fmin", default_value_t = 0.1, value_name = "HZ", value_parser = crate::args::frequency_hz, allow_hyphen_values = true)]
     pub fmin: f64,
     /// Highest frequency, Hz.
-    #[arg(long, default_value_t = 30.0, value_name = "HZ", value_parser = crate::args::frequency_hz, allow_hyphen_values = true)]
+    #[arg(long = "fmax-hz", alias = "fmax", default_value_t = 30.0, value_name = "HZ", value_parser = crate::args::frequency_hz, allow_hyphen_values = true)]
     pub fmax: f64,
     /// Number of log-spaced points.
     #[arg(long, default_value_t = 300, value_parser = crate::args::sweep_points, allow_hyphen_values = true)]
@@ -64,6 +64,10 @@ pub struct FrfArgs {
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
+    // Magnitude and phase against frequency (Bode), the excitation
+    // frequency marked.
+    #[command(flatten)]
+    pub plot: super::plot::PlotArg,
 }
 
 pub fn run(v: &Vehicle, a: &FrfArgs) -> Result<()> {
@@ -79,8 +83,9 @@ pub fn run(v: &Vehicle, a: &FrfArgs) -> Result<()> {
     }
     let input = frf_input(v, a, speed_mps)?;
     if a.fmin >= a.fmax {
-        usage_bail!("--fmin {} must be below --fmax {}", a.fmin, a.fmax);
+        usage_bail!("--fmin-hz {} must be below --fmax-hz {}", a.fmin, a.fmax);
     }
+    a.plot.check()?;
     let mut freqs = transmissibility::log_frequencies(a.fmin, a.fmax, a.points)?;
     let f_exc = speed_mps / a.wavelength_m;
     if f_exc > a.fmin && f_exc < a.fmax && a.input == "road" {
@@ -115,12 +120,71 @@ pub fn run(v: &Vehicle, a: &FrfArgs) -> Result<()> {
         f_exc,
         pts,
     };
+    let plotted = match &a.plot.plot {
+        Some(_) => a.plot.write(&bode_svg(v, a, &response)?)?,
+        None => None,
+    };
     if a.json {
-        print_frf_json(v, a, &response)
-    } else {
-        print_frf_table(v, a, &response);
-        Ok(())
+        return print_frf_json(v, a, &response);
     }
+    print_frf_table(v, a, &response);
+    if let Some(p) = plotted {
+        outln!("\nwrote {}", p.display());
+    }
+    Ok(())
+}
+
+/// `--plot`: |H| (log–log) over the phase (log–linear), the road's
+/// excitation frequency marked when it is in the band of a road input.
+fn bode_svg(v: &Vehicle, a: &FrfArgs, r: &Computed) -> Result<String> {
+    use crate::render::plots::{Scale, Series, VLine, XyPlot, palette};
+    let what = match &a.from {
+        Some(f) => format!("{} / {f}", a.to),
+        None => a.to.clone(),
+    };
+    let mark = (a.input == "road" && r.f_exc > a.fmin && r.f_exc < a.fmax).then(|| VLine {
+        label: format!("excitation v/λ = {:.3} Hz", r.f_exc),
+        color: palette::MARK,
+        x: r.f_exc,
+    });
+    let mut mag = XyPlot::new(
+        "plot-frf-magnitude",
+        &format!(
+            "{}: {what} from {} at {} km/h",
+            v.name, a.input, a.speed_kmh
+        ),
+        "frequency [Hz]",
+        &format!("|H| [{}]", r.unit),
+    );
+    mag.x_scale = Scale::Log;
+    mag.y_scale = Scale::Log;
+    mag.size = (760, 340);
+    let color = super::plot::COLORS[0];
+    mag.series.push(Series::new(
+        "magnitude",
+        color,
+        r.pts
+            .iter()
+            .map(|p| (p.frequency_hz, p.magnitude()))
+            .collect(),
+    ));
+    let mut phase = XyPlot::new("plot-frf-phase", "", "frequency [Hz]", "phase [deg]");
+    phase.x_scale = Scale::Log;
+    phase.size = (760, 260);
+    phase.y_range = Some((-180.0, 180.0));
+    phase.series.push(Series::new(
+        "phase",
+        color,
+        r.pts
+            .iter()
+            .map(|p| (p.frequency_hz, p.phase_deg()))
+            .collect(),
+    ));
+    if let Some(m) = mark {
+        mag.vlines.push(m.clone());
+        phase.vlines.push(m);
+    }
+    super::plot::stack(&[mag.render()?, phase.render()?])
 }
 
 /// A computed frequency response with what its printing needs.

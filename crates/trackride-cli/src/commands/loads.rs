@@ -187,7 +187,7 @@ pub fn run(v: &Vehicle, a: &LoadsArgs) -> Result<()> {
         .as_deref()
         .map(|p| read_strain(p, a.column.as_deref(), &cal))
         .transpose()?;
-    let loaded = load_course(&a.run.course)?;
+    let loaded = load_course(&a.run.road.course)?;
     let model = Model::from_vehicle(v);
     let settings = a.run.checked_settings(&model)?;
     a.run
@@ -217,7 +217,7 @@ pub fn run(v: &Vehicle, a: &LoadsArgs) -> Result<()> {
     let loads = Loads {
         vehicle: v,
         course: &loaded.course.name,
-        speed_kmh: a.run.speed_kmh,
+        speed_kmh: a.run.road.speed_kmh,
         response: &response,
         window,
         stations,

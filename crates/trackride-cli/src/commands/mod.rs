@@ -10,6 +10,7 @@ pub mod loads;
 pub mod matrices;
 pub mod modal;
 pub mod params;
+pub mod plot;
 pub mod ride_limit;
 pub mod simulate;
 pub mod statics;
@@ -29,15 +30,9 @@ pub fn pct(a: f64, b: f64) -> String {
     }
 }
 
-/// 64-bit FNV-1a hash of `bytes` as 16 hex digits (identifies input files).
-pub fn fnv1a_hex(bytes: &[u8]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in bytes {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    format!("{h:016x}")
-}
+/// 64-bit FNV-1a hash of a file's bytes as 16 hex digits (identifies input
+/// files in the outputs), the engine's [`trackride::input::fnv1a64_hex`].
+pub use trackride::input::fnv1a64_hex as fnv1a_hex;
 
 /// The vehicle file as the JSON documents (simulate's and the report's
 /// `summary.json`) name it.
@@ -86,16 +81,4 @@ pub fn print_json<T: serde::Serialize + ?Sized>(doc: &T) -> anyhow::Result<()> {
 /// When the document cannot be serialised (a map with non-string keys).
 pub fn pretty_json<T: serde::Serialize + ?Sized>(doc: &T) -> serde_json::Result<String> {
     serde_json::to_string_pretty(&serde_json::to_value(doc)?)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn fnv1a_reference_values() {
-        assert_eq!(fnv1a_hex(b""), "cbf29ce484222325");
-        assert_eq!(fnv1a_hex(b"a"), "af63dc4c8601ec8c");
-        assert_eq!(fnv1a_hex(b"foobar"), "85944171f73967e8");
-    }
 }

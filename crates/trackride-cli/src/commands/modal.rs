@@ -9,10 +9,15 @@ use trackride::{Model, Vehicle, modal};
 use super::{pct, print_json};
 use crate::table::{Align, Table};
 
-pub fn run(v: &Vehicle, json: bool) -> Result<()> {
+pub fn run(v: &Vehicle, json: bool, plot: &super::plot::PlotArg) -> Result<()> {
+    plot.check()?;
     let model = Model::from_vehicle(v);
     let und = modal::undamped(&model)?;
     let dam = modal::damped(&model)?;
+    let plotted = match &plot.plot {
+        Some(_) => plot.write(&modes_svg(v, &dam)?)?,
+        None => None,
+    };
     let matches: Vec<(&str, f64, Option<usize>)> =
         trackride::study::match_table4(&model, &und, &dam)
             .into_iter()
@@ -37,7 +42,53 @@ pub fn run(v: &Vehicle, json: bool) -> Result<()> {
         "\nnote: Table 4's wheel-hop frequencies (13.9–16.9 Hz) cannot come from Tables 2–3: with those masses and \
          rates the wheels hop at 3–7 Hz. See README \"Differences from the paper\"."
     );
+    if let Some(p) = plotted {
+        outln!("\nwrote {}", p.display());
+    }
     Ok(())
+}
+
+/// `--plot`: the damped modes as damping ratio against natural frequency,
+/// grouped by the DOF that dominates each (hull, seat, road wheels).
+fn modes_svg(v: &Vehicle, dam: &[modal::DampedMode]) -> Result<String> {
+    use crate::render::plots::{HLine, PointSet, Scale, Shape, XyPlot, palette};
+    use trackride::dof::Dof;
+    let mut p = XyPlot::new(
+        "plot-modes",
+        &format!("Damped modes of {}", v.name),
+        "natural frequency [Hz]",
+        "damping ratio [%]",
+    );
+    p.x_scale = Scale::Log;
+    p.size = (760, 380);
+    type Group = (&'static str, fn(Dof) -> bool, Shape);
+    let groups: [Group; 3] = [
+        (
+            "hull bounce, pitch, roll",
+            |d| d == Dof::HULL_BOUNCE || d == Dof::HULL_PITCH || d == Dof::HULL_ROLL,
+            Shape::Dot,
+        ),
+        ("driver seat", |d| d == Dof::SEAT_BOUNCE, Shape::Dot),
+        ("road wheels", |d| d.station().is_some(), Shape::Ring),
+    ];
+    for (i, (label, member, shape)) in groups.iter().enumerate() {
+        let pts: Vec<(f64, f64)> = dam
+            .iter()
+            .filter(|m| m.oscillatory && member(m.dominant_dof))
+            .map(|m| (m.natural_frequency_hz, 100.0 * m.damping_ratio))
+            .collect();
+        if !pts.is_empty() {
+            p.points
+                .push(PointSet::new(*label, super::plot::COLORS[i], *shape, pts).radius(4));
+        }
+    }
+    p.hlines.push(HLine {
+        label: "critical damping (100 %)".into(),
+        color: palette::GHOST,
+        y: 100.0,
+        dashed: true,
+    });
+    p.render()
 }
 
 /// Table 4 rows: paper label, paper frequency (Hz), matching undamped mode.

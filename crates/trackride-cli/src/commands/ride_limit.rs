@@ -5,7 +5,7 @@
 //! SI in the engine; km/h, mm and g only here.
 
 use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::Args;
@@ -20,7 +20,6 @@ use trackride::units::{STANDARD_GRAVITY_M_PER_S2, kmh_to_mps, mps_to_kmh};
 use trackride::{Model, Vehicle};
 
 use super::{UsageError, print_json};
-use crate::output::write_atomic;
 use crate::simulation::SolverArg;
 use crate::table::{Align, Table};
 
@@ -130,9 +129,9 @@ pub struct RideLimitArgs {
     /// Output step of the absorbed-power runs, s (at most 0.01: the
     /// absorbed-power filter needs 100 Hz). Default: 0.01 s, or the largest
     /// of 5, 2, 1, 0.5 ms … that gives the vehicle's highest mode 10 samples
-    /// per period. The obstacle runs use 1 ms (or finer, likewise), or --dt
+    /// per period. The obstacle runs use 1 ms (or finer, likewise), or --dt-s
     /// when it is finer.
-    #[arg(long, value_name = "S", value_parser = crate::args::positive, allow_hyphen_values = true)]
+    #[arg(long = "dt-s", alias = "dt", value_name = "S", value_parser = crate::args::positive, allow_hyphen_values = true)]
     pub dt: Option<f64>,
     /// Print JSON.
     #[arg(long)]
@@ -179,31 +178,6 @@ impl RideLimitArgs {
     }
 }
 
-/// Refuse to overwrite an existing plot without `--force`, before any run.
-fn check_plot_target(path: &Path, force: bool) -> Result<()> {
-    if path.is_dir() {
-        usage_bail!("--plot {}: is a folder", path.display());
-    }
-    let parent = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    if !parent.is_dir() {
-        usage_bail!(
-            "--plot {}: the folder {} does not exist",
-            path.display(),
-            parent.display()
-        );
-    }
-    if path.exists() && !force {
-        usage_bail!(
-            "--plot {}: file exists; choose another name or pass --force to overwrite it",
-            path.display()
-        );
-    }
-    Ok(())
-}
-
 /// The engine's checks of the settings and of the size of the study
 /// ([`RideLimitSettings::check`], [`ObstacleSettings::check`],
 /// [`ride_limit::check_work`]) before any run, with messages naming the
@@ -223,7 +197,7 @@ fn check_before_runs(
             "length_m" => format!("--length-m {}", a.length_m),
             "height_m" => format!("--obstacle-m {}", a.obstacle_m.unwrap_or(value)),
             "limit_mps2" => format!("--obstacle-limit-g {}", a.obstacle_limit_g),
-            "dt_s" => format!("--dt {value}"),
+            "dt_s" => format!("--dt-s {value}"),
             other => format!("{other} = {value}"),
         }
     };
@@ -255,7 +229,7 @@ fn check_before_runs(
         _ => "",
     };
     let dt_remedy = if a.dt.is_some() && settings.dt_s < ride_limit::DEFAULT_DT_S {
-        ", or a coarser --dt"
+        ", or a coarser --dt-s"
     } else if settings.dt_s < ride_limit::DEFAULT_DT_S {
         " (the step is as coarse as the vehicle's highest mode allows)"
     } else {
@@ -274,7 +248,7 @@ fn check_before_runs(
 
 pub fn run(v: &Vehicle, a: &RideLimitArgs) -> Result<()> {
     if let Some(p) = &a.plot {
-        check_plot_target(p, a.force)?;
+        super::plot::check_target(p, a.force)?;
     }
     let search = a.search()?;
     let solver = a.solver();
@@ -343,10 +317,20 @@ pub fn run(v: &Vehicle, a: &RideLimitArgs) -> Result<()> {
         obstacle.as_ref(),
     )?;
     let bar = progress_bar(levels.len() + usize::from(obstacle.is_some()));
+    // Piped, a nonlinear search (tens of seconds a level) still says what it
+    // is doing: one plain line on stderr per finished search.
+    let lines = bar.is_none() && matches!(settings.solver, Solver::Nonlinear { .. });
+    let started = std::time::Instant::now();
+    let reported = std::sync::atomic::AtomicUsize::new(0);
     let progress = |p: Progress| {
         if let Some(b) = &bar {
             b.set_position(p.searches_done as u64);
             b.set_message(format!("{} simulations", p.simulations));
+        } else if lines
+            && p.searches_done
+                > reported.fetch_max(p.searches_done, std::sync::atomic::Ordering::Relaxed)
+        {
+            eprintln!("{}", progress_line(&p, started.elapsed().as_secs_f64()));
         }
     };
     let study =
@@ -362,7 +346,7 @@ pub fn run(v: &Vehicle, a: &RideLimitArgs) -> Result<()> {
             &study.levels,
             study.obstacle.as_ref(),
         )?;
-        write_atomic(p, svg.as_bytes())?;
+        super::plot::write_plot(p, &svg)?;
     }
     if a.json {
         return print_json(&study_json(
@@ -379,7 +363,24 @@ pub fn run(v: &Vehicle, a: &RideLimitArgs) -> Result<()> {
     Ok(())
 }
 
-/// A bar over the searches on stderr when it is a terminal.
+/// `ride limit: 3/8 searches done, 41 simulations, 12.3 s elapsed, about
+/// 20 s left` (the time left extrapolated from the searches done so far).
+fn progress_line(p: &Progress, elapsed_s: f64) -> String {
+    let left = if p.searches_done > 0 && p.searches_done < p.searches_total {
+        let left_s =
+            elapsed_s / p.searches_done as f64 * (p.searches_total - p.searches_done) as f64;
+        format!(", about {left_s:.0} s left")
+    } else {
+        String::new()
+    };
+    format!(
+        "ride limit: {}/{} searches done, {} simulations, {elapsed_s:.1} s elapsed{left}",
+        p.searches_done, p.searches_total, p.simulations
+    )
+}
+
+/// A bar over the searches on stderr when it is a terminal, with the time
+/// elapsed and an estimate of the time left.
 fn progress_bar(total: usize) -> Option<indicatif::ProgressBar> {
     if !std::io::stderr().is_terminal() {
         return None;
@@ -387,7 +388,7 @@ fn progress_bar(total: usize) -> Option<indicatif::ProgressBar> {
     let b = indicatif::ProgressBar::new(total as u64);
     b.set_style(
         indicatif::ProgressStyle::with_template(
-            "{spinner} ride limit: {pos}/{len} searches [{bar:30}] {msg}",
+            "{spinner} ride limit: {pos}/{len} searches [{bar:30}] {msg}, {elapsed} elapsed, ETA {eta}",
         )
         .expect("valid template")
         .progress_chars("=> "),
@@ -722,6 +723,23 @@ fn study_json<'a>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn progress_lines_extrapolate_the_time_left() {
+        let p = |done, sims| Progress {
+            searches_done: done,
+            searches_total: 8,
+            simulations: sims,
+        };
+        assert_eq!(
+            progress_line(&p(2, 30), 10.0),
+            "ride limit: 2/8 searches done, 30 simulations, 10.0 s elapsed, about 30 s left"
+        );
+        assert_eq!(
+            progress_line(&p(8, 90), 40.0),
+            "ride limit: 8/8 searches done, 90 simulations, 40.0 s elapsed"
+        );
+    }
 
     #[test]
     fn classes_parse() {

@@ -48,7 +48,7 @@ pub struct ReportArgs {
     /// Default: 1 ms over the tracks and 10 ms for the ride-limit curve,
     /// each the largest of 5, 2, 1, 0.5 ms … below it when the vehicle's
     /// highest mode needs 10 samples per period.
-    #[arg(long, value_name = "S", value_parser = crate::args::positive, allow_hyphen_values = true)]
+    #[arg(long = "dt-s", alias = "dt", value_name = "S", value_parser = crate::args::positive, allow_hyphen_values = true)]
     pub dt: Option<f64>,
     /// Refuse a report whose six runs would need more memory than this, GiB.
     #[arg(long, default_value_t = crate::simulation::DEFAULT_MAX_MEMORY_GIB, value_name = "GIB", value_parser = crate::args::memory_gib, allow_hyphen_values = true)]
@@ -157,7 +157,7 @@ pub fn run(
         .as_deref()
         .map(study::measured::load_and_compare)
         .transpose()?;
-    // The steps from the vehicle's highest mode, and a bad --dt, before any folder.
+    // The steps from the vehicle's highest mode, and a bad --dt-s, before any folder.
     let steps = study::Steps::choose(&trackride::Model::from_vehicle(vehicle), args.dt)
         .map_err(crate::args::dt_error)?;
     crate::simulation::check_study(vehicle, steps, args.dt.is_some(), args.max_memory_gb)?;

@@ -13,14 +13,13 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 use clap::Args;
 use trackride::Vehicle;
-use trackride::sim::Tolerances;
 use trackride::sim::stepper::default_channels;
 use trackride_fmu::{ExportedModel, FmuConfig, FmuError, SolverName};
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, ZipWriter};
 
 use super::{Format, check_target, written_by};
-use crate::simulation::SolverArg;
+use crate::simulation::{SolverArg, ToleranceArgs};
 use crate::usage::UsageError;
 
 #[derive(Args, Debug)]
@@ -43,15 +42,8 @@ pub struct FmuArgs {
     /// of the FMU; the road itself comes in through its inputs).
     #[arg(long, default_value_t = 15.0, value_name = "V", value_parser = crate::args::speed_kmh, allow_hyphen_values = true)]
     pub speed_kmh: f64,
-    /// Nonlinear solver: relative tolerance.
-    #[arg(long, default_value_t = Tolerances::default().rtol, value_parser = crate::args::positive, allow_hyphen_values = true)]
-    pub rtol: f64,
-    /// Nonlinear solver: absolute tolerance (m, rad, m/s, rad/s).
-    #[arg(long, default_value_t = Tolerances::default().atol, value_parser = crate::args::positive, allow_hyphen_values = true)]
-    pub atol: f64,
-    /// Nonlinear solver: largest internal step, s.
-    #[arg(long, default_value_t = Tolerances::default().h_max_s, value_parser = crate::args::positive, allow_hyphen_values = true)]
-    pub h_max: f64,
+    #[command(flatten)]
+    pub tolerances: ToleranceArgs,
     /// The FMU's binary, the shared library of the trackride-fmu crate;
     /// default: libtrackride_fmu.so next to the trackride executable, or in
     /// deps/ beside it (cargo builds it with trackride).
@@ -84,9 +76,9 @@ pub fn run(vehicle: &Vehicle, text: &str, label: &str, args: &FmuArgs) -> Result
     check_target(&args.out, Format::Fmu, args.force)?;
     let (binary_in_archive, binary) = binary(args.binary.as_deref())?;
     let config = FmuConfig {
-        rtol: args.rtol,
-        atol: args.atol,
-        h_max_s: args.h_max,
+        rtol: args.tolerances.rtol,
+        atol: args.tolerances.atol,
+        h_max_s: args.tolerances.h_max,
         ..FmuConfig::new(
             match args.solver {
                 SolverArg::Linear => SolverName::Linear,
@@ -157,10 +149,10 @@ fn flagged(e: FmuError, args: &FmuArgs) -> anyhow::Error {
                     "--outputs {}: {reason}; `trackride channels` lists them",
                     args.outputs.join(",")
                 ),
-                "rtol" => format!("--rtol {}: {reason}", args.rtol),
-                "atol" => format!("--atol {}: {reason}", args.atol),
-                "h_max_s" => format!("--h-max {}: {reason}", args.h_max),
-                _ => return e.into(),
+                other => match args.tolerances.flag(other) {
+                    Some(flag) => format!("{flag}: {reason}"),
+                    None => return e.into(),
+                },
             };
             UsageError(flag).into()
         }

@@ -32,7 +32,7 @@ pub struct ExportArgs {
 #[derive(Subcommand, Debug)]
 pub enum ExportCommand {
     /// The linear model as a state space ẋ = A x + B u, y = C x + D u + y0
-    /// (and with --dt its exact first-order-hold discretisation), with
+    /// (and with --dt-s its exact first-order-hold discretisation), with
     /// named states, inputs (road height and rate under each station) and
     /// outputs: a MATLAB .mat, a NumPy .npz or JSON.
     StateSpace(state_space::StateSpaceArgs),
@@ -136,17 +136,7 @@ pub fn choose_format(out: &Path, format: Option<Format>, allowed: &[Format]) -> 
 /// # Errors
 /// [`UsageError`] naming `--out`.
 pub fn check_target(out: &Path, format: Format, force: bool) -> Result<()> {
-    let parent = out
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    if !parent.is_dir() {
-        usage_bail!(
-            "--out {}: the folder {} does not exist",
-            out.display(),
-            parent.display()
-        );
-    }
+    crate::output::check_parent_folder("--out", out)?;
     let Ok(meta) = std::fs::symlink_metadata(out) else {
         return Ok(());
     };

@@ -14,22 +14,12 @@ use trackride::{Vehicle, units};
 use super::{Format, check_target, choose_format, written_by};
 use crate::commands::fnv1a_hex;
 use crate::formats::{Value, Variable, mat5, npz};
-use crate::simulation::load_course;
+use crate::simulation::{RoadArgs, load_course};
 
 #[derive(Args, Debug)]
 pub struct RoadInputArgs {
-    /// Course: an embedded name (sine-7m, apg-bumps, iso-d) or a course file.
-    #[arg(long, default_value = "sine-7m", value_name = "NAME|FILE")]
-    pub course: String,
-    /// Vehicle speed, km/h.
-    #[arg(long, default_value_t = 15.0, value_name = "V", value_parser = crate::args::speed_kmh, allow_hyphen_values = true)]
-    pub speed_kmh: f64,
-    /// Time span, s.
-    #[arg(long, default_value_t = 60.0, value_name = "S", value_parser = crate::args::positive, allow_hyphen_values = true)]
-    pub duration: f64,
-    /// Sample step, s.
-    #[arg(long, default_value_t = 1e-3, value_name = "S", value_parser = crate::args::positive, allow_hyphen_values = true)]
-    pub dt: f64,
+    #[command(flatten)]
+    pub road: RoadArgs,
     /// Output file: .csv, .mat or .npz; the format follows the extension
     /// unless --format is given.
     #[arg(long, value_name = "FILE")]
@@ -55,33 +45,33 @@ pub const MAX_VALUES: f64 = 5e7;
 ///
 /// # Errors
 /// [`crate::usage::UsageError`] naming the option for a bad `--out`,
-/// `--format`, `--course`, or a `--duration` and `--dt` giving too many
+/// `--format`, `--course`, or a `--duration-s` and `--dt-s` giving too many
 /// samples; an I/O error when the file cannot be written.
 pub fn run(vehicle: &Vehicle, text: &str, args: &RoadInputArgs) -> Result<()> {
     let format = choose_format(&args.out, args.format, &FORMATS)?;
-    if args.dt > args.duration {
+    if args.road.dt > args.road.duration {
         usage_bail!(
-            "--dt {} s is longer than --duration {} s",
-            args.dt,
-            args.duration
+            "--dt-s {} s is longer than --duration-s {} s",
+            args.road.dt,
+            args.road.duration
         );
     }
-    let samples = (args.duration / args.dt).round() + 1.0;
+    let samples = (args.road.duration / args.road.dt).round() + 1.0;
     let m = vehicle.stations.len();
     if samples > sim::MAX_SAMPLES as f64 || samples * (1 + 2 * m) as f64 > MAX_VALUES {
         usage_bail!(
-            "--duration {} at --dt {}: {samples} samples of {} values, above the limit of {MAX_VALUES:e} values; shorten --duration or coarsen --dt",
-            args.duration,
-            args.dt,
+            "--duration-s {} at --dt-s {}: {samples} samples of {} values, above the limit of {MAX_VALUES:e} values; shorten --duration-s or coarsen --dt-s",
+            args.road.duration,
+            args.road.dt,
             1 + 2 * m
         );
     }
     check_target(&args.out, format, args.force)?;
-    let loaded = load_course(&args.course)?;
-    let speed_mps = units::kmh_to_mps(args.speed_kmh);
+    let loaded = load_course(&args.road.course)?;
+    let speed_mps = units::kmh_to_mps(args.road.speed_kmh);
     let road = RoadInput::new(vehicle, &loaded.course, speed_mps);
     let n = samples as usize;
-    let (t, u) = sample(&road, args.dt, n);
+    let (t, u) = sample(&road, args.road.dt, n);
     let names: Vec<String> = input_names(vehicle);
     let bytes = match format {
         Format::Csv => csv(&names, &t, &u),
@@ -126,8 +116,8 @@ pub fn run(vehicle: &Vehicle, text: &str, args: &RoadInputArgs) -> Result<()> {
         path.display(),
         vehicle.name,
         loaded.course.name,
-        args.speed_kmh,
-        args.dt
+        args.road.speed_kmh,
+        args.road.dt
     );
     Ok(())
 }

@@ -1,7 +1,7 @@
 //! `trackride export state-space`: the linear model's state space
 //! ([`trackride::model::state_space`]) as a MATLAB `.mat`, a NumPy `.npz`
 //! or JSON, with named states, inputs and outputs, the vehicle's name and
-//! hash, and with `--dt` its exact first-order-hold discretisation.
+//! hash, and with `--dt-s` its exact first-order-hold discretisation.
 
 use std::path::PathBuf;
 
@@ -36,7 +36,7 @@ pub struct StateSpaceArgs {
     #[arg(long, value_delimiter = ',', value_name = "NAME,...")]
     pub outputs: Vec<String>,
     /// Also write the exact first-order-hold discretisation for this step, s.
-    #[arg(long, value_name = "S", value_parser = crate::args::positive, allow_hyphen_values = true)]
+    #[arg(long = "dt-s", alias = "dt", value_name = "S", value_parser = crate::args::positive, allow_hyphen_values = true)]
     pub dt: Option<f64>,
     /// Replace FILE even when it is not a trackride export.
     #[arg(long)]
@@ -67,7 +67,7 @@ pub fn run(vehicle: &Vehicle, text: &str, label: &str, args: &StateSpaceArgs) ->
     let ss = StateSpace::new(&model, &chosen, &st.q)?.in_display_units();
     let discrete = match args.dt {
         Some(dt) => Some(ss.discretize(dt).map_err(|e| match e {
-            StateSpaceError::BadStep { .. } => UsageError(format!("--dt {dt}: {e}")).into(),
+            StateSpaceError::BadStep { .. } => UsageError(format!("--dt-s {dt}: {e}")).into(),
             other => anyhow::Error::from(other),
         })?),
         None => None,

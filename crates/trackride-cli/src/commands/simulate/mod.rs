@@ -29,8 +29,8 @@ use stream::{DataWriter, SpectraSummary, WindowSpill};
 pub struct SimulateArgs {
     #[command(flatten)]
     pub run: RunArgs,
-    /// Output folder for channels.csv and summary.json.
-    #[arg(long, value_name = "DIR")]
+    /// Output folder for channels.csv, spectra and summary.json.
+    #[arg(long, default_value = "trackride-simulation", value_name = "DIR")]
     pub out: PathBuf,
     /// Write into an existing folder that trackride did not create.
     #[arg(long)]
@@ -50,6 +50,10 @@ pub struct SimulateArgs {
     /// (columnar, float64, compressed; units and settings in its metadata).
     #[arg(long, value_enum, default_value_t = Format::Csv)]
     pub format: Format,
+    // Time histories of the hull CG and seat accelerations (or of the
+    // first four --channels), the metrics window marked.
+    #[command(flatten)]
+    pub plot: super::plot::PlotArg,
 }
 
 /// Welch PSD and FFT amplitude spectrum of every acceleration and rate
@@ -198,7 +202,7 @@ pub fn run(
     vehicle_label: &str,
     args: &SimulateArgs,
 ) -> Result<()> {
-    let loaded = load_course(&args.run.course)?;
+    let loaded = load_course(&args.run.road.course)?;
     let model = Model::from_vehicle(vehicle);
     let settings = args.run.checked_settings(&model)?;
     // Every option is checked before the folder is made or the run starts.
@@ -224,8 +228,8 @@ pub fn run(
     // the run, as it would be after it.
     let too_short = |e: anyhow::Error| -> anyhow::Error {
         UsageError(format!(
-            "--duration {} at --speed-kmh {}: the metrics window {:.3}–{:.3} s is too short to evaluate ({e:#}); run longer",
-            args.run.duration, args.run.speed_kmh, window.start_s, window.end_s
+            "--duration-s {} at --speed-kmh {}: the metrics window {:.3}–{:.3} s is too short to evaluate ({e:#}); run longer",
+            args.run.road.duration, args.run.road.speed_kmh, window.start_s, window.end_s
         ))
         .into()
     };
@@ -244,6 +248,7 @@ pub fn run(
             .segmentation(n_window)
             .map_err(|e| too_short(e.into()))?;
     }
+    args.plot.check()?;
     let fs_hz = 1.0 / plan.dt_s;
     let settings_json = serde_json::to_string(&FileSettings::new(
         vehicle,
@@ -267,7 +272,11 @@ pub fn run(
             b.set_position((f * 1000.0) as u64);
         }
     };
+    let mut traces = super::plot::TraceSink::new(super::plot::simulate_channels(select), 1200);
     let mut sinks = Fanout(vec![&mut writer, &mut metrics, &mut spill]);
+    if args.plot.plot.is_some() {
+        sinks.0.push(&mut traces);
+    }
     let result = sim.run_to(
         &road,
         settings.speed_mps,
@@ -352,6 +361,22 @@ pub fn run(
     for k in out.finish()? {
         eprintln!("warning: {k}");
     }
+    let plotted = if args.plot.plot.is_some() {
+        let svg = super::plot::simulate_svg(
+            &format!(
+                "{} over {} at {} km/h ({} solver)",
+                vehicle.name,
+                loaded.course.name,
+                args.run.road.speed_kmh,
+                report.solver.name()
+            ),
+            &traces.finish(),
+            (window.start_s, window.end_s),
+        )?;
+        args.plot.write(&svg)?
+    } else {
+        None
+    };
     if args.json {
         return print_json(&summary);
     }
@@ -362,6 +387,9 @@ pub fn run(
         "\nwrote {data_name}, summary.json, psd.{ext}, spectrum.{ext}{extra} in {}",
         out.path().display()
     );
+    if let Some(p) = plotted {
+        outln!("wrote {}", p.display());
+    }
     Ok(())
 }
 
@@ -983,7 +1011,7 @@ mod tests {
     /// summary's metrics are the reference's metrics.
     #[test]
     fn streamed_files_equal_the_in_memory_reference() {
-        let dir = simulate("csv", &["--duration", "60"]);
+        let dir = simulate("csv", &["--duration-s", "60"]);
         let r = reference("sine-7m", 60.0, None);
         let window = Window::default_for(&r);
         let read = |n: &str| std::fs::read(dir.join(n)).unwrap();
@@ -1048,7 +1076,7 @@ mod tests {
         let dir = simulate(
             "cross",
             &[
-                "--duration",
+                "--duration-s",
                 "20",
                 "--channels",
                 "susp_defl_L1,pitch_rate,accel_seat",

@@ -140,15 +140,8 @@ struct BestJson {
 /// A [`UsageError`] or input error (exit 2) for a bad study file, a bad
 /// `--out`, or a `--resume` that does not match; an I/O error when a file
 /// cannot be written.
-pub fn run(args: &StudyArgs, vehicle_option: Option<&PathBuf>) -> Result<()> {
+pub fn run(args: &StudyArgs) -> Result<()> {
     let t0 = Instant::now();
-    if let Some(v) = vehicle_option {
-        return Err(UsageError(format!(
-            "--vehicle {}: a study names its vehicle in the study file (`vehicle = \"bmp2\"` or a file relative to it)",
-            v.display()
-        ))
-        .into());
-    }
     let spec = StudySpec::from_file(&args.file)?;
     let checked = Vehicle::from_toml_str_checked(&spec.vehicle.text, &spec.vehicle.label)?;
     for w in &checked.warnings {
