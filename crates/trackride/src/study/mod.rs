@@ -53,7 +53,7 @@ pub use paper_study::{Progress, Stage, Study, Timing};
 pub use run::{DURATION_S, Run, RunKind};
 pub use steps::{DT_S, StepError, Steps, check_step};
 pub use table1::{suspension_types, table1_row};
-pub use table4::{Table4Match, match_table4, table6};
+pub use table4::{DEGENERATE_REL_GAP, MEMBER_FRACTION, Table4Match, match_table4, table6};
 pub use tracks::{
     Excitation, ExcitationBasis, TrackKey, TrackStudy, location_channel, station_channel,
 };
