@@ -62,6 +62,12 @@ pub struct FrfCurve {
     pub delayed: Vec<(f64, f64)>,
     /// |H| with every station on one undelayed input: (f Hz, |H| -).
     pub undelayed: Vec<(f64, f64)>,
+    /// Phase of the delayed response, deg in (−180, 180], at the
+    /// frequencies of `delayed`: `arg(a_out / a_in)`, the road's acceleration
+    /// `−ω² Y` as the input of a road response.
+    pub delayed_phase_deg: Vec<f64>,
+    /// Phase of the undelayed response, deg in (−180, 180].
+    pub undelayed_phase_deg: Vec<f64>,
 }
 
 impl FrfCurve {
@@ -156,21 +162,40 @@ pub fn frequency_responses(
             .map(|(i, &f)| (f, ratio(h[a][i], h[b][i])))
             .collect()
     };
+    // Phases: a road response's input is the road acceleration −ω² Y, so
+    // arg(a_out / a_road) = arg(H_accel) − π; a ratio's is arg a − arg b.
+    let road_phase = |k: usize, h: &[Vec<Complex>]| -> Vec<f64> {
+        h[k].iter()
+            .map(|z| wrap_deg((z.arg() - std::f64::consts::PI).to_degrees()))
+            .collect()
+    };
+    let ratio_phase = |a: usize, b: usize, h: &[Vec<Complex>]| -> Vec<f64> {
+        h[a].iter()
+            .zip(&h[b])
+            .map(|(x, y)| wrap_deg((x.arg() - y.arg()).to_degrees()))
+            .collect()
+    };
     let mut out = vec![
         FrfCurve {
             path: FrfPath::RoadToHullCg,
             delayed: curve(0, &delayed),
             undelayed: curve(0, &undelayed),
+            delayed_phase_deg: road_phase(0, &delayed),
+            undelayed_phase_deg: road_phase(0, &undelayed),
         },
         FrfCurve {
             path: FrfPath::HullCgToSeat,
             delayed: quotient(1, 0, &delayed),
             undelayed: quotient(1, 0, &undelayed),
+            delayed_phase_deg: ratio_phase(1, 0, &delayed),
+            undelayed_phase_deg: ratio_phase(1, 0, &undelayed),
         },
         FrfCurve {
             path: FrfPath::RoadToSeat,
             delayed: curve(1, &delayed),
             undelayed: curve(1, &undelayed),
+            delayed_phase_deg: road_phase(1, &delayed),
+            undelayed_phase_deg: road_phase(1, &undelayed),
         },
     ];
     if outputs.len() == 3 {
@@ -178,7 +203,57 @@ pub fn frequency_responses(
             path: FrfPath::Station1ToHullCg,
             delayed: quotient(0, 2, &delayed),
             undelayed: quotient(0, 2, &undelayed),
+            delayed_phase_deg: ratio_phase(0, 2, &delayed),
+            undelayed_phase_deg: ratio_phase(0, 2, &undelayed),
         });
     }
     Ok(out)
+}
+
+/// An angle in degrees wrapped into (−180, 180].
+fn wrap_deg(d: f64) -> f64 {
+    let w = d.rem_euclid(360.0);
+    if w > 180.0 { w - 360.0 } else { w }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn phases_wrap_into_a_half_open_turn() {
+        assert_eq!(wrap_deg(0.0), 0.0);
+        assert_eq!(wrap_deg(180.0), 180.0);
+        assert_eq!(wrap_deg(-180.0), 180.0);
+        assert!((wrap_deg(190.0) + 170.0).abs() < 1e-12);
+        assert!((wrap_deg(-725.0) + 5.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_soft_suspension_passes_the_road_in_phase_at_low_frequency() {
+        // Far below the hull modes the hull follows the road: |H| → 1, phase → 0
+        // (undelayed input: every station on the same road).
+        let v = Vehicle::bmp2();
+        let model = Model::from_vehicle(&v);
+        let c = frequency_responses(&v, &model, 15.0 / 3.6, &[]).unwrap();
+        let hull = c.iter().find(|c| c.path == FrfPath::RoadToHullCg).unwrap();
+        assert_eq!(hull.delayed_phase_deg.len(), hull.delayed.len());
+        assert!(
+            (hull.undelayed[0].1 - 1.0).abs() < 0.05,
+            "{:?}",
+            hull.undelayed[0]
+        );
+        assert!(
+            hull.undelayed_phase_deg[0].abs() < 10.0,
+            "{}",
+            hull.undelayed_phase_deg[0]
+        );
+        // A ratio's phase is the difference of its parts' phases.
+        let seat = c.iter().find(|c| c.path == FrfPath::RoadToSeat).unwrap();
+        let ratio = c.iter().find(|c| c.path == FrfPath::HullCgToSeat).unwrap();
+        for i in [0, 100, 250, 399] {
+            let d = wrap_deg(seat.delayed_phase_deg[i] - hull.delayed_phase_deg[i]);
+            assert!((wrap_deg(d - ratio.delayed_phase_deg[i])).abs() < 1e-6);
+        }
+    }
 }
