@@ -4,6 +4,7 @@
 //! in [`super::parallel`].
 
 use anyhow::{Result, anyhow};
+use plotters::coord::combinators::{BindKeyPoints, LogCoord, WithKeyPoints};
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
@@ -113,6 +114,21 @@ pub enum Shape {
     Cross,
     /// Filled diamond with a white rim.
     Diamond,
+    /// Hollow triangle pointing up (a value above the plotted range).
+    ArrowUp,
+    /// Hollow triangle pointing down (a value below the plotted range).
+    ArrowDown,
+}
+
+/// A text label in data coordinates, drawn just above its point.
+#[derive(Clone, Debug)]
+pub struct TextLabel {
+    /// Position (x, y) of the point it labels.
+    pub at: (f64, f64),
+    /// Text.
+    pub text: String,
+    /// Colour.
+    pub color: RGBColor,
 }
 
 /// A set of scatter points in one mark and colour, with a legend entry.
@@ -215,6 +231,8 @@ pub struct XyPlot {
     pub vlines: Vec<VLine>,
     /// Horizontal lines.
     pub hlines: Vec<HLine>,
+    /// Text labels beside points.
+    pub labels: Vec<TextLabel>,
     /// Size of the chart, px; the legend strip below it adds to the height.
     pub size: (u32, u32),
     /// Small multiple: smaller fonts, margins and fewer ticks.
@@ -238,6 +256,7 @@ impl XyPlot {
             markers: Vec::new(),
             vlines: Vec::new(),
             hlines: Vec::new(),
+            labels: Vec::new(),
             size: (620, 360),
             compact: false,
         }
@@ -258,44 +277,71 @@ impl XyPlot {
     /// # Errors
     /// When plotters fails to draw (it does not for valid ranges).
     pub fn render(&self) -> Result<String> {
-        let xr = self
-            .x_range
-            .unwrap_or_else(|| data_range(self, true, self.x_scale));
-        let yr = self
-            .y_range
-            .unwrap_or_else(|| data_range(self, false, self.y_scale));
-        let entries = self.legend_entries();
+        self.render_above(None)
+    }
+
+    /// Render this plot with `below` under it in one SVG (a Bode plot's
+    /// magnitude over its phase), sharing the legend strip: this plot's
+    /// entries, then those of `below` not already in it.
+    ///
+    /// # Errors
+    /// When plotters fails to draw.
+    pub fn render_over(&self, below: &XyPlot) -> Result<String> {
+        self.render_above(Some(below))
+    }
+
+    fn render_above(&self, below: Option<&XyPlot>) -> Result<String> {
+        let mut entries = self.legend_entries();
+        if let Some(b) = below {
+            for e in b.legend_entries() {
+                if !entries.iter().any(|o| o.label == e.label) {
+                    entries.push(e);
+                }
+            }
+        }
         let rows = legend_rows(&entries, self.size.0);
         let strip = if rows.is_empty() {
             0
         } else {
             LEGEND_ROW_PX * rows.len() as u32 + 10
         };
+        let h_below = below.map_or(0, |b| b.size.1);
         let mut svg = String::new();
         {
-            let root = SVGBackend::with_string(&mut svg, (self.size.0, self.size.1 + strip))
-                .into_drawing_area();
+            let root =
+                SVGBackend::with_string(&mut svg, (self.size.0, self.size.1 + h_below + strip))
+                    .into_drawing_area();
             root.fill(&WHITE).map_err(pe)?;
-            let (upper, lower) = root.split_vertically(self.size.1);
-            match (self.x_scale, self.y_scale) {
-                (Scale::Linear, Scale::Linear) => draw_xy(self, &upper, xr.0..xr.1, yr.0..yr.1)?,
-                (Scale::Linear, Scale::Log) => {
-                    draw_xy(self, &upper, xr.0..xr.1, (yr.0..yr.1).log_scale())?
+            let (upper, rest) = root.split_vertically(self.size.1);
+            self.draw_on(&upper)?;
+            let lower = match below {
+                Some(b) => {
+                    let (middle, lower) = rest.split_vertically(h_below);
+                    b.draw_on(&middle)?;
+                    lower
                 }
-                (Scale::Log, Scale::Linear) => {
-                    draw_xy(self, &upper, (xr.0..xr.1).log_scale(), yr.0..yr.1)?
-                }
-                (Scale::Log, Scale::Log) => draw_xy(
-                    self,
-                    &upper,
-                    (xr.0..xr.1).log_scale(),
-                    (yr.0..yr.1).log_scale(),
-                )?,
-            }
+                None => rest,
+            };
             draw_legend(&lower, &entries, &rows)?;
             root.present().map_err(pe)?;
         }
         Ok(tag_svg(svg, &self.id, &self.title))
+    }
+
+    /// Draw the chart (no legend) on `area`, on this plot's scales.
+    fn draw_on(&self, area: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>) -> Result<()> {
+        let xr = self
+            .x_range
+            .unwrap_or_else(|| data_range(self, true, self.x_scale));
+        let yr = self
+            .y_range
+            .unwrap_or_else(|| data_range(self, false, self.y_scale));
+        match (self.x_scale, self.y_scale) {
+            (Scale::Linear, Scale::Linear) => draw_xy(self, area, xr.0..xr.1, yr.0..yr.1),
+            (Scale::Linear, Scale::Log) => draw_xy(self, area, xr.0..xr.1, log_axis(yr)),
+            (Scale::Log, Scale::Linear) => draw_xy(self, area, log_axis(xr), yr.0..yr.1),
+            (Scale::Log, Scale::Log) => draw_xy(self, area, log_axis(xr), log_axis(yr)),
+        }
     }
 
     /// Legend entries: series, point sets, lines, then markers (labelled
@@ -361,6 +407,8 @@ pub(super) enum Sample {
     Dot,
     /// A scatter mark.
     Mark(Shape),
+    /// A filled box (a bar).
+    Bar,
 }
 
 /// One legend entry.
@@ -429,6 +477,12 @@ pub(super) fn draw_legend(
                     .draw(&Circle::new((x + 13, y), 5, e.color.filled()))
                     .map_err(pe)?,
                 Sample::Mark(shape) => draw_marks(area, &[(x + 13, y)], shape, 5, e.color)?,
+                Sample::Bar => area
+                    .draw(&Rectangle::new(
+                        [(x + 4, y - 7), (x + 22, y + 7)],
+                        e.color.filled(),
+                    ))
+                    .map_err(pe)?,
             }
             area.draw(&Text::new(e.label.clone(), (x + 34, y), style.clone()))
                 .map_err(pe)?;
@@ -464,6 +518,16 @@ where
             }
             Shape::Cross => {
                 area.draw(&(EmptyElement::at(at) + Cross::new((0, 0), r, color.stroke_width(2))))
+            }
+            Shape::ArrowUp | Shape::ArrowDown => {
+                let d = ri + 2;
+                let s = if shape == Shape::ArrowUp { -1 } else { 1 };
+                let tri = vec![(0, s * d), (d, -s * d / 2), (-d, -s * d / 2), (0, s * d)];
+                area.draw(
+                    &(EmptyElement::at(at)
+                        + Polygon::new(tri[..3].to_vec(), WHITE.filled())
+                        + PathElement::new(tri, color.stroke_width(2))),
+                )
             }
             Shape::Diamond => {
                 let d = ri + 1;
@@ -590,6 +654,207 @@ pub fn tick(v: f64) -> String {
     }
 }
 
+/// The tick labels of one axis: on a linear axis [`tick`]; on a log axis
+/// all in one notation (`1e-5` style when any label would need it, plain
+/// otherwise), at the key points of [`log_key_points`].
+#[derive(Clone, Copy, Debug)]
+struct AxisLabels {
+    log: bool,
+    /// Exponent notation for every label.
+    exponent: bool,
+}
+
+impl AxisLabels {
+    fn new(scale: Scale, range: (f64, f64)) -> Self {
+        let (lo, hi) = (range.0.min(range.1), range.0.max(range.1));
+        let log = scale == Scale::Log && lo > 0.0;
+        Self {
+            log,
+            exponent: log && (lo < 1e-3 || hi >= 1e5),
+        }
+    }
+
+    fn label(&self, v: f64) -> String {
+        if !self.log {
+            return tick(v);
+        }
+        if v.is_nan() || v <= 0.0 {
+            return String::new();
+        }
+        if self.exponent {
+            let mut e = v.log10().floor();
+            let mut m = (v / 10f64.powf(e)).round();
+            if m >= 10.0 {
+                m = 1.0;
+                e += 1.0;
+            }
+            format!("{m:.0}e{e:.0}")
+        } else {
+            tick(v)
+        }
+    }
+}
+
+/// Labelled and grid points of a log axis over `range`: every 1–9 multiple
+/// of a decade when it spans at most one decade, 1, 2 and 5 times the
+/// decades up to three, the decades beyond (every other one past eight);
+/// grid lines at every 1–9 multiple up to six decades, at the decades
+/// beyond. The labelled points are never empty for a valid range.
+fn log_key_points(range: (f64, f64)) -> (Vec<f64>, Vec<f64>) {
+    let (lo, hi) = (range.0.min(range.1), range.0.max(range.1));
+    if !(lo > 0.0 && hi.is_finite()) {
+        return (Vec::new(), Vec::new());
+    }
+    let decades = (hi / lo).log10();
+    let mantissas: &[f64] = if decades <= 1.0 {
+        &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]
+    } else if decades <= 3.0 {
+        &[1.0, 2.0, 5.0]
+    } else {
+        &[1.0]
+    };
+    let step = if decades > 8.0 { 2 } else { 1 };
+    let (e0, e1) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+    let inside = |v: f64| v >= lo * (1.0 - 1e-9) && v <= hi * (1.0 + 1e-9);
+    let mut bold = Vec::new();
+    let mut light = Vec::new();
+    for e in e0..=e1 {
+        let d = 10f64.powi(e);
+        for m in 1..=9 {
+            let v = m as f64 * d;
+            if inside(v) && (decades <= 6.0 || m == 1) {
+                light.push(v);
+            }
+        }
+        if (e - e0) % step == 0 {
+            for &m in mantissas {
+                let v = m * d;
+                if inside(v) {
+                    bold.push(v);
+                }
+            }
+        }
+    }
+    if bold.is_empty() {
+        bold.push(lo);
+        bold.push(hi);
+    }
+    (bold, light)
+}
+
+/// A log axis over `r` with the key points of [`log_key_points`].
+fn log_axis(r: (f64, f64)) -> WithKeyPoints<LogCoord<f64>> {
+    let (bold, light) = log_key_points(r);
+    (r.0..r.1)
+        .log_scale()
+        .with_key_points(bold)
+        .with_light_points(light)
+}
+
+/// The parts of a polyline inside the box `x` × `y` (each `(lo, hi)`),
+/// the crossings of its edges interpolated (in log coordinates on a log
+/// axis), so a curve that leaves the plot is cut at the edge instead of
+/// being drawn along it. A non-finite point (or a non-positive one on a log
+/// axis) breaks the line too.
+pub fn clip_polyline(
+    pts: &[(f64, f64)],
+    x: (f64, f64),
+    y: (f64, f64),
+    x_log: bool,
+    y_log: bool,
+) -> Vec<Vec<(f64, f64)>> {
+    let fwd = |v: f64, log: bool| {
+        if !log {
+            v
+        } else if v > 0.0 {
+            v.ln()
+        } else {
+            f64::NAN
+        }
+    };
+    let back = |v: f64, log: bool| if log { v.exp() } else { v };
+    let bu = (fwd(x.0, x_log), fwd(x.1, x_log));
+    let bv = (fwd(y.0, y_log), fwd(y.1, y_log));
+    let inside = |p: (f64, f64)| p.0 >= bu.0 && p.0 <= bu.1 && p.1 >= bv.0 && p.1 <= bv.1;
+    let lerp =
+        |a: (f64, f64), b: (f64, f64), t: f64| (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
+    let mut runs: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut cur: Vec<(f64, f64)> = Vec::new();
+    let mut prev: Option<(f64, f64)> = None;
+    for &(a, b) in pts {
+        let p = (fwd(a, x_log), fwd(b, y_log));
+        if !(p.0.is_finite() && p.1.is_finite()) {
+            runs.push(std::mem::take(&mut cur));
+            prev = None;
+            continue;
+        }
+        match prev {
+            None => {
+                if inside(p) {
+                    cur.push(p);
+                }
+            }
+            Some(q) => match clip_segment(q, p, bu, bv) {
+                Some((t0, t1)) => {
+                    if t0 > 0.0 || cur.is_empty() {
+                        runs.push(std::mem::take(&mut cur));
+                        cur.push(lerp(q, p, t0));
+                    }
+                    cur.push(lerp(q, p, t1));
+                    if t1 < 1.0 {
+                        runs.push(std::mem::take(&mut cur));
+                    }
+                }
+                None => runs.push(std::mem::take(&mut cur)),
+            },
+        }
+        prev = Some(p);
+    }
+    runs.push(cur);
+    runs.into_iter()
+        .filter(|r| r.len() >= 2)
+        .map(|r| {
+            r.into_iter()
+                .map(|(u, v)| (back(u, x_log), back(v, y_log)))
+                .collect()
+        })
+        .collect()
+}
+
+/// Liang–Barsky: the parameters `t0 ≤ t1` in [0, 1] of the part of the
+/// segment `p + t (q − p)` inside the box `u` × `v`, or `None` when it
+/// misses it.
+fn clip_segment(p: (f64, f64), q: (f64, f64), u: (f64, f64), v: (f64, f64)) -> Option<(f64, f64)> {
+    let (dx, dy) = (q.0 - p.0, q.1 - p.1);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (pk, qk) in [
+        (-dx, p.0 - u.0),
+        (dx, u.1 - p.0),
+        (-dy, p.1 - v.0),
+        (dy, v.1 - p.1),
+    ] {
+        if pk == 0.0 {
+            if qk < 0.0 {
+                return None;
+            }
+        } else {
+            let r = qk / pk;
+            if pk < 0.0 {
+                if r > t1 {
+                    return None;
+                }
+                t0 = t0.max(r);
+            } else {
+                if r < t0 {
+                    return None;
+                }
+                t1 = t1.min(r);
+            }
+        }
+    }
+    Some((t0, t1))
+}
+
 const FONT: &str = "sans-serif";
 
 fn draw_xy<X, Y>(
@@ -610,28 +875,16 @@ where
     } else {
         (19, 14, 52, 74, 16, 14, 9, 7)
     };
-    let mut chart = ChartBuilder::on(root)
-        .caption(&p.title, (FONT, cap).into_font().style(FontStyle::Bold))
+    let mut builder = ChartBuilder::on(root);
+    if !p.title.is_empty() {
+        builder.caption(&p.title, (FONT, cap).into_font().style(FontStyle::Bold));
+    }
+    let mut chart = builder
         .margin(margin)
         .margin_right(margin + 8)
         .x_label_area_size(xa)
         .y_label_area_size(ya)
         .build_cartesian_2d(x, y)
-        .map_err(pe)?;
-    let fmt = |v: &f64| tick(*v);
-    chart
-        .configure_mesh()
-        .x_desc(p.x_label.as_str())
-        .y_desc(p.y_label.as_str())
-        .axis_desc_style((FONT, desc))
-        .label_style((FONT, lab))
-        .light_line_style(RGBColor(0xf0, 0xf2, 0xf5))
-        .bold_line_style(RGBColor(0xdd, 0xe1, 0xe7))
-        .x_label_formatter(&fmt)
-        .y_label_formatter(&fmt)
-        .x_labels(nx)
-        .y_labels(ny)
-        .draw()
         .map_err(pe)?;
     let (x0, x1) = {
         let r = chart.x_range();
@@ -641,7 +894,30 @@ where
         let r = chart.y_range();
         (r.start, r.end)
     };
-    for h in &p.hlines {
+    let xl = AxisLabels::new(p.x_scale, (x0, x1));
+    let yl = AxisLabels::new(p.y_scale, (y0, y1));
+    let xfmt = |v: &f64| xl.label(*v);
+    let yfmt = |v: &f64| yl.label(*v);
+    chart
+        .configure_mesh()
+        .x_desc(p.x_label.as_str())
+        .y_desc(p.y_label.as_str())
+        .axis_desc_style((FONT, desc))
+        .label_style((FONT, lab))
+        .light_line_style(RGBColor(0xf0, 0xf2, 0xf5))
+        .bold_line_style(RGBColor(0xdd, 0xe1, 0xe7))
+        .x_label_formatter(&xfmt)
+        .y_label_formatter(&yfmt)
+        .x_labels(nx)
+        .y_labels(ny)
+        .draw()
+        .map_err(pe)?;
+    let (x_log, y_log) = (p.x_scale == Scale::Log, p.y_scale == Scale::Log);
+    let (xlo, xhi) = (x0.min(x1), x0.max(x1));
+    let (ylo, yhi) = (y0.min(y1), y0.max(y1));
+    let in_x = |v: f64| v >= xlo && v <= xhi;
+    let in_y = |v: f64| v >= ylo && v <= yhi;
+    for h in p.hlines.iter().filter(|h| in_y(h.y)) {
         let style = h.color.stroke_width(2);
         let pts = vec![(x0, h.y), (x1, h.y)];
         if h.dashed {
@@ -654,7 +930,7 @@ where
                 .map_err(pe)?;
         }
     }
-    for v in &p.vlines {
+    for v in p.vlines.iter().filter(|v| in_x(v.x)) {
         chart
             .draw_series(std::iter::once(DashedPathElement::new(
                 vec![(v.x, y0), (v.x, y1)],
@@ -666,23 +942,14 @@ where
     }
     for s in &p.series {
         let style = s.color.stroke_width(s.width);
-        let pts: Vec<(f64, f64)> = s
-            .points
-            .iter()
-            .copied()
-            .filter(|&(a, b)| {
-                a.is_finite()
-                    && b.is_finite()
-                    && (p.x_scale == Scale::Linear || a > 0.0)
-                    && (p.y_scale == Scale::Linear || b > 0.0)
-            })
-            .collect();
-        if s.dashed {
-            chart
-                .draw_series(DashedLineSeries::new(pts, 7, 4, style))
-                .map_err(pe)?;
-        } else {
-            chart.draw_series(LineSeries::new(pts, style)).map_err(pe)?;
+        for run in clip_polyline(&s.points, (xlo, xhi), (ylo, yhi), x_log, y_log) {
+            if s.dashed {
+                chart
+                    .draw_series(DashedLineSeries::new(run, 7, 4, style))
+                    .map_err(pe)?;
+            } else {
+                chart.draw_series(LineSeries::new(run, style)).map_err(pe)?;
+            }
         }
     }
     for s in &p.points {
@@ -691,11 +958,26 @@ where
                 && b.is_finite()
                 && (p.x_scale == Scale::Linear || a > 0.0)
                 && (p.y_scale == Scale::Linear || b > 0.0)
+                && in_x(a)
+                && in_y(b)
         };
         let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(shown).collect();
         draw_marks(chart.plotting_area(), &pts, s.shape, s.radius, s.color)?;
     }
-    for m in &p.markers {
+    let text =
+        TextStyle::from((FONT, lab).into_font()).pos(plotters::style::text_anchor::Pos::new(
+            plotters::style::text_anchor::HPos::Center,
+            plotters::style::text_anchor::VPos::Bottom,
+        ));
+    for l in p.labels.iter().filter(|l| in_x(l.at.0) && in_y(l.at.1)) {
+        chart
+            .draw_series(std::iter::once(
+                EmptyElement::at(l.at)
+                    + Text::new(l.text.clone(), (0, -10), text.clone().color(&l.color)),
+            ))
+            .map_err(pe)?;
+    }
+    for m in p.markers.iter().filter(|m| in_x(m.at.0) && in_y(m.at.1)) {
         chart
             .draw_series(std::iter::once(Circle::new(m.at, 6, m.color.filled())))
             .map_err(pe)?;
@@ -774,7 +1056,43 @@ impl BarChart {
     /// # Errors
     /// When plotters fails to draw.
     pub fn render(&self) -> Result<String> {
+        self.render_with(&[])
+    }
+
+    /// Render with horizontal lines across the bars (a limit), each with a
+    /// legend entry; the legend sits in a strip below the chart, off the bars.
+    ///
+    /// # Errors
+    /// When plotters fails to draw.
+    pub fn render_with(&self, hlines: &[HLine]) -> Result<String> {
         let n = self.categories.len().max(1);
+        let mut entries: Vec<LegendEntry> = self
+            .groups
+            .iter()
+            .map(|g| LegendEntry {
+                label: g.label.clone(),
+                color: g.color,
+                sample: Sample::Bar,
+            })
+            .collect();
+        for h in hlines {
+            entries.push(LegendEntry {
+                label: h.label.clone(),
+                color: h.color,
+                sample: if h.dashed {
+                    Sample::Dashed
+                } else {
+                    Sample::Line
+                },
+            });
+        }
+        entries.retain(|e| !e.label.is_empty());
+        let rows = legend_rows(&entries, self.size.0);
+        let strip = if rows.is_empty() {
+            0
+        } else {
+            LEGEND_ROW_PX * rows.len() as u32 + 10
+        };
         let mut hi = 0.0f64;
         let mut lo = 0.0f64;
         for g in &self.groups {
@@ -790,15 +1108,23 @@ impl BarChart {
         if lo < 0.0 && -lo < 1e-9 * hi {
             lo = 0.0;
         }
+        for h in hlines {
+            if h.y.is_finite() {
+                hi = hi.max(h.y);
+                lo = lo.min(h.y);
+            }
+        }
         if hi <= lo {
             hi = lo + 1.0;
         }
-        let top = hi + 0.22 * (hi - lo);
+        let top = hi + 0.08 * (hi - lo);
         let mut svg = String::new();
         {
-            let root = SVGBackend::with_string(&mut svg, self.size).into_drawing_area();
+            let root = SVGBackend::with_string(&mut svg, (self.size.0, self.size.1 + strip))
+                .into_drawing_area();
             root.fill(&WHITE).map_err(pe)?;
-            let mut chart = ChartBuilder::on(&root)
+            let (upper, lower) = root.split_vertically(self.size.1);
+            let mut chart = ChartBuilder::on(&upper)
                 .caption(&self.title, (FONT, 19).into_font().style(FontStyle::Bold))
                 .margin(14)
                 .margin_right(22)
@@ -845,13 +1171,7 @@ impl BarChart {
                         })
                     })
                     .collect();
-                chart
-                    .draw_series(bars)
-                    .map_err(pe)?
-                    .label(g.label.clone())
-                    .legend(move |(a, b)| {
-                        Rectangle::new([(a, b - 6), (a + 18, b + 6)], c.filled())
-                    });
+                chart.draw_series(bars).map_err(pe)?;
                 let ink = palette::INK.stroke_width(2);
                 let cap = 0.18 * width;
                 for (ci, iv) in g.intervals.iter().enumerate() {
@@ -869,20 +1189,70 @@ impl BarChart {
                         .map_err(pe)?;
                 }
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .margin(10)
-                .legend_area_size(26)
-                .background_style(WHITE.mix(0.88))
-                .border_style(RGBColor(0xb8, 0xbf, 0xca))
-                .label_font((FONT, 14))
-                .draw()
-                .map_err(pe)?;
+            for h in hlines {
+                let pts = vec![(-0.5, h.y), (n as f64 - 0.5, h.y)];
+                let style = h.color.stroke_width(2);
+                if h.dashed {
+                    chart
+                        .draw_series(std::iter::once(DashedPathElement::new(pts, 8, 5, style)))
+                        .map_err(pe)?;
+                } else {
+                    chart
+                        .draw_series(std::iter::once(PathElement::new(pts, style)))
+                        .map_err(pe)?;
+                }
+            }
+            draw_legend(&lower, &entries, &rows)?;
             root.present().map_err(pe)?;
         }
         Ok(tag_svg(svg, &self.id, &self.title))
     }
+}
+
+/// Share of a spectrum's energy whose band a PSD plot shows.
+pub const PSD_BAND_SHARE: f64 = 0.999;
+
+/// The frequency axis of a PSD plot, Hz: the band holding
+/// [`PSD_BAND_SHARE`] of the energy of every curve (`(f, density)` points,
+/// f > 0), cut evenly at both ends (by the running sum of density × bin
+/// width), widened by a factor of 2 on each side and kept inside the
+/// curves' frequencies. `None` when no curve has energy.
+pub fn psd_band(curves: &[&[(f64, f64)]]) -> Option<(f64, f64)> {
+    let tail = 0.5 * (1.0 - PSD_BAND_SHARE);
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    let (mut f_first, mut f_last) = (f64::INFINITY, 0.0f64);
+    for pts in curves {
+        let pts: Vec<(f64, f64)> = pts
+            .iter()
+            .copied()
+            .filter(|&(f, d)| f > 0.0 && d.is_finite() && d >= 0.0)
+            .collect();
+        if pts.len() < 2 {
+            continue;
+        }
+        f_first = f_first.min(pts[0].0);
+        f_last = f_last.max(pts[pts.len() - 1].0);
+        let total: f64 = pts.iter().map(|p| p.1).sum();
+        if total <= 0.0 {
+            continue;
+        }
+        let mut run = 0.0;
+        let mut a = None;
+        let mut b = pts[pts.len() - 1].0;
+        for &(f, d) in &pts {
+            run += d;
+            if a.is_none() && run >= tail * total {
+                a = Some(f);
+            }
+            if run >= (1.0 - tail) * total {
+                b = f;
+                break;
+            }
+        }
+        lo = lo.min(a.unwrap_or(pts[0].0));
+        hi = hi.max(b);
+    }
+    (hi > 0.0 && lo.is_finite()).then(|| ((lo / 2.0).max(f_first), (hi * 2.0).min(f_last)))
 }
 
 /// [`decimate_minmax`] of samples in SI, shown in the display unit of
@@ -944,6 +1314,115 @@ mod tests {
         assert!(d.iter().any(|p| p.1 == 5.0));
         assert!(d.iter().any(|p| p.1 == -6.0));
         assert!(d.windows(2).all(|w| w[0].0 < w[1].0));
+    }
+
+    #[test]
+    fn a_curve_leaving_the_plot_is_cut_at_the_edge_not_drawn_along_it() {
+        // Up through the top edge at x = 1.5 and back down at x = 3.5.
+        let pts = [(0.0, 0.0), (1.0, 1.0), (2.0, 2.0), (3.0, 2.0), (4.0, 0.0)];
+        let runs = clip_polyline(&pts, (0.0, 4.0), (0.0, 1.5), false, false);
+        assert_eq!(runs.len(), 2, "{runs:?}");
+        assert_eq!(runs[0], vec![(0.0, 0.0), (1.0, 1.0), (1.5, 1.5)]);
+        assert_eq!(runs[1].first(), Some(&(3.25, 1.5)));
+        assert_eq!(runs[1].last(), Some(&(4.0, 0.0)));
+        // No point of a run lies outside the box.
+        for r in &runs {
+            assert!(r.iter().all(|p| p.1 <= 1.5 + 1e-12 && p.1 >= 0.0));
+        }
+        // A segment crossing the whole box is kept between its crossings.
+        let through = clip_polyline(
+            &[(-1.0, 0.5), (5.0, 0.5)],
+            (0.0, 4.0),
+            (0.0, 1.0),
+            false,
+            false,
+        );
+        assert_eq!(through, vec![vec![(0.0, 0.5), (4.0, 0.5)]]);
+        // A point that is not finite breaks the line.
+        let broken = clip_polyline(
+            &[
+                (0.0, 0.1),
+                (1.0, 0.2),
+                (2.0, f64::NAN),
+                (3.0, 0.3),
+                (4.0, 0.4),
+            ],
+            (0.0, 4.0),
+            (0.0, 1.0),
+            false,
+            false,
+        );
+        assert_eq!(broken.len(), 2);
+        // On a log axis the crossing is interpolated in log coordinates:
+        // from 1e-8 to 1 the line crosses 1e-4 half way.
+        let log = clip_polyline(
+            &[(0.0, 1e-8), (2.0, 1.0)],
+            (0.0, 2.0),
+            (1e-4, 10.0),
+            false,
+            true,
+        );
+        assert!((log[0][0].0 - 1.0).abs() < 1e-9, "{log:?}");
+        assert!((log[0][0].1 / 1e-4 - 1.0).abs() < 1e-9);
+        // Wholly outside: nothing.
+        assert!(
+            clip_polyline(
+                &[(0.0, 5.0), (1.0, 6.0)],
+                (0.0, 1.0),
+                (0.0, 1.0),
+                false,
+                false
+            )
+            .is_empty()
+        );
+    }
+
+    #[test]
+    fn log_axis_labels_share_one_notation() {
+        let psd = AxisLabels::new(Scale::Log, (1e-7, 0.3));
+        assert_eq!(psd.label(1e-6), "1e-6");
+        assert_eq!(psd.label(0.1), "1e-1");
+        let f = AxisLabels::new(Scale::Log, (0.2, 30.0));
+        assert_eq!(f.label(0.2), "0.2");
+        assert_eq!(f.label(20.0), "20");
+        let lin = AxisLabels::new(Scale::Linear, (0.0, 10.0));
+        assert_eq!(lin.label(2.5), "2.5");
+    }
+
+    #[test]
+    fn log_key_points_cover_the_whole_range() {
+        // 0.1–30 Hz: 1, 2, 5 of every decade, the first decade included.
+        let (b, l) = log_key_points((0.1, 30.0));
+        let want = [0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0];
+        assert_eq!(b.len(), want.len(), "{b:?}");
+        for (x, w) in b.iter().zip(want) {
+            assert!((x / w - 1.0).abs() < 1e-12, "{b:?}");
+        }
+        assert!(l.len() > b.len());
+        // 3.8–600 mm: labels start below the first decade.
+        let (b, _) = log_key_points((3.0, 600.0));
+        assert!((b[0] - 5.0).abs() < 1e-12, "{b:?}");
+        // Seven decades: the decades only.
+        let (b, _) = log_key_points((1e-7, 0.3));
+        assert_eq!(b.len(), 7, "{b:?}");
+        // Less than a decade: every multiple.
+        let (b, _) = log_key_points((2.0, 8.0));
+        assert_eq!(b.len(), 7, "{b:?}");
+    }
+
+    #[test]
+    fn the_psd_band_holds_the_energy() {
+        // A peak at 1 Hz on a floor: the band is around the peak, not 0–25 Hz.
+        let pts: Vec<(f64, f64)> = (1..=500)
+            .map(|k| {
+                let f = 0.05 * k as f64;
+                (f, 1e-9 + (-(f - 1.0).powi(2) / 0.01).exp())
+            })
+            .collect();
+        let (lo, hi) = psd_band(&[&pts]).unwrap();
+        assert!(lo > 0.3 && lo < 0.9, "{lo}");
+        assert!(hi > 1.1 && hi < 3.0, "{hi}");
+        assert!(psd_band(&[&[(1.0, 0.0), (2.0, 0.0)]]).is_none());
     }
 
     #[test]

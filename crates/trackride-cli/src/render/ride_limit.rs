@@ -2,7 +2,6 @@
 //! the report's ride-limit figure).
 
 use anyhow::Result;
-use plotters::style::RGBColor;
 use trackride::Vehicle;
 use trackride::mobility::LimitSpeed;
 use trackride::mobility::obstacle::ObstacleResult;
@@ -11,18 +10,11 @@ use trackride::sim::Solver;
 use trackride::units::{STANDARD_GRAVITY_M_PER_S2, mps_to_kmh};
 
 use super::Source;
-use super::plots::{HLine, Marker, Scale, Series, XyPlot, palette};
-
-/// A marker at the edge of the search range; only the first of its kind
-/// (`*seen` false) carries the legend label.
-fn edge_marker(label: String, seen: &mut bool, color: RGBColor, at: (f64, f64)) -> Marker {
-    let label = if *seen { String::new() } else { label };
-    *seen = true;
-    Marker { label, color, at }
-}
+use super::plots::{HLine, PointSet, Scale, Series, Shape, TextLabel, XyPlot, palette};
 
 /// The curve: limit speed against RMS roughness (log), found points joined;
-/// levels outside the range as grey markers at the range edge, labelled so.
+/// every point labelled with its class; a level whose limit lies outside the
+/// search range as an open arrow at that edge, pointing out of it.
 pub fn plot_svg(
     v: &Vehicle,
     s: &RideLimitSettings,
@@ -50,37 +42,59 @@ pub fn plot_svg(
     }
     let min_kmh = mps_to_kmh(s.search.min_speed_mps);
     let max_kmh = mps_to_kmh(s.search.max_speed_mps);
-    p.y_range = Some((0.0, 1.05 * max_kmh));
+    p.y_range = Some((0.0, 1.12 * max_kmh));
     let source = match s.solver {
         Solver::Linear => Source::Linear,
         Solver::Nonlinear { .. } => Source::Nonlinear,
     };
     let mut found = Vec::new();
-    let (mut below, mut beyond) = (false, false);
+    let (mut below, mut beyond) = (Vec::new(), Vec::new());
     for l in levels {
         let x = 1e3 * l.level.rms_m;
-        match &l.outcome {
+        let name = l
+            .level
+            .class
+            .map_or_else(|| l.level.label(), |c| c.to_string());
+        let (at, color) = match &l.outcome {
             LimitSpeed::Found { speed_mps, .. } => {
-                let y = mps_to_kmh(*speed_mps);
-                found.push((x, y));
-                p.markers.push(Marker {
-                    label: String::new(),
-                    color: source.color(),
-                    at: (x, y),
-                });
+                let at = (x, mps_to_kmh(*speed_mps));
+                found.push(at);
+                (at, source.color())
             }
             LimitSpeed::BelowRange { .. } => {
-                let label = format!("limit below {min_kmh:.1} km/h (not found)");
-                p.markers
-                    .push(edge_marker(label, &mut below, palette::GHOST, (x, min_kmh)));
+                below.push((x, min_kmh));
+                ((x, min_kmh), palette::INK)
             }
             LimitSpeed::BeyondRange { .. } => {
-                let label = format!("limit above {max_kmh:.1} km/h (not found)");
-                p.markers
-                    .push(edge_marker(label, &mut beyond, palette::INK, (x, max_kmh)));
+                beyond.push((x, max_kmh));
+                ((x, max_kmh), palette::INK)
             }
+        };
+        p.labels.push(TextLabel {
+            at,
+            text: name,
+            color,
+        });
+    }
+    for (pts, shape, label) in [
+        (
+            beyond,
+            Shape::ArrowUp,
+            format!("limit above {max_kmh:.1} km/h: not reached in the search range"),
+        ),
+        (
+            below,
+            Shape::ArrowDown,
+            format!("limit below {min_kmh:.1} km/h: already exceeded at the slowest speed"),
+        ),
+    ] {
+        if !pts.is_empty() {
+            p.points
+                .push(PointSet::new(label, palette::INK, shape, pts).radius(6));
         }
     }
+    p.points
+        .push(PointSet::new("", source.color(), Shape::Dot, found.clone()).radius(5));
     p.series.push(Series::new(
         format!(
             "speed at {} W ({} solver)",

@@ -30,7 +30,9 @@ impl Source {
             Source::PaperExperimental => RGBColor(0x22, 0x22, 0x22),
             Source::PaperSimulated => RGBColor(0x1b, 0x9e, 0x77),
             Source::Undelayed => RGBColor(0x8e, 0x44, 0xad),
-            Source::Measured => RGBColor(0xd6, 0x27, 0x28),
+            // Dark magenta: a thin measured trace stays visible over a wide
+            // linear (blue) or nonlinear (orange) one.
+            Source::Measured => RGBColor(0x8b, 0x0a, 0x50),
         }
     }
 
@@ -42,7 +44,7 @@ impl Source {
             Source::PaperExperimental => "paper experimental",
             Source::PaperSimulated => "paper simulated",
             Source::Undelayed => "trackride linear, undelayed input (diagnostic)",
-            Source::Measured => "measured (--measured set)",
+            Source::Measured => "measured (the measurement set)",
         }
     }
 
