@@ -9,12 +9,13 @@
 #   1. `check_report probe` checks the HTML statically (every <svg> has an id
 #      and drawing elements; no scripts, fonts, images or other resources
 #      from outside; every section and chart named by REQUIRED-IDS is there)
-#      and writes a copy with a small script that records the page height and
-#      the box of every plot;
+#      and writes a copy with a small script that records the page height,
+#      the box of every plot and every shown table's width beside its box's;
 #   2. `chromium --dump-dom` runs that copy and prints the boxes;
 #   3. `chromium --screenshot` renders the real page (no scripts) to a PNG as
 #      tall as the page;
-#   4. `check_report verify` fails when the PNG is blank, when a plot's box
+#   4. `check_report verify` fails when a table is wider than its box at
+#      1400 px (columns cut off), when the PNG is blank, when a plot's box
 #      has no drawn pixels, or when the browser logged an error about the
 #      page (console messages, failed loads, ERROR lines other than the
 #      machine's known D-Bus/GPU noise; see HARMLESS in the check program).
@@ -38,10 +39,14 @@ browser_check_setup() {
 }
 
 # The probe's own profile folder; the flags keep Chromium off the network
-# (this machine has none) and out of first-run and sync machinery.
+# (this machine has none) and out of first-run and sync machinery. The memory
+# budget lets the compositor raster a page some 40,000 px tall in one
+# screenshot (with the default it logs "tile memory limits exceeded" and
+# leaves the bottom undrawn).
 chrome() {
   chromium --headless --no-sandbox --disable-gpu --no-first-run \
     --disable-background-networking --disable-component-update --disable-sync \
+    --force-gpu-mem-available-mb=4096 \
     --hide-scrollbars --user-data-dir="$profile" \
     --enable-logging=stderr --v=0 "$@"
 }

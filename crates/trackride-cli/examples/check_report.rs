@@ -15,9 +15,13 @@
 //! The report itself has no scripts. To know where each plot landed, the
 //! probe copy appends one small script that writes the page height and every
 //! `svg.plot`'s box into a `<pre>`; headless Chromium's `--dump-dom` prints
-//! the DOM after it ran. `verify` then checks, on the screenshot of the real
-//! page taken at that height: the PNG is not blank, and every plot's box
-//! holds drawn (non-white) pixels in several colours. It repeats the static
+//! the DOM after it ran; it records every shown table's full width and
+//! right edge beside its box's and the main column's too. `verify` then
+//! fails on a table that does not fit its box at the 1400 px window (its
+//! right columns would be cut off or scrolled out of sight) and checks, on
+//! the screenshot of the real page taken at that height: the PNG is not
+//! blank, and every plot's box holds drawn (non-white) pixels in several
+//! colours. It repeats the static
 //! checks (every `<svg>` has an id and drawing elements; nothing is loaded
 //! from outside) and fails on browser log lines that point at the page.
 
@@ -144,6 +148,21 @@ const PROBE_SCRIPT: &str = r#"<script>
     out.push('box ' + svgs[i].id + ' ' + Math.round(r.left + window.scrollX) + ' ' +
              Math.round(r.top + window.scrollY) + ' ' + Math.round(r.width) + ' ' + Math.round(r.height));
   }
+  // Each table against the box that shows it: the table's full width
+  // (scrollWidth) and right edge, the visible width of its wrapper and the
+  // right edge of the page's main column.
+  var main = document.querySelector('main') || document.body;
+  var mainRight = Math.round(main.getBoundingClientRect().right);
+  var tables = document.querySelectorAll('table');
+  for (var j = 0; j < tables.length; j++) {
+    var t = tables[j];
+    var box = t.parentElement;
+    var tr = t.getBoundingClientRect();
+    if (tr.width === 0 && tr.height === 0) { continue; }
+    var name = t.getAttribute('data-table') || ('table' + j);
+    out.push('table ' + name + ' ' + Math.ceil(t.scrollWidth) + ' ' + Math.round(tr.right) + ' ' +
+             Math.floor(box.clientWidth) + ' ' + Math.round(box.getBoundingClientRect().right) + ' ' + mainRight);
+  }
   var pre = document.createElement('pre');
   pre.id = 'trackride-probe';
   pre.textContent = 'PROBE-BEGIN\n' + out.join('\n') + '\nPROBE-END';
@@ -165,8 +184,50 @@ fn probe(report: &str, out: &str, required: &[String]) -> Res<()> {
 /// A plot's box on the page: id, x, y, width, height (px).
 type PlotBox = (String, i64, i64, i64, i64);
 
-/// (height, boxes) from the probe's dumped DOM.
-fn parse_probe(dom: &str) -> Res<(u32, Vec<PlotBox>)> {
+/// A table as laid out: name, its full width, its right edge, the visible
+/// width of the box holding it, that box's right edge and the right edge of
+/// the page's main column (px).
+#[derive(Debug)]
+struct TableBox {
+    name: String,
+    width: i64,
+    right: i64,
+    box_width: i64,
+    box_right: i64,
+    main_right: i64,
+}
+
+impl TableBox {
+    /// Why the table is not wholly visible at this window width, if it is not:
+    /// wider than its box (the box cuts it or scrolls it), or reaching past
+    /// its box or the main column.
+    fn cut(&self) -> Option<String> {
+        let slack = 1;
+        if self.width > self.box_width + slack {
+            Some(format!(
+                "table {} is {} px wide in a box of {} px: its right columns are cut off",
+                self.name, self.width, self.box_width
+            ))
+        } else if self.right > self.box_right + slack || self.right > self.main_right + slack {
+            Some(format!(
+                "table {} ends at x = {} px, past its box ({} px) or the page column ({} px)",
+                self.name, self.right, self.box_right, self.main_right
+            ))
+        } else {
+            None
+        }
+    }
+}
+
+/// What the probe recorded.
+struct Probe {
+    height: u32,
+    boxes: Vec<PlotBox>,
+    tables: Vec<TableBox>,
+}
+
+/// Everything the probe recorded in the dumped DOM.
+fn parse_probe_all(dom: &str) -> Res<Probe> {
     // The last occurrence: the first ones are in the probe script's own source.
     let a = dom
         .rfind("PROBE-BEGIN")
@@ -174,6 +235,7 @@ fn parse_probe(dom: &str) -> Res<(u32, Vec<PlotBox>)> {
     let b = dom[a..].find("PROBE-END").ok_or("no PROBE-END")? + a;
     let mut h = None;
     let mut boxes = Vec::new();
+    let mut tables = Vec::new();
     for line in dom[a..b].lines().skip(1) {
         let f: Vec<&str> = line.split_whitespace().collect();
         match f.as_slice() {
@@ -182,15 +244,29 @@ fn parse_probe(dom: &str) -> Res<(u32, Vec<PlotBox>)> {
                 let n = |s: &str| s.parse::<i64>().map_err(|e| format!("box {id}: {e}"));
                 boxes.push((id.to_string(), n(x)?, n(y)?, n(w)?, n(hh)?));
             }
+            ["table", name, w, r, bw, br, mr] => {
+                let n = |s: &str| s.parse::<i64>().map_err(|e| format!("table {name}: {e}"));
+                tables.push(TableBox {
+                    name: name.to_string(),
+                    width: n(w)?,
+                    right: n(r)?,
+                    box_width: n(bw)?,
+                    box_right: n(br)?,
+                    main_right: n(mr)?,
+                });
+            }
             _ => {}
         }
     }
-    Ok((h.ok_or("no page height in the probe")?, boxes))
+    Ok(Probe {
+        height: h.ok_or("no page height in the probe")?,
+        boxes,
+        tables,
+    })
 }
 
 fn height(dom: &str) -> Res<()> {
-    let (h, _) = parse_probe(&read(dom)?)?;
-    println!("{h}");
+    println!("{}", parse_probe_all(&read(dom)?)?.height);
     Ok(())
 }
 
@@ -301,8 +377,22 @@ fn verify(
     let report_name = std::path::Path::new(report)
         .file_name()
         .map_or("report.html".into(), |n| n.to_string_lossy().into_owned());
+    let Probe {
+        height: page_h,
+        boxes,
+        tables,
+    } = parse_probe_all(&read(dom)?)?;
+    let n_tables = html.matches("<table").count();
+    let cut: Vec<String> = tables.iter().filter_map(TableBox::cut).collect();
+    if !cut.is_empty() {
+        return Err(format!(
+            "{} of {} tables do not fit the page at this width: {}",
+            cut.len(),
+            tables.len(),
+            cut.join("; ")
+        ));
+    }
     check_logs(logs, &report_name)?;
-    let (page_h, boxes) = parse_probe(&read(dom)?)?;
     if boxes.len() != n_plots {
         return Err(format!(
             "the page lays out {} plots, the HTML has {n_plots}",
@@ -382,11 +472,12 @@ fn verify(
         }
     }
     eprintln!(
-        "check_report: OK: {}×{} px screenshot, {:.1} % ink; {} plots laid out and drawn; browser log clean",
+        "check_report: OK: {}×{} px screenshot, {:.1} % ink; {} plots laid out and drawn; {} shown tables (of {n_tables}) fit their boxes; browser log clean",
         img.w,
         img.h,
         100.0 * share,
-        boxes.len()
+        boxes.len(),
+        tables.len()
     );
     Ok(())
 }

@@ -245,7 +245,94 @@ fn check_report(dir: &Path) {
             rows += 1;
         }
         assert!(rows > 0, "{t}.csv has no rows");
+        csv_columns_are_clean(t, &text);
     }
+    headline_matches_the_tables(&summary, &html);
+}
+
+/// A CSV other tools read: ASCII headers, no dimensionless unit written as
+/// a quotient of equal units, no dash for "nothing", and every column that
+/// holds a number holds only numbers (or blanks).
+fn csv_columns_are_clean(t: &str, text: &str) {
+    let mut rdr = csv::ReaderBuilder::new().from_reader(text.as_bytes());
+    let header: Vec<String> = rdr.headers().unwrap().iter().map(String::from).collect();
+    for h in &header {
+        assert!(h.is_ascii(), "{t}.csv: header {h:?} is not ASCII");
+        assert!(!h.contains("m/s^2/m/s^2"), "{t}.csv: header {h:?}");
+    }
+    let rows: Vec<csv::StringRecord> = rdr.records().map(Result::unwrap).collect();
+    for (j, h) in header.iter().enumerate() {
+        let cells: Vec<&str> = rows.iter().map(|r| r.get(j).unwrap().trim()).collect();
+        for c in &cells {
+            assert!(
+                !matches!(*c, "—" | "-" | "–"),
+                "{t}.csv column {h:?}: a dash instead of a blank"
+            );
+        }
+        let numeric = cells.iter().filter(|c| c.parse::<f64>().is_ok()).count();
+        if numeric > 0 {
+            for c in cells.iter().filter(|c| !c.is_empty()) {
+                assert!(
+                    c.parse::<f64>().is_ok(),
+                    "{t}.csv column {h:?} holds numbers and {c:?}"
+                );
+            }
+        }
+    }
+}
+
+/// summary.json's `headline` is what the page's summary box shows, and
+/// agrees with the tables it summarises.
+fn headline_matches_the_tables(summary: &Value, html: &str) {
+    let h = &summary["headline"];
+    assert!(html.contains("<section id=\"summary\""), "no summary box");
+    for anchor in [
+        "#modes",
+        "#loads",
+        "#comfort",
+        "#ride-limit",
+        "#sine-accelerations",
+    ] {
+        assert!(
+            html.contains(&format!("href=\"{anchor}\"")),
+            "the summary does not link {anchor}"
+        );
+    }
+    let modes = h["modes"].as_array().expect("headline.modes");
+    assert_eq!(modes.len(), 4);
+    assert_eq!(modes[0]["mode"], "hull bounce");
+    let table4 = summary["tables"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|t| t["id"] == "modes_table4")
+        .unwrap();
+    let bounce = &table4["rows"][0];
+    assert_eq!(bounce[0], "sprung mass bounce");
+    assert_eq!(modes[0]["trackride_hz"], bounce[3]);
+    assert_eq!(modes[0]["paper_hz"], 2.38);
+    let rms = h["rms"].as_array().expect("headline.rms");
+    assert_eq!(rms.len(), 4, "hull CG and seat on both tracks");
+    for r in rms {
+        assert!(r["linear_m_per_s2"].as_f64().unwrap() > 0.0);
+    }
+    assert_eq!(h["road_load"]["paper_eq10_n"], 26647.52);
+    assert!(h["road_load"]["simulated_linear_peak_n"].as_f64().unwrap() > 0.0);
+    let comfort = h["comfort"].as_array().unwrap();
+    assert_eq!(comfort.len(), 2);
+    assert!(!comfort[0]["comfort_class"].as_str().unwrap().is_empty());
+    let limits = h["ride_limit"].as_array().unwrap();
+    let classes: Vec<&str> = limits
+        .iter()
+        .map(|l| l["class"].as_str().unwrap())
+        .collect();
+    assert_eq!(classes, ["D", "F"]);
+    for l in limits {
+        let found = l["status"] == "found";
+        assert_eq!(l["speed_kmh"].is_number(), found, "{l}");
+        assert_eq!(l["bound_kmh"].is_number(), !found, "{l}");
+    }
+    assert_eq!(h["speed_kmh"], summary["settings"]["speed_kmh"]);
 }
 
 /// summary.json's `values` of a difference is the engine's struct for it,
@@ -315,6 +402,63 @@ fn report_on_the_defaults_writes_every_section_table_and_plot() {
     // A second run into the folder it made works and leaves a valid report.
     run_ok(&["report", "--out", out_s]);
     check_report(&out);
+}
+
+#[test]
+fn an_edited_vehicle_at_another_speed_is_marked_against_the_paper() {
+    let tmp = TempDir::new("edited");
+    let shipped = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../vehicles/bmp2.toml"),
+    )
+    .unwrap();
+    let from = "mass_kg = { value = 10250, source = \"paper Table 2: hull sprung mass M_h\" }";
+    assert!(shipped.contains(from), "the shipped file changed");
+    let edited = shipped.replace(from, &from.replace("10250", "11000"));
+    let file = tmp.0.join("edited.toml");
+    std::fs::write(&file, edited).unwrap();
+    let out = tmp.0.join("r");
+    run_ok(&[
+        "report",
+        "--vehicle",
+        file.to_str().unwrap(),
+        "--speed-kmh",
+        "25",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    // The changed value says so where its provenance is given.
+    assert!(
+        html.contains("paper Table 2: hull sprung mass M_h, CHANGED: the paper gives 10,250"),
+        "the edited hull mass is not marked"
+    );
+    assert!(html.contains("1 parameter differs from the paper it cites"));
+    // Every table of the paper's 15 km/h numbers says the runs are at 25.
+    let summary: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    for id in [
+        "table7_sine_accelerations",
+        "table8_sine_rates",
+        "table9_apg_accelerations",
+        "table10_apg_rates",
+        "table11_wheel_to_hull",
+        "table12_hull_to_seat",
+        "eq10",
+    ] {
+        let t = summary["tables"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|t| t["id"] == id)
+            .unwrap_or_else(|| panic!("table {id}"));
+        let notes = t["notes"].to_string();
+        assert!(
+            notes.contains("15.0 km/h trials, trackride's from 25.0 km/h runs"),
+            "{id}: {notes}"
+        );
+    }
+    assert!(html.contains("Speed differs from the paper"));
+    assert_eq!(summary["headline"]["speed_kmh"], 25.0);
 }
 
 #[test]

@@ -180,6 +180,23 @@ fn cg_mark(chart: &mut Chart<'_, '_>, at: (f64, f64), r: f64) -> Result<()> {
     Ok(())
 }
 
+/// The seat's rest position: its outline dashed in the ghost colour.
+fn seat_rest(chart: &mut Chart<'_, '_>, at: (f64, f64), h: f64) -> Result<()> {
+    let (x, z) = at;
+    dashed(
+        chart,
+        vec![
+            (x - h, z - h),
+            (x + h, z - h),
+            (x + h, z + h),
+            (x - h, z + h),
+            (x - h, z - h),
+        ],
+        palette::GHOST,
+        2,
+    )
+}
+
 fn seat_mark(chart: &mut Chart<'_, '_>, at: (f64, f64), h: f64) -> Result<()> {
     let (x, z) = at;
     polygon(
@@ -525,6 +542,7 @@ fn rear_view_mode(v: &Vehicle, phi: &[f64], title: &str) -> Result<String> {
         }
         cg_mark(&mut c, (0.0, CG_Z + s * zh), 0.08)?;
         let sy = v.seat.y_m.value;
+        seat_rest(&mut c, (-sy, SEAT_Z), 0.08)?;
         seat_mark(&mut c, (-sy, SEAT_Z + s * zs), 0.08)?;
         label(
             &mut c,
@@ -597,6 +615,7 @@ fn side_view_mode(v: &Vehicle, phi: &[f64], title: &str) -> Result<String> {
             }
         }
         cg_mark(&mut c, (0.0, CG_Z + s * zh), 0.08)?;
+        seat_rest(&mut c, (v.seat.x_m.value, SEAT_Z), 0.08)?;
         seat_mark(&mut c, (v.seat.x_m.value, SEAT_Z + s * zs), 0.08)?;
         label(
             &mut c,

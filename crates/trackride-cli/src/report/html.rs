@@ -21,6 +21,8 @@ pub enum Cell {
     Pct(f64),
     /// A number shown with six significant figures, trailing zeros dropped.
     Sig(f64),
+    /// A number shown in scientific notation with three decimals (`1.600e-5`).
+    Sci(f64),
     /// Nothing to show (the paper has no value, the station does not exist).
     Blank,
 }
@@ -51,18 +53,22 @@ impl Cell {
             Cell::Num(v, d) => grouped(*v, *d),
             Cell::Pct(p) => format!("{p:+.1} %"),
             Cell::Sig(v) => significant(*v),
+            Cell::Sci(v) => format!("{v:.3e}"),
             Cell::Blank => "—".into(),
         }
     }
 
     fn is_numeric(&self) -> bool {
-        matches!(self, Cell::Num(..) | Cell::Pct(_) | Cell::Sig(_))
+        matches!(
+            self,
+            Cell::Num(..) | Cell::Pct(_) | Cell::Sig(_) | Cell::Sci(_)
+        )
     }
 
     fn csv(&self) -> String {
         match self {
             Cell::Text(s) => csv_quote(s),
-            Cell::Num(v, _) | Cell::Sig(v) => format!("{v}"),
+            Cell::Num(v, _) | Cell::Sig(v) | Cell::Sci(v) => format!("{v}"),
             Cell::Pct(p) => format!("{p}"),
             Cell::Blank => String::new(),
         }
@@ -75,7 +81,7 @@ impl Serialize for Cell {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         match self {
             Cell::Text(t) => s.serialize_str(t),
-            Cell::Num(v, _) | Cell::Sig(v) | Cell::Pct(v) => s.serialize_f64(*v),
+            Cell::Num(v, _) | Cell::Sig(v) | Cell::Sci(v) | Cell::Pct(v) => s.serialize_f64(*v),
             Cell::Blank => s.serialize_none(),
         }
     }
@@ -94,6 +100,61 @@ pub fn significant(v: f64) -> String {
     } else {
         s
     }
+}
+
+/// A column header in ASCII for the CSV files other tools read: units and
+/// symbols spelled out (`m/s²` → `m/s^2`, `G_d(n₀)` → `G_d(n0)`, `ζ` →
+/// `zeta`, `→` → `->`). Characters without a spelling are kept (the report
+/// test fails on any that reaches a file).
+pub fn ascii_header(h: &str) -> String {
+    let mut out = String::with_capacity(h.len());
+    for c in h.chars() {
+        let s: &str = match c {
+            '²' => "^2",
+            '³' => "^3",
+            '⁴' => "^4",
+            '₀' => "0",
+            '₁' => "1",
+            '₂' => "2",
+            '·' => "*",
+            '×' => "x",
+            '÷' => "/",
+            'ζ' => "zeta",
+            'ω' => "omega",
+            'λ' => "lambda",
+            'φ' | 'ϕ' => "phi",
+            'α' => "alpha",
+            'β' => "beta",
+            'γ' => "gamma",
+            'δ' => "delta",
+            'ε' => "epsilon",
+            'η' => "eta",
+            'ν' => "nu",
+            'ρ' => "rho",
+            'σ' => "sigma",
+            'τ' => "tau",
+            'θ' => "theta",
+            'Σ' => "sum ",
+            'Δ' => "delta ",
+            'µ' | 'μ' => "u",
+            '°' => "deg",
+            '±' => "+/-",
+            '→' => "->",
+            '–' | '—' => "-",
+            '≤' => "<=",
+            '≥' => ">=",
+            '“' | '”' => "\"",
+            '‘' | '’' => "'",
+            '…' => "...",
+            '\u{a0}' => " ",
+            other => {
+                out.push(other);
+                continue;
+            }
+        };
+        out.push_str(s);
+    }
+    out
 }
 
 /// Quote a CSV field when it holds a comma, quote or line break (RFC 4180).
@@ -171,7 +232,11 @@ impl Table {
     /// CSV: the header, then one line per row.
     pub fn to_csv(&self) -> String {
         let mut out = String::new();
-        let header: Vec<String> = self.header.iter().map(|h| csv_quote(h)).collect();
+        let header: Vec<String> = self
+            .header
+            .iter()
+            .map(|h| csv_quote(&ascii_header(h)))
+            .collect();
         out.push_str(&header.join(","));
         out.push('\n');
         for r in &self.rows {
@@ -199,17 +264,27 @@ impl Table {
         let mut h = String::new();
         let _ = write!(
             h,
-            "<div class=\"table-wrap\" id=\"table-{id}\">\n<table class=\"data\" data-table=\"{id}\">\n<caption>{cap} <a class=\"csv\" href=\"tables/{id}.csv\">{id}.csv</a></caption>\n<thead><tr>",
+            "<div class=\"table-wrap\" id=\"table-{id}\">\n<table class=\"data{wide}\" data-table=\"{id}\">\n<caption>{cap} <a class=\"csv\" href=\"tables/{id}.csv\">{id}.csv</a></caption>\n<thead><tr>",
             id = escape(&self.id),
-            cap = escape(&self.caption)
+            cap = escape(&self.caption),
+            wide = if self.header.len() >= WIDE_COLUMNS {
+                " wide"
+            } else {
+                ""
+            }
         );
         for (hd, src) in self.header.iter().zip(&self.sources) {
             match src {
                 Some(s) => {
-                    let _ = write!(h, "<th class=\"src {}\">{}</th>", s.css_class(), escape(hd));
+                    let _ = write!(
+                        h,
+                        "<th class=\"src {}\">{}</th>",
+                        s.css_class(),
+                        header_html(hd)
+                    );
                 }
                 None => {
-                    let _ = write!(h, "<th>{}</th>", escape(hd));
+                    let _ = write!(h, "<th>{}</th>", header_html(hd));
                 }
             }
         }
@@ -234,6 +309,16 @@ impl Table {
         h.push_str("</div>\n");
         h
     }
+}
+
+/// Tables with at least this many columns are set tighter (class `wide`).
+const WIDE_COLUMNS: usize = 12;
+
+/// A column header in HTML: escaped, with a break opportunity after every
+/// `.` and `_` of a field path (`damper.compression_n_s_per_m`), so a long
+/// name wraps inside its column instead of widening the table past the page.
+fn header_html(h: &str) -> String {
+    escape(h).replace('.', ".<wbr>").replace('_', "_<wbr>")
 }
 
 /// A figure: an inline SVG with a caption.
@@ -406,7 +491,7 @@ impl Page {
 
 /// The page style: system fonts only, nothing fetched.
 const CSS: &str = r#"
-:root { --lin: #1f77b4; --nl: #e6550d; --exp: #222222; --sim: #1b9e77; --diag: #8e44ad; --meas: #d62728; --ink: #1d2330; --muted: #5b6475; --rule: #d5dae3; --band: #f4f6fa; }
+:root { --lin: #1f77b4; --nl: #e6550d; --exp: #222222; --sim: #1b9e77; --diag: #8e44ad; --meas: #8b0a50; --ink: #1d2330; --muted: #5b6475; --rule: #d5dae3; --band: #f4f6fa; }
 * { box-sizing: border-box; }
 body { margin: 0; background: #eef1f5; color: var(--ink); font: 15px/1.5 system-ui, -apple-system, "Segoe UI", Roboto, "Helvetica Neue", Arial, sans-serif; }
 main { max-width: 1360px; margin: 0 auto; padding: 24px 32px 64px; background: #ffffff; }
@@ -424,6 +509,7 @@ code { font: 13px ui-monospace, SFMono-Regular, Menlo, Consolas, monospace; back
 .toc h2 { border: 0; margin: 8px 0 4px; font-size: 17px; column-span: all; }
 .toc ol { margin: 0; padding-left: 0; list-style: none; }
 .toc ol ol { padding-left: 22px; }
+.toc > ol > li { break-inside: avoid; page-break-inside: avoid; padding-bottom: 4px; }
 .toc a { color: var(--ink); text-decoration: none; }
 .toc a:hover { text-decoration: underline; }
 .table-wrap { overflow-x: auto; margin: 10px 0 18px; }
@@ -442,12 +528,16 @@ th.src.diag { border-top-color: var(--diag) !important; }
 th.src.meas { border-top-color: var(--meas) !important; }
 table.data td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
 table.data td.blank { text-align: center; color: #9aa3b2; }
+table.data.wide { font-size: 12.5px; }
+table.data.wide th, table.data.wide td { padding: 3px 5px; }
 table.data tbody tr:nth-child(even) { background: #fafbfd; }
 p.note { font-size: 13px; color: var(--muted); margin: 4px 0; }
 .figs { display: grid; gap: 18px 22px; margin: 14px 0 22px; }
 .figs.cols1 { grid-template-columns: 1fr; }
 .figs.cols2 { grid-template-columns: 1fr 1fr; }
 .figs.cols3 { grid-template-columns: 1fr 1fr 1fr; }
+.figs.cols4 { grid-template-columns: repeat(4, minmax(0, 1fr)); gap: 12px 14px; }
+.figs.cols4 figcaption { font-size: 12px; }
 figure { margin: 0; border: 1px solid var(--rule); border-radius: 6px; padding: 8px; background: #ffffff; }
 figure svg { display: block; max-width: 100%; height: auto; margin: 0 auto; }
 details.more { margin: 8px 0 16px; }
@@ -457,6 +547,17 @@ figcaption { font-size: 13px; color: var(--muted); margin-top: 6px; }
 .diff h3 { margin: 8px 0 4px; }
 .diff .why { color: #3d4455; }
 .verdict { font-weight: 600; }
+.summary { background: var(--band); border-radius: 6px; padding: 4px 18px 14px; margin: 16px 0; }
+.summary h2 { border: 0; margin: 8px 0 6px; font-size: 19px; }
+.cards { display: grid; grid-template-columns: repeat(auto-fit, minmax(390px, 1fr)); gap: 12px 16px; }
+.card { background: #ffffff; border: 1px solid var(--rule); border-radius: 6px; padding: 4px 12px 8px; min-width: 0; }
+.card h3 { font-size: 15px; margin: 6px 0 4px; }
+.card h3 a { color: #1f4e8c; }
+.card .where { font-weight: 400; font-size: 12px; color: var(--muted); }
+table.mini { border-collapse: collapse; font-size: 13px; width: 100%; }
+table.mini th, table.mini td { border-bottom: 1px solid var(--rule); padding: 2px 6px; text-align: left; }
+table.mini td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
+.warn { border-left: 4px solid var(--meas); background: #fdf3f3; padding: 6px 12px; max-width: none; }
 footer { margin-top: 40px; color: var(--muted); font-size: 13px; }
 "#;
 
@@ -495,6 +596,9 @@ mod tests {
         let h = t.to_html();
         assert!(h.contains("1,234.6"), "{h}");
         assert!(h.contains("+100.0 %"), "{h}");
+        assert_eq!(ascii_header("G_d(n₀) [m³]"), "G_d(n0) [m^3]");
+        assert_eq!(ascii_header("a_w [m/s²]"), "a_w [m/s^2]");
+        assert_eq!(ascii_header("damping ratio ζ"), "damping ratio zeta");
         assert_eq!(significant(9.80665), "9.80665");
         assert_eq!(significant(29261.4), "29,261.4");
         assert_eq!(significant(0.45), "0.45");

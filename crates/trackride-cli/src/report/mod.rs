@@ -10,6 +10,7 @@
 //! page; the files are written atomically into an [`OutputDir`].
 
 mod drawings;
+mod headline;
 mod html;
 mod sections;
 mod summary;
@@ -179,7 +180,15 @@ pub fn run(
             comfort: study::comfort::seat_comfort(&study)?,
             ride_limit: study::ride_limit::ride_limit_curve(vehicle, study.steps.ride_limit_s)?,
         };
-        let built = sections::build(&study, &computed, &input, measured.as_ref(), &progress)?;
+        let headline = headline::Headline::of(&study, &computed.comfort, &computed.ride_limit)?;
+        let built = sections::build(
+            &study,
+            &computed,
+            &headline,
+            &input,
+            measured.as_ref(),
+            &progress,
+        )?;
         let t_pages = t0.elapsed().as_secs_f64();
 
         progress.stage("writing files");
@@ -215,6 +224,7 @@ pub fn run(
             &study,
             &built,
             summary::Inputs {
+                headline: &headline,
                 vehicle_text,
                 vehicle_label,
                 measured: measured.as_ref(),

@@ -8,6 +8,7 @@ use trackride::Vehicle;
 use trackride::measured::{Comparison, MeasurementSet};
 use trackride::study::{self, Study, Timing};
 
+use super::headline::Headline;
 use super::html::TableJson;
 use super::sections::{Built, Diff};
 use crate::commands::VehicleJson;
@@ -61,6 +62,8 @@ pub struct Summary<'a> {
     report: &'static str,
     vehicle: VehicleJson<'a>,
     settings: SettingsJson<'a>,
+    /// The answers of the page's summary box.
+    headline: &'a Headline,
     figures: usize,
     tables: Vec<TableJson<'a>>,
     /// Each difference with its evidence; `values` is the engine's
@@ -74,6 +77,8 @@ pub struct Summary<'a> {
 
 /// What summary.json is made from besides the study and the page.
 pub struct Inputs<'a> {
+    /// The headline answers.
+    pub headline: &'a Headline,
     /// The vehicle file's text (hashed).
     pub vehicle_text: &'a str,
     /// The vehicle file's label.
@@ -133,6 +138,7 @@ impl<'a> Summary<'a> {
                     .collect(),
                 runs,
             },
+            headline: inputs.headline,
             figures: built.figure_count,
             tables: built.tables.iter().map(|t| t.to_json()).collect(),
             differences: &built.differences,

@@ -12,7 +12,7 @@ use trackride::units;
 
 use super::title;
 use crate::render::Source;
-use crate::render::plots::{BarChart, BarGroup};
+use crate::render::plots::{BarChart, BarGroup, HLine, palette};
 use crate::report::html::{Cell, Figure, Page, Table};
 use trackride::study::{Study, TrackKey};
 
@@ -91,7 +91,7 @@ pub fn write(
                     if is_seat {
                         Cell::opt(Some(p), 3)
                     } else {
-                        Cell::text("—")
+                        Cell::Blank
                     },
                 ]);
             }
@@ -140,7 +140,12 @@ pub fn write(
                     .into(),
             },
             Figure {
-                svg: power_chart.render()?,
+                svg: power_chart.render_with(&[HLine {
+                    label: format!("limit for sustained driving, {DEFAULT_LIMIT_W} W"),
+                    color: palette::MARK,
+                    y: DEFAULT_LIMIT_W,
+                    dashed: true,
+                }])?,
                 caption: format!(
                     "Absorbed power at the seat on both tracks, against the {DEFAULT_LIMIT_W} W limit used for ride-limiting speed."
                 ),
@@ -178,66 +183,66 @@ fn ride_limit(page: &mut Page, s: &Study, curve: &RideLimitCurve) -> Result<()> 
             "class",
             "G_d(n₀) [m³]",
             "RMS roughness [mm]",
+            "status",
             "limit speed [km/h]",
-            "bracket [km/h]",
-            "absorbed power at the limit [W]",
+            "bracket low [km/h]",
+            "bracket high [km/h]",
+            "search edge [km/h]",
+            "absorbed power [W]",
             "simulations",
         ],
     );
     for l in &curve.levels {
-        let (speed, bracket, power, evals) = match &l.outcome {
+        let kmh = |v: f64| Cell::Num(units::mps_to_kmh(v), 3);
+        let (status, speed, lo, hi, edge, power) = match &l.outcome {
             LimitSpeed::Found {
                 speed_mps,
                 bracket_mps,
                 value,
-                evaluations,
+                ..
             } => (
-                Cell::opt(Some(units::mps_to_kmh(*speed_mps)), 2),
-                Cell::text(format!(
-                    "{:.3}–{:.3}",
-                    units::mps_to_kmh(bracket_mps[0]),
-                    units::mps_to_kmh(bracket_mps[1])
-                )),
-                Cell::opt(Some(*value), 3),
-                *evaluations,
+                "found",
+                Cell::Num(units::mps_to_kmh(*speed_mps), 2),
+                kmh(bracket_mps[0]),
+                kmh(bracket_mps[1]),
+                Cell::Blank,
+                Cell::Num(*value, 3),
             ),
             LimitSpeed::BeyondRange {
-                speed_mps,
-                value,
-                evaluations,
+                speed_mps, value, ..
             } => (
-                Cell::text(format!("> {:.1}", units::mps_to_kmh(*speed_mps))),
-                Cell::text(format!(
-                    "beyond the range: {value:.3} W at {:.1} km/h",
-                    units::mps_to_kmh(*speed_mps)
-                )),
-                Cell::text("—"),
-                *evaluations,
+                "above the search range (power below the limit at the top speed)",
+                Cell::Blank,
+                Cell::Blank,
+                Cell::Blank,
+                Cell::Num(units::mps_to_kmh(*speed_mps), 1),
+                Cell::Num(*value, 3),
             ),
             LimitSpeed::BelowRange {
-                speed_mps,
-                value,
-                evaluations,
+                speed_mps, value, ..
             } => (
-                Cell::text(format!("< {:.1}", units::mps_to_kmh(*speed_mps))),
-                Cell::text(format!(
-                    "below the range: {value:.3} W already at {:.1} km/h",
-                    units::mps_to_kmh(*speed_mps)
-                )),
-                Cell::text("—"),
-                *evaluations,
+                "below the search range (power above the limit at the lowest speed)",
+                Cell::Blank,
+                Cell::Blank,
+                Cell::Blank,
+                Cell::Num(units::mps_to_kmh(*speed_mps), 1),
+                Cell::Num(*value, 3),
             ),
         };
         t.row(vec![
             Cell::text(l.level.label()),
-            Cell::text(format!("{:.3e}", l.level.gd_n0_m3)),
-            Cell::opt(Some(1e3 * l.level.rms_m), 1),
+            Cell::Sci(l.level.gd_n0_m3),
+            Cell::Num(1e3 * l.level.rms_m, 1),
+            Cell::text(status),
             speed,
-            bracket,
+            lo,
+            hi,
+            edge,
             power,
-            Cell::text(evals.to_string()),
+            Cell::Num(l.outcome.evaluations() as f64, 0),
         ]);
     }
+    t.note("Absorbed power: at the limit speed when found, else at the edge of the search range.");
     page.table(t);
     let svg = crate::render::ride_limit::plot_svg(s.vehicle, settings, &curve.levels, None)?;
     page.figures(
@@ -245,7 +250,7 @@ fn ride_limit(page: &mut Page, s: &Study, curve: &RideLimitCurve) -> Result<()> 
             svg,
             caption: format!(
                 "Ride-limiting speed against RMS road roughness (ISO 8608 classes A–H), {} W absorbed power at the seat, linear solver; \
-                 markers at the top edge: the limit lies beyond the search range.",
+                 each point labelled with its class; an open arrow at the top edge: the limit lies above the search range (not reached).",
                 settings.limit_w
             ),
         }],

@@ -141,13 +141,14 @@ fn damper_table(v: &Vehicle) -> Table {
     t
 }
 
-/// One suspension type's row of the damper table (blank but for "no damper"
-/// when the type has none).
+/// One suspension type's row of the damper table (blank but for the zero
+/// rates used when the type has no damper).
 fn damper_row(v: &Vehicle, name: &str, list: &[&Station]) -> Vec<Cell> {
     let p1 = table1_row(v, list);
     let Some(d) = &list[0].damper else {
+        // No damper: the rates used are zero (a number, so the CSV column stays numeric).
         return vec![
-            Cell::text(name),
+            Cell::text(format!("{name} (no damper)")),
             Cell::text(names(list)),
             Cell::Blank,
             Cell::Blank,
@@ -156,8 +157,8 @@ fn damper_row(v: &Vehicle, name: &str, list: &[&Station]) -> Vec<Cell> {
             Cell::Blank,
             Cell::Blank,
             Cell::Blank,
-            Cell::text("no damper"),
-            Cell::text("no damper"),
+            Cell::Num(0.0, 0),
+            Cell::Num(0.0, 0),
             Cell::Num(0.0, 2),
             Cell::Blank,
             Cell::Blank,

@@ -21,7 +21,10 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
          The simulation gives the force directly: the sum of the suspension forces into the hull.",
         s.vehicle.stations.len()
     ));
-    page.table(eq10_table(s, &eq10));
+    super::warn_speed(page, s);
+    let mut eq = eq10_table(s, &eq10);
+    super::note_speed(&mut eq, s);
+    page.table(eq);
     page.table(hull_force_table(s, eq10.eq10.corrected_n()));
     page.table(station_peak_table(s));
     let cal = StrainCalibration::new(paper::STRAIN_CALIBRATION.0, paper::STRAIN_CALIBRATION.1)?;

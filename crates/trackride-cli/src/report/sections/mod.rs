@@ -20,6 +20,7 @@ use trackride::study::differences::Differences;
 use trackride::study::ride_limit::RideLimitCurve;
 
 use super::Progress;
+use super::headline::Headline;
 use super::html::{Page, Table};
 use crate::render::Source;
 use crate::render::escape;
@@ -90,6 +91,32 @@ fn title(id: &str) -> &'static str {
         .expect("known section")
 }
 
+/// When the study runs at another speed than the paper's trials: the
+/// sentence that says so beside every table of the paper's numbers.
+pub fn speed_mismatch(s: &Study) -> Option<String> {
+    ((s.speed_kmh - trackride::paper::TEST_SPEED_KMH).abs() > 1e-9).then(|| {
+        format!(
+            "Speed mismatch: the paper's values are from its {} km/h trials, trackride's from {} km/h runs; they are not like for like.",
+            crate::render::grouped(trackride::paper::TEST_SPEED_KMH, 1),
+            crate::render::grouped(s.speed_kmh, 1)
+        )
+    })
+}
+
+/// The speed-mismatch warning as a paragraph, when there is one.
+pub fn warn_speed(page: &mut Page, s: &Study) {
+    if let Some(t) = speed_mismatch(s) {
+        page.raw(&format!("<p class=\"warn speed\">{}</p>", escape(&t)));
+    }
+}
+
+/// Add the speed-mismatch note to a table of the paper's numbers.
+pub fn note_speed(t: &mut Table, s: &Study) {
+    if let Some(n) = speed_mismatch(s) {
+        t.note(n);
+    }
+}
+
 /// Build the page.
 ///
 /// # Errors
@@ -97,13 +124,14 @@ fn title(id: &str) -> &'static str {
 pub fn build<'a>(
     s: &Study,
     c: &'a Computed,
+    headline: &Headline,
     input: &InputInfo,
     measured: Option<&(MeasurementSet, Comparison)>,
     progress: &Progress,
 ) -> Result<Built<'a>> {
     let mut page = Page::new(
         &format!("trackride report — {}", s.vehicle.name),
-        header(s, input),
+        header(s, input, headline),
     );
     let step = |p: &Progress, msg: &str| {
         p.stage(msg);
@@ -144,7 +172,7 @@ pub fn build<'a>(
     })
 }
 
-fn header(s: &Study, input: &InputInfo) -> String {
+fn header(s: &Study, input: &InputInfo, headline: &Headline) -> String {
     let mut h = String::new();
     let _ = writeln!(
         h,
@@ -159,6 +187,7 @@ fn header(s: &Study, input: &InputInfo) -> String {
         study::DURATION_S,
         s.steps.tracks_s,
     );
+    h.push_str(&headline.to_html());
     h.push_str("<div class=\"key\"><b>Colours, the same in every plot and table header:</b>");
     for src in Source::ALL {
         let c = src.color();

@@ -12,9 +12,6 @@ use crate::report::html::{Cell, Figure, Page, Table};
 use trackride::modal::{DampedMode, UndampedMode};
 use trackride::study::{Study, Table4Match, match_table4};
 
-/// Number of mode shapes drawn.
-const DRAWN_MODES: usize = 6;
-
 fn second(model: &Model, shares: &[f64], dominant: Dof) -> String {
     let mut best: Option<Dof> = None;
     for j in model.dofs() {
@@ -60,6 +57,7 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
     let matches = match_table4(model, und, dam);
     page.table(table4_table(&matches, und, dam));
     page.figures(vec![table4_chart(&matches, model, und)?], 1);
+    page.table(participation_table(model, und));
     mode_shape_figures(page, s)
 }
 
@@ -72,7 +70,7 @@ fn undamped_table(model: &Model, und: &[UndampedMode]) -> Table {
             "#",
             "frequency [Hz]",
             "mode",
-            "energy share",
+            "energy share [%]",
             "next largest share",
         ],
     )
@@ -82,7 +80,7 @@ fn undamped_table(model: &Model, und: &[UndampedMode]) -> Table {
             Cell::Num((k + 1) as f64, 0),
             Cell::Num(m.frequency_hz, 3),
             Cell::text(&m.name),
-            Cell::text(format!("{:.1} %", 100.0 * m.energy_share)),
+            Cell::Num(100.0 * m.energy_share, 1),
             Cell::text(second(model, &m.energy_shares, m.dominant_dof)),
         ]);
     }
@@ -100,7 +98,7 @@ fn damped_table(dam: &[DampedMode]) -> Table {
             "undamped natural frequency [Hz]",
             "damping ratio ζ",
             "mode",
-            "energy share",
+            "energy share [%]",
         ],
     )
     .with_sources(&[
@@ -126,7 +124,7 @@ fn damped_table(dam: &[DampedMode]) -> Table {
             } else {
                 format!("{} (non-oscillatory)", m.name)
             }),
-            Cell::text(format!("{:.1} %", 100.0 * m.energy_share)),
+            Cell::Num(100.0 * m.energy_share, 1),
         ]);
     }
     t
@@ -164,7 +162,7 @@ fn table4_table(matches: &[Table4Match], und: &[UndampedMode], dam: &[DampedMode
         t.row(vec![
             Cell::text(r.label),
             Cell::Num(r.paper_hz, 2),
-            Cell::text(u.map_or("—".into(), |m| m.name.clone())),
+            Cell::text(r.undamped_name.clone().unwrap_or_default()),
             Cell::opt(u.map(|m| m.frequency_hz), 3),
             Cell::diff(u.map(|m| m.frequency_hz), Some(r.paper_hz)),
             Cell::opt(d.map(|m| m.frequency_hz), 3),
@@ -172,7 +170,14 @@ fn table4_table(matches: &[Table4Match], und: &[UndampedMode], dam: &[DampedMode
             Cell::diff(d.map(|m| m.frequency_hz), Some(r.paper_hz)),
         ]);
     }
-    t.note("Road wheels of equal mass and rate hop at nearly the same frequency, so their modes mix; each is matched by its largest share.");
+    t.note(format!(
+        "Road wheels of equal mass and rate hop at one frequency, so the solver's modes there are an arbitrary mixture of them: \
+         modes within {} % in frequency are matched as one cluster (a row's share of it is the sum over its modes, the same for any mixture), \
+         each cluster answers at most as many rows as it has modes, a row only a cluster in which its wheel is a member \
+         (at least a third of the largest share), and each mode one row. A matched mode is named by its member wheels; \
+         a degenerate cluster by its wheels, frequency and number of modes. The wheel participation table below shows the mixture.",
+        100.0 * trackride::study::DEGENERATE_REL_GAP
+    ));
     t
 }
 
@@ -212,16 +217,16 @@ fn table4_chart(matches: &[Table4Match], model: &Model, und: &[UndampedMode]) ->
     })
 }
 
-/// Drawings of the first [`DRAWN_MODES`] undamped mode shapes.
+/// Drawings of every undamped mode shape, as small multiples.
 fn mode_shape_figures(page: &mut Page, s: &Study) -> Result<()> {
     let und = &s.undamped;
     page.p(&format!(
-        "The first {} mode shapes, displacements exaggerated (the largest drawn displacement is 0.35 m). \
-         Roll modes are drawn from the rear, the others from the left side; dashed grey is the static position.",
-        DRAWN_MODES.min(und.len())
+        "All {} mode shapes, displacements exaggerated (the largest drawn displacement is 0.35 m). \
+         Roll modes are drawn from the rear, the others from the left side; dashed grey is the static position of the hull, the wheels and the seat.",
+        und.len()
     ));
     let mut figs = Vec::new();
-    for (k, m) in und.iter().take(DRAWN_MODES).enumerate() {
+    for (k, m) in und.iter().enumerate() {
         figs.push(Figure {
             svg: drawings::mode_shape(s.vehicle, k, m)?,
             caption: format!(
@@ -238,6 +243,40 @@ fn mode_shape_figures(page: &mut Page, s: &Study) -> Result<()> {
             ),
         });
     }
-    page.figures(figs, 3);
+    page.figures(figs, 4);
     Ok(())
+}
+
+/// Kinetic-energy share of every wheel in the modes the wheels dominate:
+/// how the solver mixed the repeated wheel modes.
+fn participation_table(model: &Model, und: &[UndampedMode]) -> Table {
+    let names = &model.station_names;
+    let mut header: Vec<String> = vec!["#".into(), "frequency [Hz]".into()];
+    header.extend(names.iter().map(|n| format!("{n} [%]")));
+    header.push("hull and seat [%]".into());
+    let hdr: Vec<&str> = header.iter().map(String::as_str).collect();
+    let mut t = Table::new(
+        "modes_wheel_participation",
+        "Wheel participation: kinetic-energy share of each DOF in the modes whose energy is mostly in the wheels",
+        &hdr,
+    );
+    for (k, m) in und.iter().enumerate() {
+        let wheels: f64 = (0..names.len())
+            .map(|i| m.energy_shares[Dof::wheel(i).index()])
+            .sum();
+        if wheels < 0.5 {
+            continue;
+        }
+        let mut row = vec![Cell::Num((k + 1) as f64, 0), Cell::Num(m.frequency_hz, 3)];
+        for i in 0..names.len() {
+            row.push(Cell::Num(100.0 * m.energy_shares[Dof::wheel(i).index()], 0));
+        }
+        row.push(Cell::Num(100.0 * (1.0 - wheels), 0));
+        t.row(row);
+    }
+    t.note(
+        "Modes of one frequency (equal wheels) are an arbitrary mixture of one another: only their sum over the cluster is defined, \
+         which is what the Table 4 matching above uses.",
+    );
+    t
 }

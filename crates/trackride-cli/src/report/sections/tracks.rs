@@ -14,7 +14,7 @@ use crate::render::Source;
 use crate::render::grouped;
 use crate::render::plots::{
     BarChart, BarGroup, HLine, Scale, Series, VLine, XyPlot, decimate_minmax, decimate_shown,
-    palette,
+    palette, psd_band,
 };
 use crate::report::html::{Cell, Figure, Page, Table};
 use trackride::study::{
@@ -23,8 +23,8 @@ use trackride::study::{
 
 /// Points kept per time-history curve (twice the buckets).
 const BUCKETS: usize = 1400;
-/// Highest frequency shown in the PSD plots, Hz.
-const PSD_MAX_HZ: f64 = 25.0;
+/// Length of the steady-state close-up beside each time history, s.
+const STEADY_S: f64 = 5.0;
 
 /// The four locations of the plots: hull at station 1, station 2, hull CG, seat.
 pub fn plot_locations(s: &Study) -> Vec<(String, String)> {
@@ -91,6 +91,7 @@ pub fn write(page: &mut Page, s: &Study, t: &TrackStudy) -> Result<()> {
         lin.window.start_s, lin.window.end_s
     ));
     page.p(&intro);
+    super::warn_speed(page, s);
     if let CourseKind::RandomBumps(rb) = &c.kind {
         page.p(&format!(
             "The paper's APG geometry was lost with its figures, so this course is a stand-in: {} seeded bumps (seed {}) of {} m high, \
@@ -118,10 +119,11 @@ pub fn write(page: &mut Page, s: &Study, t: &TrackStudy) -> Result<()> {
             "run",
             "solver",
             "road input",
-            "window [s]",
+            "window start [s]",
+            "window end [s]",
             "wall time [ms]",
             "solver statistics",
-            "share of window with a wheel off the ground",
+            "share of window with a wheel off the ground [%]",
             "warnings",
         ],
     );
@@ -143,10 +145,11 @@ pub fn write(page: &mut Page, s: &Study, t: &TrackStudy) -> Result<()> {
             } else {
                 "each station with its wheelbase delay"
             }),
-            Cell::text(format!("{:.2}–{:.2}", r.window.start_s, r.window.end_s)),
+            Cell::Num(r.window.start_s, 2),
+            Cell::Num(r.window.end_s, 2),
             Cell::Num(1e3 * r.elapsed_s, 0),
             Cell::text(stats),
-            Cell::text(format!("{:.1} %", 100.0 * r.lift_off_share())),
+            Cell::Num(100.0 * r.lift_off_share(), 1),
             Cell::text(r.response.warnings.join("; ")),
         ]);
     }
@@ -187,7 +190,7 @@ pub fn write(page: &mut Page, s: &Study, t: &TrackStudy) -> Result<()> {
     );
 
     acceleration_tables(page, s, t)?;
-    rate_table(page, t);
+    rate_table(page, s, t);
     time_plots(page, s, t)?;
     Ok(())
 }
@@ -223,8 +226,12 @@ fn acceleration_tables(page: &mut Page, s: &Study, t: &TrackStudy) -> Result<()>
         .iter()
         .map(|r| location_channel(s.vehicle, r.location))
         .collect();
-    page.table(acceleration_table_si(t, num, rows, &channels));
-    page.table(acceleration_table_g(t, num, rows, &channels));
+    let mut si = acceleration_table_si(t, num, rows, &channels);
+    super::note_speed(&mut si, s);
+    page.table(si);
+    let mut g = acceleration_table_g(t, num, rows, &channels);
+    super::note_speed(&mut g, s);
+    page.table(g);
     page.figures(vec![acceleration_chart(t, num, rows, &channels)?], 1);
     Ok(())
 }
@@ -288,7 +295,7 @@ fn acceleration_table_si(
         let get = |run: &Run, rms: bool| row_value(run, ch, rms);
         tm.row(vec![
             Cell::text(r.label),
-            Cell::text(ch.clone().unwrap_or_else(|| "—".into())),
+            ch.clone().map_or(Cell::Blank, Cell::text),
             Cell::Num(r.experimental_pp, 2),
             Cell::Num(r.experimental_rms, 2),
             Cell::Num(r.simulated_pp, 2),
@@ -306,7 +313,12 @@ fn acceleration_table_si(
             "The paper prints \"wheel station 3\" twice in Table 9; the fourth row is station 4.",
         );
     }
-    tm.note("Paper values are the published numbers; trackride's are over the metrics window of 60 s runs.");
+    tm.note(format!(
+        "Paper values are the published numbers. trackride's peak-to-peak and RMS are over the metrics window {:.2}–{:.2} s of the 60 s runs: \
+         from the front wheel reaching the course to the end, so the course-entry transient is inside it and can set a peak-to-peak \
+         (the time histories below show it beside the steady swing of the last {STEADY_S} s).",
+        lin.window.start_s, lin.window.end_s
+    ));
     tm
 }
 
@@ -416,7 +428,7 @@ fn acceleration_chart(
     })
 }
 
-fn rate_table(page: &mut Page, t: &TrackStudy) {
+fn rate_table(page: &mut Page, s: &Study, t: &TrackStudy) {
     let (num, rows) = t.key.rate_table();
     let id = t.key.id();
     let lin = t.run(RunKind::Linear);
@@ -480,6 +492,7 @@ fn rate_table(page: &mut Page, t: &TrackStudy) {
             Cell::opt(shown(und.rms(ch)), 3),
         ]);
     }
+    super::note_speed(&mut tr, s);
     page.table(tr);
 }
 
@@ -489,15 +502,17 @@ fn time_plots(page: &mut Page, s: &Study, t: &TrackStudy) -> Result<()> {
         &format!("{id}-histories"),
         &format!("Time histories and spectra, {}", t.key.paper_name()),
     );
-    page.p(
-        "Vertical acceleration at the hull over station 1 and station 2, at the hull CG and at the driver seat, for the whole run \
-         (each curve keeps the minimum and maximum of every 20 ms, so no peak is lost), then the Welch PSD over the metrics window \
-         (Hann, 50 % overlap, linear detrend).",
-    );
+    page.p(&format!(
+        "Vertical acceleration at the hull over station 1 and station 2, at the hull CG and at the driver seat: on the left the whole run \
+         (each curve keeps the minimum and maximum of every 20 ms, so no peak is lost), on the right the last {STEADY_S} s of the metrics window, \
+         where the steady shape and the phase between the linear and the nonlinear run can be seen; then the Welch PSD over the metrics window \
+         (Hann, 50 % overlap, linear detrend)."
+    ));
     let locs = plot_locations(s);
     let mut figs = Vec::new();
     for (ch, name) in &locs {
         figs.push(acceleration_history(t, ch, name)?);
+        figs.push(steady_history(t, ch, name)?);
     }
     page.figures(figs, 2);
     let mut figs = Vec::new();
@@ -560,7 +575,46 @@ fn acceleration_history(t: &TrackStudy, ch: &str, name: &str) -> Result<Figure> 
     })
 }
 
-/// Welch PSD of the acceleration at one plot location over the metrics window.
+/// The last [`STEADY_S`] s of the metrics window at one plot location,
+/// linear and nonlinear.
+fn steady_history(t: &TrackStudy, ch: &str, name: &str) -> Result<Figure> {
+    let id = t.key.id();
+    let lin = t.run(RunKind::Linear);
+    let end = lin.window.end_s;
+    let start = (end - STEADY_S).max(lin.window.start_s);
+    let mut p = XyPlot::new(
+        &format!("plot-{id}-steady-{ch}"),
+        &format!("Acceleration, {name}: last {STEADY_S} s"),
+        "time [s]",
+        "vertical acceleration [m/s²]",
+    );
+    for r in [lin, t.run(RunKind::Nonlinear)] {
+        if let Some(c) = r.response.channel(ch) {
+            let time = &r.response.time_s;
+            let i0 = time.partition_point(|&x| x < start);
+            let i1 = time.partition_point(|&x| x <= end);
+            let src = Source::from(r.kind);
+            p.series.push(
+                Series::of(
+                    src,
+                    decimate_shown(&time[i0..i1], &c.data[i0..i1], c.kind, BUCKETS / 2),
+                )
+                .width(if src == Source::Linear { 2 } else { 1 }),
+            );
+        }
+    }
+    p.x_range = Some((start, end));
+    Ok(Figure {
+        svg: p.render()?,
+        caption: format!(
+            "{} acceleration of the {name}, {start:.1}–{end:.1} s (the end of the metrics window), linear and nonlinear.",
+            t.course.name
+        ),
+    })
+}
+
+/// Welch PSD of the acceleration at one plot location over the metrics
+/// window, on a log frequency axis over the band that holds the energy.
 fn acceleration_psd(s: &Study, t: &TrackStudy, ch: &str, name: &str) -> Result<Figure> {
     let id = t.key.id();
     let (lin, nl) = (t.run(RunKind::Linear), t.run(RunKind::Nonlinear));
@@ -570,8 +624,8 @@ fn acceleration_psd(s: &Study, t: &TrackStudy, ch: &str, name: &str) -> Result<F
         "frequency [Hz]",
         "PSD [(m/s²)²/Hz]",
     );
+    p.x_scale = Scale::Log;
     p.y_scale = Scale::Log;
-    p.x_range = Some((0.0, PSD_MAX_HZ));
     let mut top = 0.0f64;
     for r in [lin, nl] {
         let (i0, i1) = r.indices();
@@ -582,7 +636,7 @@ fn acceleration_psd(s: &Study, t: &TrackStudy, ch: &str, name: &str) -> Result<F
                 .freq_hz
                 .iter()
                 .zip(&psd.density)
-                .filter(|(f, _)| **f > 0.0 && **f <= PSD_MAX_HZ)
+                .filter(|(f, _)| **f > 0.0)
                 .map(|(f, d)| (*f, *d))
                 .collect();
             top = pts.iter().fold(top, |m, p| m.max(p.1));
@@ -595,10 +649,14 @@ fn acceleration_psd(s: &Study, t: &TrackStudy, ch: &str, name: &str) -> Result<F
             ));
         }
     }
+    let curves: Vec<&[(f64, f64)]> = p.series.iter().map(|c| c.points.as_slice()).collect();
+    let band = psd_band(&curves);
+    p.x_range = band;
     if top > 0.0 {
         p.y_range = Some((top * 1e-6, top * 3.0));
     }
-    if let Some(f) = t.excitation.map(|e| e.frequency_hz) {
+    // A periodic course excites one frequency; for the bumps it is only a guide.
+    if let (CourseKind::Sine, Some(f)) = (&t.course.kind, t.excitation.map(|e| e.frequency_hz)) {
         p.vlines.push(VLine {
             label: format!("excitation {f:.3} Hz"),
             color: palette::MARK,
@@ -608,8 +666,10 @@ fn acceleration_psd(s: &Study, t: &TrackStudy, ch: &str, name: &str) -> Result<F
     Ok(Figure {
         svg: p.render()?,
         caption: format!(
-            "Welch PSD of the {name} acceleration over the metrics window, {}.",
-            t.course.name
+            "Welch PSD of the {name} acceleration over the metrics window, {}; the frequency axis spans the band holding {:.1} % of the energy, widened ×2 each side{}.",
+            t.course.name,
+            100.0 * crate::render::plots::PSD_BAND_SHARE,
+            band.map_or(String::new(), |(a, b)| format!(" ({a:.2}–{b:.1} Hz)"))
         ),
     })
 }

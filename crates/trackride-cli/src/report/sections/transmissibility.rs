@@ -6,7 +6,7 @@ use trackride::paper::{self, Source as PaperSource, TransmissibilityRow};
 
 use super::title;
 use crate::render::Source;
-use crate::render::plots::{Marker, Scale, Series, VLine, XyPlot, palette};
+use crate::render::plots::{PointSet, Scale, Series, Shape, VLine, XyPlot, palette};
 use crate::report::html::{Cell, Figure, Page, Table};
 use trackride::study::{self, FrfCurve, FrfPath, RunKind, Study, TrackStudy};
 
@@ -93,8 +93,13 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
          trackride's ratios are over the metrics window of each run. The frequency responses below are the linear model's, from the state space: \
          a sinusoidal road under every station with its delay x_i/v (tracks in phase), and, dashed, the same road under every station at once.",
     );
-    page.table(table11(s));
-    page.table(table12(s));
+    super::warn_speed(page, s);
+    let mut t11 = table11(s);
+    super::note_speed(&mut t11, s);
+    page.table(t11);
+    let mut t12 = table12(s);
+    super::note_speed(&mut t12, s);
+    page.table(t12);
     page.table(frf_at_excitation_table(s));
     let mut figs = Vec::new();
     for c in &s.frf {
@@ -192,51 +197,153 @@ fn frf_at_excitation_table(s: &Study) -> Table {
     ft
 }
 
-/// One frequency response, delayed and undelayed, with the excitation
-/// frequencies and the paper's (and trackride's) sine peak-to-peak ratios marked.
+/// Below this fraction of its peak, the road → hull CG response is too
+/// small for the hull CG → seat ratio to mean anything (it divides by
+/// nearly zero); the ratio is not drawn there.
+const RATIO_MASK_FRACTION: f64 = 0.05;
+
+/// A phase curve (deg, wrapped) with a break wherever it wraps, so the
+/// jump from +180 to −180 is not drawn as a vertical line.
+fn phase_points(
+    mag: &[(f64, f64)],
+    phase: &[f64],
+    keep: &dyn Fn(usize) -> bool,
+) -> Vec<(f64, f64)> {
+    let mut out = Vec::with_capacity(phase.len() + 8);
+    for (i, (p, &(f, _))) in phase.iter().zip(mag).enumerate() {
+        if !keep(i) {
+            out.push((f, f64::NAN));
+            continue;
+        }
+        if let Some(&(_, last)) = out.last()
+            && (p - last).abs() > 180.0
+        {
+            out.push((f, f64::NAN));
+        }
+        out.push((f, *p));
+    }
+    out
+}
+
+/// The frequencies (indices) at which the hull CG → seat ratio is drawn:
+/// where the road → hull CG response is at least [`RATIO_MASK_FRACTION`]
+/// of its peak. Every index for other paths.
+fn shown_points(s: &Study, c: &FrfCurve) -> Vec<bool> {
+    let hull = s.frf.iter().find(|h| h.path == FrfPath::RoadToHullCg);
+    match (c.path, hull) {
+        (FrfPath::HullCgToSeat, Some(h)) => {
+            let (_, peak) = h.peak();
+            h.delayed
+                .iter()
+                .map(|p| p.1 >= RATIO_MASK_FRACTION * peak)
+                .collect()
+        }
+        _ => vec![true; c.delayed.len()],
+    }
+}
+
+/// One frequency response as a Bode plot (magnitude over phase), delayed
+/// and undelayed, with the excitation frequencies and the paper's (and
+/// trackride's) sine peak-to-peak ratios marked.
 fn frf_plot(s: &Study, c: &FrfCurve) -> Result<Figure> {
+    let shown = shown_points(s, c);
+    let masked = shown.iter().any(|k| !k);
+    let keep = |i: usize| shown[i];
+    let mask = |pts: &[(f64, f64)]| -> Vec<(f64, f64)> {
+        pts.iter()
+            .enumerate()
+            .map(|(i, &(f, v))| (f, if keep(i) { v } else { f64::NAN }))
+            .collect()
+    };
     let mut p = XyPlot::new(
         &format!("plot-{}", c.path.id()),
         frf_title(c),
-        "frequency [Hz]",
+        "",
         frf_y_label(c),
     );
     p.x_scale = Scale::Log;
     p.y_scale = Scale::Log;
-    p.x_range = Some((0.1, 30.0));
+    p.x_range = Some((study::frf::F_MIN_HZ, study::frf::F_MAX_HZ));
+    p.size = (620, 330);
     p.series.push(
-        Series::of(Source::Linear, c.delayed.clone())
+        Series::of(Source::Linear, mask(&c.delayed))
             .label("trackride linear, road with wheelbase delays"),
     );
     p.series.push(
-        Series::of(Source::Undelayed, c.undelayed.clone())
+        Series::of(Source::Undelayed, mask(&c.undelayed))
             .label("trackride linear, undelayed input"),
+    );
+    let mut ph = XyPlot::new(
+        &format!("plot-{}-phase", c.path.id()),
+        "",
+        "frequency [Hz]",
+        "phase [deg]",
+    );
+    ph.x_scale = Scale::Log;
+    ph.x_range = p.x_range;
+    ph.y_range = Some((-180.0, 180.0));
+    // The same margins as the magnitude above it, so the frequency axes align.
+    ph.size = (620, 220);
+    ph.series.push(
+        Series::of(
+            Source::Linear,
+            phase_points(&c.delayed, &c.delayed_phase_deg, &keep),
+        )
+        .label("trackride linear, road with wheelbase delays"),
+    );
+    ph.series.push(
+        Series::of(
+            Source::Undelayed,
+            phase_points(&c.undelayed, &c.undelayed_phase_deg, &keep),
+        )
+        .label("trackride linear, undelayed input"),
     );
     for t in &s.tracks {
         if let Some(f) = t.excitation.map(|e| e.frequency_hz) {
-            p.vlines.push(VLine {
-                label: format!("{} excitation {:.3} Hz", t.course.name, f),
-                color: if t.key == study::TrackKey::Sine {
-                    palette::MARK
-                } else {
-                    palette::GHOST
-                },
-                x: f,
-            });
+            let (label, color) = if t.key == study::TrackKey::Sine {
+                (
+                    format!("{} excitation v/λ = {:.3} Hz", t.course.name, f),
+                    palette::MARK,
+                )
+            } else {
+                (
+                    format!(
+                        "{}: v / mean bump spacing {:.3} Hz (rough guide)",
+                        t.course.name, f
+                    ),
+                    palette::RIGHT,
+                )
+            };
+            for plot in [&mut p, &mut ph] {
+                plot.vlines.push(VLine {
+                    label: label.clone(),
+                    color,
+                    x: f,
+                });
+            }
         }
     }
     push_sine_ratio_markers(&mut p, s, c);
     Ok(Figure {
-        svg: p.render()?,
+        svg: p.render_over(&ph)?,
         caption: format!(
-            "{}: linear model with the wheelbase delays (solid) and with every station on one undelayed input (dashed); excitation frequencies marked.",
-            frf_title(c)
+            "{}: magnitude (top) and phase (bottom) of the linear model with the wheelbase delays (solid) and with every station on one undelayed input (dashed); \
+             the sine's excitation frequency in red, the APG course's rough guide in teal.{}",
+            frf_title(c),
+            if masked {
+                format!(
+                    " Not drawn where the road → hull CG response is below {:.0} % of its peak: dividing by a hull motion near zero gives a meaningless ratio.",
+                    100.0 * RATIO_MASK_FRACTION
+                )
+            } else {
+                String::new()
+            }
         ),
     })
 }
 
 /// The paper's peak-to-peak ratios on the sine, and trackride's linear one from
-/// the time domain, as markers at the sine's excitation frequency.
+/// the time domain, as marks at the sine's excitation frequency (each its own shape).
 fn push_sine_ratio_markers(p: &mut XyPlot, s: &Study, c: &FrfCurve) {
     if let (Some(table), Some(sine)) = (
         c.path.paper_table(),
@@ -250,11 +357,20 @@ fn push_sine_ratio_markers(p: &mut XyPlot, s: &Study, c: &FrfCurve) {
             };
             for r in paper_rows(rows, sine) {
                 let src = paper_source(r.source);
-                p.markers.push(Marker {
-                    label: format!("{}, sine p-p ratio (Table {table})", src.label()),
-                    color: src.color(),
-                    at: (f, r.ratio),
-                });
+                let shape = if src == Source::PaperExperimental {
+                    Shape::Diamond
+                } else {
+                    Shape::Ring
+                };
+                p.points.push(
+                    PointSet::new(
+                        format!("{}, sine p-p ratio (Table {table})", src.label()),
+                        src.color(),
+                        shape,
+                        vec![(f, r.ratio)],
+                    )
+                    .radius(6),
+                );
             }
             let (input, output) = if table == 11 {
                 (study::station_channel(s.vehicle, 1), "accel_hull_cg")
@@ -262,11 +378,15 @@ fn push_sine_ratio_markers(p: &mut XyPlot, s: &Study, c: &FrfCurve) {
                 (Some("accel_hull_cg".to_string()), "accel_seat")
             };
             if let Some(ratio) = input.and_then(|i| sine.run(RunKind::Linear).ratio(output, &i)) {
-                p.markers.push(Marker {
-                    label: "trackride linear, sine p-p ratio (time domain)".into(),
-                    color: Source::Linear.color(),
-                    at: (f, ratio.ratio),
-                });
+                p.points.push(
+                    PointSet::new(
+                        "trackride linear, sine p-p ratio (time domain)",
+                        Source::Linear.color(),
+                        Shape::Cross,
+                        vec![(f, ratio.ratio)],
+                    )
+                    .radius(6),
+                );
             }
         }
     }

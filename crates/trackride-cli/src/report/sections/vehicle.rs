@@ -7,7 +7,7 @@ use trackride::vehicle::{ParameterRow, Side, TrackTension, Vehicle};
 use super::title;
 use crate::render::grouped;
 use crate::report::drawings;
-use crate::report::html::{Cell, Figure, Page, Table};
+use crate::report::html::{Cell, Figure, Page, Table, significant};
 use trackride::study::Study;
 
 pub fn write(page: &mut Page, s: &Study) -> Result<()> {
@@ -27,16 +27,46 @@ pub fn write(page: &mut Page, s: &Study) -> Result<()> {
         params.len(),
         n_assumed
     ));
-    page.table(vehicle_parameter_table(&params));
-    page.table(station_parameter_table(v, &params));
-    page.table(station_provenance_table(&params));
+    let cited = Cited::paper();
+    let changed: Vec<&ParameterRow> = params
+        .iter()
+        .filter(|p| cited.differs(p).is_some())
+        .collect();
+    if !changed.is_empty() {
+        let list: Vec<String> = changed
+            .iter()
+            .map(|p| {
+                format!(
+                    "{} = {} {} (the paper's vehicle: {})",
+                    p.path,
+                    significant(p.value),
+                    p.unit,
+                    significant(cited.differs(p).unwrap_or(f64::NAN))
+                )
+            })
+            .collect();
+        page.raw(&format!(
+            "<p class=\"warn\"><b>{} from the paper {}</b> (the values of the built-in BMP-II, which are the paper's): {}. \
+             The provenance below says so.</p>",
+            if changed.len() == 1 {
+                "1 parameter differs".to_string()
+            } else {
+                format!("{} parameters differ", changed.len())
+            },
+            if changed.len() == 1 { "it cites" } else { "they cite" },
+            crate::render::escape(&list.join("; "))
+        ));
+    }
+    page.table(vehicle_parameter_table(&params, &cited));
+    page.table(station_parameter_table(v, &params, &cited));
+    page.table(station_provenance_table(&params, &cited));
     page.table_collapsed(
         &format!(
             "All {} parameters, one per line ({} assumed)",
             params.len(),
             n_assumed
         ),
-        parameter_list_table(&params),
+        parameter_list_table(&params, &cited),
     );
     layout_figures(page, v)
 }
@@ -49,10 +79,18 @@ fn summary_table(s: &Study) -> Table {
     let mut t = Table::new(
         "vehicle_summary",
         "Vehicle summary",
-        &["quantity", "value", "unit"],
+        &["quantity", "value", "unit", "description"],
     );
     let g = v.gravity_m_per_s2.value;
-    let mut row = |q: &str, c: Cell, u: &str| t.row(vec![Cell::text(q), c, Cell::text(u)]);
+    // A number in the value column, words in the description column, so
+    // the value column of the CSV stays numeric.
+    let mut row = |q: &str, c: Cell, u: &str| {
+        let (value, words) = match c {
+            Cell::Text(w) => (Cell::Blank, Cell::Text(w)),
+            n => (n, Cell::Blank),
+        };
+        t.row(vec![Cell::text(q), value, Cell::text(u), words]);
+    };
     row("name", Cell::text(&v.name), "");
     row(
         "road-wheel stations",
@@ -113,25 +151,72 @@ fn summary_table(s: &Study) -> Table {
 }
 
 /// The vehicle-wide parameters (everything outside `stations.`).
-fn vehicle_parameter_table(params: &[ParameterRow]) -> Table {
+fn vehicle_parameter_table(params: &[ParameterRow], cited: &Cited) -> Table {
     let mut t = Table::new(
         "parameters_vehicle",
         "Vehicle-wide parameters with value, unit and provenance",
-        &["parameter", "value", "unit", "provenance"],
+        &[
+            "parameter",
+            "value",
+            "unit",
+            "provenance",
+            "the paper's value, where it differs",
+        ],
     );
     for p in params.iter().filter(|p| !p.path.starts_with("stations.")) {
         t.row(vec![
             Cell::text(&p.path),
             Cell::Sig(p.value),
             Cell::text(p.unit),
-            Cell::text(p.source.as_deref().unwrap_or("(not stated)")),
+            Cell::text(cited.provenance(p)),
+            cited.differs(p).map_or(Cell::Blank, Cell::Sig),
         ]);
     }
     t
 }
 
+/// The values of the source a parameter cites: the built-in BMP-II, whose
+/// values are the paper's, by parameter path.
+pub struct Cited {
+    paper: std::collections::HashMap<String, f64>,
+}
+
+impl Cited {
+    /// The paper's values (the built-in vehicle's parameters).
+    pub fn paper() -> Self {
+        Self {
+            paper: Vehicle::bmp2()
+                .parameters()
+                .into_iter()
+                .map(|p| (p.path, p.value))
+                .collect(),
+        }
+    }
+
+    /// The paper's value of `p` when `p` cites the paper and its value
+    /// differs from the paper's (relative difference above 1e-9).
+    pub fn differs(&self, p: &ParameterRow) -> Option<f64> {
+        let cites = p
+            .source
+            .as_deref()
+            .is_some_and(|s| s.to_ascii_lowercase().contains("paper"));
+        let v = *self.paper.get(&p.path)?;
+        (cites && (p.value - v).abs() > 1e-9 * v.abs().max(f64::MIN_POSITIVE)).then_some(v)
+    }
+
+    /// The provenance as the file states it, marked when the value differs
+    /// from the source it cites.
+    pub fn provenance(&self, p: &ParameterRow) -> String {
+        let src = p.source.as_deref().unwrap_or("(not stated)");
+        match self.differs(p) {
+            Some(v) => format!("{src}, CHANGED: the paper gives {}", significant(v)),
+            None => src.to_string(),
+        }
+    }
+}
+
 /// Station matrix: one row per station, one column per field.
-fn station_parameter_table(v: &Vehicle, params: &[ParameterRow]) -> Table {
+fn station_parameter_table(v: &Vehicle, params: &[ParameterRow], cited: &Cited) -> Table {
     let fields: Vec<(String, &'static str)> = {
         let mut f: Vec<(String, &'static str)> = Vec::new();
         for p in params.iter().filter(|p| p.path.starts_with("stations.")) {
@@ -144,6 +229,7 @@ fn station_parameter_table(v: &Vehicle, params: &[ParameterRow]) -> Table {
     };
     let mut header: Vec<String> = vec!["station".into(), "suspension type".into()];
     header.extend(fields.iter().map(|(f, u)| format!("{f} [{u}]")));
+    header.push("differs from the paper (its value)".into());
     let hdr: Vec<&str> = header.iter().map(String::as_str).collect();
     let mut t = Table::new(
         "parameters_stations",
@@ -153,22 +239,27 @@ fn station_parameter_table(v: &Vehicle, params: &[ParameterRow]) -> Table {
     for st in &v.stations {
         let prefix = format!("stations.{}.", st.name);
         let mut row = vec![Cell::text(&st.name), Cell::text(&st.suspension_type)];
+        let mut changed = Vec::new();
         for (f, _) in &fields {
             let path = format!("{prefix}{f}");
-            row.push(
-                params
-                    .iter()
-                    .find(|p| p.path == path)
-                    .map_or(Cell::Blank, |p| Cell::Sig(p.value)),
-            );
+            let p = params.iter().find(|p| p.path == path);
+            if let Some(v) = p.and_then(|p| cited.differs(p)) {
+                changed.push(format!("{f} ({})", significant(v)));
+            }
+            row.push(p.map_or(Cell::Blank, |p| Cell::Sig(p.value)));
         }
+        row.push(if changed.is_empty() {
+            Cell::Blank
+        } else {
+            Cell::text(changed.join("; "))
+        });
         t.row(row);
     }
     t
 }
 
 /// Which stations share which provenance, field by field.
-fn station_provenance_table(params: &[ParameterRow]) -> Table {
+fn station_provenance_table(params: &[ParameterRow], cited: &Cited) -> Table {
     let mut groups: Vec<(String, String, Vec<String>)> = Vec::new();
     for p in params.iter().filter(|p| p.path.starts_with("stations.")) {
         let mut parts = p.path.splitn(3, '.');
@@ -177,7 +268,7 @@ fn station_provenance_table(params: &[ParameterRow]) -> Table {
             parts.next().unwrap_or(""),
             parts.next().unwrap_or(""),
         );
-        let src = p.source.clone().unwrap_or_else(|| "(not stated)".into());
+        let src = cited.provenance(p);
         match groups.iter_mut().find(|(f, s, _)| f == field && *s == src) {
             Some((_, _, list)) => list.push(station.to_string()),
             None => groups.push((field.to_string(), src, vec![station.to_string()])),
@@ -199,19 +290,27 @@ fn station_provenance_table(params: &[ParameterRow]) -> Table {
 }
 
 /// Every parameter, one per line (also parameters.csv).
-fn parameter_list_table(params: &[ParameterRow]) -> Table {
+fn parameter_list_table(params: &[ParameterRow], cited: &Cited) -> Table {
     let mut t = Table::new(
         "parameters",
         "Every parameter, one per line, with value, unit and provenance",
-        &["parameter", "value", "unit", "provenance", "assumed"],
+        &[
+            "parameter",
+            "value",
+            "unit",
+            "provenance",
+            "assumed",
+            "the paper's value, where it differs",
+        ],
     );
     for p in params {
         t.row(vec![
             Cell::text(&p.path),
             Cell::Sig(p.value),
             Cell::text(p.unit),
-            Cell::text(p.source.as_deref().unwrap_or("(not stated)")),
+            Cell::text(cited.provenance(p)),
             Cell::text(if p.is_assumed() { "yes" } else { "no" }),
+            cited.differs(p).map_or(Cell::Blank, Cell::Sig),
         ]);
     }
     t

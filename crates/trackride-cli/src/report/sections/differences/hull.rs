@@ -189,7 +189,7 @@ pub(super) fn seat(a: &SeatAssumed) -> Rendered<'_> {
             x.seat_over_cg,
             paper12,
             2,
-            "-",
+            "dimensionless",
         ));
     }
     let diff = Diff {

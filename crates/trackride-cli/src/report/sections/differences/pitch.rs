@@ -92,7 +92,7 @@ fn diagnostic_table(p: &PitchRates) -> Table {
     }
     diag.row(vec![
         Cell::text("accelerations: typical factor to the paper's simulated values (geometric mean of |ln ratio|)"),
-        Cell::text("-"),
+        Cell::text("dimensionless"),
         Cell::Blank,
         Cell::Blank,
         Cell::opt(p.acceleration_factor_delayed, 2),
