@@ -338,7 +338,7 @@ fn failed(h: &mut String, v: &View<'_>) {
 
 const CSS: &str = "body{font-family:sans-serif;max-width:1300px;margin:2em auto;padding:0 1em;color:#222}\
 table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #ccc;padding:3px 8px;text-align:right;white-space:nowrap}\
-th{background:#f0f0f0}td:first-child,th:first-child{text-align:left}.wide{overflow-x:auto;max-width:100%}\
+th{background:#f0f0f0;white-space:normal;overflow-wrap:anywhere}td:first-child,th:first-child{text-align:left}.wide{overflow-x:auto;max-width:100%}\
 td.err{text-align:left;white-space:normal;max-width:70em}td.role{white-space:normal;min-width:9em;text-align:left}tr.base td{background:#f6f6f6;font-style:italic}\
 .warn{color:#a40000}code{font-size:0.95em}nav a{margin-right:1em}\
 .figs{display:flex;flex-wrap:wrap;gap:12px}figure{margin:0.5em 0}figcaption{max-width:620px;font-size:0.9em;color:#444}\
