@@ -662,6 +662,8 @@ struct AxisLabels {
     log: bool,
     /// Exponent notation for every label.
     exponent: bool,
+    /// Width of the axis range (a key point within 1e-9 of it of zero is 0).
+    span: f64,
 }
 
 impl AxisLabels {
@@ -671,12 +673,14 @@ impl AxisLabels {
         Self {
             log,
             exponent: log && (lo < 1e-3 || hi >= 1e5),
+            span: hi - lo,
         }
     }
 
     fn label(&self, v: f64) -> String {
         if !self.log {
-            return tick(v);
+            // Round-off of a key point at zero (−3e-17) is zero.
+            return tick(if v.abs() < 1e-9 * self.span { 0.0 } else { v });
         }
         if v.is_nan() || v <= 0.0 {
             return String::new();
@@ -1387,6 +1391,10 @@ mod tests {
         assert_eq!(f.label(20.0), "20");
         let lin = AxisLabels::new(Scale::Linear, (0.0, 10.0));
         assert_eq!(lin.label(2.5), "2.5");
+        assert_eq!(
+            AxisLabels::new(Scale::Linear, (-0.3, 0.3)).label(-3e-17),
+            "0"
+        );
     }
 
     #[test]

@@ -444,7 +444,7 @@ mod tests {
             let name = x.undamped_name.as_deref().unwrap();
             if let Some(k) = x.dof.station() {
                 let st = &model.station_names[k];
-                let named = name.split(|c: char| c == ',' || c == ' ').any(|w| w == st)
+                let named = name.split([',', ' ']).any(|w| w == st)
                     || name.split(' ').any(|w| {
                         w.split_once('–').is_some_and(|(a, b)| {
                             let (ia, ib) = (

@@ -307,7 +307,11 @@ fn residual_figures(page: &mut Page, c: &Comparison, sim: Source) -> Result<()> 
         }
         sc.points.push(
             PointSet::new(
-                format!("every {step}. sample"),
+                if step == 1 {
+                    "every sample".to_string()
+                } else {
+                    format!("one sample in {step}")
+                },
                 Source::Measured.color(),
                 Shape::Dot,
                 pts,

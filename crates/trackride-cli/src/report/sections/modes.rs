@@ -134,7 +134,7 @@ fn damped_table(dam: &[DampedMode]) -> Table {
 fn table4_table(matches: &[Table4Match], und: &[UndampedMode], dam: &[DampedMode]) -> Table {
     let mut t = Table::new(
         "modes_table4",
-        "Paper Table 4 beside the matching trackride modes (largest energy share of the named DOF)",
+        "Paper Table 4 beside the matching trackride modes (clusters of equal-frequency modes matched by the share of the named DOF)",
         &[
             "paper mode",
             "paper Table 4 [Hz]",
