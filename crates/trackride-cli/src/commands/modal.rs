@@ -18,10 +18,10 @@ pub fn run(v: &Vehicle, json: bool, plot: &super::plot::PlotArg) -> Result<()> {
         Some(_) => plot.write(&modes_svg(v, &dam)?)?,
         None => None,
     };
-    let matches: Vec<(&str, f64, Option<usize>)> =
+    let matches: Vec<(&str, f64, Option<usize>, Option<String>)> =
         trackride::study::match_table4(&model, &und, &dam)
             .into_iter()
-            .map(|m| (m.label, m.paper_hz, m.undamped))
+            .map(|m| (m.label, m.paper_hz, m.undamped, m.undamped_name))
             .collect();
     if json {
         return modes_json(v, &model, &und, &dam, &matches);
@@ -91,8 +91,10 @@ fn modes_svg(v: &Vehicle, dam: &[modal::DampedMode]) -> Result<String> {
     p.render()
 }
 
-/// Table 4 rows: paper label, paper frequency (Hz), matching undamped mode.
-type Table4Rows<'a> = [(&'a str, f64, Option<usize>)];
+/// Table 4 rows: paper label, paper frequency (Hz), matching undamped mode
+/// and its name by its cluster's members (a repeated wheel mode is named
+/// by its whole group, never by one arbitrary wheel).
+type Table4Rows<'a> = [(&'a str, f64, Option<usize>, Option<String>)];
 
 /// An undamped mode of `--json` (the engine's [`UndampedMode`] without ω and the DOF index).
 #[derive(Serialize)]
@@ -169,10 +171,12 @@ fn modes_json(
         .collect();
     let paper_table4 = matches
         .iter()
-        .map(|&(paper_mode, paper_frequency_hz, idx)| Table4Json {
+        .map(|(paper_mode, paper_frequency_hz, idx, name)| Table4Json {
             paper_mode,
-            paper_frequency_hz,
-            computed_mode: idx.map(|i| und[i].name.as_str()),
+            paper_frequency_hz: *paper_frequency_hz,
+            computed_mode: name
+                .as_deref()
+                .or_else(|| idx.map(|i| und[i].name.as_str())),
             computed_frequency_hz: idx.map(|i| und[i].frequency_hz),
         })
         .collect();
@@ -269,11 +273,14 @@ fn table4_table(matches: &Table4Rows, und: &[UndampedMode]) -> Table {
             Align::Right,
         ],
     );
-    for (label, paper_hz, idx) in matches {
+    for (label, paper_hz, idx, name) in matches {
+        let idx = *idx;
         t.row(vec![
             label.to_string(),
             format!("{paper_hz:.2}"),
-            idx.map_or("—".into(), |i| und[i].name.clone()),
+            name.clone()
+                .or_else(|| idx.map(|i| und[i].name.clone()))
+                .unwrap_or_else(|| "—".into()),
             idx.map_or("—".into(), |i| format!("{:.3}", und[i].frequency_hz)),
             idx.map_or("—".into(), |i| pct(und[i].frequency_hz, *paper_hz)),
         ]);
