@@ -180,37 +180,24 @@ fn cg_mark(chart: &mut Chart<'_, '_>, at: (f64, f64), r: f64) -> Result<()> {
     Ok(())
 }
 
+/// The closed outline of the seat's square, half-size `h`, centred at `at`.
+fn seat_square((x, z): (f64, f64), h: f64) -> Vec<(f64, f64)> {
+    vec![
+        (x - h, z - h),
+        (x + h, z - h),
+        (x + h, z + h),
+        (x - h, z + h),
+        (x - h, z - h),
+    ]
+}
+
 /// The seat's rest position: its outline dashed in the ghost colour.
 fn seat_rest(chart: &mut Chart<'_, '_>, at: (f64, f64), h: f64) -> Result<()> {
-    let (x, z) = at;
-    dashed(
-        chart,
-        vec![
-            (x - h, z - h),
-            (x + h, z - h),
-            (x + h, z + h),
-            (x - h, z + h),
-            (x - h, z - h),
-        ],
-        palette::GHOST,
-        2,
-    )
+    dashed(chart, seat_square(at, h), palette::GHOST, 2)
 }
 
 fn seat_mark(chart: &mut Chart<'_, '_>, at: (f64, f64), h: f64) -> Result<()> {
-    let (x, z) = at;
-    polygon(
-        chart,
-        vec![
-            (x - h, z - h),
-            (x + h, z - h),
-            (x + h, z + h),
-            (x - h, z + h),
-            (x - h, z - h),
-        ],
-        palette::SEAT,
-        palette::INK,
-    )
+    polygon(chart, seat_square(at, h), palette::SEAT, palette::INK)
 }
 
 /// Side view (from the left) of the station layout.
