@@ -493,6 +493,29 @@ pub(super) fn draw_legend(
 }
 
 /// Draw scatter marks at `pts` (in the area's coordinates): `shape` of
+/// A horizontal line `h` from `from` to `to` (plot coordinates), solid or
+/// dashed, 2 px.
+fn draw_hline<DB, CT>(
+    area: &DrawingArea<DB, CT>,
+    from: CT::From,
+    to: CT::From,
+    h: &HLine,
+) -> Result<()>
+where
+    DB: DrawingBackend,
+    CT: plotters::coord::CoordTranslate,
+    CT::From: Clone,
+{
+    let style = h.color.stroke_width(2);
+    let pts = vec![from, to];
+    if h.dashed {
+        area.draw(&DashedPathElement::new(pts, 8, 5, style))
+            .map_err(pe)
+    } else {
+        area.draw(&PathElement::new(pts, style)).map_err(pe)
+    }
+}
+
 /// radius `r` px in `color`.
 pub fn draw_marks<DB, CT>(
     area: &DrawingArea<DB, CT>,
@@ -922,17 +945,7 @@ where
     let in_x = |v: f64| v >= xlo && v <= xhi;
     let in_y = |v: f64| v >= ylo && v <= yhi;
     for h in p.hlines.iter().filter(|h| in_y(h.y)) {
-        let style = h.color.stroke_width(2);
-        let pts = vec![(x0, h.y), (x1, h.y)];
-        if h.dashed {
-            chart
-                .draw_series(std::iter::once(DashedPathElement::new(pts, 8, 5, style)))
-                .map_err(pe)?;
-        } else {
-            chart
-                .draw_series(std::iter::once(PathElement::new(pts, style)))
-                .map_err(pe)?;
-        }
+        draw_hline(chart.plotting_area(), (x0, h.y), (x1, h.y), h)?;
     }
     for v in p.vlines.iter().filter(|v| in_x(v.x)) {
         chart
@@ -1194,17 +1207,7 @@ impl BarChart {
                 }
             }
             for h in hlines {
-                let pts = vec![(-0.5, h.y), (n as f64 - 0.5, h.y)];
-                let style = h.color.stroke_width(2);
-                if h.dashed {
-                    chart
-                        .draw_series(std::iter::once(DashedPathElement::new(pts, 8, 5, style)))
-                        .map_err(pe)?;
-                } else {
-                    chart
-                        .draw_series(std::iter::once(PathElement::new(pts, style)))
-                        .map_err(pe)?;
-                }
+                draw_hline(chart.plotting_area(), (-0.5, h.y), (n as f64 - 0.5, h.y), h)?;
             }
             draw_legend(&lower, &entries, &rows)?;
             root.present().map_err(pe)?;
