@@ -55,10 +55,16 @@ impl SignalStats {
 
 /// Statistics of `x` in one pass (a [`StatsAccumulator`] fed every sample).
 ///
-/// The mean and standard deviation use Welford's update
-/// (`x̄_k = x̄_{k−1} + (x_k − x̄_{k−1})/k`, `M_k = M_{k−1} + (x_k − x̄_{k−1})(x_k − x̄_k)`,
-/// `σ² = M_n / n`), which does not lose the variance of a signal with a large
-/// offset to cancellation as `Σx²/n − x̄²` would.
+/// The mean and standard deviation come from sums shifted by the first
+/// sample `K = x_0`: with `d_i = x_i − K`, `S₁ = Σ d_i` and `S₂ = Σ d_i²`,
+/// `x̄ = K + S₁/n` and `σ² = (S₂ − S₁²/n)/n`. The shift keeps the variance of
+/// a signal with a large offset (a static load, a static deflection), which
+/// `Σx²/n − x̄²` would lose to cancellation: the relative error of `σ²` is
+/// about `ε (x̄ − K)²/σ²`, and `|x̄ − K|` is at most the signal's range. The
+/// RMS is `√(Σ x_i² / n)`. Each sum is kept in [`LANES`] interleaved partial
+/// sums (sample `i` in lane `i mod LANES`), so that the loop vectorises and
+/// runs at memory speed instead of the latency of one dependent addition per
+/// sample.
 ///
 /// # Errors
 /// [`DspError::TooShort`] for an empty signal, [`DspError::NonFinite`] at the
@@ -70,17 +76,33 @@ pub fn stats(x: &[f64]) -> Result<SignalStats, DspError> {
     acc.finish()
 }
 
+/// Partial sums a [`StatsAccumulator`] keeps per quantity: sample `i` goes
+/// to lane `i mod LANES`, whatever the blocks it arrives in.
+pub const LANES: usize = 4;
+
+const _: () = assert!(LANES == 4, "StatsAccumulator::finish adds four lanes");
+
+/// Samples checked for NaN and infinity at a time before they are summed.
+const FINITE_BLOCK: usize = 256;
+
 /// [`stats`] of a signal that arrives piece by piece (a long run streamed
-/// block by block): the same sums in the same order, so the result is the
-/// same, bit for bit, as [`stats`] of the whole signal. Memory is constant.
+/// block by block): the same sums in the same order (each lane's samples in
+/// order, the lanes combined in a fixed order at the end), so the result is
+/// the same, bit for bit, as [`stats`] of the whole signal, however it is
+/// cut. Memory is constant.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StatsAccumulator {
     n: usize,
-    mean: f64,
-    m2: f64,
-    sum_sq: f64,
-    min: f64,
-    max: f64,
+    /// `K`, the first sample (0 until there is one).
+    shift: f64,
+    /// `Σ (x − K)` per lane.
+    s1: [f64; LANES],
+    /// `Σ (x − K)²` per lane.
+    s2: [f64; LANES],
+    /// `Σ x²` per lane.
+    sum_sq: [f64; LANES],
+    min: [f64; LANES],
+    max: [f64; LANES],
     /// Index of the first NaN or infinite sample (later samples are ignored).
     non_finite: Option<usize>,
 }
@@ -96,11 +118,12 @@ impl StatsAccumulator {
     pub fn new() -> Self {
         Self {
             n: 0,
-            mean: 0.0,
-            m2: 0.0,
-            sum_sq: 0.0,
-            min: f64::INFINITY,
-            max: f64::NEG_INFINITY,
+            shift: 0.0,
+            s1: [0.0; LANES],
+            s2: [0.0; LANES],
+            sum_sq: [0.0; LANES],
+            min: [f64::INFINITY; LANES],
+            max: [f64::NEG_INFINITY; LANES],
             non_finite: None,
         }
     }
@@ -120,19 +143,72 @@ impl StatsAccumulator {
         if self.non_finite.is_some() {
             return;
         }
-        for &v in x {
-            if !v.is_finite() {
+        for block in x.chunks(FINITE_BLOCK) {
+            // A whole-block test the compiler vectorises; the first bad
+            // sample is searched for only when there is one.
+            let all_finite = block.iter().fold(true, |ok, v| ok & v.is_finite());
+            let good = if all_finite {
+                block
+            } else {
+                &block[..block.iter().position(|v| !v.is_finite()).unwrap_or(0)]
+            };
+            self.add_finite(good);
+            if !all_finite {
                 self.non_finite = Some(self.n);
                 return;
             }
-            let delta = v - self.mean;
-            self.n += 1;
-            self.mean += delta / self.n as f64;
-            self.m2 += delta * (v - self.mean);
-            self.sum_sq += v * v;
-            self.min = self.min.min(v);
-            self.max = self.max.max(v);
         }
+    }
+
+    /// Sum finite samples `x` into the lanes.
+    fn add_finite(&mut self, x: &[f64]) {
+        if x.is_empty() {
+            return;
+        }
+        if self.n == 0 {
+            self.shift = x[0];
+        }
+        // One sample at a time up to a lane boundary, whole lane groups, the
+        // rest one at a time: sample i always lands in lane i mod LANES.
+        let head = ((LANES - self.n % LANES) % LANES).min(x.len());
+        let (head, rest) = x.split_at(head);
+        let groups = rest.chunks_exact(LANES);
+        let tail = groups.remainder();
+        for &v in head {
+            self.add_one(v);
+        }
+        let k = self.shift;
+        let (mut s1, mut s2, mut sq) = (self.s1, self.s2, self.sum_sq);
+        let (mut lo, mut hi) = (self.min, self.max);
+        for g in groups {
+            for l in 0..LANES {
+                let v = g[l];
+                let d = v - k;
+                s1[l] += d;
+                s2[l] += d * d;
+                sq[l] += v * v;
+                lo[l] = if v < lo[l] { v } else { lo[l] };
+                hi[l] = if v > hi[l] { v } else { hi[l] };
+            }
+        }
+        (self.s1, self.s2, self.sum_sq) = (s1, s2, sq);
+        (self.min, self.max) = (lo, hi);
+        self.n += rest.len() - tail.len();
+        for &v in tail {
+            self.add_one(v);
+        }
+    }
+
+    /// Sum one finite sample into lane `n mod LANES`.
+    fn add_one(&mut self, v: f64) {
+        let l = self.n % LANES;
+        let d = v - self.shift;
+        self.s1[l] += d;
+        self.s2[l] += d * d;
+        self.sum_sq[l] += v * v;
+        self.min[l] = if v < self.min[l] { v } else { self.min[l] };
+        self.max[l] = if v > self.max[l] { v } else { self.max[l] };
+        self.n += 1;
     }
 
     /// The statistics of the samples taken.
@@ -147,18 +223,23 @@ impl StatsAccumulator {
         if self.n == 0 {
             return Err(DspError::TooShort { needed: 1, got: 0 });
         }
+        let total = |a: &[f64; LANES]| (a[0] + a[1]) + (a[2] + a[3]);
         let n = self.n as f64;
-        let rms = (self.sum_sq / n).sqrt();
-        let max_abs = self.min.abs().max(self.max.abs());
+        let s1 = total(&self.s1);
+        let min = self.min.iter().copied().fold(f64::INFINITY, f64::min);
+        let max = self.max.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let rms = (total(&self.sum_sq) / n).sqrt();
+        let variance = ((total(&self.s2) - s1 * s1 / n) / n).max(0.0);
+        let max_abs = min.abs().max(max.abs());
         let crest_factor = if rms > 0.0 { Some(max_abs / rms) } else { None };
         Ok(SignalStats {
             n: self.n,
-            mean: self.mean,
+            mean: self.shift + s1 / n,
             rms,
-            std_dev: (self.m2 / n).sqrt(),
-            min: self.min,
-            max: self.max,
-            peak_to_peak: self.max - self.min,
+            std_dev: variance.sqrt(),
+            min,
+            max,
+            peak_to_peak: max - min,
             max_abs,
             crest_factor,
         })
@@ -333,6 +414,88 @@ mod tests {
         let z = stats(&[0.0; 3]).unwrap();
         assert_eq!(z.rms, 0.0);
         assert_eq!(z.crest_factor, None);
+    }
+
+    /// The plain two-pass reference: the mean first, then the squared
+    /// deviations from it, every sum in one sequential loop.
+    fn two_pass(x: &[f64]) -> (f64, f64, f64, f64, f64) {
+        let n = x.len() as f64;
+        let mean = x.iter().sum::<f64>() / n;
+        let var = x.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n;
+        let rms = (x.iter().map(|v| v * v).sum::<f64>() / n).sqrt();
+        let min = x.iter().copied().fold(f64::INFINITY, f64::min);
+        let max = x.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        (mean, rms, var.sqrt(), min, max)
+    }
+
+    /// A deterministic wiggly signal with an offset, `n` samples.
+    fn wiggle(n: usize, offset: f64) -> Vec<f64> {
+        (0..n)
+            .map(|i| {
+                let t = i as f64 * 1e-3;
+                offset + (7.0 * t).sin() + 0.3 * (31.0 * t + 1.0).cos() + 0.01 * (i % 7) as f64
+            })
+            .collect()
+    }
+
+    #[test]
+    fn lanes_agree_with_the_two_pass_reference() {
+        for (n, offset) in [(1, 0.0), (3, 2.0), (5, -1.0), (1001, 0.0), (60_001, 5.0e4)] {
+            let x = wiggle(n, offset);
+            let s = stats(&x).unwrap();
+            let (mean, rms, std_dev, min, max) = two_pass(&x);
+            assert!(
+                close(s.mean, mean, 1e-14),
+                "n {n}: mean {} vs {mean}",
+                s.mean
+            );
+            assert!(close(s.rms, rms, 1e-14), "n {n}: rms {} vs {rms}", s.rms);
+            // σ relative to itself, not to 1 + σ: the offset must not eat it.
+            assert!(
+                (s.std_dev - std_dev).abs() <= 1e-9 * std_dev.max(1e-300) || n == 1,
+                "n {n}: σ {} vs {std_dev}",
+                s.std_dev
+            );
+            assert_eq!((s.min, s.max), (min, max), "n {n}");
+        }
+    }
+
+    #[test]
+    fn any_cut_gives_the_same_bits() {
+        let x = wiggle(1500, 3.0);
+        let whole = stats(&x).unwrap();
+        for cut in [0, 1, 2, 3, 4, 5, 255, 256, 257, 700, 1499, 1500] {
+            for second in [1, 3, 4, 300] {
+                let mut acc = StatsAccumulator::new();
+                acc.extend(&x[..cut]);
+                for piece in x[cut..].chunks(second) {
+                    acc.extend(piece);
+                }
+                assert_eq!(acc.finish().unwrap(), whole, "cut {cut}, pieces {second}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_bad_sample_in_a_later_block_is_named() {
+        let mut x = wiggle(1000, 0.0);
+        x[613] = f64::NAN;
+        assert_eq!(
+            stats(&x),
+            Err(DspError::NonFinite {
+                signal: "x",
+                index: 613
+            })
+        );
+        let mut acc = StatsAccumulator::new();
+        acc.extend(&x[..600]);
+        acc.extend(&x[600..]);
+        acc.extend(&[1.0]);
+        assert_eq!(acc.len(), 613);
+        assert!(matches!(
+            acc.finish(),
+            Err(DspError::NonFinite { index: 613, .. })
+        ));
     }
 
     #[test]
