@@ -2,9 +2,12 @@
 """Timings of the trackride Python package for README's performance section.
 
 Run on an otherwise idle machine (the figures are meaningless while other
-jobs compile), in the environment tools/test makes:
+jobs compile), in the environment tools/test makes, with the release build
+of the package (tools/test installs a development build, compiled with the
+workspace's test profile, which is not the one to time):
 
-    tools/test --python                      # builds and installs the package
+    tools/test --python                      # the environment and its packages
+    target/venv/bin/pip install --force-reinstall --no-deps ./crates/trackride-py
     target/venv/bin/python tools/bench-python.py [--repeat 20] [--no-rust] [--variants 1000]
 
 It measures, and prints as one table:

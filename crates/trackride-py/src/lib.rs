@@ -8,6 +8,7 @@
 //! `trackride.SimulationError`.
 
 mod analysis;
+mod buffer;
 mod convert;
 mod course;
 mod errors;
@@ -27,9 +28,11 @@ fn _trackride(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<vehicle::Modes>()?;
     m.add_class::<vehicle::DampedModes>()?;
     m.add_class::<course::Course>()?;
+    m.add_class::<buffer::Samples>()?;
     m.add_class::<study::Study>()?;
     m.add_class::<study::Generations>()?;
     m.add_function(wrap_pyfunction!(run::_simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(run::_channel_stats, m)?)?;
     analysis::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -129,7 +129,8 @@ class Run:
     channels: Dict[str, _F64]
     units: Dict[str, str]
     descriptions: Dict[str, str]
-    metrics: Dict[str, Dict[str, Any]]
+    @property
+    def metrics(self) -> Dict[str, Dict[str, Any]]: ...
     window_s: Optional[Tuple[float, float]]
     warnings: List[str]
     solver: Dict[str, Any]
