@@ -2,7 +2,7 @@
 //! written, and bad calibration files refused with exit 2 naming the file,
 //! line and field.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

@@ -7,7 +7,7 @@
 //!
 //! The studies are modal-only, so that each variant takes milliseconds.
 
-mod common;
+use crate::common;
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};

@@ -4,7 +4,7 @@
 //! doubtful lag is said in the text, the JSON and the report; no `inf` or
 //! `NaN` reaches any output; a time gap is named at its own line.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

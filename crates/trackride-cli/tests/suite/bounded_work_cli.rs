@@ -1,7 +1,7 @@
 //! Bounded work from the command line (issue #10 §2): a model too stiff for
 //! the nonlinear solver is refused with exit code 2 naming the element.
 
-mod common;
+use crate::common;
 
 use std::path::PathBuf;
 use std::process::Output;

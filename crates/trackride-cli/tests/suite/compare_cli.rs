@@ -3,7 +3,7 @@
 //! known; and clean failures (exit code 2, file, field or column, line)
 //! for a bad set.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::Output;

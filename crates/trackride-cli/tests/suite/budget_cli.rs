@@ -5,7 +5,7 @@
 //! `--max-memory-gb` or the options to change; bad values name the option
 //! as typed; calibrations and strain records are bounded.
 
-mod common;
+use crate::common;
 
 use common::{assert_user_error, bmp2_edited, report, run, stations_toml, temp, text};
 

@@ -2,7 +2,7 @@
 //! brute-force filter of variants.csv, the same results with 1 and 2 jobs,
 //! resume after a kill, and bad study files (exit 2 with file, line, field).
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 
 use common::{assert_user_error, run, temp, text};
 
-const EXAMPLE: &str = include_str!("../../../examples/studies/front-dampers.toml");
+const EXAMPLE: &str = include_str!("../../../../examples/studies/front-dampers.toml");
 
 /// The example study, smaller: `samples` variants, 8 s on the class D road.
 fn small(samples: usize) -> String {
