@@ -126,6 +126,30 @@ pub fn memory_gib(s: &str) -> Result<f64, String> {
     }
 }
 
+/// The names of a comma-separated list option (`--channels`, `--outputs`)
+/// as given: each trimmed, empty items dropped, repeats kept once, in order.
+/// An option not given is an empty list; one given with no name in it
+/// (`--channels ,`) is refused rather than read as "not given".
+///
+/// # Errors
+/// [`UsageError`] `"{flag} {value}: no name in the list"` for a list of
+/// empty items.
+pub fn name_list<'a>(flag: &str, given: &'a [String]) -> Result<Vec<&'a str>, UsageError> {
+    let mut names: Vec<&str> = Vec::with_capacity(given.len());
+    for n in given.iter().map(|s| s.trim()).filter(|s| !s.is_empty()) {
+        if !names.contains(&n) {
+            names.push(n);
+        }
+    }
+    if names.is_empty() && !given.is_empty() {
+        return Err(UsageError(format!(
+            "{flag} {:?}: no name in the list; give NAME,... (`trackride channels` lists them)",
+            given.join(",")
+        )));
+    }
+    Ok(names)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -151,5 +175,22 @@ mod tests {
         }
         assert!(frequency_hz("1e-300").unwrap_err().contains("got 1e-300"));
         assert!(memory_gib("2048").is_err());
+    }
+
+    #[test]
+    fn name_lists_trim_drop_empties_and_refuse_a_list_of_nothing() {
+        let given = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        assert!(name_list("--channels", &[]).unwrap().is_empty());
+        let g = given(&[" accel_seat", "", "pitch_rate", "accel_seat"]);
+        assert_eq!(
+            name_list("--channels", &g).unwrap(),
+            ["accel_seat", "pitch_rate"]
+        );
+        let e = name_list("--outputs", &given(&["", " "])).unwrap_err();
+        assert!(
+            e.0.starts_with("--outputs \", \": no name in the list"),
+            "{}",
+            e.0
+        );
     }
 }

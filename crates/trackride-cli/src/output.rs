@@ -837,6 +837,7 @@ pub fn write_atomic(target: &Path, bytes: &[u8]) -> Result<PathBuf> {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "out".into());
+    remove_stale_temporaries(dir, &name);
     let tmp = dir.join(format!(".{name}{TMP_TAG}{}", std::process::id()));
     let result = (|| -> Result<()> {
         let mut f =
@@ -855,9 +856,56 @@ pub fn write_atomic(target: &Path, bytes: &[u8]) -> Result<PathBuf> {
     result.map(|()| target.to_path_buf())
 }
 
+/// Remove the temporary files an earlier [`write_atomic`] of `name` in
+/// `dir` left behind when it was killed: regular files named exactly
+/// `.NAME.trackride-tmp-PID` whose process is gone (trackride's own by
+/// their name; anything else is left alone). Best effort: a file that
+/// cannot be removed stays.
+fn remove_stale_temporaries(dir: &Path, name: &str) {
+    let prefix = format!(".{name}{TMP_TAG}");
+    let Ok(entries) = fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let file_name = entry.file_name();
+        let Some(file_name) = file_name.to_str() else {
+            continue;
+        };
+        let is_ours = file_name
+            .strip_prefix(&prefix)
+            .is_some_and(|pid| !pid.is_empty() && pid.bytes().all(|b| b.is_ascii_digit()));
+        let is_file = entry.file_type().is_ok_and(|t| t.is_file());
+        if is_ours && is_file && !pid_alive(file_name) {
+            let _ = fs::remove_file(entry.path());
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn write_atomic_removes_only_its_own_stale_temporaries() {
+        let p = tmpdir("stale");
+        fs::create_dir_all(&p).unwrap();
+        // PID 4294967295 is never a live process; the others are not ours.
+        let stale = p.join(".plot.svg.trackride-tmp-4294967295");
+        let live = p.join(format!(".plot.svg.trackride-tmp-{}", std::process::id()));
+        let other_name = p.join(".other.svg.trackride-tmp-4294967295");
+        let not_a_pid = p.join(".plot.svg.trackride-tmp-4294967295x");
+        for f in [&stale, &other_name, &not_a_pid] {
+            fs::write(f, b"x").unwrap();
+        }
+        let dir_named_so = p.join(".plot.svg.trackride-tmp-4294967294");
+        fs::create_dir(&dir_named_so).unwrap();
+        write_atomic(&p.join("plot.svg"), b"<svg/>").unwrap();
+        assert!(!stale.exists());
+        assert!(!live.exists(), "its own temporary is renamed into place");
+        assert!(other_name.exists() && not_a_pid.exists() && dir_named_so.is_dir());
+        assert_eq!(fs::read(p.join("plot.svg")).unwrap(), b"<svg/>");
+        fs::remove_dir_all(&p).unwrap();
+    }
 
     fn tmpdir(tag: &str) -> PathBuf {
         let p = std::env::temp_dir().join(format!(

@@ -311,16 +311,12 @@ fn run_simulation(v: &Vehicle, a: &ComfortArgs, weighting: Weighting) -> Result<
 /// # Errors
 /// [`crate::usage::UsageError`] naming an unknown or non-acceleration channel.
 fn chosen_channels(v: &Vehicle, given: &[String]) -> Result<Vec<String>> {
-    let names: Vec<&str> = given
-        .iter()
-        .map(|s| s.trim())
-        .filter(|s| !s.is_empty())
-        .collect();
+    let names = crate::args::name_list("--channels", given)?;
     if names.is_empty() {
         return Ok(CHANNELS.iter().map(|s| s.to_string()).collect());
     }
     let available = trackride::sim::available_channels(v);
-    let mut chosen: Vec<String> = Vec::new();
+    let mut chosen: Vec<String> = Vec::with_capacity(names.len());
     for n in names {
         match available.iter().find(|(name, _, _)| name == n) {
             None => usage_bail!("--channels {n}: no such channel; `trackride channels` lists them"),
@@ -330,11 +326,7 @@ fn chosen_channels(v: &Vehicle, given: &[String]) -> Result<Vec<String>> {
                     kind.unit()
                 )
             }
-            Some(_) => {
-                if !chosen.iter().any(|c| c == n) {
-                    chosen.push(n.to_string());
-                }
-            }
+            Some(_) => chosen.push(n.to_string()),
         }
     }
     Ok(chosen)

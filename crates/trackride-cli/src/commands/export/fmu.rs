@@ -85,7 +85,7 @@ pub fn run(vehicle: &Vehicle, text: &str, label: &str, args: &FmuArgs) -> Result
                 SolverArg::Nonlinear => SolverName::Nonlinear,
             },
             args.speed_kmh,
-            chosen_outputs(vehicle, &args.outputs),
+            chosen_outputs(vehicle, &args.outputs)?,
         )
     };
     let model =
@@ -108,13 +108,9 @@ pub fn run(vehicle: &Vehicle, text: &str, label: &str, args: &FmuArgs) -> Result
 
 /// The channel names of `--outputs`: the default set when none, every
 /// channel for `all`, else those named (checked by the stepper), each once.
-fn chosen_outputs(vehicle: &Vehicle, names: &[String]) -> Vec<String> {
-    let names: Vec<&str> = names
-        .iter()
-        .map(|s| s.trim())
-        .filter(|s| !s.is_empty())
-        .collect();
-    match names.as_slice() {
+fn chosen_outputs(vehicle: &Vehicle, names: &[String]) -> Result<Vec<String>> {
+    let names = crate::args::name_list("--outputs", names)?;
+    Ok(match names.as_slice() {
         [] => default_channels(vehicle),
         // Every channel but the road heights, which are the inputs.
         ["all"] => trackride::sim::available_channels(vehicle)
@@ -127,16 +123,8 @@ fn chosen_outputs(vehicle: &Vehicle, names: &[String]) -> Vec<String> {
                     .any(|s| *name == format!("road_{}", s.name))
             })
             .collect(),
-        _ => {
-            let mut chosen: Vec<String> = Vec::new();
-            for n in names {
-                if !chosen.iter().any(|c| c == n) {
-                    chosen.push(n.to_string());
-                }
-            }
-            chosen
-        }
-    }
+        _ => names.into_iter().map(str::to_string).collect(),
+    })
 }
 
 /// An export error with the option that caused it named.
@@ -179,17 +167,20 @@ fn binary(given: Option<&Path>) -> Result<(String, Vec<u8>)> {
     let (path, flag) = match given {
         Some(p) => (p.to_path_buf(), format!("--binary {}", p.display())),
         None => {
-            // Beside the executable (`cargo build -p trackride-fmu`), or in
-            // deps/ beside it, where cargo leaves the library it builds as
-            // trackride's dependency.
+            // Beside the executable (`cargo build -p trackride-fmu`, or put
+            // there by hand), or in deps/ beside it, where cargo leaves the
+            // library it builds as trackride's dependency; when both are
+            // there, the newer: a rebuild of trackride refreshes only the
+            // one in deps/, and an older copy beside it would be stale.
             let exe = std::env::current_exe().context("cannot find the trackride executable")?;
             let dir = exe.parent().unwrap_or(Path::new("."));
             let beside = dir.join(&name);
-            let path = if beside.is_file() {
-                beside
-            } else {
-                let in_deps = dir.join("deps").join(&name);
-                if in_deps.is_file() { in_deps } else { beside }
+            let in_deps = dir.join("deps").join(&name);
+            let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+            let path = match (modified(&beside), modified(&in_deps)) {
+                (Some(b), Some(d)) if d > b => in_deps,
+                (None, Some(_)) => in_deps,
+                _ => beside,
             };
             let flag = format!("the FMU binary {}", path.display());
             (path, flag)

@@ -117,11 +117,7 @@ pub fn run(vehicle: &Vehicle, text: &str, label: &str, args: &StateSpaceArgs) ->
 /// default set), refused with the option's name.
 fn chosen_outputs(vehicle: &Vehicle, model: &Model, names: &[String]) -> Result<Vec<Output>> {
     let list = outputs::all(vehicle, model);
-    let names: Vec<&str> = names
-        .iter()
-        .map(|s| s.trim())
-        .filter(|s| !s.is_empty())
-        .collect();
+    let names = crate::args::name_list("--outputs", names)?;
     match names.as_slice() {
         [] => Ok(state_space::default_outputs(&list)),
         ["all"] => Ok(list.into_iter().filter(Output::is_linear).collect()),
