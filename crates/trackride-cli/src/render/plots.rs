@@ -5,7 +5,8 @@
 
 use anyhow::{Result, anyhow};
 use plotters::coord::combinators::{BindKeyPoints, LogCoord, WithKeyPoints};
-use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
+use plotters::coord::ranged1d::{AsRangedCoord, DefaultFormatting, KeyPointHint, ValueFormatter};
+use plotters::coord::types::RangedCoordf64;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
@@ -237,7 +238,13 @@ pub struct XyPlot {
     pub size: (u32, u32),
     /// Small multiple: smaller fonts, margins and fewer ticks.
     pub compact: bool,
+    /// The y-axis ticks of a linear y axis, when the automatic ones will not
+    /// do (a phase axis ticks at multiples of 90°: [`PHASE_TICKS_DEG`]).
+    pub y_ticks: Option<Vec<f64>>,
 }
+
+/// Ticks of a phase axis over ±180°, deg.
+pub const PHASE_TICKS_DEG: [f64; 5] = [-180.0, -90.0, 0.0, 90.0, 180.0];
 
 impl XyPlot {
     /// A linear–linear plot of the default size with no curves yet.
@@ -259,6 +266,7 @@ impl XyPlot {
             labels: Vec::new(),
             size: (620, 360),
             compact: false,
+            y_ticks: None,
         }
     }
 
@@ -336,11 +344,20 @@ impl XyPlot {
         let yr = self
             .y_range
             .unwrap_or_else(|| data_range(self, false, self.y_scale));
-        match (self.x_scale, self.y_scale) {
-            (Scale::Linear, Scale::Linear) => draw_xy(self, area, xr.0..xr.1, yr.0..yr.1),
-            (Scale::Linear, Scale::Log) => draw_xy(self, area, xr.0..xr.1, log_axis(yr)),
-            (Scale::Log, Scale::Linear) => draw_xy(self, area, log_axis(xr), yr.0..yr.1),
-            (Scale::Log, Scale::Log) => draw_xy(self, area, log_axis(xr), log_axis(yr)),
+        match (self.x_scale, self.y_scale, &self.y_ticks) {
+            (Scale::Linear, Scale::Linear, Some(t)) => {
+                draw_xy(self, area, xr.0..xr.1, TickedAxis::new(yr, t))
+            }
+            (Scale::Log, Scale::Linear, Some(t)) => {
+                draw_xy(self, area, log_axis(xr), TickedAxis::new(yr, t))
+            }
+            (_, Scale::Log, Some(_)) => {
+                anyhow::bail!("plot {}: fixed ticks need a linear y axis", self.id)
+            }
+            (Scale::Linear, Scale::Linear, None) => draw_xy(self, area, xr.0..xr.1, yr.0..yr.1),
+            (Scale::Linear, Scale::Log, None) => draw_xy(self, area, xr.0..xr.1, log_axis(yr)),
+            (Scale::Log, Scale::Linear, None) => draw_xy(self, area, log_axis(xr), yr.0..yr.1),
+            (Scale::Log, Scale::Log, None) => draw_xy(self, area, log_axis(xr), log_axis(yr)),
         }
     }
 
@@ -880,6 +897,48 @@ fn clip_segment(p: (f64, f64), q: (f64, f64), u: (f64, f64), v: (f64, f64)) -> O
         }
     }
     Some((t0, t1))
+}
+
+/// A linear axis ticked at given values (plotters' own `with_key_points`
+/// loses the default value formatting the mesh needs).
+struct TickedAxis {
+    inner: RangedCoordf64,
+    ticks: Vec<f64>,
+}
+
+impl TickedAxis {
+    fn new((lo, hi): (f64, f64), ticks: &[f64]) -> Self {
+        Self {
+            inner: (lo..hi).into(),
+            ticks: ticks
+                .iter()
+                .copied()
+                .filter(|t| (lo..=hi).contains(t))
+                .collect(),
+        }
+    }
+}
+
+impl Ranged for TickedAxis {
+    type ValueType = f64;
+    type FormatOption = DefaultFormatting;
+
+    fn range(&self) -> std::ops::Range<f64> {
+        self.inner.range()
+    }
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        self.inner.map(value, limit)
+    }
+
+    fn key_points<H: KeyPointHint>(&self, hint: H) -> Vec<f64> {
+        // The bold grid and the labels at the ticks; no light lines between.
+        if hint.weight().allow_light_points() {
+            Vec::new()
+        } else {
+            self.ticks.clone()
+        }
+    }
 }
 
 const FONT: &str = "sans-serif";

@@ -244,6 +244,25 @@ fn row_value(run: &Run, channel: &Option<String>, rms: bool) -> Option<f64> {
         .and_then(|c| if rms { run.rms(c) } else { run.pp(c) })
 }
 
+/// Peak-to-peak of `channel` over the last [`STEADY_S`] s of `run`'s
+/// metrics window (the steady swing, without the course-entry transient),
+/// m/s² (none without such a location).
+fn steady_pp(run: &Run, channel: &Option<String>) -> Option<f64> {
+    let c = run.response.channel(channel.as_deref()?)?;
+    let time = &run.response.time_s;
+    let end = run.window.end_s;
+    let start = (end - STEADY_S).max(run.window.start_s);
+    let i0 = time.partition_point(|&x| x < start);
+    let i1 = time.partition_point(|&x| x <= end);
+    let part = c.data.get(i0..i1).filter(|p| !p.is_empty())?;
+    let (lo, hi) = part
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        });
+    Some(hi - lo)
+}
+
 /// Table 7/9 as printed beside trackride's three runs in m/s².
 fn acceleration_table_si(
     t: &TrackStudy,
@@ -264,11 +283,13 @@ fn acceleration_table_si(
         Some(Source::PaperSimulated),
         Some(Source::Linear),
         Some(Source::Linear),
+        Some(Source::Linear),
         Some(Source::Nonlinear),
         Some(Source::Nonlinear),
         Some(Source::Undelayed),
         Some(Source::Undelayed),
     ];
+    let steady = format!("linear p-p, last {STEADY_S} s [m/s²]");
     let mut tm = Table::new(
         &format!("table{num}_{id}_accelerations"),
         format!(
@@ -284,6 +305,7 @@ fn acceleration_table_si(
             "paper sim. RMS (printed \"g\")",
             "linear p-p [m/s²]",
             "linear RMS [m/s²]",
+            steady.as_str(),
             "nonlinear p-p [m/s²]",
             "nonlinear RMS [m/s²]",
             "undelayed p-p [m/s²]",
@@ -302,6 +324,7 @@ fn acceleration_table_si(
             Cell::Num(r.simulated_rms, 2),
             Cell::opt(get(lin, false), 3),
             Cell::opt(get(lin, true), 3),
+            Cell::opt(steady_pp(lin, ch), 3),
             Cell::opt(get(nl, false), 3),
             Cell::opt(get(nl, true), 3),
             Cell::opt(get(und, false), 3),
@@ -316,8 +339,12 @@ fn acceleration_table_si(
     tm.note(format!(
         "Paper values are the published numbers. trackride's peak-to-peak and RMS are over the metrics window {:.2}–{:.2} s of the 60 s runs: \
          from the front wheel reaching the course to the end, so the course-entry transient is inside it and can set a peak-to-peak \
-         (the time histories below show it beside the steady swing of the last {STEADY_S} s).",
-        lin.window.start_s, lin.window.end_s
+         (the time histories below show it beside the steady swing of the last {STEADY_S} s). \
+         The column \"linear p-p, last {STEADY_S} s\" is the peak-to-peak of that steady swing alone, {:.2}–{:.2} s.",
+        lin.window.start_s,
+        lin.window.end_s,
+        (lin.window.end_s - STEADY_S).max(lin.window.start_s),
+        lin.window.end_s
     ));
     tm
 }
