@@ -7,7 +7,7 @@
 //! - The units and the run's settings travel in the schema's key-value
 //!   metadata: `trackride:units` (a JSON object, column → unit),
 //!   `trackride:settings` (JSON) and `trackride:tool`.
-//! - Snappy compression (pure Rust); float columns are written
+//! - LZ4 compression (`LZ4_RAW`, pure Rust); float columns are written
 //!   byte-stream-split (the bytes of each value spread over four streams,
 //!   so the compressor sees the slowly varying sign, exponent and leading
 //!   mantissa bytes together), which shrinks smooth signals several times
@@ -22,11 +22,15 @@ use std::sync::Arc;
 
 use anyhow::{Context, Result};
 use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray};
-use arrow_schema::{DataType, Field, Schema, SchemaRef};
+use arrow_schema::{DataType, Field, FieldRef, Schema, SchemaRef};
 use clap::ValueEnum;
 use parquet::arrow::ArrowWriter;
+use parquet::arrow::arrow_writer::{
+    ArrowColumnChunk, ArrowColumnWriter, ArrowRowGroupWriterFactory, compute_leaves,
+};
 use parquet::basic::{Compression, Encoding};
 use parquet::file::properties::{WriterProperties, WriterVersion};
+use parquet::file::writer::SerializedFileWriter;
 use parquet::schema::types::ColumnPath;
 
 /// Output format of the data files (`--format`).
@@ -98,13 +102,21 @@ fn properties<'a>(rows: usize, floats: impl Iterator<Item = &'a String>) -> Writ
     b.build()
 }
 
-/// A Parquet file of float64 columns written row group by row group.
+/// A Parquet file of float64 columns written row group by row group, the
+/// columns of each group encoded and compressed in parallel (one thread per
+/// core, each a contiguous share of the columns), then appended in order:
+/// the file is the same whatever the number of threads.
 pub struct ParquetRows<W: Write + Send> {
-    writer: ArrowWriter<W>,
+    writer: SerializedFileWriter<W>,
+    factory: ArrowRowGroupWriterFactory,
     schema: SchemaRef,
     /// Rows buffered for the next row group, column after column.
     columns: Vec<Vec<f64>>,
     rows_per_group: usize,
+    /// Row groups written.
+    groups: usize,
+    /// Encoding threads.
+    threads: usize,
 }
 
 impl<W: Write + Send> ParquetRows<W> {
@@ -122,13 +134,23 @@ impl<W: Write + Send> ParquetRows<W> {
             Arc::new(Schema::new(fields).with_metadata(metadata(names, units, settings_json)));
         let rows_per_group = (ROW_GROUP_BYTES / (8 * names.len().max(1))).max(1024);
         let props = properties(rows_per_group, names.iter());
-        let writer = ArrowWriter::try_new(out, schema.clone(), Some(props))
+        // The high-level writer sets up the file (the Arrow schema with its
+        // metadata in the footer, as pyarrow reads it back); its low-level
+        // parts then take the row groups column by column.
+        let (writer, factory) = ArrowWriter::try_new(out, schema.clone(), Some(props))
+            .and_then(ArrowWriter::into_serialized_writer)
             .context("cannot start the Parquet file")?;
+        let threads = std::thread::available_parallelism()
+            .map_or(1, usize::from)
+            .min(names.len().max(1));
         Ok(Self {
             writer,
+            factory,
             schema,
             columns: vec![Vec::with_capacity(rows_per_group); names.len()],
             rows_per_group,
+            groups: 0,
+            threads,
         })
     }
 
@@ -158,17 +180,40 @@ impl<W: Write + Send> ParquetRows<W> {
         if self.columns.first().is_none_or(Vec::is_empty) {
             return Ok(());
         }
-        let arrays: Vec<ArrayRef> = self
-            .columns
-            .iter_mut()
-            .map(|c| {
-                let a: ArrayRef = Arc::new(Float64Array::from(std::mem::take(c)));
-                a
-            })
+        let writers = self.factory.create_column_writers(self.groups)?;
+        let mut work: Vec<(ArrowColumnWriter, FieldRef, Vec<f64>)> = writers
+            .into_iter()
+            .zip(self.schema.fields().iter().cloned())
+            .zip(self.columns.iter_mut())
+            .map(|((w, f), c)| (w, f, std::mem::take(c)))
             .collect();
-        let batch = RecordBatch::try_new(self.schema.clone(), arrays)?;
-        self.writer.write(&batch)?;
-        self.writer.flush()?;
+        // Contiguous shares, so that the chunks come back in column order.
+        let share = work.len().div_ceil(self.threads.max(1)).max(1);
+        let mut parts = Vec::with_capacity(self.threads);
+        while !work.is_empty() {
+            let rest = work.split_off(share.min(work.len()));
+            parts.push(std::mem::replace(&mut work, rest));
+        }
+        let chunks: Vec<ArrowColumnChunk> = std::thread::scope(|scope| {
+            let handles: Vec<_> = parts
+                .into_iter()
+                .map(|part| scope.spawn(move || encode_columns(part)))
+                .collect();
+            let mut chunks = Vec::with_capacity(self.schema.fields().len());
+            for h in handles {
+                let part = h
+                    .join()
+                    .map_err(|_| anyhow::anyhow!("a Parquet encoding thread panicked"))??;
+                chunks.extend(part);
+            }
+            anyhow::Ok(chunks)
+        })?;
+        let mut group = self.writer.next_row_group()?;
+        for c in chunks {
+            c.append_to_row_group(&mut group)?;
+        }
+        group.close()?;
+        self.groups += 1;
         for c in &mut self.columns {
             c.reserve(self.rows_per_group);
         }
@@ -183,6 +228,22 @@ impl<W: Write + Send> ParquetRows<W> {
         self.write_group()?;
         Ok(self.writer.into_inner()?)
     }
+}
+
+/// Encode and compress each `(writer, field, values)` of `part` into its
+/// column chunk, in order.
+fn encode_columns(
+    part: Vec<(ArrowColumnWriter, FieldRef, Vec<f64>)>,
+) -> Result<Vec<ArrowColumnChunk>> {
+    let mut out = Vec::with_capacity(part.len());
+    for (mut writer, field, values) in part {
+        let array: ArrayRef = Arc::new(Float64Array::from(values));
+        for leaf in compute_leaves(&field, &array)? {
+            writer.write(&leaf)?;
+        }
+        out.push(writer.close()?);
+    }
+    Ok(out)
 }
 
 /// A column of a small table ([`table_bytes`]).
@@ -355,6 +416,39 @@ mod tests {
         assert_eq!(cols[1], ("x".to_string(), x));
         assert_eq!(m[UNITS_KEY], r#"{"time":"s","x":"m"}"#);
         assert_eq!(m[SETTINGS_KEY], r#"{"dt_s":0.001}"#);
+    }
+
+    #[test]
+    fn any_number_of_encoding_threads_writes_the_same_file() {
+        let names: Vec<String> = (0..7).map(|c| format!("c{c}")).collect();
+        let units = vec!["m".to_string(); names.len()];
+        let n = 3_001;
+        let cols: Vec<Vec<f64>> = (0..names.len())
+            .map(|c| {
+                (0..n)
+                    .map(|k| ((k * (c + 1)) as f64 * 1e-3).sin())
+                    .collect()
+            })
+            .collect();
+        let write = |threads: usize| {
+            let mut w = ParquetRows::new(Vec::new(), &names, &units, "{}").unwrap();
+            w.rows_per_group = 1000;
+            w.threads = threads;
+            for k in (0..n).step_by(128) {
+                let e = (k + 128).min(n);
+                let rows: Vec<&[f64]> = cols.iter().map(|c| &c[k..e]).collect();
+                w.push(&rows).unwrap();
+            }
+            w.finish().unwrap()
+        };
+        let one = write(1);
+        for threads in [2, 3, 7, 16] {
+            assert!(write(threads) == one, "{threads} threads");
+        }
+        let (_, back) = read(&one);
+        for (c, (name, v)) in back.into_iter().enumerate() {
+            assert_eq!((name, v), (names[c].clone(), cols[c].clone()));
+        }
     }
 
     #[test]
