@@ -9,6 +9,7 @@
 
 mod analysis;
 mod buffer;
+mod columns;
 mod convert;
 mod course;
 mod errors;
@@ -32,7 +33,6 @@ fn _trackride(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<study::Study>()?;
     m.add_class::<study::Generations>()?;
     m.add_function(wrap_pyfunction!(run::_simulate, m)?)?;
-    m.add_function(wrap_pyfunction!(run::_channel_stats, m)?)?;
     analysis::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

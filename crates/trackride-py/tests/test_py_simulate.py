@@ -41,22 +41,36 @@ def test_simulate_equals_cli_channels_csv(cli, tmp_path, solver):
             np.testing.assert_array_equal(x, data[:, k], err_msg=name)
 
 
-def test_arrays_are_read_only_float64_of_the_run_length():
+def test_arrays_are_writable_float64_of_the_run_length():
     run = trackride.simulate(trackride.Vehicle.bmp2(), "sine-7m", duration_s=2.0, dt_s=0.001, channels=["accel_seat", "pitch_rate"])
     n = 2001
     assert run.time_s.shape == (n,) and run.time_s.dtype == np.float64
     assert list(run.channels) == ["accel_seat", "pitch_rate"]
-    for a in [run.time_s, *run.channels.values()]:
+    for a in run.channels.values():
         assert isinstance(a, np.ndarray) and a.shape == (n,) and a.dtype == np.float64
-        assert a.flags.c_contiguous and not a.flags.writeable
+        assert a.flags.writeable and a.flags.c_contiguous
     a = run.channels["accel_seat"]
-    with pytest.raises(ValueError):
-        a[0] = 42.0
-    b = np.array(a)
-    b[0] = 42.0  # a copy is the user's to change
-    assert run.channels["accel_seat"][0] != 42.0
-    assert run.channels["accel_seat"] is a  # the same array every time, no copy
+    before = run.metrics["accel_seat"]["rms"]
+    a[0] = 42.0
+    assert run.channels["accel_seat"][0] == 42.0  # the same array, no copy
+    assert run.metrics["accel_seat"]["unit"] == "m/s^2"
+    assert run.metrics["accel_seat"]["rms"] == before  # taken during the run
     np.testing.assert_allclose(run.sample_rate_hz, 1000.0)
+
+
+def test_a_dropped_runs_memory_serves_the_next_run_without_leaking_into_it():
+    v = trackride.Vehicle.bmp2()
+    first = trackride.simulate(v, "apg-bumps", duration_s=6.0)
+    want = {n: a.copy() for n, a in first.channels.items()}
+    for a in first.channels.values():
+        a[:] = np.nan  # the buffer the next run may reuse
+    del first, a
+    again = trackride.simulate(v, "apg-bumps", duration_s=6.0)
+    for n, a in again.channels.items():
+        np.testing.assert_array_equal(a, want[n], err_msg=n)
+    kept = trackride.simulate(v, "apg-bumps", duration_s=6.0)  # `again` is alive: fresh memory
+    assert not np.shares_memory(kept.channels["accel_seat"], again.channels["accel_seat"])
+    np.testing.assert_array_equal(kept.channels["accel_seat"], want["accel_seat"])
 
 
 def test_metrics_are_the_window_statistics_of_the_arrays():
@@ -72,7 +86,6 @@ def test_metrics_are_the_window_statistics_of_the_arrays():
         np.testing.assert_allclose(m["mean"], np.mean(w), rtol=1e-12, atol=1e-12 * np.abs(w).max(), err_msg=name)
         np.testing.assert_allclose(m["std_dev"], np.std(w), rtol=1e-9, atol=1e-14 * np.abs(w).max(), err_msg=name)
         assert (m["min"], m["max"]) == (w.min(), w.max())
-    assert run.metrics is run.metrics  # computed once
 
 
 def test_to_pandas_has_a_column_per_channel():

@@ -79,14 +79,14 @@ class Run:
     Attributes:
         time_s: sample times, s (numpy).
         channels: channel name -> samples (numpy, SI units, owned: no copy;
-            read-only: ``np.array(a)`` gives a copy to change).
+            the rows of one ``(channels, samples)`` array).
         units: channel name -> SI unit (``m/s^2``, ``rad/s``, ``m``, ``N``).
         descriptions: channel name -> description.
         metrics: channel name -> statistics over the analysis window
-            (``rms``, ``peak_to_peak``, ``max_abs``, ... in SI units);
-            computed when first read (a few milliseconds for every
-            channel of a 60 s run), so a run whose samples are all that is
-            wanted does not pay for them.
+            (``n``, ``mean``, ``rms``, ``std_dev``, ``min``, ``max``,
+            ``peak_to_peak``, ``max_abs``, ``crest_factor`` in the
+            channel's SI unit, and ``unit``), taken as the run went; empty
+            when the window holds fewer than 2 samples.
         window_s: the analysis window ``(start, end)``, s, or None.
         warnings: what the engine noted (the run left the course, ...).
         solver: the solver and its statistics.
@@ -97,8 +97,7 @@ class Run:
         "channels",
         "units",
         "descriptions",
-        "_metrics",
-        "_window_i",
+        "metrics",
         "window_s",
         "warnings",
         "solver",
@@ -111,40 +110,19 @@ class Run:
         self.channels: Dict[str, np.ndarray] = {}
         self.units: Dict[str, str] = {}
         self.descriptions: Dict[str, str] = {}
-        self.time_s.flags.writeable = False
         for name, unit, description, data in raw["channels"]:
-            # Read-only, as the Run is immutable: the metrics read later are
-            # of the samples the run produced.
-            data.flags.writeable = False
             self.channels[name] = data
             self.units[name] = unit
             self.descriptions[name] = description
-        self._metrics: Optional[Dict[str, Dict[str, Any]]] = None
-        self._window_i: Optional[Tuple[int, int]] = raw["window_i"]
+        self.metrics: Dict[str, Dict[str, Any]] = {}
+        for name, stats in zip(self.channels, raw["metrics"]):
+            stats["unit"] = self.units[name]
+            self.metrics[name] = stats
         self.window_s: Optional[Tuple[float, float]] = raw["window_s"]
         self.warnings: List[str] = list(raw["warnings"])
         self.solver: Dict[str, Any] = raw["solver"]
         self.course_entry_time_s: float = raw["course_entry_time_s"]
         self.course_exit_time_s: float = raw["course_exit_time_s"]
-
-    @property
-    def metrics(self) -> Dict[str, Dict[str, Any]]:
-        """Channel name -> statistics over the analysis window (``n``,
-        ``mean``, ``rms``, ``std_dev``, ``min``, ``max``, ``peak_to_peak``,
-        ``max_abs``, ``crest_factor`` in the channel's SI unit, and
-        ``unit``); empty when the window holds fewer than 2 samples (the
-        run's warnings say so). Computed on first access, then kept."""
-        if self._metrics is None:
-            found: Dict[str, Dict[str, Any]] = {}
-            if self._window_i is not None:
-                names = list(self.channels)
-                i0, i1 = self._window_i
-                rows = _trackride._channel_stats([self.channels[n] for n in names], i0, i1)
-                for name, stats in zip(names, rows):
-                    stats["unit"] = self.units[name]
-                    found[name] = stats
-            self._metrics = found
-        return self._metrics
 
     @property
     def sample_rate_hz(self) -> float:

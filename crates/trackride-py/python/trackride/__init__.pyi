@@ -129,8 +129,7 @@ class Run:
     channels: Dict[str, _F64]
     units: Dict[str, str]
     descriptions: Dict[str, str]
-    @property
-    def metrics(self) -> Dict[str, Dict[str, Any]]: ...
+    metrics: Dict[str, Dict[str, Any]]
     window_s: Optional[Tuple[float, float]]
     warnings: List[str]
     solver: Dict[str, Any]

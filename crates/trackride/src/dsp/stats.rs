@@ -61,7 +61,9 @@ impl SignalStats {
 /// a signal with a large offset (a static load, a static deflection), which
 /// `Σx²/n − x̄²` would lose to cancellation: the relative error of `σ²` is
 /// about `ε (x̄ − K)²/σ²`, and `|x̄ − K|` is at most the signal's range. The
-/// RMS is `√(Σ x_i² / n)`. Each sum is kept in [`LANES`] interleaved partial
+/// RMS is `√(Σ x_i² / n)` with `Σ x_i² = S₂ + 2K S₁ + n K²` (exact
+/// algebra; at worst a digit lost when the first sample is far out in a
+/// signal of zero mean). Each sum is kept in [`LANES`] interleaved partial
 /// sums (sample `i` in lane `i mod LANES`), so that the loop vectorises and
 /// runs at memory speed instead of the latency of one dependent addition per
 /// sample.
@@ -85,6 +87,28 @@ const _: () = assert!(LANES == 4, "StatsAccumulator::finish adds four lanes");
 /// Samples checked for NaN and infinity at a time before they are summed.
 const FINITE_BLOCK: usize = 256;
 
+crate::sim::targets::multiversioned! {
+    /// Add whole lane groups `x` (`x.len()` a multiple of [`LANES`], its
+    /// first sample in lane 0) to `sums` = `[Σ(x − k), Σ(x − k)², min,
+    /// max]`, each per lane. The same operations in the same order on every
+    /// instruction set (no fused multiply-add: Rust does not contract), so
+    /// the result is the same bits wherever it runs.
+    fn sum_groups(x: &[f64], k: f64, sums: &mut [[f64; LANES]; 4]) {
+        let [mut s1, mut s2, mut lo, mut hi] = *sums;
+        for g in x.chunks_exact(LANES) {
+            for l in 0..LANES {
+                let v = g[l];
+                let d = v - k;
+                s1[l] += d;
+                s2[l] += d * d;
+                lo[l] = if v < lo[l] { v } else { lo[l] };
+                hi[l] = if v > hi[l] { v } else { hi[l] };
+            }
+        }
+        *sums = [s1, s2, lo, hi];
+    }
+}
+
 /// [`stats`] of a signal that arrives piece by piece (a long run streamed
 /// block by block): the same sums in the same order (each lane's samples in
 /// order, the lanes combined in a fixed order at the end), so the result is
@@ -99,8 +123,6 @@ pub struct StatsAccumulator {
     s1: [f64; LANES],
     /// `Σ (x − K)²` per lane.
     s2: [f64; LANES],
-    /// `Σ x²` per lane.
-    sum_sq: [f64; LANES],
     min: [f64; LANES],
     max: [f64; LANES],
     /// Index of the first NaN or infinite sample (later samples are ignored).
@@ -121,7 +143,6 @@ impl StatsAccumulator {
             shift: 0.0,
             s1: [0.0; LANES],
             s2: [0.0; LANES],
-            sum_sq: [0.0; LANES],
             min: [f64::INFINITY; LANES],
             max: [f64::NEG_INFINITY; LANES],
             non_finite: None,
@@ -172,28 +193,15 @@ impl StatsAccumulator {
         // rest one at a time: sample i always lands in lane i mod LANES.
         let head = ((LANES - self.n % LANES) % LANES).min(x.len());
         let (head, rest) = x.split_at(head);
-        let groups = rest.chunks_exact(LANES);
-        let tail = groups.remainder();
+        let tail = rest.chunks_exact(LANES).remainder();
         for &v in head {
             self.add_one(v);
         }
-        let k = self.shift;
-        let (mut s1, mut s2, mut sq) = (self.s1, self.s2, self.sum_sq);
-        let (mut lo, mut hi) = (self.min, self.max);
-        for g in groups {
-            for l in 0..LANES {
-                let v = g[l];
-                let d = v - k;
-                s1[l] += d;
-                s2[l] += d * d;
-                sq[l] += v * v;
-                lo[l] = if v < lo[l] { v } else { lo[l] };
-                hi[l] = if v > hi[l] { v } else { hi[l] };
-            }
-        }
-        (self.s1, self.s2, self.sum_sq) = (s1, s2, sq);
-        (self.min, self.max) = (lo, hi);
-        self.n += rest.len() - tail.len();
+        let whole = &rest[..rest.len() - tail.len()];
+        let mut sums = [self.s1, self.s2, self.min, self.max];
+        sum_groups(whole, self.shift, &mut sums);
+        [self.s1, self.s2, self.min, self.max] = sums;
+        self.n += whole.len();
         for &v in tail {
             self.add_one(v);
         }
@@ -205,7 +213,6 @@ impl StatsAccumulator {
         let d = v - self.shift;
         self.s1[l] += d;
         self.s2[l] += d * d;
-        self.sum_sq[l] += v * v;
         self.min[l] = if v < self.min[l] { v } else { self.min[l] };
         self.max[l] = if v > self.max[l] { v } else { self.max[l] };
         self.n += 1;
@@ -228,8 +235,12 @@ impl StatsAccumulator {
         let s1 = total(&self.s1);
         let min = self.min.iter().copied().fold(f64::INFINITY, f64::min);
         let max = self.max.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let rms = (total(&self.sum_sq) / n).sqrt();
-        let variance = ((total(&self.s2) - s1 * s1 / n) / n).max(0.0);
+        let s2 = total(&self.s2);
+        let k = self.shift;
+        // Σx² = Σ(d + K)² = S₂ + 2K S₁ + n K², never below 0 in exact
+        // arithmetic.
+        let rms = ((s2 + 2.0 * k * s1 + n * k * k).max(0.0) / n).sqrt();
+        let variance = ((s2 - s1 * s1 / n) / n).max(0.0);
         let max_abs = min.abs().max(max.abs());
         let crest_factor = if rms > 0.0 { Some(max_abs / rms) } else { None };
         Ok(SignalStats {

@@ -9,7 +9,7 @@ pub mod nonlinear;
 pub mod road;
 pub mod sink;
 pub mod stepper;
-mod targets;
+pub(crate) mod targets;
 
 pub use channels::{Channel, ChannelKind};
 pub use forces::{ForceModel, Kinematics, NonlinearOptions};
