@@ -64,20 +64,21 @@ impl Drop for Samples {
     }
 }
 
-/// `data` (`rows × cols`, row-major) as a 2-D numpy array that keeps it
-/// alive through a [`Samples`] base, without copying.
+/// A run's samples `data` (`shape = (channels, samples)`, row-major) as a
+/// 2-D numpy array that keeps them alive through a [`Samples`] base,
+/// without copying; the buffer returns to [`give_back`] when the last view
+/// of it goes.
 ///
 /// # Errors
-/// When `data` does not hold `rows × cols` values, or Python cannot make
-/// the object.
-pub fn rows_array<'py>(
-    py: Python<'py>,
+/// When `data` does not hold `channels × samples` values, or Python cannot
+/// make the object.
+pub fn samples_array(
+    py: Python<'_>,
     data: Vec<f64>,
-    rows: usize,
-    cols: usize,
-) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    shape: (usize, usize),
+) -> PyResult<Bound<'_, PyArray2<f64>>> {
     let owner = Bound::new(py, Samples { data })?;
-    let view = ArrayView2::from_shape((rows, cols), owner.get().data.as_slice())
+    let view = ArrayView2::from_shape(shape, owner.get().data.as_slice())
         .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
     // SAFETY: the array's memory is `owner.data`, which `owner` (a frozen
     // object: `data` is never changed or moved out while it lives) keeps

@@ -139,7 +139,11 @@ pub fn _simulate<'py>(
         out.set_item("metrics", metrics)?;
     }
     let n = time_s.len();
-    let table = buffer::rows_array(py, std::mem::take(&mut columns.data), columns.info.len(), n)?;
+    let table = buffer::samples_array(
+        py,
+        std::mem::take(&mut columns.data),
+        (columns.info.len(), n),
+    )?;
     let list = PyList::empty(py);
     for (c, info) in std::mem::take(&mut columns.info).into_iter().enumerate() {
         let row = table.get_item(c)?;
