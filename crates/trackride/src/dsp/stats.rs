@@ -394,7 +394,7 @@ mod tests {
 
     #[test]
     fn large_offset_keeps_the_variance() {
-        // Σx²/n − x̄² would lose every digit here; Welford keeps them.
+        // Σx²/n − x̄² would lose every digit here; the shifted sums keep them.
         let x: Vec<f64> = (0..1000).map(|i| 1e9 + (i % 2) as f64).collect();
         let s = stats(&x).unwrap();
         assert!(close(s.std_dev, 0.5, 1e-9), "σ = {}", s.std_dev);
