@@ -20,13 +20,12 @@ use std::ops::ControlFlow;
 use pyo3::prelude::*;
 use trackride::dsp::StatsAccumulator;
 use trackride::metrics::Window;
-use trackride::sim::{ChannelInfo, ChannelSink, Rows, RunPlan, RunReport};
+use trackride::sim::{ChannelInfo, ChannelSink, Rows, RunPlan};
 
 use crate::buffer;
 use crate::errors::SimulationError;
 
 /// The sink; see the [module docs](self).
-#[derive(Default)]
 pub struct Columns {
     /// Output times, s.
     pub time_s: Vec<f64>,
@@ -35,14 +34,31 @@ pub struct Columns {
     n: usize,
     /// The recorded channels.
     pub info: Vec<ChannelInfo>,
-    dt_s: f64,
-    /// The analysis window's sample range `[i0, i1)`.
+    /// The run's analysis window ([`Window::for_plan`]).
+    pub window: Window,
+    /// Its sample range `[i0, i1)`.
     pub window_i: (usize, usize),
     /// Each channel's statistics over the window so far.
     pub stats: Vec<StatsAccumulator>,
 }
 
 impl Columns {
+    /// A sink for a run that has not started.
+    pub fn new() -> Self {
+        Self {
+            time_s: Vec::new(),
+            data: Vec::new(),
+            n: 0,
+            info: Vec::new(),
+            window: Window {
+                start_s: 0.0,
+                end_s: 0.0,
+            },
+            window_i: (0, 0),
+            stats: Vec::new(),
+        }
+    }
+
     /// A run that stopped early would leave zeros: refuse it.
     ///
     /// # Errors
@@ -58,27 +74,16 @@ impl Columns {
             )))
         }
     }
-
-    /// The plan of the finished run (for its analysis window).
-    pub fn plan<'a>(&'a self, report: &RunReport) -> RunPlan<'a> {
-        RunPlan {
-            channels: &self.info,
-            n_samples: self.n,
-            dt_s: self.dt_s,
-            course_entry_time_s: report.course_entry_time_s,
-            course_exit_time_s: report.course_exit_time_s,
-        }
-    }
 }
 
 impl ChannelSink for Columns {
     fn start(&mut self, plan: &RunPlan<'_>) -> ControlFlow<()> {
         self.n = plan.n_samples;
-        self.dt_s = plan.dt_s;
         self.info = plan.channels.to_vec();
         self.time_s = Vec::with_capacity(self.n);
         self.data = buffer::take(self.n * self.info.len());
-        self.window_i = Window::for_plan(plan).plan_indices(plan);
+        self.window = Window::for_plan(plan);
+        self.window_i = self.window.plan_indices(plan);
         self.stats = vec![StatsAccumulator::new(); self.info.len()];
         ControlFlow::Continue(())
     }

@@ -5,7 +5,6 @@
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use trackride::dsp::{DspError, SignalStats};
-use trackride::metrics::Window;
 use trackride::sim::{
     self, NonlinearOptions, RoadInput, RunSettings, SimError, Solver, Tolerances,
 };
@@ -100,7 +99,7 @@ pub fn _simulate<'py>(
         )
         .map_err(|e| setting_error(e, speed_kmh))?;
         let road = RoadInput::new(&vehicle.vehicle, &course.course, settings.speed_mps);
-        let mut columns = Columns::default();
+        let mut columns = Columns::new();
         let report = simulator
             .run_to(
                 &road,
@@ -114,12 +113,11 @@ pub fn _simulate<'py>(
         Ok((columns, report))
     })?;
     let out = PyDict::new(py);
-    let window = Window::for_plan(&columns.plan(&report));
+    let window = columns.window;
     let time_s = std::mem::take(&mut columns.time_s);
     let mut warnings = report.warnings;
     warnings.extend(window.short_warning());
     let (i0, i1) = columns.window_i;
-    debug_assert_eq!((i0, i1), window.indices(&time_s));
     if i1 - i0 < 2 {
         warnings.push(format!(
             "no metrics: {}",

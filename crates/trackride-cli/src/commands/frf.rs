@@ -137,7 +137,7 @@ pub fn run(v: &Vehicle, a: &FrfArgs) -> Result<()> {
 /// `--plot`: |H| (log–log) over the phase (log–linear), the road's
 /// excitation frequency marked when it is in the band of a road input.
 fn bode_svg(v: &Vehicle, a: &FrfArgs, r: &Computed) -> Result<String> {
-    use crate::render::plots::{PHASE_TICKS_DEG, Scale, Series, VLine, XyPlot, palette};
+    use crate::render::plots::{Scale, Series, VLine, XyPlot, palette};
     let what = match &a.from {
         Some(f) => format!("{} / {f}", a.to),
         None => a.to.clone(),
@@ -171,8 +171,7 @@ fn bode_svg(v: &Vehicle, a: &FrfArgs, r: &Computed) -> Result<String> {
     let mut phase = XyPlot::new("plot-frf-phase", "", "frequency [Hz]", "phase [deg]");
     phase.x_scale = Scale::Log;
     phase.size = (760, 260);
-    phase.y_range = Some((-180.0, 180.0));
-    phase.y_ticks = Some(PHASE_TICKS_DEG.to_vec());
+    phase.phase_y_axis();
     phase.series.push(Series::new(
         "phase",
         color,

@@ -270,6 +270,12 @@ impl XyPlot {
         }
     }
 
+    /// Make the y axis a phase axis: −180° to 180°, ticked every 90°.
+    pub fn phase_y_axis(&mut self) {
+        self.y_range = Some((-180.0, 180.0));
+        self.y_ticks = Some(PHASE_TICKS_DEG.to_vec());
+    }
+
     /// Fix the x range to the data's, widened by 4 % on each side (a linear
     /// x axis), so that marks at the ends are drawn whole.
     pub fn pad_x(&mut self) {

@@ -94,19 +94,25 @@ crate::sim::targets::multiversioned! {
     /// instruction set (no fused multiply-add: Rust does not contract), so
     /// the result is the same bits wherever it runs.
     fn sum_groups(x: &[f64], k: f64, sums: &mut [[f64; LANES]; 4]) {
-        let [mut s1, mut s2, mut lo, mut hi] = *sums;
+        let mut lanes = *sums;
         for g in x.chunks_exact(LANES) {
-            for l in 0..LANES {
-                let v = g[l];
-                let d = v - k;
-                s1[l] += d;
-                s2[l] += d * d;
-                lo[l] = if v < lo[l] { v } else { lo[l] };
-                hi[l] = if v > hi[l] { v } else { hi[l] };
+            for (l, &v) in g.iter().enumerate() {
+                add_to_lane(&mut lanes, l, v, k);
             }
         }
-        *sums = [s1, s2, lo, hi];
+        *sums = lanes;
     }
+}
+
+/// Add sample `v` to lane `l` of `[Σ(x − k), Σ(x − k)², min, max]`.
+#[inline(always)]
+fn add_to_lane(sums: &mut [[f64; LANES]; 4], l: usize, v: f64, k: f64) {
+    let [s1, s2, lo, hi] = sums;
+    let d = v - k;
+    s1[l] += d;
+    s2[l] += d * d;
+    lo[l] = if v < lo[l] { v } else { lo[l] };
+    hi[l] = if v > hi[l] { v } else { hi[l] };
 }
 
 /// [`stats`] of a signal that arrives piece by piece (a long run streamed
@@ -119,12 +125,9 @@ pub struct StatsAccumulator {
     n: usize,
     /// `K`, the first sample (0 until there is one).
     shift: f64,
-    /// `Σ (x − K)` per lane.
-    s1: [f64; LANES],
-    /// `Σ (x − K)²` per lane.
-    s2: [f64; LANES],
-    min: [f64; LANES],
-    max: [f64; LANES],
+    /// Per lane: `Σ (x − K)`, `Σ (x − K)²`, the smallest and the largest
+    /// sample.
+    lanes: [[f64; LANES]; 4],
     /// Index of the first NaN or infinite sample (later samples are ignored).
     non_finite: Option<usize>,
 }
@@ -141,10 +144,12 @@ impl StatsAccumulator {
         Self {
             n: 0,
             shift: 0.0,
-            s1: [0.0; LANES],
-            s2: [0.0; LANES],
-            min: [f64::INFINITY; LANES],
-            max: [f64::NEG_INFINITY; LANES],
+            lanes: [
+                [0.0; LANES],
+                [0.0; LANES],
+                [f64::INFINITY; LANES],
+                [f64::NEG_INFINITY; LANES],
+            ],
             non_finite: None,
         }
     }
@@ -194,28 +199,18 @@ impl StatsAccumulator {
         let head = ((LANES - self.n % LANES) % LANES).min(x.len());
         let (head, rest) = x.split_at(head);
         let tail = rest.chunks_exact(LANES).remainder();
-        for &v in head {
-            self.add_one(v);
-        }
         let whole = &rest[..rest.len() - tail.len()];
-        let mut sums = [self.s1, self.s2, self.min, self.max];
-        sum_groups(whole, self.shift, &mut sums);
-        [self.s1, self.s2, self.min, self.max] = sums;
+        let k = self.shift;
+        for &v in head {
+            add_to_lane(&mut self.lanes, self.n % LANES, v, k);
+            self.n += 1;
+        }
+        sum_groups(whole, k, &mut self.lanes);
         self.n += whole.len();
         for &v in tail {
-            self.add_one(v);
+            add_to_lane(&mut self.lanes, self.n % LANES, v, k);
+            self.n += 1;
         }
-    }
-
-    /// Sum one finite sample into lane `n mod LANES`.
-    fn add_one(&mut self, v: f64) {
-        let l = self.n % LANES;
-        let d = v - self.shift;
-        self.s1[l] += d;
-        self.s2[l] += d * d;
-        self.min[l] = if v < self.min[l] { v } else { self.min[l] };
-        self.max[l] = if v > self.max[l] { v } else { self.max[l] };
-        self.n += 1;
     }
 
     /// The statistics of the samples taken.
@@ -232,10 +227,10 @@ impl StatsAccumulator {
         }
         let total = |a: &[f64; LANES]| (a[0] + a[1]) + (a[2] + a[3]);
         let n = self.n as f64;
-        let s1 = total(&self.s1);
-        let min = self.min.iter().copied().fold(f64::INFINITY, f64::min);
-        let max = self.max.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let s2 = total(&self.s2);
+        let [s1, s2, lo, hi] = &self.lanes;
+        let (s1, s2) = (total(s1), total(s2));
+        let min = lo.iter().copied().fold(f64::INFINITY, f64::min);
+        let max = hi.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let k = self.shift;
         // Σx² = Σ(d + K)² = S₂ + 2K S₁ + n K², never below 0 in exact
         // arithmetic.

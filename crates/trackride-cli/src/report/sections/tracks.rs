@@ -244,23 +244,27 @@ fn row_value(run: &Run, channel: &Option<String>, rms: bool) -> Option<f64> {
         .and_then(|c| if rms { run.rms(c) } else { run.pp(c) })
 }
 
-/// Peak-to-peak of `channel` over the last [`STEADY_S`] s of `run`'s
-/// metrics window (the steady swing, without the course-entry transient),
-/// m/s² (none without such a location).
+/// The steady-state view of `run`: the last [`STEADY_S`] s of its metrics
+/// window (the whole window when shorter), `(start, end)` in s.
+fn steady_span_s(run: &Run) -> (f64, f64) {
+    let end = run.window.end_s;
+    ((end - STEADY_S).max(run.window.start_s), end)
+}
+
+/// The samples of `time` inside `[start, end]`.
+fn span_indices(time: &[f64], (start, end): (f64, f64)) -> std::ops::Range<usize> {
+    time.partition_point(|&x| x < start)..time.partition_point(|&x| x <= end)
+}
+
+/// Peak-to-peak of `channel` over [`steady_span_s`] of `run` (the steady
+/// swing, without the course-entry transient), m/s² (none without such a
+/// location).
 fn steady_pp(run: &Run, channel: &Option<String>) -> Option<f64> {
     let c = run.response.channel(channel.as_deref()?)?;
-    let time = &run.response.time_s;
-    let end = run.window.end_s;
-    let start = (end - STEADY_S).max(run.window.start_s);
-    let i0 = time.partition_point(|&x| x < start);
-    let i1 = time.partition_point(|&x| x <= end);
-    let part = c.data.get(i0..i1).filter(|p| !p.is_empty())?;
-    let (lo, hi) = part
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
-            (lo.min(v), hi.max(v))
-        });
-    Some(hi - lo)
+    let part = c
+        .data
+        .get(span_indices(&run.response.time_s, steady_span_s(run)))?;
+    dsp::stats(part).ok().map(|s| s.peak_to_peak)
 }
 
 /// Table 7/9 as printed beside trackride's three runs in m/s².
@@ -343,8 +347,8 @@ fn acceleration_table_si(
          The column \"linear p-p, last {STEADY_S} s\" is the peak-to-peak of that steady swing alone, {:.2}–{:.2} s.",
         lin.window.start_s,
         lin.window.end_s,
-        (lin.window.end_s - STEADY_S).max(lin.window.start_s),
-        lin.window.end_s
+        steady_span_s(lin).0,
+        steady_span_s(lin).1
     ));
     tm
 }
@@ -607,8 +611,7 @@ fn acceleration_history(t: &TrackStudy, ch: &str, name: &str) -> Result<Figure> 
 fn steady_history(t: &TrackStudy, ch: &str, name: &str) -> Result<Figure> {
     let id = t.key.id();
     let lin = t.run(RunKind::Linear);
-    let end = lin.window.end_s;
-    let start = (end - STEADY_S).max(lin.window.start_s);
+    let (start, end) = steady_span_s(lin);
     let mut p = XyPlot::new(
         &format!("plot-{id}-steady-{ch}"),
         &format!("Acceleration, {name}: last {STEADY_S} s"),
@@ -618,13 +621,12 @@ fn steady_history(t: &TrackStudy, ch: &str, name: &str) -> Result<Figure> {
     for r in [lin, t.run(RunKind::Nonlinear)] {
         if let Some(c) = r.response.channel(ch) {
             let time = &r.response.time_s;
-            let i0 = time.partition_point(|&x| x < start);
-            let i1 = time.partition_point(|&x| x <= end);
+            let span = span_indices(time, (start, end));
             let src = Source::from(r.kind);
             p.series.push(
                 Series::of(
                     src,
-                    decimate_shown(&time[i0..i1], &c.data[i0..i1], c.kind, BUCKETS / 2),
+                    decimate_shown(&time[span.clone()], &c.data[span], c.kind, BUCKETS / 2),
                 )
                 .width(if src == Source::Linear { 2 } else { 1 }),
             );

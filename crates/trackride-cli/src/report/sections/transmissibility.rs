@@ -6,7 +6,7 @@ use trackride::paper::{self, Source as PaperSource, TransmissibilityRow};
 
 use super::title;
 use crate::render::Source;
-use crate::render::plots::{self, PointSet, Scale, Series, Shape, VLine, XyPlot, palette};
+use crate::render::plots::{PointSet, Scale, Series, Shape, VLine, XyPlot, palette};
 use crate::report::html::{Cell, Figure, Page, Table};
 use trackride::study::{self, FrfCurve, FrfPath, RunKind, Study, TrackStudy};
 
@@ -281,8 +281,7 @@ fn frf_plot(s: &Study, c: &FrfCurve) -> Result<Figure> {
     );
     ph.x_scale = Scale::Log;
     ph.x_range = p.x_range;
-    ph.y_range = Some((-180.0, 180.0));
-    ph.y_ticks = Some(plots::PHASE_TICKS_DEG.to_vec());
+    ph.phase_y_axis();
     // The same margins as the magnitude above it, so the frequency axes align.
     ph.size = (620, 220);
     ph.series.push(
