@@ -113,8 +113,6 @@ pub struct ParquetRows<W: Write + Send> {
     /// Rows buffered for the next row group, column after column.
     columns: Vec<Vec<f64>>,
     rows_per_group: usize,
-    /// Row groups written.
-    groups: usize,
     /// Encoding threads.
     threads: usize,
 }
@@ -149,7 +147,6 @@ impl<W: Write + Send> ParquetRows<W> {
             schema,
             columns: vec![Vec::with_capacity(rows_per_group); names.len()],
             rows_per_group,
-            groups: 0,
             threads,
         })
     }
@@ -180,7 +177,9 @@ impl<W: Write + Send> ParquetRows<W> {
         if self.columns.first().is_none_or(Vec::is_empty) {
             return Ok(());
         }
-        let writers = self.factory.create_column_writers(self.groups)?;
+        let writers = self
+            .factory
+            .create_column_writers(self.writer.flushed_row_groups().len())?;
         let mut work: Vec<(ArrowColumnWriter, FieldRef, Vec<f64>)> = writers
             .into_iter()
             .zip(self.schema.fields().iter().cloned())
@@ -213,7 +212,6 @@ impl<W: Write + Send> ParquetRows<W> {
             c.append_to_row_group(&mut group)?;
         }
         group.close()?;
-        self.groups += 1;
         for c in &mut self.columns {
             c.reserve(self.rows_per_group);
         }
