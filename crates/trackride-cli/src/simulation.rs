@@ -22,8 +22,27 @@ use crate::usage::UsageError;
 pub enum SolverArg {
     /// Exact first-order-hold discretisation of the linear model.
     Linear,
-    /// Adaptive Dormand–Prince 5(4) with asymmetric dampers, lift-off and bump stops.
+    /// Asymmetric dampers, lift-off and bump stops: each linear regime stepped exactly, switches located on the exact solution (Dormand–Prince where a spring curve is nonlinear).
     Nonlinear,
+    /// The nonlinear model by adaptive Dormand–Prince 5(4): the reference method.
+    Dopri5,
+}
+
+impl SolverArg {
+    /// The engine's solver with every nonlinearity on and `tolerances` for
+    /// the adaptive method.
+    pub fn solver(self, tolerances: trackride::sim::Tolerances) -> Solver {
+        let nonlinear = |method| Solver::Nonlinear {
+            method,
+            options: NonlinearOptions::ALL,
+            tolerances,
+        };
+        match self {
+            SolverArg::Linear => Solver::Linear,
+            SolverArg::Nonlinear => nonlinear(trackride::sim::NonlinearMethod::Exact),
+            SolverArg::Dopri5 => nonlinear(trackride::sim::NonlinearMethod::Dopri5),
+        }
+    }
 }
 
 /// The course and how it is driven: what every command that runs or samples
@@ -105,13 +124,7 @@ impl RunArgs {
             speed_mps: units::kmh_to_mps(self.road.speed_kmh),
             duration_s: self.road.duration,
             dt_s: self.road.dt,
-            solver: match self.solver {
-                SolverArg::Linear => Solver::Linear,
-                SolverArg::Nonlinear => Solver::Nonlinear {
-                    options: NonlinearOptions::ALL,
-                    tolerances: self.tolerances.tolerances(),
-                },
-            },
+            solver: self.solver.solver(self.tolerances.tolerances()),
         }
     }
 }

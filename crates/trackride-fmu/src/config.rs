@@ -73,6 +73,7 @@ impl FmuConfig {
         match self.solver {
             SolverName::Linear => Solver::Linear,
             SolverName::Nonlinear => Solver::Nonlinear {
+                method: trackride::sim::NonlinearMethod::default(),
                 options: NonlinearOptions::ALL,
                 tolerances: Tolerances {
                     rtol: self.rtol,

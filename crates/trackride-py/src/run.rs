@@ -17,17 +17,23 @@ use crate::course::Course;
 use crate::errors::{detached, input, to_py};
 use crate::vehicle::Vehicle;
 
-/// The solver named `name`: `linear` (exact discretisation) or `nonlinear`
-/// (every nonlinearity, default tolerances).
+/// The solver named `name`: `linear` (exact discretisation), `nonlinear`
+/// (every nonlinearity, each linear regime stepped exactly) or `dopri5` (the
+/// same model by adaptive Dormand–Prince, default tolerances).
 pub fn solver(name: &str) -> PyResult<Solver> {
-    match name {
-        "linear" => Ok(Solver::Linear),
-        "nonlinear" => Ok(Solver::Nonlinear {
+    let nonlinear = |method| {
+        Ok(Solver::Nonlinear {
+            method,
             options: NonlinearOptions::ALL,
             tolerances: Tolerances::default(),
-        }),
+        })
+    };
+    match name {
+        "linear" => Ok(Solver::Linear),
+        "nonlinear" => nonlinear(trackride::sim::NonlinearMethod::Exact),
+        "dopri5" => nonlinear(trackride::sim::NonlinearMethod::Dopri5),
         other => Err(input(format!(
-            "solver {other:?}: expected \"linear\" or \"nonlinear\""
+            "solver {other:?}: expected \"linear\", \"nonlinear\" or \"dopri5\""
         ))),
     }
 }

@@ -34,8 +34,8 @@ use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use trackride::sim::{
-    ForceModel, Kinematics, LinearDiscretization, NonlinearOptions, Response, RoadInput,
-    RunSettings, Simulator, Solver, Tolerances, simulate,
+    ForceModel, Kinematics, LinearDiscretization, NonlinearMethod, NonlinearOptions, Response,
+    RoadInput, RunSettings, Simulator, Solver, Tolerances, simulate,
 };
 use trackride::terrain::Course;
 use trackride::{Model, Vehicle, modal, statics};
@@ -49,9 +49,11 @@ const SPEED_KMH: f64 = 15.0;
 /// Steps of the kernel benchmark: one 60 s run at 1 kHz.
 const KERNEL_STEPS: usize = 60_000;
 
-/// The nonlinear solver with every nonlinearity on and default tolerances.
-fn nonlinear_all() -> Solver {
+/// The nonlinear model with every nonlinearity on, solved by `method`
+/// (default tolerances for Dormand–Prince).
+fn nonlinear_all(method: NonlinearMethod) -> Solver {
     Solver::Nonlinear {
+        method,
         options: NonlinearOptions::ALL,
         tolerances: Tolerances::default(),
     }
@@ -94,11 +96,23 @@ fn bench_run(c: &mut Criterion, group_name: &str, solver: Solver, course_name: &
 fn whole_runs(c: &mut Criterion) {
     for course_name in ["apg-bumps", "sine-7m"] {
         bench_run(c, "linear", Solver::Linear, course_name);
-        bench_run(c, "nonlinear", nonlinear_all(), course_name);
+        bench_run(
+            c,
+            "nonlinear",
+            nonlinear_all(NonlinearMethod::Exact),
+            course_name,
+        );
+        bench_run(
+            c,
+            "dopri5",
+            nonlinear_all(NonlinearMethod::Dopri5),
+            course_name,
+        );
     }
     bench_reused(c);
     bench_seat_only(c, "linear-seat", Solver::Linear);
-    bench_seat_only(c, "nonlinear-seat", nonlinear_all());
+    bench_seat_only(c, "nonlinear-seat", nonlinear_all(NonlinearMethod::Exact));
+    bench_seat_only(c, "dopri5-seat", nonlinear_all(NonlinearMethod::Dopri5));
     bench_long(c);
 }
 

@@ -14,7 +14,7 @@ use trackride::mobility::obstacle::{self, ObstacleResult, ObstacleSettings};
 use trackride::mobility::ride_limit::{self, LevelResult, RideLimitError, RideLimitSettings};
 use trackride::mobility::{LimitSpeed, Progress, RoughnessLevel, SearchSettings};
 use trackride::modal::StepLimit;
-use trackride::sim::{NonlinearOptions, Solver, Tolerances};
+use trackride::sim::{Solver, Tolerances};
 use trackride::terrain::LeftRight;
 use trackride::units::{STANDARD_GRAVITY_M_PER_S2, kmh_to_mps, mps_to_kmh};
 use trackride::{Model, Vehicle};
@@ -146,13 +146,7 @@ pub struct RideLimitArgs {
 
 impl RideLimitArgs {
     fn solver(&self) -> Solver {
-        match self.solver {
-            SolverArg::Linear => Solver::Linear,
-            SolverArg::Nonlinear => Solver::Nonlinear {
-                options: NonlinearOptions::ALL,
-                tolerances: Tolerances::default(),
-            },
-        }
+        self.solver.solver(Tolerances::default())
     }
 
     fn search(&self) -> Result<SearchSettings> {
@@ -400,6 +394,10 @@ fn progress_bar(total: usize) -> Option<indicatif::ProgressBar> {
 fn solver_name(s: Solver) -> &'static str {
     match s {
         Solver::Linear => "linear",
+        Solver::Nonlinear {
+            method: trackride::sim::NonlinearMethod::Dopri5,
+            ..
+        } => "nonlinear (Dormand–Prince 5(4))",
         Solver::Nonlinear { .. } => "nonlinear",
     }
 }

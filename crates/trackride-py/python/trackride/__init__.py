@@ -152,8 +152,10 @@ def simulate(
 ) -> Run:
     """Run ``vehicle`` over ``course`` (a Course, an embedded name or a course
     file) at ``speed_kmh`` for ``duration_s`` with output step ``dt_s``;
-    ``solver`` is ``"linear"`` (exact discretisation) or ``"nonlinear"``
-    (asymmetric dampers, lift-off, bump stops); ``channels`` records only
+    ``solver`` is ``"linear"`` (exact discretisation), ``"nonlinear"``
+    (asymmetric dampers, lift-off, bump stops; each linear regime stepped
+    exactly) or ``"dopri5"`` (the same model by adaptive Dormand–Prince, the
+    reference method); ``channels`` records only
     the named channels (``Vehicle.channels()`` lists them)."""
     raw = _trackride._simulate(
         vehicle,

@@ -7,7 +7,9 @@
 //! wherever the total tension `N₀ + N` would be positive the wheel lifts off
 //! and `N = −N₀`.
 
-use super::{Acting, Couplings, Dof, ForceLaw, Law, NonlinearOptions, Switch};
+use super::{
+    Acting, Affine, AffineSwitch, Couplings, Dof, ForceLaw, Law, NonlinearOptions, Switch,
+};
 use crate::output::{ChannelKind, Output, Term};
 
 /// A ground contact.
@@ -190,5 +192,38 @@ impl ForceLaw for ContactLaw {
             c_n_s_per_m: c,
             stop: None,
         }
+    }
+
+    /// Lifted (the would-be total tension positive): `N = −N₀`.
+    fn regime(&self, opts: NonlinearOptions, n0: f64, positive: &[bool]) -> Option<Affine> {
+        Some(if opts.lift_off && positive[0] {
+            Affine {
+                k: 0.0,
+                c: 0.0,
+                n: -n0,
+            }
+        } else {
+            Affine {
+                k: self.k,
+                c: self.c,
+                n: 0.0,
+            }
+        })
+    }
+
+    fn switching_affine(&self, opts: NonlinearOptions, n0: f64, out: &mut [AffineSwitch]) {
+        out[0] = if opts.lift_off {
+            AffineSwitch {
+                alpha: self.k,
+                beta: self.c,
+                gamma: n0,
+            }
+        } else {
+            AffineSwitch {
+                alpha: 0.0,
+                beta: 0.0,
+                gamma: -1.0,
+            }
+        };
     }
 }

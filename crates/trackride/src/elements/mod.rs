@@ -179,6 +179,38 @@ pub struct Acting {
     pub stop: Option<Law>,
 }
 
+/// An element's law frozen in one regime (each switching function keeping
+/// its sign): `N = k δ + c δ̇ + n`, the piecewise-affine form the exact
+/// regime solver steps (`crate::sim::regime`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Affine {
+    /// Stiffness, N/m.
+    pub k: f64,
+    /// Damping, N·s/m.
+    pub c: f64,
+    /// Constant part, N.
+    pub n: f64,
+}
+
+/// A switching function as an affine function of the element's stretch and
+/// rate: `g = α δ + β δ̇ + γ`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct AffineSwitch {
+    /// Coefficient of δ.
+    pub alpha: f64,
+    /// Coefficient of δ̇.
+    pub beta: f64,
+    /// Constant.
+    pub gamma: f64,
+}
+
+impl AffineSwitch {
+    /// `α δ + β δ̇ + γ`.
+    pub fn at(&self, d: f64, dd: f64) -> f64 {
+        self.alpha * d + self.beta * dd + self.gamma
+    }
+}
+
 /// The force law of one element type in the time simulation, written in the
 /// element's own file: the dynamic tension `N(δ, δ̇)` (a deviation from the
 /// static tension `N₀`), its linear part (the values in K and C), and the
@@ -217,6 +249,18 @@ pub trait ForceLaw: Copy + std::fmt::Debug {
     /// contact has none, a damper its current direction's rate, a nonlinear
     /// spring its local stiffness, an engaged stop adds its stiffness.
     fn acting(&self, opts: NonlinearOptions, d: f64, dd: f64, n0: f64) -> Acting;
+
+    /// The law in the regime where switching function `i` of this law is
+    /// positive exactly when `positive[i]` (length
+    /// [`ForceLaw::n_switches`]), as [`ForceLaw::tension`] gives it there:
+    /// `N = k δ + c δ̇ + n`. `None` when the law is not affine between its
+    /// switches (a nonlinear spring curve under `opts`).
+    fn regime(&self, opts: NonlinearOptions, n0: f64, positive: &[bool]) -> Option<Affine>;
+
+    /// The switching functions of [`ForceLaw::switching`] as affine
+    /// functions of `(δ, δ̇)`, written to `out` (length
+    /// [`ForceLaw::n_switches`]); every law's switching functions are affine.
+    fn switching_affine(&self, opts: NonlinearOptions, n0: f64, out: &mut [AffineSwitch]);
 }
 
 /// The law of a linear spring–damper in every model (the seat mount, a belt
@@ -261,6 +305,18 @@ impl ForceLaw for LinearLaw {
             c_n_s_per_m: self.c,
             stop: None,
         }
+    }
+
+    fn regime(&self, _: NonlinearOptions, _: f64, _: &[bool]) -> Option<Affine> {
+        Some(Affine {
+            k: self.k,
+            c: self.c,
+            n: 0.0,
+        })
+    }
+
+    fn switching_affine(&self, _: NonlinearOptions, _: f64, out: &mut [AffineSwitch]) {
+        debug_assert!(out.is_empty());
     }
 }
 
@@ -321,6 +377,14 @@ impl ForceLaw for ElementLaw {
 
     fn acting(&self, opts: NonlinearOptions, d: f64, dd: f64, n0: f64) -> Acting {
         each_law!(self, l => l.acting(opts, d, dd, n0))
+    }
+
+    fn regime(&self, opts: NonlinearOptions, n0: f64, positive: &[bool]) -> Option<Affine> {
+        each_law!(self, l => l.regime(opts, n0, positive))
+    }
+
+    fn switching_affine(&self, opts: NonlinearOptions, n0: f64, out: &mut [AffineSwitch]) {
+        each_law!(self, l => l.switching_affine(opts, n0, out))
     }
 }
 

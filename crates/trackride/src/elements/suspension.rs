@@ -10,8 +10,8 @@
 //! [`SpringLaw`].
 
 use super::{
-    Acting, Couplings, Dof, ForceLaw, Law, NonlinearOptions, SpringCurve, SpringLaw, Switch,
-    hull_point,
+    Acting, Affine, AffineSwitch, Couplings, Dof, ForceLaw, Law, NonlinearOptions, SpringCurve,
+    SpringLaw, Switch, hull_point,
 };
 use crate::output::{ChannelKind, Output, Term};
 
@@ -296,6 +296,76 @@ impl ForceLaw for SuspensionLaw {
             k_n_per_m: k,
             c_n_s_per_m: c,
             stop,
+        }
+    }
+
+    /// The damper rate of the direction `positive` gives (rebound when δ̇ >
+    /// 0), a stop's stiffness and offset added when its function is
+    /// positive: `−k_s(−δ − bump) = k_s δ + k_s bump` beyond the bump stop,
+    /// `k_s(δ − rebound)` beyond the rebound stop.
+    fn regime(&self, opts: NonlinearOptions, _n0: f64, positive: &[bool]) -> Option<Affine> {
+        if opts.any() && !self.spring.is_linear() {
+            return None;
+        }
+        let mut i = 0;
+        let mut c = self.c;
+        if self.asymmetric() {
+            if opts.asymmetric_damping {
+                c = if positive[0] { self.c_reb } else { self.c_comp };
+            }
+            i += 1;
+        } else if opts.asymmetric_damping {
+            c = self.c_comp;
+        }
+        let mut k = self.k;
+        let mut n = 0.0;
+        if self.has_stops() && opts.bump_stops {
+            if positive[i] {
+                k += self.k_stop;
+                n += self.k_stop * self.bump_m;
+            } else if positive[i + 1] {
+                k += self.k_stop;
+                n -= self.k_stop * self.rebound_m;
+            }
+        }
+        Some(Affine { k, c, n })
+    }
+
+    fn switching_affine(&self, opts: NonlinearOptions, _n0: f64, out: &mut [AffineSwitch]) {
+        let constant = |gamma| AffineSwitch {
+            alpha: 0.0,
+            beta: 0.0,
+            gamma,
+        };
+        let mut k = 0;
+        if self.asymmetric() {
+            out[k] = if opts.asymmetric_damping {
+                AffineSwitch {
+                    alpha: 0.0,
+                    beta: 1.0,
+                    gamma: 0.0,
+                }
+            } else {
+                constant(1.0)
+            };
+            k += 1;
+        }
+        if self.has_stops() {
+            if opts.bump_stops {
+                out[k] = AffineSwitch {
+                    alpha: -1.0,
+                    beta: 0.0,
+                    gamma: -self.bump_m,
+                };
+                out[k + 1] = AffineSwitch {
+                    alpha: 1.0,
+                    beta: 0.0,
+                    gamma: -self.rebound_m,
+                };
+            } else {
+                out[k] = constant(-1.0);
+                out[k + 1] = constant(-1.0);
+            }
         }
     }
 }

@@ -503,6 +503,7 @@ fn simulation_settings(
     if let Some(s) = raw {
         if s.solver == RawSolver::Nonlinear {
             solver = Solver::Nonlinear {
+                method: crate::sim::NonlinearMethod::default(),
                 options: NonlinearOptions::ALL,
                 tolerances: Tolerances::default(),
             };

@@ -168,7 +168,7 @@ super::targets::multiversioned! {
 /// at a time. `mul_add` rounds once, so the result is the same on every
 /// machine. Compiled for several instruction sets and dispatched at run
 /// time (multiversion).
-fn gemv_col_major(a: &[f64], v: &[f64], y: &mut [f64]) {
+pub(crate) fn gemv_col_major(a: &[f64], v: &[f64], y: &mut [f64]) {
     let ns = y.len();
     let mut row = 0;
     while row + PANEL <= ns {

@@ -6,6 +6,7 @@ mod channels;
 pub mod forces;
 pub mod linear;
 pub mod nonlinear;
+pub mod regime;
 pub mod road;
 pub mod sink;
 pub mod stepper;
@@ -49,13 +50,39 @@ pub const MAX_SAMPLES: usize = 20_000_000;
 pub enum Solver {
     /// Exact first-order-hold discretisation of the linear model.
     Linear,
-    /// Adaptive Dormand–Prince 5(4) with the chosen nonlinearities.
+    /// The nonlinear model with the chosen nonlinearities.
     Nonlinear {
         /// Nonlinearities applied.
         options: NonlinearOptions,
-        /// Error control.
+        /// Error control of the adaptive solver.
         tolerances: Tolerances,
+        /// How it is solved.
+        method: NonlinearMethod,
     },
+}
+
+/// How the nonlinear model is solved.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub enum NonlinearMethod {
+    /// Each linear regime stepped exactly, switches located on the exact
+    /// solution ([`regime`]), where every force law is affine between its
+    /// switches; otherwise (a nonlinear spring curve) the adaptive
+    /// Dormand–Prince solver with the tolerances given.
+    #[default]
+    Exact,
+    /// Adaptive Dormand–Prince 5(4) with dense output and event location
+    /// ([`nonlinear`]): the reference method.
+    Dopri5,
+}
+
+impl NonlinearMethod {
+    /// `exact` or `dopri5`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            NonlinearMethod::Exact => "exact",
+            NonlinearMethod::Dopri5 => "dopri5",
+        }
+    }
 }
 
 /// What a run is asked to do.
@@ -79,12 +106,14 @@ pub enum SolverReport {
         /// Step, s.
         dt_s: f64,
     },
-    /// Nonlinear adaptive solver.
+    /// Nonlinear solver.
     Nonlinear {
         /// Nonlinearities applied.
         options: NonlinearOptions,
-        /// Tolerances used.
+        /// Tolerances of the adaptive solver.
         tolerances: Tolerances,
+        /// The method that ran.
+        method: NonlinearMethod,
         /// Step statistics.
         stats: StepStats,
     },
@@ -543,10 +572,21 @@ impl<'v> Simulator<'v> {
             Solver::Nonlinear {
                 options,
                 tolerances,
-            } => March::Nonlinear {
-                options,
-                tolerances,
-            },
+                method,
+            } => {
+                let fm_ref = &fm;
+                let exact = match method {
+                    NonlinearMethod::Exact => regime::Regimes::compile(fm_ref, options),
+                    NonlinearMethod::Dopri5 => None,
+                };
+                match exact {
+                    Some(regimes) => March::Exact(Box::new(regimes)),
+                    None => March::Nonlinear {
+                        options,
+                        tolerances,
+                    },
+                }
+            }
         };
         Ok(Self {
             vehicle: std::marker::PhantomData,
@@ -734,6 +774,8 @@ enum March {
         options: NonlinearOptions,
         tolerances: Tolerances,
     },
+    /// The exact regime solver (each run starts from a copy).
+    Exact(Box<regime::Regimes>),
 }
 
 /// What a time march writes into: the block of primitives, the recorder
@@ -854,8 +896,25 @@ fn run_on(
         } => SolverReport::Nonlinear {
             options,
             tolerances,
+            method: NonlinearMethod::Dopri5,
             stats: march_nonlinear(fm, options, tolerances, road, dt, &mut out)?,
         },
+        March::Exact(regimes) => {
+            let Solver::Nonlinear {
+                options,
+                tolerances,
+                ..
+            } = sim.solver
+            else {
+                unreachable!("the exact march is built for the nonlinear solver")
+            };
+            SolverReport::Nonlinear {
+                options,
+                tolerances,
+                method: NonlinearMethod::Exact,
+                stats: march_exact(fm, options, regimes, road, dt, &mut out)?,
+            }
+        }
     };
     if out.stopped {
         return Err(SimError::Stopped { samples: out.made });
@@ -994,6 +1053,44 @@ fn march_nonlinear(
             }
         },
     );
+    let stats =
+        result.map_err(|stall| stall_error(fm, options, &stall, t_end, sink.made, n_samples))?;
+    sink.deliver(fm);
+    Ok(stats)
+}
+
+/// The exact regime march ([`regime::integrate`]): each output sample
+/// recorded with its accelerations and tensions, as [`march_nonlinear`].
+///
+/// # Errors
+/// As [`stall_error`] when the solver stops early.
+fn march_exact(
+    fm: &ForceModel,
+    options: NonlinearOptions,
+    template: &regime::Regimes,
+    road: &RoadInput<'_>,
+    dt: f64,
+    sink: &mut Outlet<'_, '_>,
+) -> Result<StepStats, SimError> {
+    let n = fm.n_dofs();
+    let n_samples = sink.n_samples;
+    let mut regimes = template.clone();
+    let mut qdd = vec![0.0; n];
+    let mut tension = vec![0.0; fm.n_elements()];
+    let t_end = (n_samples - 1) as f64 * dt;
+    let result = regime::integrate(&mut regimes, road, dt, n_samples, |t, y, r, rd| {
+        if sink.stopped {
+            return;
+        }
+        let (q, qd) = y.split_at(n);
+        let s = forces::Kinematics { q, qd, r, rd };
+        fm.eval(options, s, &mut tension, &mut qdd);
+        sink.block.push(q, qd, Some(&qdd), r, rd, Some(&tension));
+        sink.count(t);
+        if sink.block.is_full() {
+            sink.deliver(fm);
+        }
+    });
     let stats =
         result.map_err(|stall| stall_error(fm, options, &stall, t_end, sink.made, n_samples))?;
     sink.deliver(fm);

@@ -251,6 +251,58 @@ impl<'a> RoadInput<'a> {
     }
 }
 
+/// The times at which some station crosses a kink of the course
+/// ([`Course::kinks_m`]), in order, found as the march reaches them: each
+/// station walks the sorted kink distances from where it stopped, so a
+/// long run on a finely tabulated profile never lists them all.
+#[derive(Clone, Debug)]
+pub(crate) struct KinkTimes<'r> {
+    kinks: std::borrow::Cow<'r, [f64]>,
+    /// Course offset of each station's reading point plus `s₀`, m.
+    offset_m: Vec<f64>,
+    speed_mps: f64,
+    /// Per station, the index of its next kink.
+    next: Vec<usize>,
+}
+
+impl<'r> KinkTimes<'r> {
+    /// The kinks `road`'s stations cross after `t0_s`.
+    pub(crate) fn new(road: &'r RoadInput<'_>, t0_s: f64) -> Self {
+        let kinks = road.course.kinks_m();
+        let offset_m: Vec<f64> = road.read_x_m.iter().map(|x| x + road.s0_m).collect();
+        let next = offset_m
+            .iter()
+            .map(|&o| {
+                let s = o + road.speed_mps * t0_s;
+                kinks.partition_point(|&k| k <= s)
+            })
+            .collect();
+        Self {
+            kinks,
+            offset_m,
+            speed_mps: road.speed_mps,
+            next,
+        }
+    }
+
+    /// The earliest kink time after `t_s` (s), if any; kinks at or before
+    /// `t_s` are passed.
+    pub(crate) fn next_after(&mut self, t_s: f64) -> Option<f64> {
+        let mut best = f64::INFINITY;
+        for (i, &o) in self.offset_m.iter().enumerate() {
+            let mut j = self.next[i];
+            while j < self.kinks.len() && (self.kinks[j] - o) / self.speed_mps <= t_s {
+                j += 1;
+            }
+            self.next[i] = j;
+            if j < self.kinks.len() {
+                best = best.min((self.kinks[j] - o) / self.speed_mps);
+            }
+        }
+        best.is_finite().then_some(best)
+    }
+}
+
 /// [`RoadInput::eval`] with per-station search hints (see
 /// [`Course::eval_hinted`]): O(1) lookups while time moves little between
 /// calls, forwards or backwards, as in a solver's stages.

@@ -185,9 +185,12 @@ impl Stepper {
             .collect();
         let advance = match solver {
             Solver::Linear => Advance::Linear(Vec::new()),
+            // Inside a communication step the adaptive solver runs whatever
+            // the method: a step's inputs are set by the master.
             Solver::Nonlinear {
                 options,
                 tolerances,
+                ..
             } => {
                 check_tolerances(tolerances)?;
                 Advance::Nonlinear {

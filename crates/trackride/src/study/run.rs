@@ -54,6 +54,7 @@ impl RunKind {
             dt_s,
             solver: match self {
                 RunKind::Nonlinear => Solver::Nonlinear {
+                    method: crate::sim::NonlinearMethod::default(),
                     options: NonlinearOptions::ALL,
                     tolerances: Tolerances::default(),
                 },

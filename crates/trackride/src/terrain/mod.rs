@@ -233,6 +233,17 @@ impl Course {
         out
     }
 
+    /// Every course distance where a track's slope may jump, sorted: the
+    /// slope breaks of [`Course::slope_breaks_m`] and, for a tabulated
+    /// profile, every point of its table (linear interpolation has a kink at
+    /// each). Between two of them the road is smooth.
+    pub fn kinks_m(&self) -> std::borrow::Cow<'_, [f64]> {
+        match &self.surface {
+            Surface::Tabulated(t) => std::borrow::Cow::Borrowed(&t.distance_m),
+            _ => std::borrow::Cow::Owned(self.slope_breaks_m()),
+        }
+    }
+
     /// Height of one track, m.
     pub fn height(&self, right: bool, s_m: f64) -> f64 {
         self.eval(right, s_m).0

@@ -39,6 +39,7 @@ fn decayed_motion_never_becomes_subnormal() {
     let model = Model::from_vehicle(&vehicle);
     let course = Course::builtin("sine-7m").unwrap();
     let nonlinear = Solver::Nonlinear {
+        method: trackride::sim::NonlinearMethod::Dopri5,
         options: NonlinearOptions::ALL,
         tolerances: Tolerances::default(),
     };
@@ -147,6 +148,7 @@ fn nonlinear_60s(edits: &[(&'static str, &'static str, usize)]) -> Result<(), Si
             duration_s: 60.0,
             dt_s: 1e-3,
             solver: Solver::Nonlinear {
+                method: trackride::sim::NonlinearMethod::Dopri5,
                 options: NonlinearOptions::ALL,
                 tolerances: Tolerances::default(),
             },
@@ -316,6 +318,7 @@ fn a_stiff_pad_on_light_wheels_is_refused_for_its_step() {
     for solver in [
         Solver::Linear,
         Solver::Nonlinear {
+            method: trackride::sim::NonlinearMethod::Dopri5,
             options: NonlinearOptions::ALL,
             tolerances: Tolerances::default(),
         },

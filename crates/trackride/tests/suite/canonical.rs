@@ -208,6 +208,7 @@ fn time_solvers_reproduce_the_quarter_car_harmonic_response() {
             (Solver::Linear, 1e-5),
             (
                 Solver::Nonlinear {
+                    method: trackride::sim::NonlinearMethod::Dopri5,
                     options: NonlinearOptions::NONE,
                     tolerances: TIGHT,
                 },

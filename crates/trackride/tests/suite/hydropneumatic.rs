@@ -78,6 +78,7 @@ fn the_nonlinear_solver_runs_the_gas_law() {
             duration_s: 12.0,
             dt_s: 2e-3,
             solver: Solver::Nonlinear {
+                method: trackride::sim::NonlinearMethod::Dopri5,
                 options,
                 tolerances: Tolerances::default(),
             },

@@ -11,6 +11,7 @@ mod canonical;
 mod comfort_reference;
 mod design_study;
 mod dsp_reference;
+mod exact_solver;
 mod frf;
 mod hydropneumatic;
 mod invariants;

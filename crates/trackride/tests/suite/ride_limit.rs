@@ -292,6 +292,7 @@ fn bump_stops_and_lift_off_raise_the_obstacle_peak() {
     let linear = ObstacleSettings::new(0.5);
     let nonlinear = ObstacleSettings {
         solver: trackride::sim::Solver::Nonlinear {
+            method: trackride::sim::NonlinearMethod::Dopri5,
             options: trackride::sim::NonlinearOptions::ALL,
             tolerances: trackride::sim::Tolerances::default(),
         },

@@ -10,6 +10,7 @@ use trackride::{Model, Vehicle};
 
 fn nonlinear() -> Solver {
     Solver::Nonlinear {
+        method: trackride::sim::NonlinearMethod::Dopri5,
         options: NonlinearOptions::ALL,
         tolerances: Tolerances::default(),
     }

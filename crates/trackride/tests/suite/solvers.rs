@@ -52,6 +52,7 @@ use trackride::{Model, Vehicle, modal, statics};
 /// The nonlinear solver with `options` and the tight tolerances.
 fn nonlinear(options: NonlinearOptions) -> Solver {
     Solver::Nonlinear {
+        method: trackride::sim::NonlinearMethod::Dopri5,
         options,
         tolerances: TIGHT,
     }
@@ -894,6 +895,7 @@ fn nonlinear_solver_error_falls_with_rtol() {
     ];
     for (label, c, options, speed, h_max_s) in cases {
         let solver = |rtol: f64| Solver::Nonlinear {
+            method: trackride::sim::NonlinearMethod::Dopri5,
             options,
             tolerances: Tolerances {
                 rtol,
@@ -930,6 +932,7 @@ fn nonlinear_run_does_not_depend_on_its_duration() {
     let m = Model::from_vehicle(&v);
     let c = Course::builtin("apg-bumps").unwrap();
     let solver = Solver::Nonlinear {
+        method: trackride::sim::NonlinearMethod::Dopri5,
         options: NonlinearOptions::ALL,
         tolerances: Tolerances {
             rtol: 1e-12,
@@ -981,6 +984,7 @@ fn lift_off_never_pulls_and_is_flagged_exactly() {
     let m = Model::from_vehicle(&v);
     let c = Course::builtin("apg-bumps").unwrap();
     let solver = Solver::Nonlinear {
+        method: trackride::sim::NonlinearMethod::Dopri5,
         options: only(false, true, false),
         tolerances: BUMPY,
     };
@@ -1018,6 +1022,7 @@ fn lift_off_never_pulls_and_is_flagged_exactly() {
         10.0,
         1e-3,
         Solver::Nonlinear {
+            method: trackride::sim::NonlinearMethod::Dopri5,
             options: NonlinearOptions::NONE,
             tolerances: BUMPY,
         },
@@ -1039,10 +1044,12 @@ fn bump_stops_stiffen_the_suspension_beyond_the_travel() {
     let st = statics::solve(&v, &m).unwrap();
     let c = course(TALL_BUMP);
     let with = Solver::Nonlinear {
+        method: trackride::sim::NonlinearMethod::Dopri5,
         options: only(false, false, true),
         tolerances: BUMPY,
     };
     let without = Solver::Nonlinear {
+        method: trackride::sim::NonlinearMethod::Dopri5,
         options: NonlinearOptions::NONE,
         tolerances: BUMPY,
     };
@@ -1128,6 +1135,7 @@ fn asymmetric_damping_changes_the_response() {
         8.0,
         1e-3,
         Solver::Nonlinear {
+            method: trackride::sim::NonlinearMethod::Dopri5,
             options: NonlinearOptions::NONE,
             tolerances: BUMPY,
         },
@@ -1140,6 +1148,7 @@ fn asymmetric_damping_changes_the_response() {
         8.0,
         1e-3,
         Solver::Nonlinear {
+            method: trackride::sim::NonlinearMethod::Dopri5,
             options: only(true, false, false),
             tolerances: BUMPY,
         },
@@ -1229,6 +1238,7 @@ fn at_rest_on_the_run_in_every_channel_stays_static() {
     for solver in [
         Solver::Linear,
         Solver::Nonlinear {
+            method: trackride::sim::NonlinearMethod::Dopri5,
             options: NonlinearOptions::ALL,
             tolerances: BUMPY,
         },
@@ -1295,6 +1305,7 @@ fn recorded_forces_start_from_the_static_equilibrium() {
     for solver in [
         Solver::Linear,
         Solver::Nonlinear {
+            method: trackride::sim::NonlinearMethod::Dopri5,
             options: NonlinearOptions::ALL,
             tolerances: BUMPY,
         },
@@ -1369,6 +1380,7 @@ fn bad_settings_give_the_right_error() {
         duration_s: 1.0,
         dt_s: 1e-3,
         solver: Solver::Nonlinear {
+            method: trackride::sim::NonlinearMethod::Dopri5,
             options: NonlinearOptions::ALL,
             tolerances: Tolerances::default(),
         },
@@ -1421,6 +1433,7 @@ fn bad_settings_give_the_right_error() {
             expect_bad(
                 RunSettings {
                     solver: Solver::Nonlinear {
+                        method: trackride::sim::NonlinearMethod::Dopri5,
                         options: NonlinearOptions::NONE,
                         tolerances: tol,
                     },
@@ -1490,6 +1503,7 @@ fn unreachable_tolerances_are_refused_or_reported_as_incomplete() {
             duration_s: 6.0,
             dt_s: 1e-3,
             solver: Solver::Nonlinear {
+                method: trackride::sim::NonlinearMethod::Dopri5,
                 options: NonlinearOptions::ALL,
                 tolerances: tol,
             },

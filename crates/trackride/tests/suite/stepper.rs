@@ -115,6 +115,7 @@ fn the_nonlinear_stepper_matches_simulate_within_the_solver_tolerance() {
     let speed = units::kmh_to_mps(15.0);
     let (duration, dt) = (12.0, 1e-3);
     let solver = Solver::Nonlinear {
+        method: trackride::sim::NonlinearMethod::Dopri5,
         options: NonlinearOptions::ALL,
         tolerances: Tolerances::default(),
     };
@@ -249,6 +250,7 @@ fn forces_in_proportion_to_the_wheel_rates_shift_every_deflection_by_force_over_
     for solver in [
         Solver::Linear,
         Solver::Nonlinear {
+            method: trackride::sim::NonlinearMethod::Dopri5,
             options: NonlinearOptions::ALL,
             tolerances: Tolerances::default(),
         },
@@ -290,6 +292,7 @@ fn the_linear_step_with_forces_agrees_with_the_adaptive_solver_without_nonlinear
     let v = Vehicle::bmp2();
     let model = Model::from_vehicle(&v);
     let tight = Solver::Nonlinear {
+        method: trackride::sim::NonlinearMethod::Dopri5,
         options: NonlinearOptions::NONE,
         tolerances: Tolerances {
             rtol: 1e-10,
@@ -326,6 +329,7 @@ fn bad_steps_inputs_and_channels_are_refused() {
     let model = Model::from_vehicle(&v);
     assert!(Stepper::new(&v, &model, Solver::Linear, Some(&["no_such"])).is_err());
     let bad_tol = Solver::Nonlinear {
+        method: trackride::sim::NonlinearMethod::Dopri5,
         options: NonlinearOptions::ALL,
         tolerances: Tolerances {
             rtol: 0.0,

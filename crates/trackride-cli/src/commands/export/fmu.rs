@@ -82,7 +82,8 @@ pub fn run(vehicle: &Vehicle, text: &str, label: &str, args: &FmuArgs) -> Result
         ..FmuConfig::new(
             match args.solver {
                 SolverArg::Linear => SolverName::Linear,
-                SolverArg::Nonlinear => SolverName::Nonlinear,
+                // Inside a communication step the adaptive method runs.
+                SolverArg::Nonlinear | SolverArg::Dopri5 => SolverName::Nonlinear,
             },
             args.speed_kmh,
             chosen_outputs(vehicle, &args.outputs)?,

@@ -12,7 +12,8 @@ use serde::Serialize;
 use trackride::dsp;
 use trackride::metrics::{ChannelMetrics, StreamingMetrics, Window, has_spectra};
 use trackride::sim::{
-    self, ChannelInfo, ChannelKind, Fanout, RunReport, RunSettings, SimError, SolverReport,
+    self, ChannelInfo, ChannelKind, Fanout, NonlinearMethod, RunReport, RunSettings, SimError,
+    SolverReport,
 };
 use trackride::study::course::LoadedCourse;
 use trackride::transmissibility::PeakRatio;
@@ -673,8 +674,16 @@ impl SolverJson {
                 options,
                 tolerances,
                 stats,
+                method,
             } => SolverJson::Nonlinear {
-                method: "Dormand-Prince 5(4), adaptive, dense output, force-law switch location",
+                method: match method {
+                    NonlinearMethod::Exact => {
+                        "exact stepping of each linear regime, force-law switches located on the exact solution"
+                    }
+                    NonlinearMethod::Dopri5 => {
+                        "Dormand-Prince 5(4), adaptive, dense output, force-law switch location"
+                    }
+                },
                 asymmetric_damping: options.asymmetric_damping,
                 lift_off: options.lift_off,
                 bump_stops: options.bump_stops,
@@ -880,6 +889,19 @@ fn print_summary(
         r.solver.name()
     );
     if let SolverReport::Nonlinear {
+        method: NonlinearMethod::Exact,
+        stats,
+        ..
+    } = &r.solver
+    {
+        outln!(
+            "  exact regime stepping: {} pieces, {} switch events, {} road kinks, {} series terms",
+            stats.accepted,
+            stats.events,
+            stats.breaks,
+            stats.rhs_evals
+        );
+    } else if let SolverReport::Nonlinear {
         tolerances, stats, ..
     } = &r.solver
     {

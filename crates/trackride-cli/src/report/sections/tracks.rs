@@ -131,6 +131,14 @@ pub fn write(page: &mut Page, s: &Study, t: &TrackStudy) -> Result<()> {
         let stats = match &r.response.solver {
             SolverReport::Linear { dt_s } => format!("exact FOH discretisation, dt = {dt_s} s"),
             SolverReport::Nonlinear {
+                stats,
+                method: trackride::sim::NonlinearMethod::Exact,
+                ..
+            } => format!(
+                "exact regime stepping: {} pieces, {} switch events",
+                stats.accepted, stats.events
+            ),
+            SolverReport::Nonlinear {
                 stats, tolerances, ..
             } => format!(
                 "Dormand–Prince 5(4), rtol {:e}, atol {:e}: {} steps accepted, {} rejected, {} switch events",

@@ -36,6 +36,7 @@ pub fn solver(kind: SolverKind) -> Solver {
     match kind {
         SolverKind::Linear => Solver::Linear,
         SolverKind::Nonlinear => Solver::Nonlinear {
+            method: crate::sim::NonlinearMethod::default(),
             options: NonlinearOptions::ALL,
             tolerances: Tolerances::default(),
         },
