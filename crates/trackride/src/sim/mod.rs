@@ -313,7 +313,7 @@ fn too_stiff_message(
     };
     let why = match cause {
         StiffCause::TimeScale { time_scale_s } => format!(
-            "the {element} has a time scale of {time_scale_s:.2e} s, so the explicit Dormand–Prince solver needs steps of about {:.2e} s",
+            "the {element} has a time scale of {time_scale_s:.2e} s, so the nonlinear solver (Dormand–Prince, or the Taylor series of the exact method) needs steps of about {:.2e} s",
             nonlinear::STABILITY_LIMIT * time_scale_s
         ),
         StiffCause::Switching {
@@ -853,10 +853,14 @@ fn run_on(
     let plan = sim.plan_of(road, settings);
     let n_samples = plan.n_samples;
     let dt = settings.dt_s;
-    if let March::Nonlinear {
+    // Either nonlinear method: the exact one's Taylor series, like an
+    // explicit solver, needs pieces no longer than a few time scales of the
+    // fastest law.
+    if let Solver::Nonlinear {
         options,
         tolerances,
-    } = sim.march
+        ..
+    } = sim.solver
     {
         check_stiffness(fm, options, tolerances, (n_samples - 1) as f64 * dt)?;
     }

@@ -65,6 +65,15 @@ pub const CACHE_MATRICES: usize = 256;
 /// without a matrix start again from zero.
 pub const CACHE_COUNTED: usize = 4096;
 
+/// Pieces cut short by halving a run may take besides
+/// [`HALVED_PER_SAMPLE`] per output sample before it stops: a regime too
+/// stiff for its steps (an engaged stop of a wheel of a few grams) halves
+/// without end.
+pub const HALVED_BASE: usize = 1_000_000;
+
+/// See [`HALVED_BASE`].
+pub const HALVED_PER_SAMPLE: usize = 20;
+
 /// Shortest piece, relative to the time reached: a piece that must be
 /// halved below it (an element too stiff for any step) stops the run.
 const MIN_PIECE_REL: f64 = 1e-12;
@@ -697,6 +706,7 @@ pub(crate) fn integrate(
         ..StepStats::default()
     };
     let mut switch_counts = vec![0usize; reg.n_switches()];
+    let mut halved = 0usize;
     cursor.eval(0.0, &mut ra, &mut va);
     {
         let (q, qd) = y.split_at(n);
@@ -738,6 +748,8 @@ pub(crate) fn integrate(
                 grid,
                 events: &mut events,
                 counts: &mut switch_counts,
+                halved: &mut halved,
+                halved_budget: HALVED_BASE + HALVED_PER_SAMPLE * k,
             };
             advance(reg, &mut y, &mut y_new, &mut piece, &mut stats)
                 .map_err(|kind| stall(kind, t, &y, &ra, &va, None))?;
@@ -788,6 +800,10 @@ struct Piece<'c> {
     grid: bool,
     events: &'c mut usize,
     counts: &'c mut [usize],
+    /// Pieces of the run cut short by halving so far, and how many are
+    /// allowed.
+    halved: &'c mut usize,
+    halved_budget: usize,
 }
 
 /// Advance `y` over `piece` (road set by [`Regimes::set_road`]), switching
@@ -825,6 +841,15 @@ fn advance(
             h *= 0.5;
             if h <= MIN_PIECE_REL * (piece.t_s + elapsed).abs().max(1.0) {
                 return Err(StallKind::StepCollapse);
+            }
+        }
+        if h < left {
+            *piece.halved += 1;
+            if *piece.halved > piece.halved_budget {
+                return Err(StallKind::Budget {
+                    projected_steps: *piece.halved as f64,
+                    budget: piece.halved_budget,
+                });
             }
         }
         stats.rhs_evals += reg.order;
