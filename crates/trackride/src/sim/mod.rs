@@ -823,6 +823,24 @@ impl Outlet<'_, '_> {
         self.times.clear();
     }
 
+    /// Record a nonlinear march's sample at `t`: the state `(q, q̇)`, the
+    /// accelerations, the road `(r, ṙ)` and the tensions, delivering a full
+    /// block.
+    fn record(
+        &mut self,
+        fm: &ForceModel,
+        t: f64,
+        (q, qd, qdd): (&[f64], &[f64], &[f64]),
+        (r, rd): (&[f64], &[f64]),
+        tension: &[f64],
+    ) {
+        self.block.push(q, qd, Some(qdd), r, rd, Some(tension));
+        self.count(t);
+        if self.block.is_full() {
+            self.deliver(fm);
+        }
+    }
+
     /// Sample `k` (at `t`) was pushed into the block: count it, and
     /// complete and deliver a full block (or the last one) in the linear
     /// model.
@@ -1049,12 +1067,8 @@ fn march_nonlinear(
             }
             sys.rhs(t, y, &mut dy);
             let (q, qd) = y.split_at(n);
-            sink.block
-                .push(q, qd, Some(&dy[n..]), &sys.r, &sys.rd, Some(&sys.tension));
-            sink.count(t);
-            if sink.block.is_full() {
-                sink.deliver(sys.fm);
-            }
+            let road = (&sys.r[..], &sys.rd[..]);
+            sink.record(sys.fm, t, (q, qd, &dy[n..]), road, &sys.tension);
         },
     );
     let stats =
@@ -1089,11 +1103,7 @@ fn march_exact(
         let (q, qd) = y.split_at(n);
         let s = forces::Kinematics { q, qd, r, rd };
         fm.eval(options, s, &mut tension, &mut qdd);
-        sink.block.push(q, qd, Some(&qdd), r, rd, Some(&tension));
-        sink.count(t);
-        if sink.block.is_full() {
-            sink.deliver(fm);
-        }
+        sink.record(fm, t, (q, qd, &qdd), (r, rd), &tension);
     });
     let stats =
         result.map_err(|stall| stall_error(fm, options, &stall, t_end, sink.made, n_samples))?;

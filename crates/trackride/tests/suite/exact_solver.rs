@@ -79,34 +79,12 @@ fn exact_solver_is_at_least_as_accurate_as_dopri5_on_every_channel() {
     }
 }
 
-/// A vehicle of `per_side` stations a side (no travel stops: the spec
-/// vehicles have none), asymmetric dampers at every other station, track
-/// tension `track`.
+/// A vehicle of `per_side` stations a side over 3.2 m (no travel stops:
+/// the spec vehicles have none), asymmetric dampers at every other station,
+/// track tension `track` ([`spec::row_vehicle`]).
 fn vehicle(per_side: usize, track: spec::Track) -> Vehicle {
-    let mut stations = Vec::new();
-    for left in [true, false] {
-        for i in 0..per_side {
-            stations.push(spec::St {
-                left,
-                x: 1.6 - 3.2 * i as f64 / (per_side - 1) as f64,
-                y: if left { 1.3 } else { -1.3 },
-                wheel_mass: 250.0,
-                k: 80_000.0 + 5_000.0 * i as f64,
-                damper: (i % 2 == 0).then_some((7_000.0, 1_500.0)),
-                ground: None,
-            });
-        }
-    }
-    spec::Spec {
-        gravity: 9.80665,
-        linear_damping: "compression",
-        hull: (12_000.0, 25_000.0, 9_000.0),
-        seat: (90.0, 9_000.0, 600.0, 1.2, 0.5),
-        ground: (6.0e5, 2_000.0),
-        track,
-        stations,
-    }
-    .vehicle()
+    let spacing = 3.2 / (per_side - 1) as f64;
+    spec::row_vehicle(per_side, (1.6, spacing), 250.0, (7_000.0, 1_500.0), track)
 }
 
 /// Two, five and seven stations a side (state sizes 16, 28 and 36), belt
@@ -161,29 +139,13 @@ fn a_nonlinear_spring_curve_falls_back_to_dopri5() {
         "hydro.toml",
     )
     .expect("the hydropneumatic BMP-II loads");
-    let m = Model::from_vehicle(&v);
     let c = faded_sine(20.0, 2.0, 7.0, 0.05, 7.0);
-    let r = run(
-        &v,
-        &m,
-        &c,
-        4.0,
-        3.0,
-        1e-3,
-        solver(NonlinearMethod::Exact, Tolerances::default()),
-    );
-    assert_eq!(stats(&r).0, NonlinearMethod::Dopri5);
+    let method_run = |v: &Vehicle| {
+        let m = Model::from_vehicle(v);
+        let exact = solver(NonlinearMethod::Exact, Tolerances::default());
+        stats(&run(v, &m, &c, 4.0, 3.0, 1e-3, exact)).0
+    };
+    assert_eq!(method_run(&v), NonlinearMethod::Dopri5);
     // Every law affine again (the spring linear): the exact method runs.
-    let linear_spring = bmp2_edited(&[]);
-    let m = Model::from_vehicle(&linear_spring);
-    let r = run(
-        &linear_spring,
-        &m,
-        &c,
-        4.0,
-        3.0,
-        1e-3,
-        solver(NonlinearMethod::Exact, Tolerances::default()),
-    );
-    assert_eq!(stats(&r).0, NonlinearMethod::Exact);
+    assert_eq!(method_run(&bmp2_edited(&[])), NonlinearMethod::Exact);
 }

@@ -142,36 +142,9 @@ fn linear_and_nonlinear_agree_with_every_nonlinearity_off() {
 }
 
 /// A vehicle with `per_side` stations a side, 0.8 m apart, and track
-/// tension `track`: other state sizes than the BMP-II's (2n = 4 per_side + 8)
-/// and, with a belt, elements of more than four couplings.
+/// tension `track` ([`spec::row_vehicle`]).
 fn other_vehicle(per_side: usize, track: spec::Track) -> Vehicle {
-    let mut stations = Vec::new();
-    for left in [true, false] {
-        for i in 0..per_side {
-            stations.push(spec::St {
-                left,
-                x: 2.0 - 0.8 * i as f64,
-                y: if left { 1.3 } else { -1.3 },
-                wheel_mass: 300.0,
-                k: 80_000.0 + 5_000.0 * i as f64,
-                damper: (i % 2 == 0).then_some((6_000.0, 6_000.0)),
-                ground: None,
-            });
-        }
-    }
-    spec::Spec {
-        gravity: 9.80665,
-        linear_damping: "compression",
-        hull: (12_000.0, 25_000.0, 9_000.0),
-        seat: (90.0, 9_000.0, 600.0, 1.2, 0.5),
-        // Pad rate over wheel mass as the BMP-II's order: the linear
-        // solver's first-order-hold error in the wheel accelerations
-        // grows with it.
-        ground: (6.0e5, 2_000.0),
-        track,
-        stations,
-    }
-    .vehicle()
+    spec::row_vehicle(per_side, (2.0, 0.8), 300.0, (6_000.0, 6_000.0), track)
 }
 
 /// 1(a) for other vehicles: five and seven stations a side (state sizes 28

@@ -188,3 +188,47 @@ pub fn stations_a_side(per_side: usize, hull: (f64, f64, f64), seat: (f64, f64, 
     }
     .vehicle()
 }
+
+/// `per_side` stations a side from x = `x_front_m` every `spacing_m`, at
+/// y = ±1.3 m, wheels of `wheel_mass_kg`, spring rates 80 kN/m plus 5 kN/m
+/// per station back, a damper of `damper` (compression, rebound N·s/m) at
+/// every other station from the front, track tension `track`, a 12 t hull,
+/// a 90 kg seat and 600 kN/m pads: other state sizes than the BMP-II's
+/// (2n = 4 per_side + 8) and, with a belt, elements of more than four
+/// couplings.
+#[allow(dead_code)] // not every test binary that includes `common` uses it
+pub fn row_vehicle(
+    per_side: usize,
+    (x_front_m, spacing_m): (f64, f64),
+    wheel_mass_kg: f64,
+    damper: (f64, f64),
+    track: Track,
+) -> Vehicle {
+    let mut stations = Vec::new();
+    for left in [true, false] {
+        for i in 0..per_side {
+            stations.push(St {
+                left,
+                x: x_front_m - spacing_m * i as f64,
+                y: if left { 1.3 } else { -1.3 },
+                wheel_mass: wheel_mass_kg,
+                k: 80_000.0 + 5_000.0 * i as f64,
+                damper: (i % 2 == 0).then_some(damper),
+                ground: None,
+            });
+        }
+    }
+    Spec {
+        gravity: 9.80665,
+        linear_damping: "compression",
+        hull: (12_000.0, 25_000.0, 9_000.0),
+        seat: (90.0, 9_000.0, 600.0, 1.2, 0.5),
+        // Pad rate over wheel mass as the BMP-II's order: the linear
+        // solver's first-order-hold error in the wheel accelerations
+        // grows with it.
+        ground: (6.0e5, 2_000.0),
+        track,
+        stations,
+    }
+    .vehicle()
+}
