@@ -28,7 +28,7 @@
 //! rejected step.
 //!
 //! A law that is not affine between switches (a nonlinear spring curve) has
-//! no regime form: [`Regimes::compile`] gives `None` and the caller uses the
+//! no regime form: `Regimes::compile` gives `None` and the caller uses the
 //! adaptive solver of [`super::nonlinear`].
 
 use super::forces::{ForceModel, NonlinearOptions};
